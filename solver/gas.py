@@ -1,0 +1,32 @@
+"""Perfect-gas relations shared by the cascade solvers.
+
+All functions are vectorised over numpy arrays. Notation: gamma = cp/cv [-], p static pressure,
+p0 total pressure (any consistent unit), M Mach number [-].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def total_to_static_pressure_ratio(mach, gamma=1.4):
+    """p0/p = (1 + (gamma-1)/2 M^2)^(gamma/(gamma-1)) for isentropic flow."""
+    mach = np.asarray(mach, dtype=float)
+    return (1.0 + 0.5 * (gamma - 1.0) * mach**2) ** (gamma / (gamma - 1.0))
+
+
+def isentropic_mach(p_over_p0, gamma=1.4):
+    """Isentropic Mach number from static over total pressure.
+
+    M = sqrt(2/(gamma-1) ((p0/p)^((gamma-1)/gamma) - 1)); ratios p/p0 >= 1 (possible near a
+    stagnation point with numerical entropy error) give M = 0.
+    """
+    ratio = np.asarray(p_over_p0, dtype=float)
+    term = ratio ** (-(gamma - 1.0) / gamma) - 1.0
+    return np.sqrt(2.0 / (gamma - 1.0) * np.maximum(term, 0.0))
+
+
+def total_to_static_temperature_ratio(mach, gamma=1.4):
+    """T0/T = 1 + (gamma-1)/2 M^2."""
+    mach = np.asarray(mach, dtype=float)
+    return 1.0 + 0.5 * (gamma - 1.0) * mach**2
