@@ -1,0 +1,114 @@
+"""Truncated Taylor series ("jets") for exact derivatives of composed smooth functions.
+
+A jet of order K holds the Taylor coefficients c_0..c_K of a function f(w0 + h) in h, so that
+f^(k)(w0) = k! c_k. Arithmetic on jets composes functions exactly to order K; it gives the
+leading-edge curve and the spline-to-parabola distance their first to fourth derivatives
+without finite differences. Coefficients live on the last axis, so jets broadcast like numpy
+arrays over any leading shape.
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+import numpy as np
+
+
+class Jet:
+    """Taylor coefficients c[..., k] of a function of h about h = 0, truncated at order K."""
+
+    __array_priority__ = 100  # numpy scalars and arrays defer to Jet's operators
+
+    def __init__(self, coefficients):
+        self.c = np.asarray(coefficients, dtype=float)
+
+    @property
+    def order(self) -> int:
+        return self.c.shape[-1] - 1
+
+    @classmethod
+    def variable(cls, value, order: int) -> "Jet":
+        """The independent variable w = value + h."""
+        value = np.asarray(value, dtype=float)
+        c = np.zeros(value.shape + (order + 1,))
+        c[..., 0] = value
+        if order >= 1:
+            c[..., 1] = 1.0
+        return cls(c)
+
+    @classmethod
+    def constant(cls, value, order: int) -> "Jet":
+        value = np.asarray(value, dtype=float)
+        c = np.zeros(value.shape + (order + 1,))
+        c[..., 0] = value
+        return cls(c)
+
+    def derivatives(self) -> np.ndarray:
+        """f, f', f'', ... f^(K) at h = 0, on the last axis."""
+        return self.c * np.array([factorial(k) for k in range(self.order + 1)], dtype=float)
+
+    @property
+    def value(self) -> np.ndarray:
+        return self.c[..., 0]
+
+    def _lift(self, other) -> "Jet":
+        if isinstance(other, Jet):
+            return other
+        return Jet.constant(other, self.order)
+
+    def __add__(self, other):
+        return Jet(self.c + self._lift(other).c)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return Jet(-self.c)
+
+    def __sub__(self, other):
+        return Jet(self.c - self._lift(other).c)
+
+    def __rsub__(self, other):
+        return Jet(self._lift(other).c - self.c)
+
+    def __mul__(self, other):
+        if not isinstance(other, Jet):
+            return Jet(self.c * np.asarray(other, dtype=float)[..., None])
+        a, b = np.broadcast_arrays(self.c, other.c)
+        out = np.zeros(a.shape)
+        for k in range(self.order + 1):
+            out[..., k] = np.sum(a[..., : k + 1] * b[..., k::-1], axis=-1)
+        return Jet(out)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, other):
+        if not isinstance(other, Jet):
+            return Jet(self.c / np.asarray(other, dtype=float)[..., None])
+        return self * other.power(-1.0)
+
+    def __rtruediv__(self, other):
+        return self._lift(other) * self.power(-1.0)
+
+    def power(self, p: float) -> "Jet":
+        """a^p by the recurrence b_k = 1/(k a_0) sum_{j=1..k} (p j - k + j) a_j b_{k-j}."""
+        a = self.c
+        b = np.zeros(a.shape)
+        b[..., 0] = a[..., 0] ** p
+        for k in range(1, self.order + 1):
+            j = np.arange(1, k + 1)
+            b[..., k] = np.sum((p * j - k + j) * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (
+                k * a[..., 0]
+            )
+        return Jet(b)
+
+    def sqrt(self) -> "Jet":
+        return self.power(0.5)
+
+
+def polyval(coefficients, x: Jet) -> Jet:
+    """sum_k coefficients[..., k] x^k by Horner's rule; coefficients broadcast against x."""
+    coefficients = np.asarray(coefficients, dtype=float)
+    result = Jet.constant(coefficients[..., -1], x.order)
+    for k in range(coefficients.shape[-1] - 2, -1, -1):
+        result = result * x + coefficients[..., k]
+    return result

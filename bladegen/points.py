@@ -1,0 +1,88 @@
+"""Curvature-clustered surface points for the mesher and the solvers.
+
+N points per surface from the leading edge to the trailing edge. The target spacing is
+h(s) = 1 / (lambda rho(s)) with the point density
+    rho(s) = (1 - w) / L + w |C(s)| / integral(|C| ds),
+half uniform and half proportional to |C| (w = 0.5), so each segment turns through about the
+same angle where the surface is strongly curved. At both ends the spacing is capped at a
+quarter of the mean spacing L / (N - 1) (the leading edge and a point trailing edge are always
+resolved), and the growth is limited, |dh/ds| <= g with g = 0.15, so neighbouring spacings differ
+by at most a ratio of about 1 + g < 1.2. lambda is found so that exactly N points result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .surface import Surface
+
+GROWTH_LIMIT = 0.15
+CURVATURE_SHARE = 0.5
+END_SPACING_FRACTION = 0.25
+MAX_SPACING_RATIO = 1.2
+
+
+@dataclass(frozen=True)
+class SurfacePoints:
+    """Points along one surface, leading edge to trailing edge."""
+
+    name: str
+    tau: np.ndarray  # surface parameter of each point
+    s: np.ndarray  # arc length from the leading edge [b]
+    xy: np.ndarray  # (N, 2) coordinates [b]
+    curvature: np.ndarray  # signed curvature [1/b]
+    dcurvature_ds: np.ndarray  # slope of curvature [1/b^2]
+
+    @property
+    def spacing_ratio(self) -> float:
+        """Largest ratio between neighbouring spacings."""
+        h = np.diff(self.s)
+        return float(np.max(np.maximum(h[1:] / h[:-1], h[:-1] / h[1:])))
+
+
+def _limit_growth(h: np.ndarray, ds: np.ndarray, growth: float) -> np.ndarray:
+    """Forward and backward sweeps enforcing |h_{i+1} - h_i| <= growth * ds_i."""
+    h = h.copy()
+    for i in range(1, h.size):
+        h[i] = min(h[i], h[i - 1] + growth * ds[i - 1])
+    for i in range(h.size - 2, -1, -1):
+        h[i] = min(h[i], h[i + 1] + growth * ds[i])
+    return h
+
+
+def cluster(surface: Surface, count: int, samples_per_part: int = 800) -> SurfacePoints:
+    """`count` curvature-clustered points on `surface` (count >= 10)."""
+    if count < 10:
+        raise ValueError(f"points per surface = {count}: at least 10 are needed")
+    tau = surface.sample_parameters(samples_per_part)
+    s = surface.arc_length(tau)
+    length = s[-1]
+    magnitude = np.abs(surface.geometry(tau)["curvature"])
+    ds = np.diff(s)
+    total_turning = np.sum(0.5 * (magnitude[1:] + magnitude[:-1]) * ds)
+    rho = (1.0 - CURVATURE_SHARE) / length + CURVATURE_SHARE * magnitude / total_turning
+    end_cap = END_SPACING_FRACTION * length / (count - 1)
+
+    def spacing(scale: float) -> np.ndarray:
+        h = 1.0 / (scale * rho)
+        h[0] = min(h[0], end_cap)
+        h[-1] = min(h[-1], end_cap)
+        return _limit_growth(h, ds, GROWTH_LIMIT)
+
+    def cumulative(scale: float) -> np.ndarray:
+        inverse = 1.0 / spacing(scale)
+        return np.concatenate([[0.0], np.cumsum(0.5 * (inverse[1:] + inverse[:-1]) * ds)])
+
+    scale = brentq(lambda q: cumulative(q)[-1] - (count - 1), 1e-3 * count, 10.0 * count, xtol=1e-12)
+    phi = cumulative(scale)
+    phi *= (count - 1) / phi[-1]
+    targets = np.arange(count, dtype=float)
+    tau_points = np.interp(targets, phi, tau)
+    tau_points[0], tau_points[-1] = tau[0], tau[-1]
+    g = surface.geometry(tau_points)
+    return SurfacePoints(
+        surface.name, tau_points, surface.arc_length(tau_points), g["point"], g["curvature"], g["dcurvature_ds"]
+    )

@@ -1,0 +1,147 @@
+"""Quartic parametric splines with continuous third derivative (the paper's eqs. 9-12).
+
+Through n nodes P1..Pn, segment i (s in [0, 1]) is X_i(s) = a0 + a1 s + a2 s^2 + a3 s^3 + a4 s^4
+(the same for Y) with, from the node values x_i and the first and second s-derivatives f_i, s_i,
+    a0 = x_i, a1 = f_i, a2 = s_i / 2,
+    a3 = 4 (x_{i+1} - x_i) - f_{i+1} - 3 f_i - s_i,
+    a4 = 3 (x_i - x_{i+1}) + f_{i+1} + 2 f_i + s_i / 2.
+The unknowns f_i, s_i solve the 2n x 2n system of eq. 11 (one matrix for x and y):
+    second-derivative continuity, i = 2..n:  6 f_{i-1} + s_{i-1} + 6 f_i - s_i = 12 (x_i - x_{i-1})
+    third-derivative continuity, i = 2..n-1: 5 f_{i-1} + s_{i-1} + 6 f_i + s_i + f_{i+1}
+                                                  = 4 (x_{i+1} + x_i - 2 x_{i-1})
+    boundary conditions (eq. 12): r'(P1) = A1 (cos b1, sin b1), r''(P1) = A1^2 C1 (-sin b1, cos b1),
+                                  r'(Pn) = An (cos bn, sin bn),
+so the curve leaves P1 at angle b1 with curvature exactly C1 and reaches Pn at angle bn. A1 and An
+are the arc lengths of the first and last segments, found by fixed-point iteration.
+The matrix depends on n only, so its inverse is cached and a batch of splines is one matmul.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .polycurve import PiecewiseCurve, segment_lengths
+
+
+@lru_cache(maxsize=32)
+def system_matrices(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The eq. 11 matrix M and the solution operators G = M^-1 B, H = M^-1 E.
+
+    Unknowns z = [f_1, s_1, ..., f_n, s_n]; right-hand side B x + E [f_1, s_1, f_n] with x the node
+    coordinates and [f_1, s_1, f_n] the boundary values. Returns (M, G (2n, n), H (2n, 3)).
+    """
+    if n < 2:
+        raise ValueError(f"a spline needs at least 2 nodes, got {n}")
+    size = 2 * n
+    m = np.zeros((size, size))
+    b = np.zeros((size, n))
+    e = np.zeros((size, 3))
+    f = lambda i: 2 * (i - 1)  # column of f_i (1-based node index)
+    s = lambda i: 2 * (i - 1) + 1
+    row = 0
+    m[row, f(1)] = 1.0
+    e[row, 0] = 1.0
+    row += 1
+    m[row, s(1)] = 1.0
+    e[row, 1] = 1.0
+    row += 1
+    for i in range(2, n + 1):
+        m[row, [f(i - 1), s(i - 1), f(i), s(i)]] = [6.0, 1.0, 6.0, -1.0]
+        b[row, [i - 1, i - 2]] = [12.0, -12.0]
+        row += 1
+        if i < n:
+            m[row, [f(i - 1), s(i - 1), f(i), s(i), f(i + 1)]] = [5.0, 1.0, 6.0, 1.0, 1.0]
+            b[row, [i, i - 1, i - 2]] += [4.0, 4.0, -8.0]
+            row += 1
+    m[row, f(n)] = 1.0
+    e[row, 2] = 1.0
+    minv = np.linalg.inv(m)
+    return m, minv @ b, minv @ e
+
+
+def node_derivatives(nodes: np.ndarray, d1_start: np.ndarray, d2_start: np.ndarray, d1_end: np.ndarray):
+    """First and second s-derivatives (f, s) at the nodes, each (..., n, 2), from eq. 11."""
+    n = nodes.shape[-2]
+    _, g, h = system_matrices(n)
+    bc = np.stack([d1_start, d2_start, d1_end], axis=-2)  # (..., 3, 2)
+    z = g @ nodes + h @ bc
+    return z[..., 0::2, :], z[..., 1::2, :]
+
+
+def segment_coefficients(nodes: np.ndarray, f: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Polynomial coefficients a[..., i, k, d] of the n-1 segments (eq. 10)."""
+    x0, x1 = nodes[..., :-1, :], nodes[..., 1:, :]
+    f0, f1, s0 = f[..., :-1, :], f[..., 1:, :], s[..., :-1, :]
+    a3 = 4.0 * (x1 - x0) - f1 - 3.0 * f0 - s0
+    a4 = 3.0 * (x0 - x1) + f1 + 2.0 * f0 + 0.5 * s0
+    return np.stack([x0, f0, 0.5 * s0, a3, a4], axis=-2)
+
+
+def unit(angle_deg) -> np.ndarray:
+    """Unit vector (cos b, sin b) for angles in degrees, stacked on the last axis."""
+    b = np.radians(angle_deg)
+    return np.stack([np.cos(b), np.sin(b)], axis=-1)
+
+
+def boundary_values(start_angle, start_curvature, end_angle, a_start, a_end):
+    """Eq. 12: r'(P1), r''(P1), r'(Pn) for end-segment lengths a_start, a_end."""
+    t1 = unit(start_angle)
+    n1 = np.stack([-t1[..., 1], t1[..., 0]], axis=-1)
+    a_start = np.asarray(a_start, dtype=float)[..., None]
+    a_end = np.asarray(a_end, dtype=float)[..., None]
+    curvature = np.asarray(start_curvature, dtype=float)[..., None]
+    return a_start * t1, a_start**2 * curvature * n1, a_end * unit(end_angle)
+
+
+@dataclass(frozen=True)
+class QuarticFit:
+    """A solved quartic spline (or a batch of them)."""
+
+    coefficients: np.ndarray  # a[..., segment, power, xy]
+    a_start: np.ndarray  # converged A at P1: arc length of the first segment [b]
+    a_end: np.ndarray  # converged A at Pn: arc length of the last segment [b]
+    iterations: int  # fixed-point passes taken
+
+    def curve(self) -> PiecewiseCurve:
+        return PiecewiseCurve(self.coefficients)
+
+
+def fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end) -> np.ndarray:
+    """Segment coefficients for given end-segment lengths (one linear solve, no iteration)."""
+    d1s, d2s, d1e = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+    f, s = node_derivatives(nodes, d1s, d2s, d1e)
+    return segment_coefficients(nodes, f, s)
+
+
+def fit_quartic(
+    nodes,
+    start_angle,
+    start_curvature,
+    end_angle,
+    tolerance: float = 1e-14,
+    max_iterations: int = 200,
+) -> QuarticFit:
+    """Quartic spline through nodes (..., n, 2) with A = end-segment arc length at both ends.
+
+    Fixed-point iteration A <- length(segment(A)) from the chord lengths, until the largest change
+    is below tolerance (relative). Raises ValueError if it does not settle.
+    """
+    nodes = np.asarray(nodes, dtype=float)
+    a_start = np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1)
+    a_end = np.linalg.norm(nodes[..., -1, :] - nodes[..., -2, :], axis=-1)
+    for iteration in range(1, max_iterations + 1):
+        coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+        new_start = segment_lengths(coefficients[..., 0, :, :])
+        new_end = segment_lengths(coefficients[..., -1, :, :])
+        change = max(np.max(np.abs(new_start - a_start) / new_start), np.max(np.abs(new_end - a_end) / new_end))
+        a_start, a_end = new_start, new_end
+        if change < tolerance:
+            coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+            return QuarticFit(coefficients, a_start, a_end, iteration)
+    raise ValueError(
+        f"the end-segment arc lengths A did not settle in {max_iterations} fixed-point passes "
+        f"(last relative change {change:.2e}); the nodes and end angles may be inconsistent"
+    )

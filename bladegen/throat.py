@@ -1,0 +1,114 @@
+"""Throat placement: put a suction node on the throat circle, with the surface perpendicular there.
+
+The throat is the shortest distance o from the pressure-side trailing edge of the blade above,
+centre c = P4p + (0, S), to the suction surface. The node P_k (the paper's P3s) is placed on the
+circle P_k = c + o (cos theta, sin theta) such that the spline tangent at P_k is perpendicular to
+the radius: f_k . (P_k - c) = 0.
+
+For fixed end-segment lengths A the eq. 11 solution is linear in the nodes, so the tangent is
+f_k = r + kappa P_k with r and kappa independent of P_k (kappa = G[f_k row, k]). The condition
+becomes (r + kappa c) . e(theta) + kappa o = 0, i.e. |v| cos(theta - phi) = -kappa o with
+v = r + kappa c: two closed-form roots theta = phi +- arccos(-kappa o / |v|); the one nearest the
+starting guess is taken. The outer loop is the fixed point in A (as for any quartic spline), so
+the placement always terminates: it converges, or it stops with a clear error when the circle
+holds no perpendicular point (|kappa o| > |v|) or A does not settle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .polycurve import segment_lengths
+from .quartic import boundary_values, fit_coefficients, system_matrices
+
+
+class ThroatError(ValueError):
+    """No point on the throat circle makes the suction spline perpendicular to the throat line."""
+
+
+@dataclass(frozen=True)
+class ThroatPlacement:
+    nodes: np.ndarray  # (..., n, 2) with node k on the throat circle
+    coefficients: np.ndarray  # spline coefficients (..., n-1, 5, 2)
+    angle: np.ndarray  # circle angle theta of the placed node [rad]
+    a_start: np.ndarray
+    a_end: np.ndarray
+    iterations: int
+    valid: np.ndarray  # bool (...): False where no perpendicular point exists
+
+
+def _perpendicular_angle(nodes, k, centre, radius, bc, guess_angle):
+    """Closed-form circle angle for fixed boundary values bc = (r'(P1), r''(P1), r'(Pn))."""
+    n = nodes.shape[-2]
+    _, g, h = system_matrices(n)
+    row = 2 * k
+    kappa = g[row, k]
+    others = nodes.copy()
+    others[..., k, :] = 0.0
+    r = np.einsum("j,...jd->...d", g[row], others) + np.einsum("j,...jd->...d", h[row], np.stack(bc, axis=-2))
+    v = r + kappa * centre
+    norm_v = np.linalg.norm(v, axis=-1)
+    cosine = -kappa * radius / norm_v
+    valid = np.abs(cosine) <= 1.0
+    phi = np.arctan2(v[..., 1], v[..., 0])
+    offset = np.arccos(np.clip(cosine, -1.0, 1.0))
+    candidates = np.stack([phi + offset, phi - offset], axis=-1)
+    distance = np.abs(np.angle(np.exp(1j * (candidates - np.asarray(guess_angle)[..., None]))))
+    pick = np.argmin(distance, axis=-1)
+    return np.take_along_axis(candidates, pick[..., None], axis=-1)[..., 0], valid
+
+
+def place_throat_node(
+    nodes,
+    k: int,
+    centre,
+    radius: float,
+    start_angle,
+    start_curvature,
+    end_angle,
+    tolerance: float = 1e-14,
+    max_iterations: int = 200,
+    raise_on_failure: bool = True,
+) -> ThroatPlacement:
+    """Move node k (0-based, interior) of nodes (..., n, 2) onto the throat circle, perpendicular.
+
+    The given node is the starting guess; the root nearest to it is returned. Batched over the
+    leading axes; with raise_on_failure=False, sets without a solution are flagged in `valid`.
+    """
+    nodes = np.array(nodes, dtype=float)
+    n = nodes.shape[-2]
+    if not 0 < k < n - 1:
+        raise ThroatError(f"throat node index {k + 1} must be an interior node (2..{n - 1})")
+    centre = np.asarray(centre, dtype=float)
+    guess = np.arctan2(nodes[..., k, 1] - centre[..., 1], nodes[..., k, 0] - centre[..., 0])
+    a_start = np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1)
+    a_end = np.linalg.norm(nodes[..., -1, :] - nodes[..., -2, :], axis=-1)
+    angle = guess
+    valid = np.ones(guess.shape, dtype=bool)
+    for iteration in range(1, max_iterations + 1):
+        bc = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+        angle, ok = _perpendicular_angle(nodes, k, centre, radius, bc, angle)
+        valid &= ok
+        nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+        coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+        new_start = segment_lengths(coefficients[..., 0, :, :])
+        new_end = segment_lengths(coefficients[..., -1, :, :])
+        change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)
+        a_start, a_end = new_start, new_end
+        if np.all(change[valid] < tolerance) if np.any(valid) else True:
+            break
+    else:
+        valid &= change < tolerance
+    if raise_on_failure and not np.all(valid):
+        raise ThroatError(
+            f"no point on the throat circle (radius o = {radius:.6g} about ({centre[..., 0].ravel()[0]:.6g}, "
+            f"{centre[..., 1].ravel()[0]:.6g})) makes the suction spline perpendicular to the throat line "
+            f"with these suction inputs; change the throat (o/S), the suction end angle or the other nodes"
+        )
+    bc = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+    angle, _ = _perpendicular_angle(nodes, k, centre, radius, bc, angle)
+    nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+    return ThroatPlacement(nodes, coefficients, angle, a_start, a_end, iteration, valid)
