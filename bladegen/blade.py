@@ -52,6 +52,11 @@ class Blade:
         return self.suction, self.pressure
 
 
+def throat_centre(case: Case) -> np.ndarray:
+    """Centre of the throat circle: the pressure-side trailing edge of the blade above, P4p + (0, S)."""
+    return np.asarray(case.pressure.trailing_edge, dtype=float) + np.array([0.0, case.cascade.resolved_pitch])
+
+
 def spline_nodes(spec: SurfaceSpec) -> np.ndarray:
     """P1..Pn: the listed nodes followed by the surface's trailing-edge point."""
     return np.vstack([np.asarray(spec.nodes, dtype=float), np.asarray(spec.trailing_edge, dtype=float)])
@@ -70,7 +75,7 @@ def build_blade(case: Case) -> Blade:
     """Construct the blade of a parametric case (raises ThroatError / LeadingEdgeError)."""
     cascade = case.cascade
     pitch = cascade.resolved_pitch
-    centre = np.asarray(cascade.trailing_edge, dtype=float) + np.array([0.0, pitch])
+    centre = throat_centre(case)
     radius = cascade.resolved_throat
     le = case.leading_edge
 

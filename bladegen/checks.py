@@ -1,0 +1,64 @@
+"""Geometric checks of the paper, as batch primitives on sampled curves.
+
+Used by the single-blade analysis and by the vectorised search alike. Samples run along the
+last axis (leading axes batch many candidate surfaces).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+def sign_change_indices(values: np.ndarray) -> np.ndarray:
+    """Boolean (..., N-1): True where values change strict sign between samples i and i+1.
+
+    Exact zeros are bridged (a sign is compared with the previous non-zero sign), so touching
+    zero without crossing is not a change.
+    """
+    sign = np.sign(values)
+    filled = sign.copy()
+    for i in range(1, sign.shape[-1]):
+        zero = filled[..., i] == 0
+        filled[..., i] = np.where(zero, filled[..., i - 1], filled[..., i])
+    return (filled[..., 1:] * filled[..., :-1]) < 0
+
+
+def count_sign_changes(values: np.ndarray) -> np.ndarray:
+    return np.sum(sign_change_indices(values), axis=-1)
+
+
+def nearest_distance(points: np.ndarray, curve: np.ndarray) -> np.ndarray:
+    """Distance from each point (..., 2) to the polyline `curve` (M, 2): nearest segment, exact."""
+    tree = cKDTree(curve)
+    flat = points.reshape(-1, 2)
+    _, index = tree.query(flat)
+    best = np.full(flat.shape[0], np.inf)
+    for shift in (-1, 0):  # the two segments touching the nearest vertex
+        j = np.clip(index + shift, 0, curve.shape[0] - 2)
+        a, b = curve[j], curve[j + 1]
+        ab = b - a
+        t = np.clip(np.sum((flat - a) * ab, axis=-1) / np.sum(ab * ab, axis=-1), 0.0, 1.0)
+        best = np.minimum(best, np.linalg.norm(flat - (a + t[:, None] * ab), axis=-1))
+    return best.reshape(points.shape[:-1])
+
+
+def polylines_cross(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Midpoints of the segments of `first` that properly cross a segment of `second`.
+
+    Proper crossings only: orientation tests must be clearly non-zero (beyond 1e-12 of the squared
+    segment length), so end points shared by the two polylines (the LE and a point TE) do not count.
+    """
+    a0, a1 = first[:-1, None, :], first[1:, None, :]
+    b0, b1 = second[None, :-1, :], second[None, 1:, :]
+
+    def orient(p, q, r):
+        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+    d1, d2 = orient(a0, a1, b0), orient(a0, a1, b1)
+    d3, d4 = orient(b0, b1, a0), orient(b0, b1, a1)
+    tol_a = 1e-12 * np.sum((a1 - a0) ** 2, axis=-1)
+    tol_b = 1e-12 * np.sum((b1 - b0) ** 2, axis=-1)
+    clear = (np.abs(d1) > tol_a) & (np.abs(d2) > tol_a) & (np.abs(d3) > tol_b) & (np.abs(d4) > tol_b)
+    i, _ = np.nonzero(clear & (d1 * d2 < 0) & (d3 * d4 < 0))
+    return 0.5 * (first[i] + first[i + 1])

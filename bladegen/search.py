@@ -1,0 +1,175 @@
+"""The search routine (the paper's eq. 22), vectorised over all candidate parameter sets.
+
+For every combination of the case's candidate values the surface spline is built (on the
+suction side with its throat node placed on the throat circle), the paper's checks are applied
+and the survivors are ranked by
+    Delta-Cx = sum_j integral_{P_j}^{P_j+1} H_j |dC/dx|^xi_j dx
+over the spline segments j (|.|: total variation of curvature for xi = 1, H = 1), evaluated by
+Gauss-Legendre quadrature in the spline parameter, dx = |x'(u)| du.
+Checks on the spline P1..Pn: suction side convex (C < 0) with slope of curvature changing sign at
+most once; pressure side with curvature and slope of curvature each changing sign at most once
+and the flow width to the (fixed) suction surface of the blade below decreasing monotonically.
+Deterministic: the sets are enumerated in the grid's order; ties keep that order.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from .blade import Blade, spline_nodes, throat_centre
+from .case import Case, SearchSpec
+from .checks import count_sign_changes, nearest_distance
+from .polycurve import curvature_terms, evaluate, gauss_legendre
+from .quartic import fit_quartic
+from .throat import place_throat_node
+
+CHECK_SAMPLES_PER_SEGMENT = 60
+QUADRATURE_POINTS = 24
+CHUNK = 4096
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """A batch of parameter sets for one surface."""
+
+    names: tuple[str, ...]
+    values: np.ndarray  # (B, len(names)), grid order
+    nodes: np.ndarray  # (B, n, 2)
+    start_angle: np.ndarray  # (B,)
+    start_curvature: np.ndarray
+    end_angle: np.ndarray
+
+
+def candidate_grid(case: Case, surface: str, spec: SearchSpec) -> Candidates:
+    """All combinations of the candidate values applied to the case's surface inputs."""
+    base = getattr(case, surface)
+    names = tuple(spec.ranges)
+    values = np.array(list(itertools.product(*(spec.ranges[n] for n in names))), dtype=float)
+    count = values.shape[0]
+    nodes = np.repeat(spline_nodes(base)[None], count, axis=0)
+    scalars = {
+        key: np.full(count, float(getattr(base, key))) for key in ("start_angle", "start_curvature", "end_angle")
+    }
+    for column, name in enumerate(names):
+        if name in scalars:
+            scalars[name] = values[:, column]
+        else:
+            nodes[:, int(name[1:]) - 1, "xy".index(name[0])] = values[:, column]
+    return Candidates(names, values, nodes, scalars["start_angle"], scalars["start_curvature"], scalars["end_angle"])
+
+
+def _samples(coefficients: np.ndarray, u: np.ndarray):
+    """C, dC/du, speed and x' at parameters u on every segment: arrays (B, m, len(u))."""
+    a = coefficients[..., None, :, :]
+    d1, d2, d3 = (evaluate(a, u, k) for k in (1, 2, 3))
+    curvature, dc_du, speed = curvature_terms(d1, d2, d3)
+    return curvature, dc_du, speed, d1[..., 0]
+
+
+def smoothness_objective(coefficients: np.ndarray, exponents, weights) -> np.ndarray:
+    """Delta-Cx of eq. 22 for coefficients (B, m, 5, 2)."""
+    u, w = gauss_legendre(QUADRATURE_POINTS)
+    _, dc_du, _, dx_du = _samples(coefficients, u)
+    xi = np.asarray(exponents, dtype=float)[:, None]
+    h = np.asarray(weights, dtype=float)[:, None]
+    abs_dx = np.abs(dx_du)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        integrand = np.where(abs_dx > 0, np.abs(dc_du / dx_du) ** xi * abs_dx, 0.0)
+    return np.sum(h * integrand * w, axis=(-2, -1))
+
+
+def _check_samples(coefficients: np.ndarray):
+    u = np.linspace(0.0, 1.0, CHECK_SAMPLES_PER_SEGMENT + 1)[:-1]
+    curvature, dc_du, speed, _ = _samples(coefficients, u)
+    flat = lambda q: q.reshape(q.shape[0], -1)
+    return flat(curvature), flat(dc_du / speed)
+
+
+def suction_checks(coefficients: np.ndarray) -> dict[str, np.ndarray]:
+    curvature, slope = _check_samples(coefficients)
+    return {
+        "convex": np.max(curvature, axis=-1) < 0,
+        "slope_of_curvature_at_most_one_sign_change": count_sign_changes(slope) <= 1,
+    }
+
+
+def pressure_checks(coefficients: np.ndarray, suction_polyline: np.ndarray, pitch: float) -> dict[str, np.ndarray]:
+    curvature, slope = _check_samples(coefficients)
+    u = np.linspace(0.0, 1.0, CHECK_SAMPLES_PER_SEGMENT + 1)[:-1]
+    points = evaluate(coefficients[..., None, :, :], u).reshape(coefficients.shape[0], -1, 2)
+    width = nearest_distance(points + np.array([0.0, pitch]), suction_polyline)
+    return {
+        "at_most_one_inflection": count_sign_changes(curvature) <= 1,
+        "slope_of_curvature_at_most_one_sign_change": count_sign_changes(slope) <= 1,
+        "flow_width_monotonic_decreasing": np.all(np.diff(width, axis=-1) <= 1e-9, axis=-1),
+    }
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    surface: str
+    names: tuple[str, ...]
+    values: np.ndarray  # (B, p) all sets in grid order
+    objective: np.ndarray  # (B,) Delta-Cx (nan where the spline could not be built)
+    checks: dict[str, np.ndarray]  # name -> (B,) bool
+    passed: np.ndarray  # (B,) bool, all checks
+    best: np.ndarray  # indices of the best `keep` passing sets, best first
+    throat_nodes: np.ndarray | None  # (B, 2) placed suction throat node
+
+    def summary(self, keep: int) -> dict:
+        rows = []
+        for rank, i in enumerate(self.best[:keep], start=1):
+            row = {"rank": rank, "index": int(i), "objective": float(self.objective[i])}
+            row.update({n: float(v) for n, v in zip(self.names, self.values[i])})
+            if self.throat_nodes is not None:
+                row["throat_node"] = self.throat_nodes[i].tolist()
+            rows.append(row)
+        return {
+            "surface": self.surface,
+            "sets": int(self.values.shape[0]),
+            "passed_each_check": {k: int(np.sum(v)) for k, v in self.checks.items()},
+            "passed_all": int(np.sum(self.passed)),
+            "best": rows,
+        }
+
+
+def search(case: Case, surface: str, blade: Blade | None = None, progress: bool = True) -> SearchResult:
+    """Run the grid search of `case.search[surface]` (the pressure side needs the built blade)."""
+    spec = case.search[surface]
+    grid = candidate_grid(case, surface, spec)
+    count = grid.values.shape[0]
+    objective = np.full(count, np.nan)
+    checks: dict[str, np.ndarray] = {}
+    throat_nodes = np.full((count, 2), np.nan) if surface == "suction" else None
+    if surface == "pressure":
+        suction_polyline = blade.suction.point(np.linspace(0.0, blade.suction.parts, 4000))
+    bar = tqdm(total=count, desc=f"search {surface}", unit="set", disable=not progress, leave=False)
+    for start in range(0, count, CHUNK):
+        part = slice(start, min(start + CHUNK, count))
+        args = (grid.nodes[part], grid.start_angle[part], grid.start_curvature[part], grid.end_angle[part])
+        if surface == "suction":
+            k = case.suction.throat_node - 1
+            placed = place_throat_node(
+                args[0], k, throat_centre(case), case.cascade.resolved_throat, *args[1:], raise_on_failure=False
+            )
+            coefficients, built = placed.coefficients, placed.valid
+            throat_nodes[part] = placed.nodes[:, k]
+            found = suction_checks(coefficients)
+        else:
+            fit = fit_quartic(*args)
+            coefficients, built = fit.coefficients, np.ones(args[0].shape[0], dtype=bool)
+            found = pressure_checks(coefficients, suction_polyline, blade.pitch)
+        found = {"spline_built": built, **found}
+        for name, verdict in found.items():
+            checks.setdefault(name, np.zeros(count, dtype=bool))[part] = verdict
+        objective[part] = np.where(built, smoothness_objective(coefficients, spec.exponents, spec.weights), np.nan)
+        bar.update(part.stop - part.start)
+    bar.close()
+    passed = np.logical_and.reduce(list(checks.values()))
+    order = np.argsort(np.where(passed, objective, np.inf), kind="stable")
+    best = order[: int(np.sum(passed))]
+    return SearchResult(surface, grid.names, grid.values, objective, checks, passed, best, throat_nodes)

@@ -1,0 +1,346 @@
+"""Case files: the four paper cases load with the values of method.md; bad input is refused clearly."""
+
+import copy
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from bladegen.case import FlowSpec, MeshSpec, SolverSpec, load_case, parse_case
+from bladegen.errors import CaseError
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+A1_SOURCE = "cases/A1/case.toml"
+DELETE = object()
+
+# method.md, "Table 1": pitch S/b and throat o/b from CL = 1, o/S = 0.5 and the flow angles.
+PITCH_THROAT = {"A1": (1.154701, 0.577350), "A2": (1.154701, 0.577350),
+                "B1": (0.777862, 0.388931), "B2": (0.777862, 0.388931)}
+
+
+def a1_data() -> dict:
+    """The A1 case file as a plain dict, to be edited into bad cases."""
+    with (CASES / "A1" / "case.toml").open("rb") as file:
+        return tomllib.load(file)
+
+
+def edited(changes: dict) -> dict:
+    """A1 with ``changes`` applied: {("table", ..., "key"): value or DELETE}."""
+    data = copy.deepcopy(a1_data())
+    for path, value in changes.items():
+        table = data
+        for key in path[:-1]:
+            table = table.setdefault(key, {})
+        if value is DELETE:
+            del table[path[-1]]
+        else:
+            table[path[-1]] = value
+    return data
+
+
+def parse(data: dict):
+    return parse_case(data, A1_SOURCE, CASES / "A1")
+
+
+# ------------------------------------------------------------------------------ paper cases
+
+
+@pytest.mark.parametrize("name", sorted(PITCH_THROAT))
+def test_paper_case_pitch_and_throat(name):
+    case = load_case(CASES / name)
+    pitch, throat = PITCH_THROAT[name]
+    assert case.name == name
+    assert case.kind == "spline"
+    # method.md prints 6 decimals; the formula is exact, so 1e-6 is the print's rounding.
+    assert case.cascade.resolved_pitch == pytest.approx(pitch, abs=1e-6)
+    assert case.cascade.resolved_throat == pytest.approx(throat, abs=1e-6)
+    assert case.suction.throat_node == 3
+    assert case.pressure.throat_node is None
+
+
+@pytest.mark.parametrize("name, inlet, stagger, suction_end, pressure_start", [
+    ("A1", 0.0, -45.0, -65.0, -16.1089), ("A2", 0.0, -45.0, -65.0, -16.4891),
+    ("B1", 40.0, -30.0, -65.0, 5.93), ("B2", 40.0, -30.0, -66.0, 5.93)])
+def test_paper_case_angles_and_signs(name, inlet, stagger, suction_end, pressure_start):
+    case = load_case(CASES / name)
+    assert (case.cascade.inlet_angle, case.cascade.exit_angle, case.cascade.stagger) == (inlet, -60.0, stagger)
+    assert case.suction.end_angle == suction_end
+    assert case.pressure.start_angle == pressure_start
+    # method.md item 1: all eight C(P1) negative.
+    assert case.suction.start_curvature < 0 and case.pressure.start_curvature < 0
+    expected_te = (1.0, math.tan(math.radians(stagger)))
+    assert case.suction.trailing_edge == case.pressure.trailing_edge == case.cascade.trailing_edge == expected_te
+    # Table 1 prints P4 to 4 decimals.
+    assert case.cascade.trailing_edge[1] == pytest.approx({-45.0: -1.0, -30.0: -0.5774}[stagger], abs=5e-5)
+
+
+def test_paper_printed_angles_normalise_to_the_case_file_values():
+    """A1 with every angle as Table 1 prints it (0..360) gives the same case."""
+    printed = parse(edited({("cascade", "exit_angle"): 300.0, ("cascade", "stagger"): 315.0,
+                            ("suction", "end_angle"): 295.0, ("pressure", "start_angle"): 343.8911,
+                            ("pressure", "end_angle"): 303.4967}))
+    reference = load_case(CASES / "A1")
+    assert printed.cascade == reference.cascade
+    for surface in ("suction", "pressure"):
+        for field in ("start_angle", "end_angle"):
+            # 343.8911 - 360 is exact to within a few ulps of 360.
+            assert getattr(getattr(printed, surface), field) == pytest.approx(
+                getattr(getattr(reference, surface), field), abs=1e-12)
+
+
+def test_b2_throat_node_starting_guess_is_on_the_throat_circle():
+    """method.md item 3: B2 P3s is the circle point at the printed x (to the 4 decimals written)."""
+    case = load_case(CASES / "B2")
+    centre = np.array(case.pressure.trailing_edge) + (0.0, case.cascade.resolved_pitch)
+    p3 = case.suction.nodes[case.suction.throat_node - 1]
+    assert p3[0] == 0.7036
+    assert np.hypot(*(p3 - centre)) == pytest.approx(case.cascade.resolved_throat, abs=1e-4)
+
+
+def test_a1_search_grid():
+    case = load_case(CASES / "A1")
+    search = case.search["suction"]
+    assert set(case.search) == {"suction"}
+    assert search.combinations == 15_625
+    assert {name: len(values) for name, values in search.ranges.items()} == dict.fromkeys(
+        ("y1", "start_angle", "start_curvature", "x2", "y2", "end_angle"), 5)
+    # Each grid is centred on (and contains exactly) the Table 1 value.
+    table1 = {"y1": 0.07, "start_angle": 4.8, "start_curvature": -3.5994, "x2": 0.2856, "y2": 0.02,
+              "end_angle": -65.0}
+    for name, centre in table1.items():
+        assert search.ranges[name][2] == centre
+        assert search.ranges[name].mean() == pytest.approx(centre, abs=1e-12)
+    assert search.keep == 10 and search.exponents == search.weights == (1.0, 1.0, 1.0)
+
+
+def test_case_is_immutable():
+    case = load_case(CASES / "A1")
+    with pytest.raises(ValueError):
+        case.suction.nodes[0, 0] = 0.5
+    with pytest.raises(ValueError):
+        case.search["suction"].ranges["y1"][0] = 0.5
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        case.cascade.stagger = 0.0
+    with pytest.raises(TypeError):
+        case.search["pressure"] = case.search["suction"]
+    assert case.suction.nodes.dtype == np.float64 and case.suction.nodes.shape == (3, 2)
+
+
+# ------------------------------------------------------------------------------ options
+
+
+@pytest.mark.parametrize("given, normalised", [
+    (300.0, -60.0), (-60.0, -60.0), (330, -30.0), (0, 0.0), (359.5, -0.5), (45.5, 45.5),
+    (-89.5, -89.5), (270.5, -89.5)])
+def test_angle_normalisation(given, normalised):
+    case = parse(edited({("cascade", "exit_angle"): given, ("cascade", "lift_coefficient"): DELETE,
+                         ("cascade", "pitch"): 1.0}))
+    assert case.cascade.exit_angle == normalised
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(min_value=-89.99, max_value=89.99))
+def test_angle_on_0_360_equals_angle_on_minus_180_180(angle):
+    """An angle and its 0..360 spelling give the same normalised value (to round-off of 360)."""
+    cases = [parse(edited({("suction", "start_angle"): a})) for a in (angle, angle % 360.0)]
+    assert cases[0].suction.start_angle == angle
+    assert cases[1].suction.start_angle == pytest.approx(angle, abs=1e-12)
+
+
+def test_pitch_and_throat_given_directly():
+    case = parse(edited({("cascade", "lift_coefficient"): DELETE, ("cascade", "pitch"): 0.9,
+                         ("cascade", "throat_ratio"): DELETE, ("cascade", "throat"): 0.4}))
+    assert (case.cascade.resolved_pitch, case.cascade.resolved_throat) == (0.9, 0.4)
+    assert case.cascade.lift_coefficient is None and case.cascade.throat_ratio is None
+
+
+def test_defaults():
+    case = parse(edited({("name",): DELETE, ("description",): DELETE, ("flow",): DELETE,
+                         ("mesh",): DELETE, ("solver",): DELETE, ("search",): DELETE,
+                         ("suction", "throat_node"): DELETE}))
+    assert case.name == "A1" and case.description == ""
+    assert (case.flow, case.mesh, case.solver) == (FlowSpec(), MeshSpec(), SolverSpec())
+    assert (case.flow.exit_mach, case.mesh.level, case.mesh.surface_points, case.solver.name) == (
+        0.8, "medium", 200, "euler")
+    assert case.suction.throat_node == 3  # the last listed node
+    assert dict(case.search) == {}
+
+
+def test_search_range_table_and_weights():
+    case = parse(edited({("search", "suction", "ranges"): {"y1": {"min": 0.06, "max": 0.08, "count": 3},
+                                                           "end_angle": [295.0, 296]},
+                         ("search", "suction", "exponents"): [1, 2, 0.5],
+                         ("search", "pressure", "ranges", "y3"): [-0.56, -0.55]}))
+    suction = case.search["suction"]
+    np.testing.assert_array_equal(suction.ranges["y1"], [0.06, 0.07, 0.08])
+    np.testing.assert_array_equal(suction.ranges["end_angle"], [-65.0, -64.0])
+    assert suction.exponents == (1.0, 2.0, 0.5) and suction.combinations == 6
+    assert case.search["pressure"].combinations == 2
+
+
+def test_throat_node_zero_allows_searching_its_coordinates():
+    case = parse(edited({("suction", "throat_node"): 0, ("search", "suction", "ranges", "x3"): [0.55, 0.57]}))
+    assert case.suction.throat_node == 0
+    assert case.search["suction"].combinations == 15_625 * 2
+
+
+# ------------------------------------------------------------------------------ bad cases
+
+BAD = {
+    "string angle": ({("cascade", "inlet_angle"): "ten"},
+                     ['cases/A1/case.toml: [cascade] inlet_angle = "ten": expected a number '
+                      '(degrees, on -180..180 or 0..360)']),
+    "missing key": ({("cascade", "exit_angle"): DELETE}, ["[cascade] exit_angle is missing"]),
+    "typo": ({("cascade", "stagger"): DELETE, ("cascade", "stager"): -45.0},
+             ['[cascade] stager = -45.0', 'did you mean "stagger"']),
+    "bool number": ({("cascade", "lift_coefficient"): True}, ["[cascade] lift_coefficient = true",
+                                                             "expected a number"]),
+    "nan": ({("cascade", "throat_ratio"): math.nan}, ["[cascade] throat_ratio = nan", "not finite"]),
+    "CL range": ({("cascade", "lift_coefficient"): 3.5}, ["[cascade] lift_coefficient = 3.5", "(0, 3]"]),
+    "CL and pitch": ({("cascade", "pitch"): 1.2},
+                     ["[cascade] lift_coefficient = 1.0 and pitch = 1.2", "exactly one"]),
+    "neither CL nor pitch": ({("cascade", "lift_coefficient"): DELETE},
+                             ["[cascade] lift_coefficient / pitch is missing"]),
+    "turning sign": ({("cascade", "inlet_angle"): -70.0},
+                     ["[cascade] lift_coefficient = 1.0", "tan(alpha1) - tan(alpha2) = -1.01", "<= 0"]),
+    "throat ratio range": ({("cascade", "throat_ratio"): 1.0}, ["[cascade] throat_ratio = 1.0", "(0, 1)"]),
+    "throat above pitch": ({("cascade", "throat_ratio"): DELETE, ("cascade", "throat"): 2.0},
+                           ["[cascade] throat = 2.0", "(0, 1.1547)", "below the pitch"]),
+    "throat and ratio": ({("cascade", "throat"): 0.5}, ["throat_ratio = 0.5 and throat = 0.5"]),
+    "non-axial angle": ({("cascade", "stagger"): 270}, ["[cascade] stagger = 270", "normalised to -90"]),
+    "angle beyond 360": ({("cascade", "exit_angle"): 400.0},
+                         ["[cascade] exit_angle = 400.0", "-180..180 or 0..360"]),
+    "construction angle": ({("leading_edge", "construction_angle"): 95.0},
+                           ["[leading_edge] construction_angle = 95.0", "(-90, 90)"]),
+    "root thickness": ({("leading_edge", "suction", "root_thickness"): 0.6},
+                       ["[leading_edge.suction] root_thickness = 0.6", "(0, 0.5)"]),
+    "construction point x": ({("leading_edge", "pressure", "construction_point"): [1.2, -0.05]},
+                             ["[leading_edge.pressure] construction_point = [1.2, -0.05]", "x in (0, 1)"]),
+    "missing table": ({("leading_edge",): DELETE}, ["[leading_edge] is missing"]),
+    "unknown table": ({("cascad",): {"inlet_angle": 0.0}}, ["[cascad]", 'did you mean "cascade"']),
+    "nodes order": ({("suction", "nodes"): [[0.1, 0.07], [0.2856, 0.02], [0.05, 0.1]]},
+                    ["cases/A1/case.toml: [suction] nodes[2] = [0.05, 0.1]: node x must increase "
+                     "strictly from P1 to the trailing edge (previous x = 0.2856)"]),
+    "first node at LE": ({("suction", "nodes"): [[0.0, 0.0], [0.2856, 0.02]]},
+                         ["[suction] nodes[0] = [0.0, 0.0]", "leading edge x = 0"]),
+    "nodes empty": ({("suction", "nodes"): []}, ["[suction] nodes = []", "non-empty list"]),
+    "node not a pair": ({("suction", "nodes"): [[0.1, 0.07], [0.3]]},
+                        ["[suction] nodes[1] = [0.3]", "point [x, y]"]),
+    "node string": ({("pressure", "nodes"): [["0.1", -0.0277]]},
+                    ['[pressure] nodes[0] = ["0.1", -0.0277]', "point [x, y]"]),
+    "node beyond TE": ({("pressure", "nodes"): [[0.1, -0.0277], [0.45, -0.247], [1.1, -0.5]]},
+                       ["[pressure] nodes[2] = [1.1, -0.5]", "trailing-edge x = 1"]),
+    "trailing edge x": ({("suction", "trailing_edge"): [0.0, -1.0]},
+                        ["[suction] trailing_edge = [0.0, -1.0]", "x > 0"]),
+    "infinite curvature": ({("suction", "start_curvature"): -math.inf},
+                           ["[suction] start_curvature = -inf", "not finite"]),
+    "throat node range": ({("suction", "throat_node"): 4}, ["[suction] throat_node = 4", "0..3"]),
+    "throat node on pressure": ({("pressure", "throat_node"): 3},
+                                ["[pressure] throat_node = 3", "only in [suction]"]),
+    "search count": ({("search", "suction", "ranges", "y1"): {"min": 0.06, "max": 0.08, "count": 0}},
+                     ["[search.suction.ranges.y1] count = 0", "integer >= 1"]),
+    "search count float": ({("search", "suction", "ranges", "y1"): {"min": 0.06, "max": 0.08, "count": 5.0}},
+                           ["[search.suction.ranges.y1] count = 5.0", "integer >= 1"]),
+    "search min > max": ({("search", "suction", "ranges", "y1"): {"min": 0.07, "max": 0.06, "count": 3}},
+                         ["[search.suction.ranges.y1] max = 0.06", "min = 0.07"]),
+    "search range empty": ({("search", "suction", "ranges", "y1"): []},
+                           ["[search.suction.ranges] y1 = []", "non-empty list"]),
+    "search range no max": ({("search", "suction", "ranges", "y1"): {"min": 0.06, "count": 3}},
+                            ["[search.suction.ranges.y1] max is missing"]),
+    "search name typo": ({("search", "suction", "ranges", "start_angel"): [4.0]},
+                         ["[search.suction.ranges] start_angel = [4.0]", 'did you mean "start_angle"']),
+    "search node index": ({("search", "suction", "ranges", "x4"): [0.8]},
+                          ["[search.suction.ranges] x4 = [0.8]", "nodes 1..3"]),
+    "search throat node": ({("search", "suction", "ranges", "y3"): [-0.22]},
+                           ["[search.suction.ranges] y3 = [-0.22]", "throat circle"]),
+    "search x order": ({("search", "suction", "ranges", "x2"): [0.05, 0.3]},
+                       ["[search.suction.ranges] x2 = [0.05, 0.3]", "x1 reaches 0.1"]),
+    "search angle": ({("search", "suction", "ranges", "end_angle"): [-65.0, 250.0]},
+                     ["[search.suction.ranges] end_angle[1] = 250.0", "normalised to -110"]),
+    "exponents length": ({("search", "suction", "exponents"): [1.0, 1.0]},
+                         ["[search.suction] exponents = [1.0, 1.0]", "3 numbers"]),
+    "weights sign": ({("search", "suction", "weights"): [1.0, -1.0, 1.0]},
+                     ["[search.suction] weights[1] = -1.0", "> 0"]),
+    "keep": ({("search", "suction", "keep"): 0}, ["[search.suction] keep = 0", ">= 1"]),
+    "search surface": ({("search", "suctoin"): {"keep": 3}}, ["[search.suctoin]", 'did you mean "suction"']),
+    "exit mach": ({("flow", "exit_mach"): 1.2}, ["[flow] exit_mach = 1.2", "(0, 1)"]),
+    "gamma": ({("flow", "gamma"): 2.5}, ["[flow] gamma = 2.5", "(1, 2)"]),
+    "pressure": ({("flow", "total_pressure"): -1.0}, ["[flow] total_pressure = -1.0", "> 0"]),
+    "mesh level": ({("mesh", "level"): "finer"}, ['[mesh] level = "finer"', 'did you mean "fine"']),
+    "mesh elements": ({("mesh", "elements"): "hex"}, ['[mesh] elements = "hex"', '"tri", "quad"']),
+    "surface points": ({("mesh", "surface_points"): 10}, ["[mesh] surface_points = 10", ">= 20"]),
+    "solver": ({("solver", "name"): "rans"}, ['[solver] name = "rans"', '"euler", "panel"']),
+    "table as value": ({("flow",): 0.8}, ["flow = 0.8", "expected a table"]),
+}
+
+
+@pytest.mark.parametrize("changes, fragments", BAD.values(), ids=BAD.keys())
+def test_bad_case(changes, fragments):
+    with pytest.raises(CaseError) as error:
+        parse(edited(changes))
+    for fragment in fragments:
+        assert fragment in str(error.value)
+
+
+def test_missing_case_file(tmp_path):
+    with pytest.raises(CaseError, match=r"nowhere/case\.toml: case file not found"):
+        load_case(tmp_path / "nowhere")
+
+
+def test_toml_syntax_error(tmp_path):
+    (tmp_path / "case.toml").write_text('name = "x"\n[cascade]\ninlet_angle = = 3\n')
+    with pytest.raises(CaseError) as error:
+        load_case(tmp_path)
+    assert f"{tmp_path / 'case.toml'}: TOML syntax error" in str(error.value)
+    assert "line 3" in str(error.value)
+
+
+# ------------------------------------------------------------------------------ coordinate cases
+
+COORDINATE_CASE = """
+[blade]
+coordinates = "blade.dat"
+[cascade]
+pitch = 0.71
+inlet_angle = 30.0
+exit_angle = 300.0
+[flow]
+exit_mach = 0.78
+"""
+
+
+def test_coordinate_case(tmp_path):
+    (tmp_path / "blade.dat").write_text("not parsed here\n")
+    (tmp_path / "case.toml").write_text(COORDINATE_CASE)
+    case = load_case(tmp_path)
+    assert case.kind == "coordinates"
+    assert case.coordinates == (tmp_path / "blade.dat").resolve() and case.coordinates.is_absolute()
+    assert (case.cascade.resolved_pitch, case.cascade.inlet_angle, case.cascade.exit_angle) == (0.71, 30.0, -60.0)
+    assert case.flow.exit_mach == 0.78 and case.name == tmp_path.name
+    assert case.leading_edge is case.suction is case.pressure is None and dict(case.search) == {}
+
+
+def test_coordinate_case_exit_angle_optional(tmp_path):
+    (tmp_path / "blade.dat").write_text("")
+    (tmp_path / "case.toml").write_text(COORDINATE_CASE.replace("exit_angle = 300.0\n", ""))
+    assert load_case(tmp_path).cascade.exit_angle is None
+
+
+@pytest.mark.parametrize("replace, fragments", [
+    (("pitch = 0.71", "lift_coefficient = 1.0"), ["[cascade] lift_coefficient = 1.0", "not allowed in a coordinate case"]),
+    (("pitch = 0.71", "pitch = 0.71\nstagger = -30.0"), ["[cascade] stagger = -30.0", "not allowed in a coordinate case"]),
+    (("[flow]", "[suction]\nstart_angle = 3.0\n[flow]"), ["[suction]", "not allowed in a coordinate case"]),
+    (("pitch = 0.71\n", ""), ["[cascade] pitch is missing"]),
+    (('"blade.dat"', '"other.dat"'), ['[blade] coordinates = "other.dat"', "file not found", "other.dat"]),
+])
+def test_bad_coordinate_case(tmp_path, replace, fragments):
+    (tmp_path / "blade.dat").write_text("")
+    (tmp_path / "case.toml").write_text(COORDINATE_CASE.replace(*replace))
+    with pytest.raises(CaseError) as error:
+        load_case(tmp_path)
+    for fragment in fragments:
+        assert fragment in str(error.value)
