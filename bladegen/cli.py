@@ -1,0 +1,152 @@
+"""The bladegen command line.
+
+Exit codes: 0 success; 1 unexpected internal error; 2 bad input (case file, geometry that cannot
+be built or meshed, unknown option); 3 a flow solution did not converge; 4 `check` found a failed
+geometric check; 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .case import CaseError, load_case
+from .leading_edge import LeadingEdgeError
+from .throat import ThroatError
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_CHECK_FAILED, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+USER_ERRORS = (CaseError, ThroatError, LeadingEdgeError)
+
+
+class Console:
+    """Messages for the user: normal, --verbose detail, --quiet for scripts (errors always)."""
+
+    def __init__(self, verbose: bool = False, quiet: bool = False):
+        self.verbose, self.quiet = verbose, quiet
+
+    def info(self, message: str) -> None:
+        if not self.quiet:
+            print(message)
+
+    def detail(self, message: str) -> None:
+        if self.verbose and not self.quiet:
+            print(message)
+
+    def error(self, message: str) -> None:
+        print(f"bladegen: error: {message}", file=sys.stderr)
+
+
+def output_dir(case_dir: Path, out: str | None) -> Path:
+    return Path(out) if out else Path(case_dir) / "output"
+
+
+def format_checks(report: dict) -> str:
+    rows = []
+    for name, check in report["checks"].items():
+        rows.append(f"  {'pass' if check['passed'] else 'FAIL'}  {name.replace('_', ' ')}")
+    throat = report["throat"]
+    rows.append(
+        f"  throat o = {throat['nearest_distance']:.6f} (input {throat['throat_input']:.6f}), "
+        f"perpendicularity error {throat['perpendicularity_error_deg']:.2e} deg, "
+        f"node moved {throat['throat_node_moved_by'] or 0.0:.4f} from the case's guess"
+    )
+    rows.append(
+        f"  area {report['blade_area']:.5f}, max thickness {report['max_thickness']['value']:.4f} at "
+        f"x = {report['max_thickness']['x']:.3f}, TE wedge {report['trailing_edge_wedge_deg']:.2f} deg, "
+        f"CL {report['lift_coefficient']:.3f}, Zweifel {report['zweifel']:.3f}"
+    )
+    return "\n".join(rows)
+
+
+def cmd_design(args, console: Console) -> int:
+    from .design import design
+
+    case = load_case(args.case)
+    out = output_dir(args.case, args.out)
+    _, report = design(case, out)
+    console.info(f"{case.name}: geometry written to {out}")
+    console.info(format_checks(report))
+    return EXIT_OK
+
+
+def cmd_check(args, console: Console) -> int:
+    from .analysis import analyse
+    from .blade import build_blade
+
+    case = load_case(args.case)
+    report = analyse(build_blade(case))
+    console.info(f"{case.name}:")
+    console.info(format_checks(report))
+    return EXIT_OK if report["all_checks_passed"] else EXIT_CHECK_FAILED
+
+
+def cmd_search(args, console: Console) -> int:
+    import time
+
+    from .blade import build_blade
+    from .search import search
+    from .staging import staged_outputs
+    from .writers import write_json
+
+    case = load_case(args.case)
+    if args.surface not in case.search:
+        raise CaseError(
+            f"{case.source}: no [search.{args.surface}] section: add candidate ranges for the {args.surface} surface"
+        )
+    blade = build_blade(case) if args.surface == "pressure" else None
+    start = time.perf_counter()
+    result = search(case, args.surface, blade=blade, progress=not console.quiet)
+    summary = result.summary(case.search[args.surface].keep)
+    summary["wall_s"] = time.perf_counter() - start
+    out = output_dir(args.case, args.out)
+    with staged_outputs(out) as stage:
+        write_json(summary, stage / f"search_{args.surface}.json")
+    console.info(
+        f"{case.name} {args.surface} search: {summary['sets']} sets, {summary['passed_all']} pass every check, "
+        f"{summary['wall_s']:.2f} s; written to {out / f'search_{args.surface}.json'}"
+    )
+    for row in summary["best"]:
+        values = ", ".join(f"{n} = {row[n]:.6g}" for n in result.names)
+        console.info(f"  #{row['rank']}: Delta-Cx = {row['objective']:.5f}  ({values})")
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bladegen", description=__doc__.splitlines()[0])
+    verbosity = parser.add_mutually_exclusive_group()
+    verbosity.add_argument("--verbose", action="store_true", help="print more detail")
+    verbosity.add_argument("--quiet", action="store_true", help="print errors only")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def case_command(name: str, handler, help_text: str, out: bool = True):
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.add_argument("case", type=Path, metavar="CASE_DIR", help="case directory holding case.toml")
+        if out:
+            p.add_argument("--out", metavar="DIR", help="output directory (default CASE_DIR/output)")
+        p.set_defaults(handler=handler)
+        return p
+
+    case_command("design", cmd_design, "build the blade, write blade.csv/.dat, geometry.json and plots")
+    case_command("check", cmd_check, "build the blade and print the paper's geometric checks", out=False)
+    p = case_command("search", cmd_search, "run the search routine (eq. 22) over the case's candidate grid")
+    p.add_argument("--surface", choices=("suction", "pressure"), default="suction")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    console = Console(args.verbose, args.quiet)
+    try:
+        return args.handler(args, console)
+    except USER_ERRORS as error:
+        console.error(str(error))
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        console.error("interrupted; earlier outputs are left as they were")
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

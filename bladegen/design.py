@@ -1,0 +1,33 @@
+"""The design stage: build a case's blade, analyse it and write the geometry outputs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .analysis import analyse
+from .blade import Blade, build_blade
+from .case import Case
+from .plots import plot_cascade, plot_cubic_vs_quartic, plot_curvature
+from .staging import staged_outputs
+from .writers import write_blade_csv, write_json, write_selig
+
+DESIGN_OUTPUTS = ("blade.csv", "blade.dat", "geometry.json", "cascade.png", "curvature.png", "cubic_vs_quartic.png")
+
+
+def write_design(blade: Blade, report: dict, out_dir: Path) -> list[Path]:
+    """Write every geometry output of `blade` atomically into out_dir."""
+    with staged_outputs(out_dir) as stage:
+        write_blade_csv(blade, stage / "blade.csv")
+        write_selig(blade, stage / "blade.dat")
+        write_json(report, stage / "geometry.json")
+        plot_cascade(blade, stage / "cascade.png")
+        plot_curvature(blade, stage / "curvature.png")
+        plot_cubic_vs_quartic(blade, stage / "cubic_vs_quartic.png")
+    return [out_dir / name for name in DESIGN_OUTPUTS]
+
+
+def design(case: Case, out_dir: Path) -> tuple[Blade, dict]:
+    blade = build_blade(case)
+    report = analyse(blade)
+    write_design(blade, report, out_dir)
+    return blade, report

@@ -1,0 +1,130 @@
+"""Figures of a blade: the cascade, its curvature, and the cubic-versus-quartic comparison."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .blade import Blade  # noqa: E402
+from .cubic import cubic_spline  # noqa: E402
+from .surface import Surface  # noqa: E402
+
+COLOURS = {"suction": "tab:red", "pressure": "tab:blue"}
+
+
+def outline(blade: Blade, per_part: int = 200) -> np.ndarray:
+    """Closed contour: suction LE -> TE, then pressure TE -> LE."""
+    suction = blade.suction.point(blade.suction.sample_parameters(per_part))
+    pressure = blade.pressure.point(blade.pressure.sample_parameters(per_part))
+    return np.vstack([suction, pressure[::-1]])
+
+
+def plot_cascade(blade: Blade, path) -> None:
+    """Three blades of the cascade with spline nodes, throat circle and throat line."""
+    contour = outline(blade)
+    fig, ax = plt.subplots(figsize=(7, 8))
+    for k in (-1, 0, 1):
+        shifted = contour + np.array([0.0, k * blade.pitch])
+        ax.fill(shifted[:, 0], shifted[:, 1], color="0.85", zorder=1)
+        ax.plot(shifted[:, 0], shifted[:, 1], color="0.2", lw=0.8, zorder=2)
+    for surface in blade.surfaces():
+        marker = "o" if surface.name == "suction" else "s"
+        ax.plot(*surface.nodes.T, marker, color=COLOURS[surface.name], ms=5, zorder=4,
+                label=f"{surface.name} nodes P1..P{surface.nodes.shape[0]}")
+    throat = blade.throat
+    angle = np.linspace(0.0, 2.0 * np.pi, 361)
+    ax.plot(throat.centre[0] + throat.radius * np.cos(angle), throat.centre[1] + throat.radius * np.sin(angle),
+            color="tab:green", lw=0.8, ls="--", zorder=3, label=f"throat circle, o = {throat.radius:.4f}")
+    if throat.point is not None:
+        ax.plot(*np.vstack([throat.centre, throat.point]).T, color="tab:green", lw=1.5, zorder=3, label="throat line")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / b (axial)")
+    ax.set_ylabel("y / b (tangential)")
+    ax.set_title(f"Cascade {blade.name}: S/b = {blade.pitch:.4f}, stagger {blade.stagger:g} deg")
+    ax.legend(loc="lower left", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _robust_limits(values: np.ndarray, margin: float = 0.15) -> tuple[float, float]:
+    lo, hi = np.nanmin(values), np.nanmax(values)
+    pad = margin * max(hi - lo, 1e-12)
+    return lo - pad, hi + pad
+
+
+def plot_curvature(blade: Blade, path, per_part: int = 400) -> None:
+    """Curvature and slope of curvature dC/dx against x, both surfaces, the leading edge marked.
+
+    The y ranges follow the spline parts; the leading edge (dotted) runs off scale towards the
+    nose, where |C| reaches 2 / (delta^2 cos beta_c) and dC/dx is infinite.
+    """
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 8), sharex=True)
+    spline_c, spline_dc = [], []
+    for surface in blade.surfaces():
+        tau = surface.sample_parameters(per_part)
+        g = surface.geometry(tau)
+        x = g["point"][:, 0]
+        le, sp = tau <= 1.0, tau >= 1.0
+        colour = COLOURS[surface.name]
+        for ax, key, store in ((top, "curvature", spline_c), (bottom, "dcurvature_dx", spline_dc)):
+            ax.plot(x[sp], g[key][sp], color=colour, label=f"{surface.name} spline")
+            ax.plot(x[le], g[key][le], color=colour, ls=":", label=f"{surface.name} leading edge")
+            ax.plot(surface.nodes[:, 0], surface.geometry(np.arange(1.0, surface.parts + 1.0))[key], "o",
+                    color=colour, ms=4)
+            store.append(g[key][sp])
+        top.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
+        bottom.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
+    top.set_ylim(*_robust_limits(np.concatenate(spline_c)))
+    bottom.set_ylim(*_robust_limits(np.concatenate(spline_dc)))
+    top.set_ylabel("curvature C [1/b]")
+    bottom.set_ylabel("slope of curvature dC/dx [1/b^2]")
+    bottom.set_xlabel("x / b")
+    top.set_title(f"Blade {blade.name}: curvature (dashed lines: P1, start of the splines; dots: nodes)")
+    for ax in (top, bottom):
+        ax.axhline(0.0, color="0.5", lw=0.6)
+        ax.grid(alpha=0.3)
+    top.legend(fontsize=8, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _spline_curve_samples(curve, per_segment: int = 400):
+    t = np.linspace(0.0, curve.segments, curve.segments * per_segment + 1)
+    g = curve.geometry(t)
+    return g["point"][:, 0], g["curvature"], g["dcurvature_dx"]
+
+
+def plot_cubic_vs_quartic(blade: Blade, path) -> None:
+    """Curvature and its slope of the quartic splines and of cubic splines through the same nodes."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex="col")
+    for column, surface in enumerate(blade.surfaces()):
+        start, end = _end_angles(surface)
+        cubic = cubic_spline(surface.nodes, start, end, surface.a_start, surface.a_end)
+        for curve, label, style in ((surface.spline, "quartic (C3)", "-"), (cubic, "cubic (C2)", "--")):
+            x, c, dc = _spline_curve_samples(curve)
+            axes[0, column].plot(x, c, style, label=label)
+            axes[1, column].plot(x, dc, style, label=label)
+        for row in (0, 1):
+            for xk in surface.nodes[1:-1, 0]:
+                axes[row, column].axvline(xk, color="0.6", lw=0.6, ls=":")
+            axes[row, column].grid(alpha=0.3)
+        axes[0, column].set_title(f"{blade.name} {surface.name} surface, P1 to P{surface.nodes.shape[0]} (dotted: knots)")
+        axes[0, column].set_ylabel("curvature C [1/b]")
+        axes[1, column].set_ylabel("dC/dx [1/b^2]")
+        axes[1, column].set_xlabel("x / b")
+        axes[0, column].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _end_angles(surface: Surface) -> tuple[float, float]:
+    tangent = surface.spline.geometry(np.array([0.0, float(surface.spline.segments)]))["tangent"]
+    angles = np.degrees(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    return float(angles[0]), float(angles[1])
