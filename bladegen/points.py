@@ -64,7 +64,8 @@ def cluster(surface: Surface, count: int, samples_per_part: int = 800) -> Surfac
     ds = np.diff(s)
     total_turning = np.sum(0.5 * (magnitude[1:] + magnitude[:-1]) * ds)
     rho = (1.0 - CURVATURE_SHARE) / length + CURVATURE_SHARE * magnitude / total_turning
-    end_cap = END_SPACING_FRACTION * length / (count - 1)
+    # the first interval integrates the growing spacing, so cap the end value by 1 / (1 + g) more
+    end_cap = END_SPACING_FRACTION * length / (count - 1) / (1.0 + GROWTH_LIMIT)
 
     def spacing(scale: float) -> np.ndarray:
         h = 1.0 / (scale * rho)

@@ -1,0 +1,73 @@
+"""Leading edge (eqs. 20-21): third-order contact with the spline at P1, the nose, the jets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bladegen.jets import Jet
+from bladegen.polycurve import curvature_terms
+
+# Position, tangent, curvature and slope of curvature at P1 come from exact jets and a 4x4 solve
+# for c1..c4 whose matrix (powers of w1 ~ 0.05-0.12 and their derivatives) has a condition
+# number of about 1e5: round-off of 1e-16 grows to at most ~1e-11 relative. 1e-9 leaves margin
+# while staying ten orders below any finite-difference scheme's error.
+P1_TOLERANCE = 1e-9
+
+
+@pytest.mark.parametrize("name", ["A1", "A2", "B1", "B2"])
+@pytest.mark.parametrize("surface", ["suction", "pressure"])
+def test_curvature_and_its_slope_continuous_at_p1(paper_blades, name, surface):
+    s = getattr(paper_blades[name], surface)
+    le = s.leading_edge.derivatives(np.array(1.0), 3)
+    sp = [s.spline.derivative(np.array(0.0), k) for k in range(4)]
+    c_le, dc_le, v_le = curvature_terms(le[1], le[2], le[3])
+    c_sp, dc_sp, v_sp = curvature_terms(sp[1], sp[2], sp[3])
+    assert np.linalg.norm(le[0] - sp[0]) < 1e-14
+    cross = le[1][0] * sp[1][1] - le[1][1] * sp[1][0]
+    assert abs(cross) / (np.linalg.norm(le[1]) * np.linalg.norm(sp[1])) < 1e-13
+    assert np.dot(le[1], sp[1]) > 0
+    assert abs(c_le - c_sp) <= P1_TOLERANCE * abs(c_sp)
+    assert abs(dc_le / v_le - dc_sp / v_sp) <= P1_TOLERANCE * max(1.0, abs(dc_sp / v_sp))
+
+
+@pytest.mark.parametrize("name", ["A1", "B1"])
+def test_nose_curvature_is_two_over_delta_squared_cos_beta(paper_cases, paper_blades, name):
+    case, blade = paper_cases[name], paper_blades[name]
+    beta = np.radians(case.leading_edge.construction_angle)
+    for surface, side in ((blade.suction, case.leading_edge.suction), (blade.pressure, case.leading_edge.pressure)):
+        g = surface.geometry(np.array([0.0]))
+        expected = 2.0 / (side.root_thickness**2 * np.cos(beta))
+        assert abs(g["curvature"][0]) == pytest.approx(expected, rel=1e-12)
+        assert surface.leading_edge.nose_radius == pytest.approx(1.0 / expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["A1", "A2", "B1", "B2"])
+def test_both_sides_leave_the_nose_in_opposite_directions(paper_blades, name):
+    blade = paper_blades[name]
+    ts = blade.suction.geometry(np.array([0.0]))["tangent"][0]
+    tp = blade.pressure.geometry(np.array([0.0]))["tangent"][0]
+    assert np.dot(ts, tp) == pytest.approx(-1.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["A1", "A2", "B1", "B2"])
+def test_thickness_positive_and_matches_spline_distance(paper_blades, name):
+    for surface in paper_blades[name].surfaces():
+        le = surface.leading_edge
+        w = np.linspace(1e-6, le.w1, 500)
+        assert np.all(le.thickness(w) > 0)
+        # at w1 the thickness is the distance from P1 to its foot on the parabola
+        foot = np.array([le.w1, le.parabola.e1 * le.w1 + le.parabola.e2 * le.w1**2])
+        assert le.thickness(le.w1) == pytest.approx(np.linalg.norm(surface.nodes[0] - foot), rel=1e-12)
+
+
+def test_jets_give_exact_derivatives():
+    w = Jet.variable(np.array([0.3, 1.7]), 4)
+    f = (w * w + 1.0).sqrt() / w  # sqrt(1 + w^2) / w
+    x = np.array([0.3, 1.7])
+    d = f.derivatives()
+    exact1 = -1.0 / (x**2 * np.sqrt(1 + x**2))
+    exact2 = (3 * x**2 + 2) / (x**3 * (1 + x**2) ** 1.5)
+    assert np.allclose(d[:, 0], np.sqrt(1 + x**2) / x, rtol=1e-14)
+    assert np.allclose(d[:, 1], exact1, rtol=1e-13)
+    assert np.allclose(d[:, 2], exact2, rtol=1e-13)

@@ -1,0 +1,31 @@
+"""Curvature-clustered surface points."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bladegen.points import MAX_SPACING_RATIO, cluster
+
+
+@pytest.mark.parametrize("name", ["A1", "A2", "B1", "B2"])
+@pytest.mark.parametrize("count", [100, 400])
+def test_clustered_points(paper_blades, name, count):
+    for surface in paper_blades[name].surfaces():
+        p = cluster(surface, count)
+        assert p.xy.shape == (count, 2)
+        assert np.allclose(p.xy[0], 0.0, atol=1e-15)
+        assert np.allclose(p.xy[-1], surface.nodes[-1], atol=1e-14)
+        assert np.all(np.diff(p.s) > 0)
+        assert p.spacing_ratio <= MAX_SPACING_RATIO
+        h = np.diff(p.s)
+        mean = p.s[-1] / (count - 1)
+        assert h[0] <= 0.25 * mean * 1.001 and h[-1] <= 0.25 * mean * 1.001
+        # spacing shrinks where |C| is large: the nose is finer than the flattest part
+        flat = np.argmin(np.abs(p.curvature[1:-1])) + 1
+        assert h[0] < h[flat - 1]
+
+
+def test_too_few_points_is_an_error(paper_blades):
+    with pytest.raises(ValueError, match="at least 10"):
+        cluster(paper_blades["A1"].suction, 5)
