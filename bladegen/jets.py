@@ -9,9 +9,17 @@ arrays over any leading shape.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import factorial
 
 import numpy as np
+
+
+@lru_cache(maxsize=8)
+def _cauchy(order: int) -> np.ndarray:
+    """M[i, j, k] = 1 where i + j = k <= order: the truncated Cauchy product as one einsum."""
+    i, j, k = np.indices((order + 1,) * 3)
+    return (i + j == k).astype(float)
 
 
 class Jet:
@@ -73,11 +81,9 @@ class Jet:
     def __mul__(self, other):
         if not isinstance(other, Jet):
             return Jet(self.c * np.asarray(other, dtype=float)[..., None])
-        a, b = np.broadcast_arrays(self.c, other.c)
-        out = np.zeros(a.shape)
-        for k in range(self.order + 1):
-            out[..., k] = np.sum(a[..., : k + 1] * b[..., k::-1], axis=-1)
-        return Jet(out)
+        if self.c.ndim == 1 and other.c.ndim == 1:
+            return Jet(np.convolve(self.c, other.c)[: self.order + 1])
+        return Jet(np.einsum("...i,...j,ijk->...k", self.c, other.c, _cauchy(self.order)))
 
     __rmul__ = __mul__
 
