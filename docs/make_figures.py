@@ -1,0 +1,113 @@
+"""Make the README figures: the conventions, and a generated cascade with its curvature.
+
+Run: .venv/bin/python docs/make_figures.py
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from bladegen.blade import build_blade  # noqa: E402
+from bladegen.case import load_case  # noqa: E402
+from bladegen.plots import outline, plot_cascade, plot_curvature  # noqa: E402
+
+
+def arc(ax, centre, radius, start_deg, end_deg, text, colour):
+    t = np.radians(np.linspace(start_deg, end_deg, 60))
+    ax.plot(centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t), color=colour, lw=1.2)
+    tip = np.radians(end_deg)
+    ax.annotate("", xy=(centre[0] + radius * np.cos(tip), centre[1] + radius * np.sin(tip)),
+                xytext=(centre[0] + radius * np.cos(tip - np.sign(end_deg - start_deg) * 0.12),
+                        centre[1] + radius * np.sin(tip - np.sign(end_deg - start_deg) * 0.12)),
+                arrowprops=dict(arrowstyle="->", color=colour))
+    mid = np.radians(0.5 * (start_deg + end_deg))
+    ax.text(centre[0] + 1.25 * radius * np.cos(mid), centre[1] + 1.25 * radius * np.sin(mid), text,
+            color=colour, ha="center", va="center")
+
+
+def conventions(path: Path) -> None:
+    blade = build_blade(load_case(REPO / "cases" / "A2"))
+    contour = outline(blade)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 6))
+    for k in (0, 1):
+        shifted = contour + np.array([0.0, k * blade.pitch])
+        left.fill(shifted[:, 0], shifted[:, 1], color="0.85")
+        left.plot(shifted[:, 0], shifted[:, 1], color="0.3", lw=0.8)
+    origin = np.array([-0.5, -1.5])
+    left.annotate("", xy=origin + (0.45, 0.0), xytext=origin, arrowprops=dict(arrowstyle="->"))
+    left.text(origin[0] + 0.47, origin[1], "x (axial)", va="center")
+    left.annotate("", xy=origin + (0.0, 0.45), xytext=origin, arrowprops=dict(arrowstyle="->"))
+    left.text(origin[0], origin[1] + 0.5, "y (tangential)", ha="center")
+    arc(left, origin, 0.25, 10.0, 80.0, "+", "k")
+    # inlet flow
+    left.annotate("", xy=(-0.08, 0.0), xytext=(-0.5, 0.0), arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2))
+    left.text(-0.5, 0.05, "inlet flow, alpha1 = 0", color="tab:blue")
+    # exit flow at -60 degrees from x
+    te = np.array([1.0, -1.0])
+    direction = np.array([np.cos(np.radians(-60)), np.sin(np.radians(-60))])
+    left.annotate("", xy=te + 0.5 * direction, xytext=te, arrowprops=dict(arrowstyle="->", color="tab:red", lw=2))
+    left.plot([1.0, 1.45], [-1.0, -1.0], color="tab:red", ls=":", lw=1)
+    arc(left, te, 0.3, 0.0, -60.0, "alpha2 = -60 deg\n(clockwise: negative)", "tab:red")
+    # stagger
+    left.plot([0, 1], [0, -1], color="tab:green", ls="--", lw=1)
+    arc(left, np.zeros(2), 0.35, 0.0, -45.0, "stagger\n-45 deg", "tab:green")
+    # pitch
+    left.annotate("", xy=(1.0, -1.0 + blade.pitch), xytext=(1.0, -1.0),
+                  arrowprops=dict(arrowstyle="<->", color="tab:purple"))
+    left.text(1.03, -1.0 + 0.5 * blade.pitch, "pitch S", color="tab:purple")
+    left.set_aspect("equal")
+    left.set_xlim(-0.6, 1.8)
+    left.set_ylim(-1.8, 1.35)
+    left.set_title("Angles: degrees from the axial direction x, counter-clockwise positive")
+    left.axis("off")
+    # curvature sign along the direction of travel
+    t = np.linspace(0, 1, 200)
+    x = t
+    y_ccw = 0.6 * t**2
+    y_cw = 0.6 * (1 - (1 - t) ** 2) - 1.0
+    right.plot(x, y_ccw, color="tab:blue", lw=2)
+    right.annotate("", xy=(x[150], y_ccw[150]), xytext=(x[140], y_ccw[140]),
+                   arrowprops=dict(arrowstyle="->", color="tab:blue", lw=2))
+    right.text(0.05, 0.45, "turning left (counter-clockwise)\nalong the direction of travel: C > 0", color="tab:blue")
+    right.plot(x, y_cw, color="tab:red", lw=2)
+    right.annotate("", xy=(x[150], y_cw[150]), xytext=(x[140], y_cw[140]),
+                   arrowprops=dict(arrowstyle="->", color="tab:red", lw=2))
+    right.text(0.05, -0.15, "turning right (clockwise): C < 0", color="tab:red")
+    right.text(0.0, -1.15,
+               "Surfaces run from the leading edge to the trailing edge, so a turbine's\n"
+               "convex suction surface has C < 0 and its concave pressure surface C < 0;\n"
+               "the pressure side near the nose turns the other way (C > 0).\n"
+               "C = (x'y'' - y'x'') / |r'|^3,   dC/ds = slope of curvature",
+               fontsize=9, va="top")
+    right.set_xlim(-0.1, 1.2)
+    right.set_ylim(-1.8, 0.9)
+    right.set_aspect("equal")
+    right.axis("off")
+    right.set_title("Signed curvature")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main() -> None:
+    out = REPO / "docs"
+    conventions(out / "conventions.png")
+    blade = build_blade(load_case(REPO / "cases" / "A2"))
+    plot_cascade(blade, out / "cascade_A2.png")
+    plot_curvature(blade, out / "curvature_A2.png")
+
+
+if __name__ == "__main__":
+    main()
