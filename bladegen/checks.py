@@ -17,10 +17,9 @@ def sign_change_indices(values: np.ndarray) -> np.ndarray:
     zero without crossing is not a change.
     """
     sign = np.sign(values)
-    filled = sign.copy()
-    for i in range(1, sign.shape[-1]):
-        zero = filled[..., i] == 0
-        filled[..., i] = np.where(zero, filled[..., i - 1], filled[..., i])
+    index = np.where(sign != 0, np.arange(sign.shape[-1]), 0)
+    last_nonzero = np.maximum.accumulate(index, axis=-1)
+    filled = np.take_along_axis(sign, last_nonzero, axis=-1)
     return (filled[..., 1:] * filled[..., :-1]) < 0
 
 

@@ -70,7 +70,7 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
     """Normal distance d(w1 + h) of the first spline segment from the parabola, as a jet in h.
 
     The spline point Q(t) with foot w satisfies g(t, w) = (Q(t) - F(w)) . F'(w) = 0; t(w) is found
-    by Newton's method in jet arithmetic (each pass doubles the number of exact orders), then
+    by Newton's method in jet arithmetic, then
     d = (Q(t(w)) - F(w)) . N(w). segment: coefficients (5, 2) of the segment starting at P1.
     """
     w = Jet.variable(w1, order)
@@ -78,7 +78,7 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
     dq = segment[1:] * np.arange(1, segment.shape[0])[:, None]
     slope = w * (2.0 * parabola.e2) + parabola.e1
     base_y = w * parabola.e1 + w * w * parabola.e2
-    for _ in range(4):
+    for _ in range(3):  # t(w1) = 0 exactly; each pass doubles the exact orders: 1, 3, 7 >= order
         gx = polyval(segment[:, 0], t) - w
         gy = polyval(segment[:, 1], t) - base_y
         g = gx + gy * slope

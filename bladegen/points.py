@@ -53,11 +53,16 @@ def _limit_growth(h: np.ndarray, ds: np.ndarray, growth: float) -> np.ndarray:
     return h
 
 
-def cluster(surface: Surface, count: int, samples_per_part: int = 800) -> SurfacePoints:
-    """`count` curvature-clustered points on `surface` (count >= 10)."""
+def cluster(surface: Surface, count: int, samples: int = 4000) -> SurfacePoints:
+    """`count` curvature-clustered points on `surface` (count >= 10).
+
+    The spacing function is built on about `samples` parameter samples spread evenly over the
+    surface's parts. Any surface with the methods of `Surface` used here (sample_parameters,
+    arc_length, geometry, parts, name) works.
+    """
     if count < 10:
         raise ValueError(f"points per surface = {count}: at least 10 are needed")
-    tau = surface.sample_parameters(samples_per_part)
+    tau = surface.sample_parameters(max(20, samples // surface.parts))
     s = surface.arc_length(tau)
     length = s[-1]
     magnitude = np.abs(surface.geometry(tau)["curvature"])

@@ -1,0 +1,51 @@
+"""Cell-size field of the passage: the blade spacing grown linearly to a cap.
+
+On the blade the size is the local spacing of the blade nodes h_b (so fine at the leading and
+trailing edges and wherever the caller clustered the points). Away from the blade, at distance
+d, gmsh's Extend field blends linearly,
+
+    h(d) = h_b + (h_max - h_b) d / D    for d < D,    h(d) = h_max beyond,
+
+with the cap h_max = size_max * S and the blend distance D = h_max / GROWTH, so the size grows
+by about GROWTH per unit length whatever the level. The levels scale h_max so that the cell
+count roughly doubles per level when the caller doubles the blade points (100 / 200 / 400 per
+surface); medium gives about 20k triangles for the paper's blades (b = 1, S ~ 1.15).
+"""
+
+from dataclasses import dataclass
+
+from meshing.errors import MeshingError
+
+GROWTH = 0.07
+"""Size gradient dh/dd away from the blade [--]."""
+
+
+@dataclass(frozen=True)
+class Sizing:
+    """Mesh-size parameters of one refinement level."""
+
+    size_max: float
+    """Cap on the cell size in the passage, as a fraction of the pitch [--]."""
+
+    def cap(self, pitch):
+        """h_max [b]."""
+        return self.size_max * pitch
+
+    def blend_distance(self, pitch):
+        """D = h_max / GROWTH [b]."""
+        return self.cap(pitch) / GROWTH
+
+
+LEVELS = {
+    "coarse": Sizing(size_max=0.05),
+    "medium": Sizing(size_max=0.035),
+    "fine": Sizing(size_max=0.025),
+}
+
+
+def sizing(level):
+    """Sizing of a named level (`coarse`, `medium`, `fine`)."""
+    try:
+        return LEVELS[level]
+    except (KeyError, TypeError):
+        raise MeshingError(f"level = {level!r}: choose one of {', '.join(LEVELS)}") from None
