@@ -11,12 +11,16 @@ import argparse
 import sys
 from pathlib import Path
 
-from .case import CaseError, load_case
+from .case import MESH_ELEMENTS, MESH_LEVELS, CaseError, load_case
 from .leading_edge import LeadingEdgeError
 from .throat import ThroatError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_CHECK_FAILED, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
-USER_ERRORS = (CaseError, ThroatError, LeadingEdgeError)
+def user_errors() -> tuple[type[Exception], ...]:
+    """Exceptions that are the user's input, printed as one message (exit 2)."""
+    from meshing.errors import MeshingError
+
+    return (CaseError, ThroatError, LeadingEdgeError, MeshingError)
 
 
 class Console:
@@ -112,6 +116,24 @@ def cmd_search(args, console: Console) -> int:
     return EXIT_OK
 
 
+def cmd_mesh(args, console: Console) -> int:
+    from .pipeline import design_stage, mesh_stage
+
+    case = load_case(args.case)
+    out = output_dir(args.case, args.out)
+    level = args.level or case.mesh.level
+    elements = args.elements or case.mesh.elements
+    blade, design = design_stage(case, out)
+    console.detail(f"design {'reused' if design.reused else 'written'} ({design.seconds:.2f} s)")
+    mesh, stage = mesh_stage(case, blade, design, level, elements, out)
+    cells = mesh.triangles.shape[0] + mesh.quads.shape[0]
+    console.info(
+        f"{case.name}: {level} {elements} mesh, {cells} cells, {mesh.periodic_pairs.shape[0]} periodic pairs "
+        f"({'reused' if stage.reused else f'{stage.seconds:.2f} s'}); written to {out}"
+    )
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="bladegen", description=__doc__.splitlines()[0])
     verbosity = parser.add_mutually_exclusive_group()
@@ -131,6 +153,9 @@ def build_parser() -> argparse.ArgumentParser:
     case_command("check", cmd_check, "build the blade and print the paper's geometric checks", out=False)
     p = case_command("search", cmd_search, "run the search routine (eq. 22) over the case's candidate grid")
     p.add_argument("--surface", choices=("suction", "pressure"), default="suction")
+    p = case_command("mesh", cmd_mesh, "mesh the blade passage (gmsh, periodic) and write mesh files")
+    p.add_argument("--level", choices=MESH_LEVELS, help="refinement level (default: the case's [mesh] level)")
+    p.add_argument("--elements", choices=MESH_ELEMENTS, help="tri or quad (default: the case's [mesh] elements)")
     return parser
 
 
@@ -140,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     console = Console(args.verbose, args.quiet)
     try:
         return args.handler(args, console)
-    except USER_ERRORS as error:
+    except user_errors() as error:
         console.error(str(error))
         return EXIT_INPUT
     except KeyboardInterrupt:

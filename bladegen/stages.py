@@ -1,0 +1,71 @@
+"""Reuse of pipeline stages: a stage is skipped when the hash of its inputs is unchanged.
+
+Each stage records in `OUTPUT_DIR/stages.json` the SHA-256 of the inputs that matter to it (the
+case-file sections it reads, the options, the upstream stage's hash and the package version)
+and its output files. A stage is current when its recorded hash equals the new one and all its
+outputs exist, so editing only the solver settings does not remesh.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tomllib
+from pathlib import Path
+
+from . import __version__
+
+RECORD = "stages.json"
+DESIGN_SECTIONS = ("name", "cascade", "leading_edge", "suction", "pressure", "blade")
+
+
+def digest(*parts) -> str:
+    text = json.dumps([__version__, *parts], sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def raw_case(case) -> dict:
+    with open(case.directory / "case.toml", "rb") as f:
+        return tomllib.load(f)
+
+
+def design_digest(case) -> str:
+    raw = raw_case(case)
+    parts = {key: raw.get(key) for key in DESIGN_SECTIONS}
+    if case.coordinates is not None:
+        parts["coordinates_sha256"] = hashlib.sha256(Path(case.coordinates).read_bytes()).hexdigest()
+    return digest("design", parts)
+
+
+def mesh_digest(case, design: str, level: str, elements: str) -> str:
+    raw = raw_case(case)
+    return digest("mesh", design, raw.get("mesh"), level, elements)
+
+
+def solve_digest(case, upstream: str, solver: str) -> str:
+    raw = raw_case(case)
+    return digest("solve", upstream, raw.get("flow"), raw.get("solver"), solver)
+
+
+def load_record(out_dir: Path) -> dict:
+    try:
+        return json.loads((out_dir / RECORD).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def is_current(out_dir: Path, stage: str, stage_digest: str) -> bool:
+    entry = load_record(out_dir).get(stage)
+    return bool(
+        entry and entry.get("digest") == stage_digest and all((out_dir / f).exists() for f in entry.get("outputs", []))
+    )
+
+
+def record(out_dir: Path, stage: str, stage_digest: str, outputs) -> None:
+    """Store the stage's hash and outputs (atomically: temporary file, then rename)."""
+    data = load_record(out_dir)
+    data[stage] = {"digest": stage_digest, "outputs": [Path(o).name for o in outputs]}
+    tmp = out_dir / f".{RECORD}.tmp"
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    os.replace(tmp, out_dir / RECORD)

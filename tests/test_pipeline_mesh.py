@@ -1,0 +1,58 @@
+"""The mesh command and stage reuse: design and mesh are skipped when their inputs are unchanged."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+from bladegen.cli import EXIT_INPUT, EXIT_OK, main
+from bladegen.pipeline import MESH_OUTPUTS, load_mesh
+from bladegen.stages import load_record
+from conftest import CASES
+
+
+def copy_case(tmp_path, name="A2"):
+    case = tmp_path / name
+    shutil.copytree(CASES / name, case, ignore=shutil.ignore_patterns("output"))
+    return case
+
+
+def test_mesh_command_writes_files_and_reuses_stages(tmp_path):
+    case = copy_case(tmp_path)
+    assert main(["--quiet", "mesh", str(case), "--level", "coarse"]) == EXIT_OK
+    out = case / "output"
+    for name in MESH_OUTPUTS:
+        assert (out / name).exists(), name
+    quality = json.loads((out / "mesh_quality.json").read_text())
+    assert quality["level"] == "coarse" and quality["min_angle_deg"] >= 20.0
+    first = load_record(out)
+    mtime = (out / "mesh.msh").stat().st_mtime_ns
+    mesh = load_mesh(out / "passage_mesh.npz")
+    assert mesh.triangles.shape[0] == quality["n_cells"]
+    # unchanged inputs: nothing is rewritten
+    assert main(["--quiet", "mesh", str(case), "--level", "coarse"]) == EXIT_OK
+    assert (out / "mesh.msh").stat().st_mtime_ns == mtime
+    assert load_record(out) == first
+    # a solver-only edit keeps design and mesh
+    text = (case / "case.toml").read_text()
+    (case / "case.toml").write_text(text.replace("exit_mach = 0.8", "exit_mach = 0.7"))
+    assert main(["--quiet", "mesh", str(case), "--level", "coarse"]) == EXIT_OK
+    assert (out / "mesh.msh").stat().st_mtime_ns == mtime
+    # a geometry edit redoes both
+    (case / "case.toml").write_text(text.replace("end_angle = -65.0", "end_angle = -64.5"))
+    assert main(["--quiet", "mesh", str(case), "--level", "coarse"]) == EXIT_OK
+    second = load_record(out)
+    assert second["design"]["digest"] != first["design"]["digest"]
+    assert second["mesh"]["digest"] != first["mesh"]["digest"]
+
+
+def test_mesh_of_unmeshable_geometry_is_a_clean_error(tmp_path, capsys):
+    case = copy_case(tmp_path)
+    text = (case / "case.toml").read_text()
+    # CL = 0.4 shrinks the pitch so far that the placed throat node drives the suction surface
+    # past x = 1 before the trailing edge: a blade the passage mesher rejects with a message
+    (case / "case.toml").write_text(text.replace("lift_coefficient = 1.0", "lift_coefficient = 0.4"))
+    assert main(["mesh", str(case)]) == EXIT_INPUT
+    err = capsys.readouterr().err
+    assert err.startswith("bladegen: error: suction") and "Traceback" not in err
+    assert not (case / "output" / "mesh.msh").exists()
