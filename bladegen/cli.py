@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .case import MESH_ELEMENTS, MESH_LEVELS, CaseError, load_case
+from .case import MESH_ELEMENTS, MESH_LEVELS, SOLVERS, CaseError, load_case
 from .leading_edge import LeadingEdgeError
 from .throat import ThroatError
 
@@ -134,6 +134,96 @@ def cmd_mesh(args, console: Console) -> int:
     return EXIT_OK
 
 
+def run_stages(case, out: Path, solver: str, level: str, elements: str, console: Console):
+    """Design, mesh (Euler only) and solve, reusing current stages; returns (summary, stages)."""
+    from .pipeline import design_stage, mesh_stage, solve_stage
+
+    done = []
+    console.info(f"{case.name}: design ...")
+    blade, design = design_stage(case, out)
+    done.append(design)
+    upstream, mesh = design, None
+    if solver == "euler":
+        console.info(f"{case.name}: mesh ({level}, {elements}) ...")
+        mesh, meshed = mesh_stage(case, blade, design, level, elements, out)
+        done.append(meshed)
+        upstream = meshed
+    console.info(f"{case.name}: solve ({solver}) ...")
+    summary, solved = solve_stage(case, blade, upstream, solver, level, mesh, out, progress=not console.quiet)
+    done.append(solved)
+    for stage in done:
+        console.detail(f"  {stage.name}: {'reused' if stage.reused else f'{stage.seconds:.2f} s'}")
+    return summary, done
+
+
+def summary_table(rows: list[tuple[str, dict, list]]) -> str:
+    header = f"{'case':<10}{'solver':<8}{'conv':<6}{'iter':>6}{'drop':>7}{'wall s':>8}{'cells':>8}" \
+             f"{'exit deg':>10}{'exit M':>8}{'mass err':>10}{'loss':>9}  stages"
+    lines = [header, "-" * len(header)]
+    for name, s, done in rows:
+        drop = "-" if s["residual_drop"] is None else f"{s['residual_drop']:.1f}"
+        exit_mach = "-" if s["exit_mach"] is None else f"{s['exit_mach']:.3f}"
+        reused = ",".join(f"{d.name.split('_')[0]}:{'reused' if d.reused else 'run'}" for d in done)
+        lines.append(
+            f"{name:<10}{s['solver']:<8}{'yes' if s['converged'] else 'NO':<6}{s['iterations']:>6}{drop:>7}"
+            f"{s['wall_s']:>8.2f}{s['cells']:>8}{s['exit_flow_angle_deg']:>10.2f}{exit_mach:>8}"
+            f"{s['mass_flow_error']:>10.1e}{s['loss']:>9.4f}  {reused}"
+        )
+    return "\n".join(lines)
+
+
+def cmd_solve(args, console: Console) -> int:
+    case = load_case(args.case)
+    out = output_dir(args.case, args.out)
+    solver = args.solver or case.solver.name
+    summary, done = run_stages(case, out, solver, args.level or case.mesh.level, case.mesh.elements, console)
+    console.info(summary_table([(case.name, summary, done)]))
+    if not summary["converged"]:
+        console.error(f"{case.name}: the {solver} solution did not converge ({summary['reason']}); results are flagged")
+        return EXIT_NOT_CONVERGED
+    return EXIT_OK
+
+
+def run_output_dir(case_dir: Path, case_name: str, out_root: str | None) -> Path:
+    """CASE_DIR/output, or OUT/<case name> when an output root is given."""
+    return Path(out_root) / case_name if out_root else Path(case_dir) / "output"
+
+
+def cmd_run(args, console: Console) -> int:
+    rows, cases, outs = [], [], []
+    status = EXIT_OK
+    solver = args.solver or "euler"
+    for case_dir in args.cases:
+        case = load_case(case_dir)
+        out = run_output_dir(case_dir, case.name, args.out)
+        summary, done = run_stages(case, out, solver, args.level or case.mesh.level, case.mesh.elements, console)
+        rows.append((case.name, summary, done))
+        cases.append(case)
+        outs.append(out)
+        if not summary["converged"]:
+            console.error(f"{case.name}: the {solver} solution did not converge ({summary['reason']})")
+            status = EXIT_NOT_CONVERGED
+    console.info(summary_table(rows))
+    if len(cases) > 1:
+        from .compare import compare_cases, format_table
+
+        target = Path(args.out) if args.out else outs[-1]
+        console.info(format_table(compare_cases(cases, outs, target)))
+        console.info(f"comparison written to {target}: compare.png, compare.csv, compare.json")
+    return status
+
+
+def cmd_compare(args, console: Console) -> int:
+    from .compare import compare_cases, format_table
+
+    cases = [load_case(c) for c in args.cases]
+    outs = [Path(c) / "output" for c in args.cases]
+    target = Path(args.out) if args.out else outs[-1]
+    console.info(format_table(compare_cases(cases, outs, target)))
+    console.info(f"comparison written to {target}: compare.png, compare.csv, compare.json")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="bladegen", description=__doc__.splitlines()[0])
     verbosity = parser.add_mutually_exclusive_group()
@@ -156,6 +246,21 @@ def build_parser() -> argparse.ArgumentParser:
     p = case_command("mesh", cmd_mesh, "mesh the blade passage (gmsh, periodic) and write mesh files")
     p.add_argument("--level", choices=MESH_LEVELS, help="refinement level (default: the case's [mesh] level)")
     p.add_argument("--elements", choices=MESH_ELEMENTS, help="tri or quad (default: the case's [mesh] elements)")
+    p = case_command("solve", cmd_solve, "solve the cascade flow (design and mesh first when missing or out of date)")
+    p.add_argument("--solver", choices=SOLVERS, help="panel or euler (default: the case's [solver] name)")
+    p.add_argument("--level", choices=MESH_LEVELS, help="mesh level (default: the case's [mesh] level)")
+    p = sub.add_parser("run", help="design, mesh, solve and post-process one or more cases",
+                       description="design, mesh, solve and post-process; with several cases, compare them")
+    p.add_argument("cases", nargs="+", type=Path, metavar="CASE_DIR")
+    p.add_argument("--solver", choices=SOLVERS, help="panel or euler (default euler)")
+    p.add_argument("--level", choices=MESH_LEVELS, help="mesh level (default: each case's [mesh] level)")
+    p.add_argument("--out", metavar="DIR", help="output root: DIR/<case name> per case")
+    p.set_defaults(handler=cmd_run)
+    p = sub.add_parser("compare", help="overlay the results of solved cases",
+                       description="overlay surface Mach, curvature and shapes of solved cases; key-figure table")
+    p.add_argument("cases", nargs="+", type=Path, metavar="CASE_DIR")
+    p.add_argument("--out", metavar="DIR", help="output directory (default: the last case's output)")
+    p.set_defaults(handler=cmd_compare)
     return parser
 
 

@@ -43,9 +43,9 @@ def mesh_digest(case, design: str, level: str, elements: str) -> str:
     return digest("mesh", design, raw.get("mesh"), level, elements)
 
 
-def solve_digest(case, upstream: str, solver: str) -> str:
+def solve_digest(case, upstream: str, solver: str, level: str) -> str:
     raw = raw_case(case)
-    return digest("solve", upstream, raw.get("flow"), raw.get("solver"), solver)
+    return digest("solve", upstream, raw.get("flow"), raw.get("solver"), solver, level)
 
 
 def load_record(out_dir: Path) -> dict:

@@ -1,0 +1,140 @@
+"""Compare solved cases: overlaid surface Mach, curvature and blade shapes, and key figures.
+
+Reads each case's outputs (surface.csv, blade.csv, summary.json, geometry.json) and writes
+compare.png, compare.csv (the plotted data side by side, one column block per case and surface)
+and compare.json (the key-figure table, also printed).
+Key figures: peak suction-surface isentropic Mach number and its x; diffusion from the peak to
+the trailing edge (M_peak - M_TE, the last finite value); exit flow angle; loss; throat; CL; Zweifel coefficient.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .case import CaseError  # noqa: E402
+from .staging import staged_outputs  # noqa: E402
+from .writers import write_json  # noqa: E402
+
+
+def read_columns(path: Path) -> dict[str, dict[str, np.ndarray]]:
+    """A surface-keyed CSV (first column `surface`) as {surface: {column: array}}."""
+    try:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    except OSError as error:
+        raise CaseError(f"{path}: cannot read it ({error.strerror}); run the case first") from None
+    out: dict[str, dict[str, list]] = {}
+    for row in rows:
+        block = out.setdefault(row["surface"], {})
+        for key, value in row.items():
+            if key != "surface":
+                block.setdefault(key, []).append(float(value))
+    return {s: {k: np.array(v) for k, v in cols.items()} for s, cols in out.items()}
+
+
+def read_json(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text())
+    except OSError as error:
+        raise CaseError(f"{path}: cannot read it ({error.strerror}); run the case first") from None
+
+
+def key_figures(name: str, out_dir: Path) -> dict:
+    surface = read_columns(out_dir / "surface.csv")["suction"]
+    summary = read_json(out_dir / "summary.json")
+    geometry = read_json(out_dir / "geometry.json")
+    finite = np.isfinite(surface["mach_is"])
+    mach, x = surface["mach_is"][finite], surface["x"][finite]
+    peak = int(np.argmax(mach))
+    throat = geometry.get("throat", {}).get("nearest_distance")
+    return {
+        "case": name,
+        "solver": summary["solver"],
+        "converged": summary["converged"],
+        "peak_suction_mach": float(mach[peak]),
+        "peak_suction_x": float(x[peak]),
+        "diffusion_peak_to_te": float(mach[peak] - mach[-1]),
+        "exit_flow_angle_deg": summary["exit_flow_angle_deg"],
+        "loss": summary["loss"],
+        "throat": throat,
+        "lift_coefficient": geometry.get("lift_coefficient"),
+        "zweifel": geometry.get("zweifel"),
+    }
+
+
+def format_table(rows: list[dict]) -> str:
+    head = f"{'case':<12}{'solver':<8}{'M peak':>8}{'x peak':>8}{'M pk-TE':>9}{'exit deg':>10}{'loss':>9}" \
+           f"{'throat':>9}{'CL':>7}{'Zweifel':>9}"
+    lines = [head, "-" * len(head)]
+    fmt = lambda v, spec: "-" if v is None else format(v, spec)
+    for r in rows:
+        lines.append(
+            f"{r['case']:<12}{r['solver']:<8}{r['peak_suction_mach']:>8.3f}{r['peak_suction_x']:>8.3f}"
+            f"{r['diffusion_peak_to_te']:>9.3f}{r['exit_flow_angle_deg']:>10.2f}{r['loss']:>9.4f}"
+            f"{fmt(r['throat'], '>9.4f')}{fmt(r['lift_coefficient'], '>7.3f')}{fmt(r['zweifel'], '>9.3f')}"
+        )
+    return "\n".join(lines)
+
+
+def _write_side_by_side(blocks: dict[str, np.ndarray], path: Path) -> None:
+    names = list(blocks)
+    length = max(v.size for v in blocks.values())
+    lines = [",".join(names)]
+    for i in range(length):
+        lines.append(",".join(f"{blocks[n][i]:.10g}" if i < blocks[n].size else "" for n in names))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def compare_cases(cases, out_dirs, target: Path) -> list[dict]:
+    """Write compare.png, compare.csv and compare.json into target; return the key figures."""
+    rows, blocks = [], {}
+    fig, (ax_m, ax_c, ax_b) = plt.subplots(3, 1, figsize=(8, 12))
+    for case, out in zip(cases, out_dirs):
+        out = Path(out)
+        surfaces = read_columns(out / "surface.csv")
+        blade = read_columns(out / "blade.csv")
+        rows.append(key_figures(case.name, out))
+        colour = None
+        for surface, style in (("suction", "-"), ("pressure", "--")):
+            s, b = surfaces[surface], blade[surface]
+            line, = ax_m.plot(s["x"], s["mach_is"], style, color=colour, label=f"{case.name} {surface}")
+            colour = line.get_color()
+            ax_c.plot(b["x"], b["curvature"], style, color=colour, label=f"{case.name} {surface}")
+            ax_b.plot(b["x"], b["y"], color=colour, label=case.name if surface == "suction" else None)
+            for column in ("x", "mach_is", "p_over_p01"):
+                blocks[f"{case.name}_{surface}_{column}"] = s[column]
+            for column in ("x", "y", "curvature"):
+                blocks[f"{case.name}_{surface}_blade_{column}"] = b[column]
+    ax_m.set_ylabel("isentropic surface Mach number")
+    ax_m.set_title("Surface Mach number (solid: suction, dashed: pressure)")
+    # y range from the surfaces away from the nose (x beyond 5 % of the chord), where |C| is O(1)
+    x_all = np.concatenate([v for k, v in blocks.items() if k.endswith("blade_x")])
+    c_all = np.concatenate([v for k, v in blocks.items() if k.endswith("blade_curvature")])
+    away = x_all > x_all.min() + 0.05 * (x_all.max() - x_all.min())
+    lo, hi = c_all[away].min(), c_all[away].max()
+    pad = 0.15 * (hi - lo)
+    ax_c.set_ylim(lo - pad, hi + pad)
+    ax_c.set_ylabel("curvature C [1/b]")
+    ax_c.set_title("Curvature (leading-edge nose off scale)")
+    ax_b.set_aspect("equal", adjustable="datalim")
+    ax_b.set_ylabel("y / b")
+    ax_b.set_title("Blade shapes")
+    for ax in (ax_m, ax_c, ax_b):
+        ax.set_xlabel("x / b")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=2)
+    fig.tight_layout()
+    with staged_outputs(target) as stage:
+        fig.savefig(stage / "compare.png", dpi=110)
+        _write_side_by_side(blocks, stage / "compare.csv")
+        write_json({"cases": rows, "table": format_table(rows)}, stage / "compare.json")
+    plt.close(fig)
+    return rows
