@@ -224,6 +224,17 @@ def cmd_compare(args, console: Console) -> int:
     return EXIT_OK
 
 
+def cmd_report(args, console: Console) -> int:
+    from .report import write_report
+
+    case = load_case(args.case)
+    out = output_dir(args.case, args.out)
+    if not (out / "geometry.json").exists():
+        raise CaseError(f"{out}: no outputs yet; run `bladegen run {args.case}` (or design) first")
+    console.info(f"{case.name}: report written to {write_report(case, out)}")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="bladegen", description=__doc__.splitlines()[0])
     verbosity = parser.add_mutually_exclusive_group()
@@ -261,6 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("cases", nargs="+", type=Path, metavar="CASE_DIR")
     p.add_argument("--out", metavar="DIR", help="output directory (default: the last case's output)")
     p.set_defaults(handler=cmd_compare)
+    case_command("report", cmd_report, "write one self-contained HTML page with every plot and table of the case")
     return parser
 
 

@@ -42,6 +42,10 @@ SPLINE_DEGREE = 5
 MIN_SIDE_POINTS = 3  # input points each side of the leading edge
 SAMPLES_PER_INTERVAL = 8  # parameter samples per input interval in the analysis
 ROUGHNESS_JUMPS = 5  # curvature jumps between neighbouring input points reported per surface
+# analysis.flow_width takes `samples` points on the pressure surface and samples * parts on the
+# suction surface: 500 is about one pressure point per input interval and 500 suction points per
+# interval (its default 2000 costs 2 s here, with some 400 parts instead of 4)
+FLOW_WIDTH_SAMPLES = 500
 EXIT_FROM_METAL = "estimated: mean of the two surfaces' trailing-edge tangent angles (metal angle)"
 
 
@@ -242,7 +246,7 @@ def analyse_imported(blade: ImportedBlade) -> dict:
     passage = _passage(blade)
     dense = lambda s: s.point(s.sample_parameters(SAMPLES_PER_INTERVAL))
     crossings = polylines_cross(dense(blade.suction), dense(blade.pressure))
-    width = flow_width(passage)
+    width = flow_width(passage, FLOW_WIDTH_SAMPLES)
     throat = throat_report(passage)
     points = blade.selig.points
     return {

@@ -1,0 +1,101 @@
+"""`bladegen report`: one self-contained HTML page with every plot and table of a case.
+
+Images are embedded as base64 data URIs, so the page references no other file. Sections appear
+for the outputs that exist (a case solved with the panel method has no mesh or contours).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from .staging import staged_outputs
+
+FIGURES = (
+    ("Cascade", "cascade.png"),
+    ("Curvature", "curvature.png"),
+    ("Cubic versus quartic splines", "cubic_vs_quartic.png"),
+    ("Mesh", "mesh.png"),
+    ("Surface Mach number", "mach_surface.png"),
+    ("Mach contours", "mach_contours.png"),
+    ("Convergence", "convergence.png"),
+    ("Comparison", "compare.png"),
+)
+
+
+def _image(path: Path, caption: str) -> str:
+    data = base64.b64encode(path.read_bytes()).decode()
+    return f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}"><figcaption>' \
+           f"{html.escape(caption)}</figcaption></figure>"
+
+
+def _table(rows: list[tuple[str, object]]) -> str:
+    body = "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(_fmt(v))}</td></tr>" for k, v in rows)
+    return f"<table>{body}</table>"
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    return str(value)
+
+
+def _checks_table(geometry: dict) -> str:
+    rows = []
+    for name, check in geometry["checks"].items():
+        verdict = "pass" if check["passed"] else "FAIL"
+        rows.append(f'<tr class="{verdict.lower()}"><th>{html.escape(name.replace("_", " "))}</th><td>{verdict}</td></tr>')
+    return f"<table>{''.join(rows)}</table>"
+
+
+def _json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def build_report(case, out_dir: Path) -> str:
+    geometry = _json(out_dir / "geometry.json")
+    quality = _json(out_dir / "mesh_quality.json")
+    summary = _json(out_dir / "summary.json")
+    parts = [f"<h1>bladegen report: {html.escape(case.name)}</h1>", f"<p>{html.escape(case.description or '')}</p>"]
+    parts.append("<h2>Inputs</h2><pre>" + html.escape((case.directory / "case.toml").read_text()) + "</pre>")
+    if geometry:
+        parts.append("<h2>Geometry checks</h2>" + _checks_table(geometry))
+        throat = geometry["throat"]
+        parts.append(_table([
+            ("pitch S/b", geometry["pitch"]),
+            ("throat o/b (nearest distance)", throat["nearest_distance"]),
+            ("throat perpendicularity error [deg]", throat["perpendicularity_error_deg"]),
+            ("blade area", geometry["blade_area"]),
+            ("max thickness", geometry["max_thickness"]["value"]),
+            ("x of max thickness", geometry["max_thickness"]["x"]),
+            ("trailing-edge wedge [deg]", geometry["trailing_edge_wedge_deg"]),
+            ("deflection [deg]", geometry["deflection_deg"]),
+            ("CL", geometry["lift_coefficient"]),
+            ("Zweifel", geometry["zweifel"]),
+        ]))
+    if quality:
+        parts.append("<h2>Mesh quality</h2>" + _table(list(quality.items())))
+    if summary:
+        parts.append("<h2>Flow solution</h2>" + _table([(k, v) for k, v in summary.items() if not isinstance(v, list)]))
+        for warning in summary.get("warnings", []):
+            parts.append(f'<p class="warn">{html.escape(warning)}</p>')
+    for caption, name in FIGURES:
+        if (out_dir / name).exists():
+            parts.append(f"<h2>{html.escape(caption)}</h2>" + _image(out_dir / name, caption))
+    style = ("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}img{max-width:100%}"
+             "table{border-collapse:collapse;margin:0.5em 0}th,td{border:1px solid #ccc;padding:2px 8px;"
+             "text-align:left}tr.fail td{color:#b00;font-weight:bold}pre{background:#f6f6f6;padding:0.5em;"
+             "overflow-x:auto}.warn{color:#a60}")
+    return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>bladegen {html.escape(case.name)}</title>"
+            f"<style>{style}</style></head><body>{''.join(parts)}</body></html>\n")
+
+
+def write_report(case, out_dir: Path) -> Path:
+    page = build_report(case, out_dir)
+    with staged_outputs(out_dir) as stage:
+        (stage / "report.html").write_text(page)
+    return out_dir / "report.html"
