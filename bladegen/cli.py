@@ -46,43 +46,51 @@ def output_dir(case_dir: Path, out: str | None) -> Path:
 
 
 def format_checks(report: dict) -> str:
-    rows = []
-    for name, check in report["checks"].items():
-        rows.append(f"  {'pass' if check['passed'] else 'FAIL'}  {name.replace('_', ' ')}")
+    """The check verdicts and key numbers of a geometry report (designed or imported blade)."""
+    rows = [f"  {'pass' if c['passed'] else 'FAIL'}  {name.replace('_', ' ')}" for name, c in report["checks"].items()]
     throat = report["throat"]
-    rows.append(
-        f"  throat o = {throat['nearest_distance']:.6f} (input {throat['throat_input']:.6f}), "
-        f"perpendicularity error {throat['perpendicularity_error_deg']:.2e} deg, "
-        f"node moved {throat['throat_node_moved_by'] or 0.0:.4f} from the case's guess"
-    )
-    rows.append(
-        f"  area {report['blade_area']:.5f}, max thickness {report['max_thickness']['value']:.4f} at "
-        f"x = {report['max_thickness']['x']:.3f}, TE wedge {report['trailing_edge_wedge_deg']:.2f} deg, "
-        f"CL {report['lift_coefficient']:.3f}, Zweifel {report['zweifel']:.3f}"
-    )
+    if "throat_input" in throat:
+        rows.append(
+            f"  throat o = {throat['nearest_distance']:.6f} (input {throat['throat_input']:.6f}), "
+            f"perpendicularity error {throat['perpendicularity_error_deg']:.2e} deg, "
+            f"node moved {throat['throat_node_moved_by'] or 0.0:.4f} from the case's guess"
+        )
+        rows.append(
+            f"  area {report['blade_area']:.5f}, max thickness {report['max_thickness']['value']:.4f} at "
+            f"x = {report['max_thickness']['x']:.3f}, TE wedge {report['trailing_edge_wedge_deg']:.2f} deg, "
+            f"CL {report['lift_coefficient']:.3f}, Zweifel {report['zweifel']:.3f}"
+        )
+    else:
+        rows.append(f"  throat o = {throat['value']:.6f} (shortest distance from the neighbour's trailing edge)")
+        rows.append(
+            f"  area {report['blade_area']['spline']:.5f}, max thickness {report['max_thickness']['value']:.4f}, "
+            f"{report['input_points']} input points, upper surface = {report['upper_surface']}"
+        )
     return "\n".join(rows)
 
 
 def cmd_design(args, console: Console) -> int:
-    from .design import design
+    import json
+
+    from .pipeline import design_stage
 
     case = load_case(args.case)
     out = output_dir(args.case, args.out)
-    _, report = design(case, out)
-    console.info(f"{case.name}: geometry written to {out}")
-    console.info(format_checks(report))
+    _, stage = design_stage(case, out)
+    console.info(f"{case.name}: geometry {'up to date' if stage.reused else 'written'} in {out}")
+    console.info(format_checks(json.loads((out / "geometry.json").read_text())))
     return EXIT_OK
 
 
 def cmd_check(args, console: Console) -> int:
-    from .analysis import analyse
-    from .blade import build_blade
+    from .pipeline import analyse_case_blade, load_blade
 
     case = load_case(args.case)
-    report = analyse(build_blade(case))
+    report = analyse_case_blade(load_blade(case))
     console.info(f"{case.name}:")
     console.info(format_checks(report))
-    return EXIT_OK if report["all_checks_passed"] else EXIT_CHECK_FAILED
+    passed = all(c["passed"] for c in report["checks"].values())
+    return EXIT_OK if passed else EXIT_CHECK_FAILED
 
 
 def cmd_search(args, console: Console) -> int:
@@ -157,7 +165,7 @@ def run_stages(case, out: Path, solver: str, level: str, elements: str, console:
 
 
 def summary_table(rows: list[tuple[str, dict, list]]) -> str:
-    header = f"{'case':<10}{'solver':<8}{'conv':<6}{'iter':>6}{'drop':>7}{'wall s':>8}{'cells':>8}" \
+    header = f"{'case':<16}{'solver':<8}{'conv':<6}{'iter':>6}{'drop':>7}{'wall s':>8}{'cells':>8}" \
              f"{'exit deg':>10}{'exit M':>8}{'mass err':>10}{'loss':>9}  stages"
     lines = [header, "-" * len(header)]
     for name, s, done in rows:
@@ -165,7 +173,7 @@ def summary_table(rows: list[tuple[str, dict, list]]) -> str:
         exit_mach = "-" if s["exit_mach"] is None else f"{s['exit_mach']:.3f}"
         reused = ",".join(f"{d.name.split('_')[0]}:{'reused' if d.reused else 'run'}" for d in done)
         lines.append(
-            f"{name:<10}{s['solver']:<8}{'yes' if s['converged'] else 'NO':<6}{s['iterations']:>6}{drop:>7}"
+            f"{name:<16}{s['solver']:<8}{'yes' if s['converged'] else 'NO':<6}{s['iterations']:>6}{drop:>7}"
             f"{s['wall_s']:>8.2f}{s['cells']:>8}{s['exit_flow_angle_deg']:>10.2f}{exit_mach:>8}"
             f"{s['mass_flow_error']:>10.1e}{s['loss']:>9.4f}  {reused}"
         )

@@ -71,13 +71,13 @@ def key_figures(name: str, out_dir: Path) -> dict:
 
 
 def format_table(rows: list[dict]) -> str:
-    head = f"{'case':<12}{'solver':<8}{'M peak':>8}{'x peak':>8}{'M pk-TE':>9}{'exit deg':>10}{'loss':>9}" \
+    head = f"{'case':<16}{'solver':<8}{'M peak':>8}{'x peak':>8}{'M pk-TE':>9}{'exit deg':>10}{'loss':>9}" \
            f"{'throat':>9}{'CL':>7}{'Zweifel':>9}"
     lines = [head, "-" * len(head)]
     fmt = lambda v, spec: "-" if v is None else format(v, spec)
     for r in rows:
         lines.append(
-            f"{r['case']:<12}{r['solver']:<8}{r['peak_suction_mach']:>8.3f}{r['peak_suction_x']:>8.3f}"
+            f"{r['case']:<16}{r['solver']:<8}{r['peak_suction_mach']:>8.3f}{r['peak_suction_x']:>8.3f}"
             f"{r['diffusion_peak_to_te']:>9.3f}{r['exit_flow_angle_deg']:>10.2f}{r['loss']:>9.4f}"
             f"{fmt(r['throat'], '>9.4f')}{fmt(r['lift_coefficient'], '>7.3f')}{fmt(r['zweifel'], '>9.3f')}"
         )

@@ -1,12 +1,10 @@
-"""The design stage: build a case's blade, analyse it and write the geometry outputs."""
+"""The geometry outputs of a designed blade."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .analysis import analyse
-from .blade import Blade, build_blade
-from .case import Case
+from .blade import Blade
 from .plots import plot_cascade, plot_cubic_vs_quartic, plot_curvature
 from .staging import staged_outputs
 from .writers import write_blade_csv, write_json, write_selig
@@ -24,10 +22,3 @@ def write_design(blade: Blade, report: dict, out_dir: Path) -> list[Path]:
         plot_curvature(blade, stage / "curvature.png")
         plot_cubic_vs_quartic(blade, stage / "cubic_vs_quartic.png")
     return [out_dir / name for name in DESIGN_OUTPUTS]
-
-
-def design(case: Case, out_dir: Path) -> tuple[Blade, dict]:
-    blade = build_blade(case)
-    report = analyse(blade)
-    write_design(blade, report, out_dir)
-    return blade, report

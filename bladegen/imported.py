@@ -4,10 +4,12 @@ One parametric quintic interpolating spline r(t) (scipy make_interp_spline, k = 
 through the whole Selig loop, trailing edge -> upper surface -> leading edge -> lower surface
 -> trailing edge, with the cumulative chord length as parameter,
     t_0 = 0,  t_{i+1} = t_i + |p_{i+1} - p_i|        [b],
-so the nose is as smooth as the rest. The leading edge is the point of the loop farthest from
-the trailing-edge midpoint m = (p_0 + p_{N-1}) / 2: the root t_LE of (r(t) - m) . r'(t) = 0
-next to the farthest input point. Each surface is the sub-range from t_LE to its trailing
-edge, traversed LE -> TE.
+so the nose is as smooth as the rest. The leading edge is the most upstream input point along
+the inlet flow direction e1 = (cos alpha1, sin alpha1): the minimum of p . e1 (Selig files list
+the leading-edge point itself). For the designed blades this is exactly the construction
+origin, whose tangent is normal to beta_c ~ alpha1. (The point farthest from the trailing edge
+is not the nose of a staggered blade: for A2 it lies 0.046 b up the suction side; the largest
+|C| of the interpolant is not either, it sits 1e-3 b down the pressure side.) Each surface is the sub-range from t_LE to its trailing edge, traversed LE -> TE.
 
 A surface has one part per input interval (the first part runs from the leading edge to the
 first input point). On part j, with part ends b_j, b_{j+1} (loop parameters; decreasing on the
@@ -22,12 +24,12 @@ here); then the upper surface is the suction surface, otherwise the lower one.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
-from scipy.optimize import brentq
 
 from .analysis import _extreme, _located, _sign_changes, flow_width, max_thickness, throat_report
 from .area import blade_area
@@ -36,11 +38,16 @@ from .case import Case
 from .checks import polylines_cross
 from .coordinates import SeligFile, load_selig, signed_area
 from .errors import CaseError
+from .plots import plot_cascade, plot_curvature
+from .staging import staged_outputs
 from .surface import Surface
+from .writers import write_blade_csv, write_json, write_selig
 
 SPLINE_DEGREE = 5
 MIN_SIDE_POINTS = 3  # input points each side of the leading edge
 SAMPLES_PER_INTERVAL = 8  # parameter samples per input interval in the analysis
+CROSSING_SAMPLES_PER_INTERVAL = 2  # polylines for the crossing test (all pairs of segments: O(N M))
+ROUGHNESS_NOSE = 0.02  # [b] nose region left out of the roughness figures
 ROUGHNESS_JUMPS = 5  # curvature jumps between neighbouring input points reported per surface
 # analysis.flow_width takes `samples` points on the pressure surface and samples * parts on the
 # suction surface: 500 is about one pressure point per input interval and 500 suction points per
@@ -63,19 +70,11 @@ class LoopSpline:
         t = np.asarray(t, dtype=float)
         return [self._derivative[k](t) for k in range(order + 1)]
 
-    def leading_edge(self) -> tuple[float, int]:
-        """(t_LE, i): the farthest point from the trailing-edge midpoint, and the farthest input point."""
-        middle = 0.5 * (self.points[0] + self.points[-1])
-        i = int(np.argmax(np.linalg.norm(self.points - middle, axis=1)))
-        if i == 0 or i == self.points.shape[0] - 1:
-            return float(self.t[i]), i
-
-        def slope(t):  # 1/2 d|r - m|^2 / dt
-            d0, d1 = self.derivatives(np.array([t]), 1)
-            return float(np.dot(d0[0] - middle, d1[0]))
-
-        lo, hi = self.t[i - 1], self.t[i + 1]
-        return (brentq(slope, lo, hi, xtol=1e-14) if slope(lo) * slope(hi) < 0 else float(self.t[i])), i
+    def leading_edge(self, inlet_angle: float) -> tuple[float, int]:
+        """(t_LE, i): the input point most upstream along the inlet flow direction [deg]."""
+        direction = np.array([np.cos(np.radians(inlet_angle)), np.sin(np.radians(inlet_angle))])
+        i = int(np.argmin(self.points @ direction))
+        return float(self.t[i]), i
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,6 +139,13 @@ class ImportedBlade:
     def turning(self) -> str:
         return "clockwise" if self.upper == "suction" else "counter-clockwise"
 
+    @cached_property
+    def throat(self) -> Throat:
+        """Shortest distance from the facing neighbour's pressure-side trailing edge to the suction surface."""
+        report = throat_report(_passage(self))
+        point = np.array([report["nearest_point"]["x"], report["nearest_point"]["y"]])
+        return Throat(np.array(report["circle_centre"]), report["nearest_distance"], None, point, None)
+
     def upper_and_lower(self) -> tuple[InterpolatedSurface, InterpolatedSurface]:
         return (self.suction, self.pressure) if self.upper == "suction" else (self.pressure, self.suction)
 
@@ -151,8 +157,8 @@ def _trailing_edge_angle(surface: InterpolatedSurface) -> float:
 
 
 def _sides(loop: LoopSpline, t_le: float) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
-    """(breaks, indices) of the upper and the lower surface; an input point within 1e-9 of the
-    local interval from the leading edge is merged into it (no empty first part)."""
+    """(breaks, indices) of the upper and the lower surface; an input point closer to the leading
+    edge than 1e-9 of the longest input interval is merged into it (no empty first part)."""
     tol = 1e-9 * np.max(np.diff(loop.t))
     upper = np.nonzero(loop.t < t_le - tol)[0][::-1]
     lower = np.nonzero(loop.t > t_le + tol)[0]
@@ -166,10 +172,10 @@ def build_imported_blade(case: Case) -> ImportedBlade:
                         f"build it with bladegen.blade.build_blade")
     selig = load_selig(case.coordinates)
     loop = LoopSpline(selig.points)
-    t_le, nearest = loop.leading_edge()
+    t_le, nearest = loop.leading_edge(case.cascade.inlet_angle)
     n = selig.points.shape[0]
     if not MIN_SIDE_POINTS <= nearest <= n - 1 - MIN_SIDE_POINTS:
-        raise CaseError(f"{selig.path}: the leading edge (farthest point from the trailing-edge midpoint) is "
+        raise CaseError(f"{selig.path}: the leading edge (the point most upstream along the inlet flow) is "
                         f"{selig.where(nearest)}, point {nearest + 1} of {n}; each surface needs at least "
                         f"{MIN_SIDE_POINTS} points besides it. Is the file in Selig order, starting at the "
                         f"trailing edge?")
@@ -177,10 +183,10 @@ def build_imported_blade(case: Case) -> ImportedBlade:
     inlet = case.cascade.inlet_angle
     exit_ = case.cascade.exit_angle
     source = "case"
-    if exit_ is None:
-        probes = [InterpolatedSurface("probe", loop, b, i) for b, i in ((up_breaks, up_idx), (low_breaks, low_idx))]
-        unit = [np.array([np.cos(a), np.sin(a)]) for a in np.radians([_trailing_edge_angle(p) for p in probes])]
-        exit_ = float(np.degrees(np.arctan2(*(unit[0] + unit[1])[::-1])))
+    if exit_ is None:  # bisector of the trailing-edge tangents, each directed LE -> TE
+        ends = loop.derivatives(loop.t[[0, -1]], 1)[1] * np.array([[-1.0], [1.0]])
+        bisector = np.sum(ends / np.linalg.norm(ends, axis=1, keepdims=True), axis=0)
+        exit_ = float(np.degrees(np.arctan2(bisector[1], bisector[0])))
         source = EXIT_FROM_METAL
     if exit_ == inlet:
         raise CaseError(f"{case.source}: [cascade] exit_angle = {exit_:g} deg ({source}) equals inlet_angle: "
@@ -212,12 +218,21 @@ def _passage(blade: ImportedBlade) -> SimpleNamespace:
 
 def roughness(surface: InterpolatedSurface, tau: np.ndarray, slope: np.ndarray) -> dict:
     """Where the given points are not smooth: the largest |dC/ds| [1/b^2] along the surface, and the
-    ROUGHNESS_JUMPS largest jumps dC = C(p_{j+1}) - C(p_j) [1/b] between neighbouring input points."""
+    ROUGHNESS_JUMPS largest jumps dC = C(p_{j+1}) - C(p_j) [1/b] between neighbouring input points.
+
+    Both skip the nose (the first ROUGHNESS_NOSE axial chords from the leading edge), where the
+    curvature of any blade changes by O(100) over a few points and would hide a rough spot.
+    """
     knots = np.arange(1.0, surface.parts + 1.0)
+    start = surface.point(np.array([0.0]))[0]
+    clear = np.linalg.norm(surface.point(knots) - start, axis=-1) > ROUGHNESS_NOSE
     jumps = np.diff(surface.geometry(knots)["curvature"])
-    largest = np.argsort(-np.abs(jumps))[:ROUGHNESS_JUMPS]
+    jumps = np.where(clear[:-1] & clear[1:], jumps, 0.0)
+    largest = np.argsort(-np.abs(jumps), kind="stable")[:ROUGHNESS_JUMPS]
+    away = np.linalg.norm(surface.point(tau) - start, axis=-1) > ROUGHNESS_NOSE
     return {
-        "max_abs_dcurvature_ds": _extreme(surface, tau, np.abs(slope), largest=True),
+        "nose_excluded_within": ROUGHNESS_NOSE,
+        "max_abs_dcurvature_ds": _extreme(surface, tau[away], np.abs(slope[away]), largest=True),
         "largest_curvature_jumps": [
             {"value": float(jumps[j]), "from": _located(surface, knots[j]), "to": _located(surface, knots[j + 1])}
             for j in largest
@@ -244,7 +259,7 @@ def imported_surface_report(surface: InterpolatedSurface) -> dict:
 def analyse_imported(blade: ImportedBlade) -> dict:
     """Checks and derived numbers of an imported blade (JSON-serialisable)."""
     passage = _passage(blade)
-    dense = lambda s: s.point(s.sample_parameters(SAMPLES_PER_INTERVAL))
+    dense = lambda s: s.point(s.sample_parameters(CROSSING_SAMPLES_PER_INTERVAL))
     crossings = polylines_cross(dense(blade.suction), dense(blade.pressure))
     width = flow_width(passage, FLOW_WIDTH_SAMPLES)
     throat = throat_report(passage)
@@ -275,3 +290,20 @@ def analyse_imported(blade: ImportedBlade) -> dict:
         "max_thickness": max_thickness(blade),
         "surfaces": {s.name: imported_surface_report(s) for s in blade.surfaces()},
     }
+
+
+# --------------------------------------------------------------------------- outputs
+
+IMPORTED_DESIGN_OUTPUTS = ("blade.csv", "blade.dat", "geometry.json", "cascade.png", "curvature.png")
+
+
+def write_imported_design(blade: ImportedBlade, report: dict, out_dir: Path) -> list[Path]:
+    """Write blade.csv, blade.dat (re-clustered, Selig order), geometry.json, cascade.png (with the
+    throat as the shortest distance from the neighbour's trailing edge) and curvature.png."""
+    with staged_outputs(out_dir) as stage:
+        write_blade_csv(blade, stage / "blade.csv")
+        write_selig(blade, stage / "blade.dat")
+        write_json(report, stage / "geometry.json")
+        plot_cascade(blade, stage / "cascade.png")
+        plot_curvature(blade, stage / "curvature.png")
+    return [out_dir / name for name in IMPORTED_DESIGN_OUTPUTS]

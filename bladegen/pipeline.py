@@ -16,7 +16,7 @@ import numpy as np
 from . import stages
 from .blade import build_blade
 from .case import Case
-from .design import DESIGN_OUTPUTS, write_design
+from .design import write_design
 from .analysis import analyse
 from .points import cluster
 from .staging import staged_outputs
@@ -44,6 +44,17 @@ def load_blade(case: Case):
     return build_blade(case)
 
 
+def analyse_case_blade(blade) -> dict:
+    """The geometry report of a designed or an imported blade."""
+    from .blade import Blade
+
+    if isinstance(blade, Blade):
+        return analyse(blade)
+    from .imported import analyse_imported
+
+    return analyse_imported(blade)
+
+
 def design_stage(case: Case, out_dir: Path):
     """Build the blade; write the geometry outputs unless they are current."""
     start = time.perf_counter()
@@ -51,13 +62,14 @@ def design_stage(case: Case, out_dir: Path):
     blade = load_blade(case)
     reused = stages.is_current(out_dir, "design", key)
     if not reused:
+        report = analyse_case_blade(blade)
         if case.coordinates is not None:
-            from .imported import analyse_imported, write_imported_design
+            from .imported import write_imported_design
 
-            write_imported_design(blade, analyse_imported(blade), out_dir)
+            written = write_imported_design(blade, report, out_dir)
         else:
-            write_design(blade, analyse(blade), out_dir)
-        stages.record(out_dir, "design", key, DESIGN_OUTPUTS)
+            written = write_design(blade, report, out_dir)
+        stages.record(out_dir, "design", key, written)
     return blade, StageResult("design", key, reused, time.perf_counter() - start)
 
 

@@ -15,22 +15,32 @@ from .surface import Surface  # noqa: E402
 COLOURS = {"suction": "tab:red", "pressure": "tab:blue"}
 
 
-def outline(blade: Blade, per_part: int = 200) -> np.ndarray:
+def _samples(surface, total: int = 1600) -> np.ndarray:
+    """About `total` parameters along a surface, spread over its parts (knots included)."""
+    return surface.sample_parameters(max(2, total // surface.parts))
+
+
+def outline(blade) -> np.ndarray:
     """Closed contour: suction LE -> TE, then pressure TE -> LE."""
-    suction = blade.suction.point(blade.suction.sample_parameters(per_part))
-    pressure = blade.pressure.point(blade.pressure.sample_parameters(per_part))
+    suction = blade.suction.point(_samples(blade.suction))
+    pressure = blade.pressure.point(_samples(blade.pressure))
     return np.vstack([suction, pressure[::-1]])
 
 
-def plot_cascade(blade: Blade, path) -> None:
-    """Three blades of the cascade with spline nodes, throat circle and throat line."""
+def designed(surface) -> bool:
+    """A designed surface (leading edge + quartic spline nodes), not one interpolated from a file."""
+    return isinstance(surface, Surface)
+
+
+def plot_cascade(blade, path) -> None:
+    """Three blades of the cascade with spline nodes (designed blades), throat circle and line."""
     contour = outline(blade)
     fig, ax = plt.subplots(figsize=(7, 8))
     for k in (-1, 0, 1):
         shifted = contour + np.array([0.0, k * blade.pitch])
         ax.fill(shifted[:, 0], shifted[:, 1], color="0.85", zorder=1)
         ax.plot(shifted[:, 0], shifted[:, 1], color="0.2", lw=0.8, zorder=2)
-    for surface in blade.surfaces():
+    for surface in filter(designed, blade.surfaces()):
         marker = "o" if surface.name == "suction" else "s"
         ax.plot(*surface.nodes.T, marker, color=COLOURS[surface.name], ms=5, zorder=4,
                 label=f"{surface.name} nodes P1..P{surface.nodes.shape[0]}")
@@ -43,7 +53,8 @@ def plot_cascade(blade: Blade, path) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x / b (axial)")
     ax.set_ylabel("y / b (tangential)")
-    ax.set_title(f"Cascade {blade.name}: S/b = {blade.pitch:.4f}, stagger {blade.stagger:g} deg")
+    stagger = f", stagger {blade.stagger:g} deg" if isinstance(blade, Blade) else ""
+    ax.set_title(f"Cascade {blade.name}: S/b = {blade.pitch:.4f}{stagger}")
     ax.legend(loc="lower left", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -57,34 +68,43 @@ def _robust_limits(values: np.ndarray, margin: float = 0.15) -> tuple[float, flo
     return lo - pad, hi + pad
 
 
-def plot_curvature(blade: Blade, path, per_part: int = 400) -> None:
+def plot_curvature(blade, path) -> None:
     """Curvature and slope of curvature dC/dx against x, both surfaces, the leading edge marked.
 
-    The y ranges follow the spline parts; the leading edge (dotted) runs off scale towards the
-    nose, where |C| reaches 2 / (delta^2 cos beta_c) and dC/dx is infinite.
+    The y ranges follow the spline parts of a designed blade (the leading edge, dotted, runs off
+    scale towards the nose, where |C| reaches 2 / (delta^2 cos beta_c) and dC/dx is infinite), or
+    an imported blade's surfaces beyond the first 10 % of the chord.
     """
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 8), sharex=True)
-    spline_c, spline_dc = [], []
+    scale_c, scale_dc = [], []
     for surface in blade.surfaces():
-        tau = surface.sample_parameters(per_part)
+        tau = _samples(surface)
         g = surface.geometry(tau)
         x = g["point"][:, 0]
-        le, sp = tau <= 1.0, tau >= 1.0
         colour = COLOURS[surface.name]
-        for ax, key, store in ((top, "curvature", spline_c), (bottom, "dcurvature_dx", spline_dc)):
-            ax.plot(x[sp], g[key][sp], color=colour, label=f"{surface.name} spline")
-            ax.plot(x[le], g[key][le], color=colour, ls=":", label=f"{surface.name} leading edge")
-            ax.plot(surface.nodes[:, 0], surface.geometry(np.arange(1.0, surface.parts + 1.0))[key], "o",
-                    color=colour, ms=4)
-            store.append(g[key][sp])
-        top.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
-        bottom.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
-    top.set_ylim(*_robust_limits(np.concatenate(spline_c)))
-    bottom.set_ylim(*_robust_limits(np.concatenate(spline_dc)))
+        if designed(surface):
+            main, nose = tau >= 1.0, tau <= 1.0
+        else:
+            main = x > x[0] + 0.1 * (x.max() - x.min())
+            nose = ~main
+        for ax, key, store in ((top, "curvature", scale_c), (bottom, "dcurvature_dx", scale_dc)):
+            ax.plot(x[main], g[key][main], color=colour, label=f"{surface.name}")
+            ax.plot(x[nose], g[key][nose], color=colour, ls=":", label=f"{surface.name} leading edge")
+            store.append(g[key][main])
+            if designed(surface):
+                ax.plot(surface.nodes[:, 0], surface.geometry(np.arange(1.0, surface.parts + 1.0))[key], "o",
+                        color=colour, ms=4)
+        if designed(surface):
+            top.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
+            bottom.axvline(surface.nodes[0, 0], color=colour, lw=0.6, ls="--")
+    top.set_ylim(*_robust_limits(np.concatenate(scale_c)))
+    bottom.set_ylim(*_robust_limits(np.concatenate(scale_dc)))
     top.set_ylabel("curvature C [1/b]")
     bottom.set_ylabel("slope of curvature dC/dx [1/b^2]")
     bottom.set_xlabel("x / b")
-    top.set_title(f"Blade {blade.name}: curvature (dashed lines: P1, start of the splines; dots: nodes)")
+    note = "dashed lines: P1, start of the splines; dots: nodes" if designed(blade.suction) else \
+        "interpolated from the coordinate file; dotted: first 10 % of the chord"
+    top.set_title(f"Blade {blade.name}: curvature ({note})", fontsize=10)
     for ax in (top, bottom):
         ax.axhline(0.0, color="0.5", lw=0.6)
         ax.grid(alpha=0.3)

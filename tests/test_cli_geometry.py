@@ -18,7 +18,7 @@ from conftest import CASES
 def test_design_writes_every_output(tmp_path):
     out = tmp_path / "out"
     assert main(["--quiet", "design", str(CASES / "A2"), "--out", str(out)]) == EXIT_OK
-    assert sorted(p.name for p in out.iterdir()) == sorted(DESIGN_OUTPUTS)
+    assert sorted(p.name for p in out.iterdir()) == sorted(DESIGN_OUTPUTS + ("stages.json",))
     with open(out / "blade.csv") as f:
         rows = list(csv.DictReader(f))
     assert list(rows[0]) == ["surface", "s", "x", "y", "curvature", "dcurvature_ds"]
