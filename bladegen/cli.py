@@ -108,7 +108,7 @@ def cmd_search(args, console: Console) -> int:
         )
     blade = build_blade(case) if args.surface == "pressure" else None
     start = time.perf_counter()
-    result = search(case, args.surface, blade=blade, progress=not console.quiet)
+    result = search(case, args.surface, blade=blade, progress=not console.quiet and sys.stderr.isatty())
     summary = result.summary(case.search[args.surface].keep)
     summary["wall_s"] = time.perf_counter() - start
     out = output_dir(args.case, args.out)
@@ -157,7 +157,8 @@ def run_stages(case, out: Path, solver: str, level: str, elements: str, console:
         done.append(meshed)
         upstream = meshed
     console.info(f"{case.name}: solve ({solver}) ...")
-    summary, solved = solve_stage(case, blade, upstream, solver, level, mesh, out, progress=not console.quiet)
+    progress = not console.quiet and sys.stderr.isatty()  # a bar in a terminal, not in logs
+    summary, solved = solve_stage(case, blade, upstream, solver, level, mesh, out, progress=progress)
     done.append(solved)
     for stage in done:
         console.detail(f"  {stage.name}: {'reused' if stage.reused else f'{stage.seconds:.2f} s'}")
