@@ -1,0 +1,7 @@
+"""2D compressible Euler solver for periodic blade passages (cell-centred, implicit)."""
+
+from .conditions import EulerSettings, FlowConditions
+from .errors import EulerInputError, MeshError
+from .solve import EulerResult, solve_passage
+
+__all__ = ["EulerInputError", "EulerResult", "EulerSettings", "FlowConditions", "MeshError", "solve_passage"]

@@ -1,0 +1,28 @@
+"""Boundary conditions, chosen by name: ``BCS.get(name)(q_in, normal, data) -> q_b``.
+
+q_in: primitive state reconstructed from inside at the boundary faces (n, 4); normal: unit
+normals pointing out of the domain (n, 2); data: ``BoundaryData`` (non-dimensional). The
+boundary flux is the physical flux of q_b, F(q_b).n: the same for every condition.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..registry import Registry
+
+BCS = Registry("boundary condition")
+
+
+@dataclass(frozen=True)
+class BoundaryData:
+    """Non-dimensional boundary data: p0 = 1, T0 = 1 and R = 1 at the inlet (a0^2 = gamma)."""
+
+    gamma: float
+    inlet_direction: np.ndarray  # (cos alpha1, sin alpha1)
+    exit_pressure: float  # p2 / p01
+
+
+from . import inlet, outlet, wall  # noqa: E402,F401  (modules register themselves)

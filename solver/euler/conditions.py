@@ -1,0 +1,102 @@
+"""Inputs of the Euler solver: flow conditions and numerical settings (validated at construction)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import EulerInputError
+
+
+def _check(name, value, ok, allowed):
+    if not ok:
+        raise EulerInputError(f"{name} = {value!r} is not allowed; {allowed}")
+
+
+@dataclass(frozen=True)
+class FlowConditions:
+    """Cascade flow conditions."""
+
+    inlet_angle_deg: float
+    """Inlet flow angle alpha1 from the x axis, ccw positive [deg]."""
+    exit_mach_is: float
+    """Isentropic exit Mach number M2is; sets p2 = p01 / (p0/p)(M2is) [-]."""
+    p01: float = 1e5
+    """Inlet total pressure [Pa]."""
+    T01: float = 300.0
+    """Inlet total temperature [K]."""
+    gamma: float = 1.4
+    """Ratio of specific heats [-]."""
+    gas_constant: float = 287.0
+    """Specific gas constant R [J/(kg K)]."""
+    exit_angle_guess_deg: float | None = None
+    """Exit flow angle used only to initialise the flow [deg]; None: from the blade's trailing
+    edge direction (or the inlet angle if the mesh has no blade)."""
+
+    def __post_init__(self):
+        _check("inlet_angle_deg", self.inlet_angle_deg,
+               np.isfinite(self.inlet_angle_deg) and abs(self.inlet_angle_deg) < 85, "use |angle| < 85 deg")
+        _check("exit_mach_is", self.exit_mach_is, 0.0 < self.exit_mach_is < 1.0,
+               "the outlet condition is subsonic: use 0 < M2is < 1")
+        _check("p01", self.p01, self.p01 > 0, "use a positive total pressure [Pa]")
+        _check("T01", self.T01, self.T01 > 0, "use a positive total temperature [K]")
+        _check("gamma", self.gamma, 1.0 < self.gamma < 5.0 / 3.0 + 1e-12, "use 1 < gamma <= 5/3")
+        _check("gas_constant", self.gas_constant, self.gas_constant > 0, "use R > 0 [J/(kg K)]")
+        if self.exit_angle_guess_deg is not None:
+            _check("exit_angle_guess_deg", self.exit_angle_guess_deg,
+                   abs(self.exit_angle_guess_deg) < 85, "use |angle| < 85 deg or None")
+
+
+@dataclass(frozen=True)
+class EulerSettings:
+    """Numerical settings; pieces are chosen by registry name."""
+
+    flux: str = "roe"
+    """Numerical flux: 'roe' or 'hllc'."""
+    limiter: str = "venkatakrishnan"
+    """Slope limiter: 'venkatakrishnan', 'barth_jespersen' or 'none'."""
+    limiter_k: float = 5.0
+    """Venkatakrishnan constant K in eps^2 = (K h)^3 [-]."""
+    limiter_freeze_orders: float = 3.0
+    """Freeze the limiter once the residual has dropped this many orders [-]."""
+    gradient: str = "least_squares"
+    """Gradient reconstruction scheme."""
+    second_order: bool = True
+    """Reconstruct face states (second order); False: first order."""
+    stepper: str = "backward_euler"
+    """Pseudo-time stepper."""
+    boundary_conditions: dict = field(
+        default_factory=lambda: {"inlet": "subsonic_inlet", "outlet": "subsonic_outlet", "blade": "slip_wall"}
+    )
+    """Boundary condition name for each physical boundary tag."""
+    cfl_start: float = 10.0
+    """Initial CFL number of the local pseudo-time step [-]."""
+    cfl_max: float = 1e8
+    """Largest CFL number [-]."""
+    cfl_growth: float = 2.0
+    """CFL growth factor per iteration while the residual falls (see ``solve.py``) [-]."""
+    max_iterations: int = 200
+    """Iteration cap; a run that reaches it is returned with converged=False."""
+    tolerance_orders: float = 8.0
+    """Converged when the density residual (L2) has dropped this many orders [-]."""
+    output_tolerance: float = 1e-6
+    """...or when mass flow, exit angle and surface Mach numbers change less than this [-]..."""
+    output_window: int = 5
+    """...over this many consecutive iterations."""
+    progress: bool = True
+    """Show a tqdm progress bar with the residual."""
+
+    def __post_init__(self):
+        _check("cfl_start", self.cfl_start, self.cfl_start > 0, "use a positive CFL number")
+        _check("cfl_max", self.cfl_max, self.cfl_max >= self.cfl_start, "use cfl_max >= cfl_start")
+        _check("cfl_growth", self.cfl_growth, self.cfl_growth >= 1.0, "use a growth factor >= 1")
+        _check("max_iterations", self.max_iterations,
+               isinstance(self.max_iterations, int) and self.max_iterations >= 1, "use an integer >= 1")
+        _check("tolerance_orders", self.tolerance_orders, self.tolerance_orders > 0, "use > 0 orders")
+        _check("output_tolerance", self.output_tolerance, self.output_tolerance > 0, "use > 0")
+        _check("output_window", self.output_window, self.output_window >= 1, "use >= 1 iterations")
+        _check("limiter_k", self.limiter_k, self.limiter_k > 0, "use K > 0")
+        _check("boundary_conditions", self.boundary_conditions,
+               set(self.boundary_conditions) == {"inlet", "outlet", "blade"},
+               "give a condition name for exactly the tags inlet, outlet, blade")

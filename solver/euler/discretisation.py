@@ -1,0 +1,106 @@
+"""Finite-volume residual of the 2D Euler equations on a ``FaceMesh``.
+
+R_i = sum over faces of cell i of F(q_L, q_R, n) |face| (out of the cell), so that the
+semi-discrete equations read V_i dU_i/dt = -R_i. Second order: primitive variables are
+reconstructed linearly, q_face = q_i + phi_i grad q_i . (x_face - x_i), with the limiter phi
+(optionally frozen); a face whose reconstructed density or pressure is not positive falls back
+to first order. Every piece (flux, gradient, limiter, boundary conditions) comes from a registry.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bcs import BCS, BoundaryData
+from .fluxes import FLUXES
+from .gradients import GRADIENTS
+from .limiters import LIMITERS
+from .state import physical_flux, to_primitive
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Residual (C, 4), limiter used (C, 4) or None, and per boundary: q inside, q_b, flux."""
+
+    residual: np.ndarray
+    phi: np.ndarray | None
+    boundary: dict
+
+
+class Discretisation:
+    """Residual evaluation; ``second_order=False`` gives the first-order residual."""
+
+    def __init__(self, fm, settings, data: BoundaryData):
+        self.fm = fm
+        self.gamma = data.gamma
+        self.data = data
+        self.flux = FLUXES.get(settings.flux)
+        self.bcs = {tag: BCS.get(name) for tag, name in settings.boundary_conditions.items()}
+        self.limiter = LIMITERS.get(settings.limiter)
+        self.gx, self.gy = GRADIENTS.get(settings.gradient)(fm)
+        self.eps2 = (settings.limiter_k * np.sqrt(fm.areas)) ** 3
+        # cell -> face offsets r = x_face - x_cell (interior both sides, then boundaries)
+        self.r_owner = fm.face_midpoint - fm.centres[fm.face_owner]
+        self.r_neighbour = fm.face_midpoint - fm.face_shift - fm.centres[fm.face_neighbour]
+        self.r_boundary = {t: b.midpoint - fm.centres[b.owner] for t, b in fm.boundaries.items()}
+        inc_cell = np.concatenate(
+            [fm.face_owner, fm.face_neighbour] + [b.owner for b in fm.boundaries.values()]
+        )
+        inc_r = np.concatenate([self.r_owner, self.r_neighbour] + list(self.r_boundary.values()))
+        order = np.argsort(inc_cell, kind="stable")
+        self.inc_cell, self.inc_r = inc_cell[order], inc_r[order]
+        self.inc_start = np.searchsorted(self.inc_cell, np.arange(fm.n_cells))
+        self.st_start = np.searchsorted(fm.stencil_cell, np.arange(fm.n_cells))
+
+    def gradients(self, q):
+        """(C, 2, 4): d q / dx, d q / dy."""
+        return np.stack([self.gx @ q, self.gy @ q], axis=1)
+
+    def limiter_values(self, q, grad):
+        """Cell limiter (C, 4) = min over the cell's faces of the registered limiter."""
+        other = q[self.fm.stencil_other]
+        q_max = np.maximum(q, np.maximum.reduceat(other, self.st_start, axis=0))
+        q_min = np.minimum(q, np.minimum.reduceat(other, self.st_start, axis=0))
+        c = self.inc_cell
+        d2 = np.einsum("fk,fkv->fv", self.inc_r, grad[c])
+        d1 = np.where(d2 > 0.0, q_max[c] - q[c], q_min[c] - q[c])
+        phi = self.limiter(d1, d2, self.eps2[c][:, None])
+        return np.minimum.reduceat(phi, self.inc_start, axis=0)
+
+    def evaluate(self, U, second_order=True, phi=None) -> Evaluation:
+        """Residual of the conservative state U (C, 4); ``phi`` given: frozen limiter."""
+        fm, g = self.fm, self.gamma
+        q = to_primitive(U, g)
+        o, n = fm.face_owner, fm.face_neighbour
+        if second_order:
+            grad = self.gradients(q)
+            if phi is None:
+                phi = self.limiter_values(q, grad)
+            slope = grad * phi[:, None, :]
+            qL = q[o] + np.einsum("fk,fkv->fv", self.r_owner, slope[o])
+            qR = q[n] + np.einsum("fk,fkv->fv", self.r_neighbour, slope[n])
+            bad = (np.minimum(qL[:, 0], qL[:, 3]) <= 0) | (np.minimum(qR[:, 0], qR[:, 3]) <= 0)
+            qL[bad], qR[bad] = q[o[bad]], q[n[bad]]
+        else:
+            qL, qR, phi = q[o], q[n], None
+        flux = self.flux(qL, qR, fm.face_normal, g) * fm.face_length[:, None]
+        residual = _scatter(o, flux, fm.n_cells) - _scatter(n, flux, fm.n_cells)
+        boundary = {}
+        for tag, faces in fm.boundaries.items():
+            q_in = q[faces.owner]
+            if second_order:
+                q_in = q_in + np.einsum("fk,fkv->fv", self.r_boundary[tag], slope[faces.owner])
+                bad = np.minimum(q_in[:, 0], q_in[:, 3]) <= 0
+                q_in[bad] = q[faces.owner[bad]]
+            q_b = self.bcs[tag](q_in, faces.normal, self.data)
+            b_flux = physical_flux(q_b, faces.normal, g) * faces.length[:, None]
+            residual += _scatter(faces.owner, b_flux, fm.n_cells)
+            boundary[tag] = (q_in, q_b, b_flux)
+        return Evaluation(residual=residual, phi=phi, boundary=boundary)
+
+
+def _scatter(cells, values, n_cells):
+    """Sum rows of ``values`` (m, 4) into (n_cells, 4) by cell index."""
+    return np.stack([np.bincount(cells, values[:, v], n_cells) for v in range(values.shape[1])], axis=1)

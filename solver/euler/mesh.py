@@ -1,0 +1,225 @@
+"""Finite-volume connectivity of a periodic passage mesh (cell-centred, triangles and quads).
+
+Input: any object with ``points`` (N, 2), ``triangles`` (T, 3), ``quads`` (Q, 4) (ccw),
+``boundary_edges`` (dict with keys inlet, outlet, periodic_lower, periodic_upper, blade),
+``periodic_pairs`` (P, 2) rows (lower, upper) with points[upper] = points[lower] + (0, pitch),
+and ``pitch``. Cells are numbered triangles first, then quads.
+
+Periodic faces: an upper node is identified with its lower partner ("canonical" node) and
+carries an offset k = 1 (k = 0 otherwise). Two cell edges with the same canonical node pair form
+one interior face; the neighbour's centre seen from the owner is x_nb + (k_owner - k_nb)(0, pitch),
+so periodic faces are interior faces in every respect (flux and gradient stencil).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import MeshError
+
+BOUNDARY_TAGS = ("inlet", "outlet", "periodic_lower", "periodic_upper", "blade")
+PHYSICAL_TAGS = ("inlet", "outlet", "blade")
+
+
+@dataclass(frozen=True)
+class BoundaryFaces:
+    """Faces of one boundary: owner cell, unit outward normal, length, midpoint, nodes (E, 2)."""
+
+    owner: np.ndarray
+    normal: np.ndarray
+    length: np.ndarray
+    midpoint: np.ndarray
+    nodes: np.ndarray
+
+
+@dataclass(frozen=True)
+class FaceMesh:
+    """Cell-centred connectivity. Interior faces (incl. periodic) have owner -> neighbour normals.
+
+    ``face_shift`` (F, 2): add to the neighbour centre to get its image next to the owner.
+    ``stencil_*``: node-neighbour pairs (cell, other cell, shift of the other's centre), sorted
+    by cell, used by gradients and limiters.
+    """
+
+    n_cells: int
+    centres: np.ndarray
+    areas: np.ndarray
+    face_owner: np.ndarray
+    face_neighbour: np.ndarray
+    face_normal: np.ndarray
+    face_length: np.ndarray
+    face_midpoint: np.ndarray
+    face_shift: np.ndarray
+    boundaries: dict
+    stencil_cell: np.ndarray
+    stencil_other: np.ndarray
+    stencil_shift: np.ndarray
+    pitch: float
+    n_triangles: int
+
+
+def _array(mesh, name, dtype, width):
+    if not hasattr(mesh, name):
+        raise MeshError(f"mesh has no attribute {name!r}; a PassageMesh-like object is required")
+    return _as_array(getattr(mesh, name), name, dtype, width)
+
+
+def _as_array(value, name, dtype, width):
+    value = np.asarray(value)
+    if value.size == 0:
+        value = value.reshape(0, width)
+    if value.ndim != 2 or value.shape[1] != width:
+        raise MeshError(f"mesh.{name} must have shape (n, {width}), got {value.shape}")
+    return value.astype(dtype)
+
+
+def _cell_geometry(points, cells):
+    """Polygon area (shoelace) and centroid of cells given as an (n, k) node array."""
+    x, y = points[cells, 0], points[cells, 1]
+    xn, yn = np.roll(x, -1, axis=1), np.roll(y, -1, axis=1)
+    cross = x * yn - xn * y
+    area = 0.5 * cross.sum(axis=1)
+    cx = ((x + xn) * cross).sum(axis=1) / (6.0 * area)
+    cy = ((y + yn) * cross).sum(axis=1) / (6.0 * area)
+    return area, np.stack([cx, cy], axis=1)
+
+
+def _validate(mesh):
+    points = _array(mesh, "points", float, 2)
+    tri = _array(mesh, "triangles", np.int64, 3)
+    quad = _array(mesh, "quads", np.int64, 4)
+    pairs = _array(mesh, "periodic_pairs", np.int64, 2)
+    if not hasattr(mesh, "pitch") or not np.isfinite(mesh.pitch) or mesh.pitch <= 0:
+        raise MeshError(f"mesh.pitch must be a positive number, got {getattr(mesh, 'pitch', None)!r}")
+    if not hasattr(mesh, "boundary_edges") or set(mesh.boundary_edges) != set(BOUNDARY_TAGS):
+        got = sorted(getattr(mesh, "boundary_edges", {}))
+        raise MeshError(f"mesh.boundary_edges keys must be {sorted(BOUNDARY_TAGS)}, got {got}")
+    if len(tri) + len(quad) == 0:
+        raise MeshError("mesh has no cells (triangles and quads are both empty)")
+    for name, cells in (("triangles", tri), ("quads", quad), ("periodic_pairs", pairs)):
+        if cells.size and (cells.min() < 0 or cells.max() >= len(points)):
+            raise MeshError(f"mesh.{name} refers to nodes outside 0..{len(points) - 1}")
+    if len(pairs):
+        offset = points[pairs[:, 1]] - points[pairs[:, 0]]
+        error = np.abs(offset - [0.0, mesh.pitch]).max()
+        if error > 1e-9 * max(1.0, mesh.pitch):
+            raise MeshError(
+                f"mesh.periodic_pairs: points[upper] - points[lower] must be (0, pitch={mesh.pitch}); "
+                f"largest deviation {error:.3e}"
+            )
+    return points, tri, quad, pairs
+
+
+def _stencil(cells_nodes, cell_ids, canon, k, n_nodes, pitch):
+    """All (cell, other, shift) pairs of distinct cells sharing a (canonical) node, unique."""
+    node = canon[cells_nodes]
+    offset = k[cells_nodes]
+    order = np.argsort(node, kind="stable")
+    node, offset, cell = node[order], offset[order], cell_ids[order]
+    counts = np.bincount(node, minlength=n_nodes)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    per = counts[node]  # group size for each incidence
+    first = np.repeat(np.arange(len(node)), per)
+    block_start = np.repeat(np.cumsum(per) - per, per)
+    second = starts[node[first]] + (np.arange(len(first)) - block_start)
+    keep = cell[first] != cell[second]
+    a, b = cell[first][keep], cell[second][keep]
+    shift = offset[first][keep] - offset[second][keep]
+    rows = np.unique(np.stack([a, b, shift], axis=1), axis=0)
+    shift_xy = np.zeros((len(rows), 2))
+    shift_xy[:, 1] = rows[:, 2] * pitch
+    return rows[:, 0], rows[:, 1], shift_xy
+
+
+def build_face_mesh(mesh) -> FaceMesh:
+    """Face connectivity and geometry (vectorised) from a PassageMesh-like object."""
+    points, tri, quad, pairs = _validate(mesh)
+    pitch = float(mesh.pitch)
+    n_nodes = len(points)
+    canon = np.arange(n_nodes)
+    k = np.zeros(n_nodes, dtype=np.int64)
+    canon[pairs[:, 1]] = pairs[:, 0]
+    k[pairs[:, 1]] = 1
+
+    area_t, centre_t = _cell_geometry(points, tri)
+    area_q, centre_q = _cell_geometry(points, quad)
+    areas = np.concatenate([area_t, area_q])
+    if np.any(areas <= 0):
+        bad = np.flatnonzero(areas <= 0)[:5]
+        raise MeshError(f"mesh cells {bad.tolist()} have non-positive area (must be ccw)")
+    centres = np.concatenate([centre_t, centre_q])
+    n_t = len(tri)
+    n_cells = n_t + len(quad)
+
+    # cell edges (a -> b, ccw) with their owning cell
+    edge_a = np.concatenate([tri.ravel(), quad.ravel()])
+    edge_b = np.concatenate([np.roll(tri, -1, axis=1).ravel(), np.roll(quad, -1, axis=1).ravel()])
+    edge_cell = np.concatenate([np.repeat(np.arange(n_t), 3), np.repeat(np.arange(n_t, n_cells), 4)])
+    ca, cb = canon[edge_a], canon[edge_b]
+    key = np.minimum(ca, cb) * n_nodes + np.maximum(ca, cb)
+    order = np.argsort(key, kind="stable")
+    key_sorted = key[order]
+    unique_keys, first_index, counts = np.unique(key_sorted, return_index=True, return_counts=True)
+    if np.any(counts > 2):
+        raise MeshError(
+            f"mesh has {int(np.sum(counts > 2))} edges shared by more than two cells (after "
+            "identifying periodic nodes; a periodic mesh needs at least 3 cells across the pitch)"
+        )
+    twice = first_index[counts == 2]
+    e_own, e_nb = order[twice], order[twice + 1]
+    once = order[first_index[counts == 1]]
+
+    def edge_geometry(edges):
+        pa, pb = points[edge_a[edges]], points[edge_b[edges]]
+        d = pb - pa
+        length = np.hypot(d[:, 0], d[:, 1])
+        normal = np.stack([d[:, 1], -d[:, 0]], axis=1) / length[:, None]
+        return normal, length, 0.5 * (pa + pb)
+
+    normal, length, midpoint = edge_geometry(e_own)
+    shift = np.zeros((len(e_own), 2))
+    shift[:, 1] = (k[edge_a[e_own]] - k[edge_b[e_nb]]) * pitch
+
+    # boundary faces: match once-occurring edges to the tagged boundary edges
+    tag_keys, tag_ids = [], []
+    for tag_id, tag in enumerate(BOUNDARY_TAGS):
+        edges = _as_array(mesh.boundary_edges[tag], f"boundary_edges[{tag!r}]", np.int64, 2)
+        tag_keys.append(edges.min(axis=1) * n_nodes + edges.max(axis=1))
+        tag_ids.append(np.full(len(edges), tag_id))
+    tag_keys, tag_ids = np.concatenate(tag_keys), np.concatenate(tag_ids)
+    sort_tags = np.argsort(tag_keys)
+    tag_keys, tag_ids = tag_keys[sort_tags], tag_ids[sort_tags]
+    raw_a, raw_b = edge_a[once], edge_b[once]
+    raw_key = np.minimum(raw_a, raw_b) * n_nodes + np.maximum(raw_a, raw_b)
+    pos = np.clip(np.searchsorted(tag_keys, raw_key), 0, max(len(tag_keys) - 1, 0))
+    found = tag_keys[pos] == raw_key if len(tag_keys) else np.zeros(len(once), bool)
+    if not np.all(found):
+        raise MeshError(
+            f"{int(np.sum(~found))} boundary edges of the cells are in no mesh.boundary_edges group"
+        )
+    face_tag = tag_ids[pos]
+    periodic_left = np.isin(face_tag, [BOUNDARY_TAGS.index("periodic_lower"), BOUNDARY_TAGS.index("periodic_upper")])
+    if np.any(periodic_left):
+        raise MeshError(
+            f"{int(periodic_left.sum())} periodic boundary edges have no partner through "
+            "mesh.periodic_pairs (every node of both periodic boundaries must be paired)"
+        )
+    boundaries = {}
+    for tag in PHYSICAL_TAGS:
+        edges = once[face_tag == BOUNDARY_TAGS.index(tag)]
+        b_normal, b_length, b_mid = edge_geometry(edges)
+        boundaries[tag] = BoundaryFaces(
+            owner=edge_cell[edges], normal=b_normal, length=b_length, midpoint=b_mid,
+            nodes=np.stack([edge_a[edges], edge_b[edges]], axis=1),
+        )
+
+    s_cell, s_other, s_shift = _stencil(edge_a, edge_cell, canon, k, n_nodes, pitch)
+    return FaceMesh(
+        n_cells=n_cells, centres=centres, areas=areas,
+        face_owner=edge_cell[e_own], face_neighbour=edge_cell[e_nb], face_normal=normal,
+        face_length=length, face_midpoint=midpoint, face_shift=shift, boundaries=boundaries,
+        stencil_cell=s_cell, stencil_other=s_other, stencil_shift=s_shift, pitch=pitch,
+        n_triangles=n_t,
+    )

@@ -1,0 +1,176 @@
+"""Entry point: ``solve_passage(mesh, conditions, settings) -> EulerResult``.
+
+Steady 2D Euler flow in a periodic blade passage by implicit pseudo-time stepping with switched
+evolution relaxation: CFL_n = CFL_{n-1} cfl_growth min(1, r_{n-1}/r_n) omega_{n-1} (clipped to
+[CFL_FLOOR cfl_start, cfl_max]), r the L2 norm of the density residual R_rho/V and omega the
+relaxation of the last update (it keeps rho and p changes below MAX_RELATIVE_CHANGE): the CFL
+number grows geometrically while the residual falls and is cut when it rises or steps are
+relaxed. Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
+angle and surface Mach numbers all change by less than ``output_tolerance`` for
+``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason.
+Internally non-dimensional (see ``state.py``); results are SI with a 1 m axial chord.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from solver.gas import isentropic_mach, total_to_static_pressure_ratio
+
+from . import postprocess
+from .bcs import BoundaryData
+from .conditions import EulerSettings, FlowConditions
+from .discretisation import Discretisation
+from .implicit import STEPPERS
+from .initial import initial_state, trailing_edge_angle_deg
+from .jacobian import JacobianAssembler
+from .mesh import build_face_mesh
+from .state import to_primitive
+
+MAX_RELATIVE_CHANGE = 0.2  # largest change of rho or p per step (relaxes the update)
+CFL_FLOOR = 0.01  # the CFL number never falls below this fraction of cfl_start
+
+
+@dataclass(frozen=True)
+class EulerResult:
+    """Solution and derived quantities (SI units, per metre span, axial chord 1 m)."""
+
+    converged: bool
+    reason: str
+    iterations: int
+    residual_history: np.ndarray
+    """Density residual L2 norm over its first value, one entry per residual evaluation."""
+    residual_drop: float
+    """-log10 of the last normalised residual [orders]."""
+    wall_s: float
+    cells: int
+    cell_centres: np.ndarray
+    cell_areas: np.ndarray
+    """Cell areas [m^2] (axial chord 1 m)."""
+    rho: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    p: np.ndarray
+    wall: postprocess.WallFaces
+    mass_flow_in: float
+    """Mass flow into one passage [kg/(s m)]."""
+    mass_flow_out: float
+    mass_flow_error: float
+    """(out - in) / in [-]."""
+    exit_flow_angle_deg: float
+    """Mass-averaged atan2(v, u) over the outlet faces [deg]."""
+    exit_mach: float
+    """Mass-averaged Mach number |V|/a over the outlet faces [-]."""
+    mixed_out_mach: float
+    mixed_out_angle_deg: float
+    loss: float
+    """Mixed-out total-pressure loss (p01 - p02_mixed)/(p01 - p2), p2 the imposed exit pressure;
+    for inviscid flow, the numerical entropy error [-]."""
+    entropy: np.ndarray
+    """s - s_inlet per cell [J/(kg K)]."""
+    conditions: FlowConditions
+    factorisations: int
+    linear_solves: int
+
+
+def _outputs(fm, evaluation, gamma):
+    """Monitored outputs: mass flows, exit angle [rad], surface Mach numbers (one vector)."""
+    m_in, m_out = postprocess.mass_flows(evaluation)
+    angle, _ = postprocess.exit_averages(evaluation, gamma)
+    wall_p = evaluation.boundary["blade"][1][:, 3]
+    return np.concatenate([[m_in, m_out, np.radians(angle)], isentropic_mach(wall_p, gamma)])
+
+
+def _relaxation(U, dU, gamma):
+    """Scale in (0, 1] keeping the relative change of rho and p below MAX_RELATIVE_CHANGE."""
+    q, q_new = to_primitive(U, gamma), to_primitive(U + dU, gamma)
+    change = np.abs(q_new[:, [0, 3]] - q[:, [0, 3]]) / q[:, [0, 3]]
+    worst = np.inf if np.any(q_new[:, [0, 3]] <= 0) or not np.all(np.isfinite(q_new)) else change.max()
+    return min(1.0, MAX_RELATIVE_CHANGE / worst) if worst > 0 else 1.0
+
+
+def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = EulerSettings()) -> EulerResult:
+    """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed)."""
+    start = time.perf_counter()
+    g = conditions.gamma
+    fm = build_face_mesh(mesh)
+    alpha1 = np.radians(conditions.inlet_angle_deg)
+    p_exit = 1.0 / float(total_to_static_pressure_ratio(conditions.exit_mach_is, g))
+    data = BoundaryData(gamma=g, inlet_direction=np.array([np.cos(alpha1), np.sin(alpha1)]), exit_pressure=p_exit)
+    disc = Discretisation(fm, settings, data)
+    stepper = STEPPERS.get(settings.stepper)(disc, JacobianAssembler(disc))
+    exit_guess = conditions.exit_angle_guess_deg
+    if exit_guess is None:
+        exit_guess = trailing_edge_angle_deg(mesh)
+    if exit_guess is None:
+        exit_guess = conditions.inlet_angle_deg
+    U = initial_state(fm.centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, g)
+
+    history, outputs, phi = [], [], None
+    converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
+    bar = tqdm(total=settings.max_iterations, disable=not settings.progress, desc="euler", leave=False)
+    iteration, cfl = 0, settings.cfl_start
+    while True:
+        evaluation = disc.evaluate(U, settings.second_order, phi)
+        res = float(np.sqrt(np.mean((evaluation.residual[:, 0] / fm.areas) ** 2)))
+        if not np.isfinite(res):
+            reason = f"residual is not finite at iteration {iteration}"
+            break
+        history.append(res)
+        drop = np.log10(history[0] / res) if res > 0 else np.inf
+        outputs.append(_outputs(fm, evaluation, g))
+        window = np.array(outputs[-settings.output_window - 1:])
+        bar.set_postfix_str(f"res {res / history[0]:.2e}")
+        if drop >= settings.tolerance_orders:
+            converged, reason = True, f"residual dropped {drop:.2f} orders"
+            break
+        if len(window) > settings.output_window and np.abs(np.diff(window, axis=0)).max() < settings.output_tolerance:
+            converged = True
+            reason = f"outputs changed < {settings.output_tolerance:g} over {settings.output_window} iterations"
+            break
+        if iteration == settings.max_iterations:
+            break
+        if settings.second_order and phi is None and drop >= settings.limiter_freeze_orders:
+            phi = evaluation.phi
+        if iteration:
+            trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
+            cfl = float(np.clip(cfl * trend, CFL_FLOOR * settings.cfl_start, settings.cfl_max))
+        dU = stepper.step(U, evaluation.residual, cfl,
+                          lambda V, phi=evaluation.phi: disc.evaluate(V, settings.second_order, phi).residual)
+        relax = _relaxation(U, dU, g)
+        U = U + relax * dU
+        iteration += 1
+        bar.update(1)
+    bar.close()
+    if not converged:
+        evaluation = disc.evaluate(U, settings.second_order, phi) if np.all(np.isfinite(U)) else evaluation
+    return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
+                   time.perf_counter() - start)
+
+
+def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s):
+    g, p01, R = conditions.gamma, conditions.p01, conditions.gas_constant
+    rho01 = p01 / (R * conditions.T01)
+    speed_ref = np.sqrt(R * conditions.T01)
+    q = to_primitive(U, g)
+    m_in, m_out = postprocess.mass_flows(evaluation)
+    angle, mach = postprocess.exit_averages(evaluation, g)
+    mixed = postprocess.mixed_out(evaluation, fm.pitch, g)
+    normalised = np.asarray(history) / history[0]
+    return EulerResult(
+        converged=converged, reason=reason, iterations=iteration, residual_history=normalised,
+        residual_drop=float(-np.log10(normalised[-1])) if normalised[-1] > 0 else np.inf,
+        wall_s=wall_s, cells=fm.n_cells, cell_centres=fm.centres, cell_areas=fm.areas,
+        rho=q[:, 0] * rho01, u=q[:, 1] * speed_ref, v=q[:, 2] * speed_ref, p=q[:, 3] * p01,
+        wall=postprocess.wall_faces(fm, evaluation, g, p01),
+        mass_flow_in=m_in * rho01 * speed_ref, mass_flow_out=m_out * rho01 * speed_ref,
+        mass_flow_error=(m_out - m_in) / m_in, exit_flow_angle_deg=angle, exit_mach=mach,
+        mixed_out_mach=mixed.mach, mixed_out_angle_deg=mixed.angle_deg,
+        loss=postprocess.loss_coefficient(mixed, data.exit_pressure),
+        entropy=postprocess.entropy(q, g, R), conditions=conditions,
+        factorisations=stepper.factorisations, linear_solves=stepper.solves,
+    )

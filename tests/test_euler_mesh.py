@@ -1,0 +1,61 @@
+"""Face connectivity of periodic passages and the least-squares gradient (exact for linear fields)."""
+
+import numpy as np
+import pytest
+
+from solver.euler.conditions import EulerSettings
+from solver.euler.errors import MeshError
+from solver.euler.gradients import GRADIENTS
+from solver.euler.mesh import build_face_mesh
+from solver.euler.synthetic import SyntheticMesh, plate_cascade
+
+
+@pytest.mark.parametrize("cell", ["quad", "triangle"])
+@pytest.mark.parametrize("blade", [False, True])
+def test_faces_close_every_cell(cell, blade):
+    """sum over a cell's faces of n |f| = 0 (closed cells), areas add up to the domain area."""
+    mesh = plate_cascade(cell=cell, blade=blade, wave=0.1, jitter=0.3)
+    fm = build_face_mesh(mesh)
+    total = np.zeros((fm.n_cells, 2))
+    sn = fm.face_normal * fm.face_length[:, None]
+    np.add.at(total, fm.face_owner, sn)
+    np.add.at(total, fm.face_neighbour, -sn)
+    for b in fm.boundaries.values():
+        np.add.at(total, b.owner, b.normal * b.length[:, None])
+    assert np.abs(total).max() < 1e-14
+    assert fm.areas.sum() == pytest.approx(3.0 * mesh.pitch, rel=1e-13)
+    n_periodic = np.count_nonzero(fm.face_shift[:, 1])
+    assert n_periodic == len(mesh.boundary_edges["periodic_lower"])
+    # periodic neighbour images sit next to their owner (across the face, not a pitch away)
+    near = fm.centres[fm.face_neighbour] + fm.face_shift - fm.centres[fm.face_owner]
+    assert np.hypot(*near.T).max() < 0.5 * mesh.pitch
+
+
+@pytest.mark.parametrize("cell", ["quad", "triangle"])
+def test_least_squares_gradient_exact_for_linear_fields(cell):
+    """A field linear in x and periodic in y (q = a x + c) and the y-linear field seen through
+    the periodic images (gradient of y with the shift) are differentiated to round-off."""
+    fm = build_face_mesh(plate_cascade(cell=cell, blade=True, wave=0.1, jitter=0.3))
+    gx, gy = GRADIENTS.get("least_squares")(fm)
+    x = fm.centres[:, 0]
+    assert np.abs(gx @ (2.0 * x + 1.0) - 2.0).max() < 1e-11
+    assert np.abs(gy @ x).max() < 1e-11
+
+
+def test_mesh_errors_name_the_field():
+    mesh = plate_cascade()
+    bad = SyntheticMesh(mesh.points, mesh.triangles, mesh.quads, mesh.boundary_edges,
+                        mesh.periodic_pairs, pitch=mesh.pitch * 1.01)
+    with pytest.raises(MeshError, match="periodic_pairs"):
+        build_face_mesh(bad)
+    edges = dict(mesh.boundary_edges)
+    del edges["blade"]
+    with pytest.raises(MeshError, match="boundary_edges keys"):
+        build_face_mesh(SyntheticMesh(mesh.points, mesh.triangles, mesh.quads, edges,
+                                      mesh.periodic_pairs, mesh.pitch))
+    with pytest.raises(ValueError, match="limiter 'minmod' is not known"):
+        from solver.euler.limiters import LIMITERS
+
+        LIMITERS.get("minmod")
+    with pytest.raises(ValueError, match="cfl_start = -1"):
+        EulerSettings(cfl_start=-1)

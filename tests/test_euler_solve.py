@@ -1,0 +1,93 @@
+"""solve_passage on a small cascade of cambered plates: convergence, conservation, flags."""
+
+import numpy as np
+import pytest
+
+from solver.euler import EulerInputError, EulerSettings, FlowConditions, solve_passage
+from solver.euler.synthetic import plate_cascade
+from solver.gas import total_to_static_pressure_ratio, total_to_static_temperature_ratio
+
+CONDITIONS = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+
+
+@pytest.fixture(scope="module")
+def plate_results():
+    mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
+    return {flux: solve_passage(mesh, CONDITIONS, EulerSettings(flux=flux, progress=False))
+            for flux in ("roe", "hllc")}
+
+
+@pytest.mark.parametrize("flux", ["roe", "hllc"])
+def test_converges_and_conserves_mass(plate_results, flux):
+    """At convergence the inlet and outlet mass flows agree to 1e-6 (the scheme is conservative;
+    the difference is the unconverged residual); the plates turn the flow (exit angle between
+    the inlet 0 deg and the -30 deg metal angle); the entropy error is small."""
+    r = plate_results[flux]
+    assert r.converged, r.reason
+    assert r.residual_drop > 6.0
+    assert abs(r.mass_flow_error) < 1e-6
+    assert -30.0 < r.exit_flow_angle_deg < -20.0
+    assert abs(r.exit_mach - 0.6) < 0.01
+    assert abs(r.loss) < 0.02
+    assert r.residual_history[0] == 1.0 and len(r.residual_history) == r.iterations + 1
+
+
+def test_roe_and_hllc_agree(plate_results):
+    """Two consistent second-order fluxes give the same converged flow to discretisation error."""
+    a, b = plate_results["roe"], plate_results["hllc"]
+    assert abs(a.exit_flow_angle_deg - b.exit_flow_angle_deg) < 0.2
+    assert np.abs(a.wall.mach_is - b.wall.mach_is).max() < 0.03
+
+
+def test_wall_faces_and_entropy(plate_results):
+    r = plate_results["roe"]
+    assert r.wall.midpoints.shape == (32, 2) and r.wall.nodes.shape == (32, 2)
+    assert np.allclose(np.hypot(*r.wall.normals.T), 1.0)
+    assert np.allclose(r.wall.p_over_p01, r.wall.p / CONDITIONS.p01)
+    assert r.entropy.shape == (r.cells,)
+    assert np.abs(r.entropy).max() < 0.05 * CONDITIONS.gas_constant
+
+
+def test_uniform_flow_postprocessing_is_exact():
+    """Uniform flow (no blade): mass flow rho V cos(a) pitch, exit angle = a, M = M2is, loss 0."""
+    mesh = plate_cascade(n_up=4, n_blade=4, n_down=4, ny=4, blade=False, wave=0.1)
+    c = FlowConditions(inlet_angle_deg=-20.0, exit_mach_is=0.5)
+    r = solve_passage(mesh, c, EulerSettings(max_iterations=2, progress=False))
+    t = c.T01 / total_to_static_temperature_ratio(0.5)
+    rho = c.p01 / total_to_static_pressure_ratio(0.5) / (c.gas_constant * t)
+    speed = 0.5 * np.sqrt(c.gamma * c.gas_constant * t)
+    expected = rho * speed * np.cos(np.radians(-20.0)) * mesh.pitch
+    assert r.mass_flow_in == pytest.approx(expected, rel=1e-12)
+    assert r.mass_flow_out == pytest.approx(expected, rel=1e-12)
+    assert r.exit_flow_angle_deg == pytest.approx(-20.0, abs=1e-10)
+    assert r.mixed_out_angle_deg == pytest.approx(-20.0, abs=1e-10)
+    assert r.exit_mach == pytest.approx(0.5, rel=1e-12)
+    assert r.mixed_out_mach == pytest.approx(0.5, rel=1e-10)
+    assert abs(r.loss) < 1e-10
+
+
+def test_non_convergence_is_flagged():
+    mesh = plate_cascade(n_up=4, n_blade=8, n_down=4, ny=4)
+    r = solve_passage(mesh, CONDITIONS, EulerSettings(max_iterations=2, progress=False))
+    assert not r.converged
+    assert r.reason == "max_iterations = 2 reached"
+    assert r.iterations == 2
+
+
+@pytest.mark.parametrize(
+    "field, kwargs, message",
+    [
+        ("exit_mach_is", {"inlet_angle_deg": 0.0, "exit_mach_is": 1.2}, "exit_mach_is = 1.2"),
+        ("p01", {"inlet_angle_deg": 0.0, "exit_mach_is": 0.8, "p01": -1.0}, "p01 = -1.0"),
+        ("inlet_angle_deg", {"inlet_angle_deg": 95.0, "exit_mach_is": 0.8}, "inlet_angle_deg = 95.0"),
+    ],
+)
+def test_bad_conditions_raise(field, kwargs, message):
+    with pytest.raises(EulerInputError, match=message):
+        FlowConditions(**kwargs)
+
+
+def test_unknown_piece_names_raise():
+    mesh = plate_cascade(n_up=2, n_blade=2, n_down=2, ny=3)
+    with pytest.raises(EulerInputError, match="time stepper 'rk4' is not known"):
+        solve_passage(mesh, CONDITIONS, EulerSettings(stepper="rk4", progress=False))
