@@ -1,7 +1,7 @@
 """A blade from a coordinate file: interpolated surfaces, naming by the turning, and its analysis.
 
-One parametric quintic interpolating spline r(t) (scipy make_interp_spline, k = 5, C4) runs
-through the whole Selig loop, trailing edge -> upper surface -> leading edge -> lower surface
+One parametric quintic interpolating spline r(t) (scipy make_interp_spline, k = 5, C4; periodic
+when the trailing edge is rounded) runs through the whole Selig loop, trailing edge -> upper surface -> leading edge -> lower surface
 -> trailing edge, with the cumulative chord length as parameter,
     t_0 = 0,  t_{i+1} = t_i + |p_{i+1} - p_i|        [b],
 so the nose is as smooth as the rest. The leading edge is the most upstream input point along
@@ -44,6 +44,7 @@ from .surface import Surface
 from .writers import write_blade_csv, write_json, write_selig
 
 SPLINE_DEGREE = 5
+ROUNDED_TE_TURN_DEG = 120.0  # a closed loop turning less than this at its TE point has a rounded TE
 MIN_SIDE_POINTS = 3  # input points each side of the leading edge
 SAMPLES_PER_INTERVAL = 8  # parameter samples per input interval in the analysis
 CROSSING_SAMPLES_PER_INTERVAL = 2  # polylines for the crossing test (all pairs of segments: O(N M))
@@ -53,7 +54,24 @@ ROUGHNESS_JUMPS = 5  # curvature jumps between neighbouring input points reporte
 # suction surface: 500 is about one pressure point per input interval and 500 suction points per
 # interval (its default 2000 costs 2 s here, with some 400 parts instead of 4)
 FLOW_WIDTH_SAMPLES = 500
-EXIT_FROM_METAL = "estimated: mean of the two surfaces' trailing-edge tangent angles (metal angle)"
+EXIT_FROM_METAL = "estimated: direction of the camber line from 80 % to 95 % of the surface lengths"
+CAMBER_FROM, CAMBER_TO = 0.80, 0.95
+
+
+def rounded_trailing_edge(points: np.ndarray) -> bool:
+    """True for a closed loop whose trailing edge is rounded rather than a wedge.
+
+    A point (wedge) trailing edge turns the loop through nearly 180 deg at its first/last point;
+    a rounded one, digitised, turns it through much less (Kiock: about 60 deg). A rounded
+    trailing edge is interpolated with a periodic spline, so it stays smooth; a wedge is kept as
+    the corner it is (the loop spline then ends there).
+    """
+    if np.linalg.norm(points[-1] - points[0]) > 1e-12 * np.ptp(points[:, 0]):
+        return False
+    incoming = points[-1] - points[-2]
+    outgoing = points[1] - points[0]
+    cosine = np.dot(incoming, outgoing) / (np.linalg.norm(incoming) * np.linalg.norm(outgoing))
+    return bool(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))) < ROUNDED_TE_TURN_DEG)
 
 
 class LoopSpline:
@@ -62,7 +80,9 @@ class LoopSpline:
     def __init__(self, points: np.ndarray):
         self.points = np.asarray(points, dtype=float)
         self.t = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.points, axis=0), axis=1))])
-        spline = make_interp_spline(self.t, self.points, k=SPLINE_DEGREE)
+        self.periodic = rounded_trailing_edge(self.points)
+        spline = make_interp_spline(self.t, self.points, k=SPLINE_DEGREE,
+                                    bc_type="periodic" if self.periodic else None)
         self._derivative = [spline] + [spline.derivative(k) for k in (1, 2, 3)]
 
     def derivatives(self, t, order: int = 3) -> list[np.ndarray]:
@@ -156,6 +176,24 @@ def _trailing_edge_angle(surface: InterpolatedSurface) -> float:
     return float(np.degrees(np.arctan2(tangent[1], tangent[0])))
 
 
+def camber_exit_angle(upper: InterpolatedSurface, lower: InterpolatedSurface) -> float:
+    """Direction of the camber line over the last part of the blade [deg].
+
+    The camber points are the midpoints of the two surfaces at the same fractions of their arc
+    lengths; the angle is that of the chord of the camber line from 80 % to 95 % of the length, so
+    a rounded trailing edge (whose surface tangents at the very end are nearly normal to the
+    flow) does not spoil it.
+    """
+    def at(surface, fraction):
+        tau = surface.sample_parameters(max(2, 4000 // surface.parts))
+        s = surface.arc_length(tau)
+        return surface.point(np.array([np.interp(fraction * s[-1], s, tau)]))[0]
+
+    start = 0.5 * (at(upper, CAMBER_FROM) + at(lower, CAMBER_FROM))
+    end = 0.5 * (at(upper, CAMBER_TO) + at(lower, CAMBER_TO))
+    return float(np.degrees(np.arctan2(end[1] - start[1], end[0] - start[0])))
+
+
 def _sides(loop: LoopSpline, t_le: float) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
     """(breaks, indices) of the upper and the lower surface; an input point closer to the leading
     edge than 1e-9 of the longest input interval is merged into it (no empty first part)."""
@@ -183,10 +221,9 @@ def build_imported_blade(case: Case) -> ImportedBlade:
     inlet = case.cascade.inlet_angle
     exit_ = case.cascade.exit_angle
     source = "case"
-    if exit_ is None:  # bisector of the trailing-edge tangents, each directed LE -> TE
-        ends = loop.derivatives(loop.t[[0, -1]], 1)[1] * np.array([[-1.0], [1.0]])
-        bisector = np.sum(ends / np.linalg.norm(ends, axis=1, keepdims=True), axis=0)
-        exit_ = float(np.degrees(np.arctan2(bisector[1], bisector[0])))
+    if exit_ is None:
+        exit_ = camber_exit_angle(InterpolatedSurface("upper", loop, up_breaks, up_idx),
+                                  InterpolatedSurface("lower", loop, low_breaks, low_idx))
         source = EXIT_FROM_METAL
     if exit_ == inlet:
         raise CaseError(f"{case.source}: [cascade] exit_angle = {exit_:g} deg ({source}) equals inlet_angle: "

@@ -130,13 +130,18 @@ def blade_polygon(spec):
 
 
 def _monotone_tail(name, surface):
-    """The part of `surface` from its leftmost point on, checked to have x increasing."""
+    """The points of `surface` from its leftmost point on that set a new largest x.
+
+    The camber line only needs y(x) of each surface; points where a surface turns back in x (a
+    rounded trailing edge that bulges past its last point, say) are left out of it. The
+    periodic lines built from it are checked for clearance from the blades afterwards.
+    """
     tail = surface[int(np.argmin(surface[:, 0])):]
-    if np.any(np.diff(tail[:, 0]) <= 0.0):
-        i = int(np.argmax(np.diff(tail[:, 0]) <= 0.0))
-        raise MeshingError(f"{name}: x must increase from the leftmost point to the trailing edge; "
-                           f"it does not near point {tail[i]}")
-    return tail
+    keep = np.concatenate([[True], tail[1:, 0] > np.maximum.accumulate(tail[:-1, 0])])
+    if np.count_nonzero(keep) < 2:
+        raise MeshingError(f"{name}: fewer than two points with increasing x; a surface must run "
+                           f"downstream from the leading edge to the trailing edge")
+    return tail[keep]
 
 
 def _smoothstep(t):

@@ -182,7 +182,8 @@ def test_exit_angle_estimated_from_the_metal_angle(tmp_path, imported, mirror):
     blade = build_imported_blade(write_case(tmp_path / "estimate", points, None))
     assert blade.exit_angle_source == EXIT_FROM_METAL
     sign = -1.0 if mirror else 1.0
-    assert abs(blade.exit_angle - sign * 0.5 * (-65.0 - 56.5033)) < 1e-4  # mean of A2's beta_sr, beta_pr
+    # the camber direction over the last 20 % lies within 1 deg of A2's design exit flow angle -60 deg
+    assert abs(blade.exit_angle - sign * -60.0) < 1.0
     assert blade.upper == ("pressure" if mirror else "suction")
 
 

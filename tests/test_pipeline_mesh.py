@@ -47,12 +47,11 @@ def test_mesh_command_writes_files_and_reuses_stages(tmp_path):
 
 
 def test_mesh_of_unmeshable_geometry_is_a_clean_error(tmp_path, capsys):
-    case = copy_case(tmp_path)
+    case = copy_case(tmp_path, "A2_coordinates")
     text = (case / "case.toml").read_text()
-    # CL = 0.4 shrinks the pitch so far that the placed throat node drives the suction surface
-    # past x = 1 before the trailing edge: a blade the passage mesher rejects with a message
-    (case / "case.toml").write_text(text.replace("lift_coefficient = 1.0", "lift_coefficient = 0.4"))
+    # a pitch of 0.05 chords makes the blade overlap its neighbour: the mesher refuses with a message
+    (case / "case.toml").write_text(text.replace("pitch = 1.1547005383792515", "pitch = 0.05"))
     assert main(["mesh", str(case)]) == EXIT_INPUT
     err = capsys.readouterr().err
-    assert err.startswith("bladegen: error: suction") and "Traceback" not in err
+    assert err.startswith("bladegen: error: pitch = 0.05") and "overlaps" in err and "Traceback" not in err
     assert not (case / "output" / "mesh.msh").exists()
