@@ -2,6 +2,9 @@
 
 from .conditions import EulerSettings, FlowConditions
 from .errors import EulerInputError, MeshError
+from .output import write_flow_vtu
+from .postprocess import WallFaces
 from .solve import EulerResult, solve_passage
 
-__all__ = ["EulerInputError", "EulerResult", "EulerSettings", "FlowConditions", "MeshError", "solve_passage"]
+__all__ = ["EulerInputError", "EulerResult", "EulerSettings", "FlowConditions", "MeshError", "WallFaces",
+           "solve_passage", "write_flow_vtu"]

@@ -57,15 +57,20 @@ class EulerSettings:
     limiter: str = "venkatakrishnan"
     """Slope limiter: 'venkatakrishnan', 'barth_jespersen' or 'none'."""
     limiter_k: float = 5.0
-    """Venkatakrishnan constant K in eps^2 = (K h)^3 [-]."""
+    """Venkatakrishnan constant K in eps^2 = (K L)^3 [-]."""
+    limiter_length: float | None = 0.02
+    """Length L in eps^2 = (K L)^3 [axial chords]; None: the local cell size sqrt(area). A fixed
+    L keeps the limiter off at the smooth extrema near the leading edge, where cells are ~1e-4
+    (A2 coarse, exit M 0.5: limited cells 135 with local size, 50 with L = 0.02, min phi 0.82)."""
     limiter_freeze_orders: float = 3.0
     """Freeze the limiter once the residual has dropped this many orders [-]."""
     gradient: str = "least_squares"
-    """Gradient reconstruction scheme."""
+    """Gradient reconstruction scheme ('least_squares')."""
     second_order: bool = True
     """Reconstruct face states (second order); False: first order."""
     stepper: str = "backward_euler"
-    """Pseudo-time stepper."""
+    """Pseudo-time stepper: 'backward_euler' (lagged LU), 'backward_euler_direct' or
+    'newton_krylov' (see ``implicit.py``)."""
     boundary_conditions: dict = field(
         default_factory=lambda: {"inlet": "subsonic_inlet", "outlet": "subsonic_outlet", "blade": "slip_wall"}
     )
@@ -81,7 +86,8 @@ class EulerSettings:
     tolerance_orders: float = 8.0
     """Converged when the density residual (L2) has dropped this many orders [-]."""
     output_tolerance: float = 1e-6
-    """...or when mass flow, exit angle and surface Mach numbers change less than this [-]..."""
+    """...or when the inlet and outlet mass flows (non-dimensional, rho01 sqrt(R T01) b, ~0.5),
+    the exit angle [rad] and every surface Mach number change by less than this (absolute)..."""
     output_window: int = 5
     """...over this many consecutive iterations."""
     progress: bool = True
@@ -97,6 +103,8 @@ class EulerSettings:
         _check("output_tolerance", self.output_tolerance, self.output_tolerance > 0, "use > 0")
         _check("output_window", self.output_window, self.output_window >= 1, "use >= 1 iterations")
         _check("limiter_k", self.limiter_k, self.limiter_k > 0, "use K > 0")
+        if self.limiter_length is not None:
+            _check("limiter_length", self.limiter_length, self.limiter_length > 0, "use L > 0 or None")
         _check("boundary_conditions", self.boundary_conditions,
                set(self.boundary_conditions) == {"inlet", "outlet", "blade"},
                "give a condition name for exactly the tags inlet, outlet, blade")

@@ -40,7 +40,10 @@ class Discretisation:
         self.bcs = {tag: BCS.get(name) for tag, name in settings.boundary_conditions.items()}
         self.limiter = LIMITERS.get(settings.limiter)
         self.gx, self.gy = GRADIENTS.get(settings.gradient)(fm)
-        self.eps2 = (settings.limiter_k * np.sqrt(fm.areas)) ** 3
+        length = np.sqrt(fm.areas)
+        if settings.limiter_length is not None:
+            length = np.full(fm.n_cells, settings.limiter_length)
+        self.eps2 = (settings.limiter_k * length) ** 3
         # cell -> face offsets r = x_face - x_cell (interior both sides, then boundaries)
         self.r_owner = fm.face_midpoint - fm.centres[fm.face_owner]
         self.r_neighbour = fm.face_midpoint - fm.face_shift - fm.centres[fm.face_neighbour]

@@ -7,13 +7,15 @@ Backward Euler in local pseudo-time, linearised with the first-order Jacobian J1
   (V_i/dt_i I + J1) dU = -R(U),   dt_i = CFL V_i / sum_faces (|un| + a) |face|.
 As CFL -> infinity this becomes a defect-correction (approximate Newton) iteration; the residual
 R stays second order. Linear solves: SuperLU with the MMD_AT_PLUS_A ordering and symmetric-mode
-pivoting (threshold 0.1; SuperLU's default partial pivoting destroys the ordering: 250x the
-fill-in and time, measured at 2k cells).
+pivoting (threshold 0.1; SuperLU's default partial pivoting destroys the ordering: 32x the
+fill-in and 150x the time, measured at 2k cells; 0.6 s a factorisation at 18k cells).
 "direct" factorises every step. The default lags the factorisation: the last LU factors of
 (V/dt + J1) are reused (each reuse costs one triangular solve, ~1/20 of a factorisation at 20k
-cells) until the CFL number has grown REFACTOR_CFL_GROWTH times since the factorisation (while
-it is below NEWTON_CFL, where V/dt still matters), or the residual fell by less than the factor
-REFACTOR_RATE in the last step. A lagged step is a backward-Euler step with a slightly older
+cells). While the factorised CFL number is below NEWTON_CFL (V/dt still matters) they are
+renewed when the CFL number has grown REFACTOR_CFL_GROWTH times or the residual fell by less than
+the factor REFACTOR_RATE in the last step; above it (matrix ~ J1, whose mismatch with the
+second-order residual sets a rate of ~0.5-0.7 that refactoring cannot improve) only when the
+residual rose. A lagged step is a backward-Euler step with a slightly older
 matrix: the fixed point R(U) = 0 is the same.
 """
 
@@ -61,8 +63,10 @@ class BackwardEuler:
     def _stale(self, norm, cfl):
         if not self.lagged or self.lu is None:
             return True
-        grown = cfl > REFACTOR_CFL_GROWTH * self.cfl_factorised and self.cfl_factorised < NEWTON_CFL
-        return grown or norm > REFACTOR_RATE * self.last_norm
+        rate = norm / self.last_norm
+        if self.cfl_factorised >= NEWTON_CFL:  # J1 alone: renew only if the residual rose
+            return rate > 1.0
+        return cfl > REFACTOR_CFL_GROWTH * self.cfl_factorised or rate > REFACTOR_RATE
 
     def _factorise(self, U, diagonal, cfl):
         matrix = self.assembler.matrix(U, diagonal)

@@ -69,7 +69,7 @@ class EulerResult:
     mixed_out_angle_deg: float
     loss: float
     """Mixed-out total-pressure loss (p01 - p02_mixed)/(p01 - p2), p2 the imposed exit pressure;
-    for inviscid flow, the numerical entropy error [-]."""
+    for inviscid shock-free flow, the numerical entropy error; with shocks it includes their loss [-]."""
     entropy: np.ndarray
     """s - s_inlet per cell [J/(kg K)]."""
     conditions: FlowConditions
@@ -114,12 +114,18 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
     bar = tqdm(total=settings.max_iterations, disable=not settings.progress, desc="euler", leave=False)
     iteration, cfl = 0, settings.cfl_start
+    previous = None
     while True:
         evaluation = disc.evaluate(U, settings.second_order, phi)
         res = float(np.sqrt(np.mean((evaluation.residual[:, 0] / fm.areas) ** 2)))
         if not np.isfinite(res):
-            reason = f"residual is not finite at iteration {iteration}"
+            if previous is None:
+                raise FloatingPointError("the residual of the initial flow is not finite")
+            reason = f"residual not finite at iteration {iteration}; returning iteration {iteration - 1}"
+            U, evaluation = previous
+            iteration -= 1
             break
+        previous = (U, evaluation)
         history.append(res)
         drop = np.log10(history[0] / res) if res > 0 else np.inf
         outputs.append(_outputs(fm, evaluation, g))
@@ -142,12 +148,12 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
         dU = stepper.step(U, evaluation.residual, cfl,
                           lambda V, phi=evaluation.phi: disc.evaluate(V, settings.second_order, phi).residual)
         relax = _relaxation(U, dU, g)
+        if relax == 0.0:  # update rejected: unchanged outputs must not count as stationary
+            outputs.clear()
         U = U + relax * dU
         iteration += 1
         bar.update(1)
     bar.close()
-    if not converged:
-        evaluation = disc.evaluate(U, settings.second_order, phi) if np.all(np.isfinite(U)) else evaluation
     return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
                    time.perf_counter() - start)
 

@@ -1,0 +1,38 @@
+"""Pseudo-time steppers: the GMRES kernel against a direct solve, and every registered stepper
+reaching the same converged plate-cascade flow."""
+
+import numpy as np
+import pytest
+
+from solver.euler import EulerSettings, FlowConditions, solve_passage
+from solver.euler.implicit import STEPPERS, gmres
+from solver.euler.synthetic import plate_cascade
+
+
+def test_gmres_solves_a_nonsymmetric_system():
+    """Full Krylov space (n iterations) gives the exact solution; a Jacobi preconditioner is used
+    on the right, so the reported residual is the true one (checked against |b - A x|)."""
+    rng = np.random.default_rng(3)
+    n = 25
+    A = np.eye(n) * 4 + rng.normal(size=(n, n)) * 0.3
+    b = rng.normal(size=n)
+    x, iterations, relative = gmres(lambda v: A @ v, lambda v: v / np.diag(A), b, 1e-12, n)
+    assert np.linalg.norm(A @ x - b) / np.linalg.norm(b) == pytest.approx(relative, abs=1e-12)
+    assert np.abs(x - np.linalg.solve(A, b)).max() < 1e-10
+    x5, _, rel5 = gmres(lambda v: A @ v, lambda v: v, b, 1e-14, 5)
+    assert rel5 == pytest.approx(np.linalg.norm(A @ x5 - b) / np.linalg.norm(b), rel=1e-8)
+
+
+@pytest.mark.parametrize("stepper", STEPPERS.names())
+def test_steppers_reach_the_same_flow(stepper):
+    """Unlimited second order (a frozen limiter would depend on the path to the freeze) and the
+    residual criterion only: all steppers converge to the same discrete solution (1e-5)."""
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
+    reference = solve_passage(mesh, conditions, EulerSettings(**common))
+    r = solve_passage(mesh, conditions, EulerSettings(stepper=stepper, **common))
+    assert reference.converged and r.converged, r.reason
+    assert r.reason.startswith("residual dropped")
+    assert abs(r.exit_flow_angle_deg - reference.exit_flow_angle_deg) < 1e-5
+    assert np.abs(r.wall.mach_is - reference.wall.mach_is).max() < 1e-5
