@@ -58,19 +58,24 @@ def gauss_legendre(points: int) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (x + 1.0), 0.5 * w
 
 
-def segment_lengths(a: np.ndarray, u0=0.0, u1=1.0, points: int = 24) -> np.ndarray:
-    """Arc length of each polynomial a[..., k, d] between u0 and u1 by Gauss-Legendre quadrature.
+@lru_cache(maxsize=8)
+def _speed_basis(degree: int, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """B[q, k] = k u_q^(k-1) at the Gauss-Legendre nodes u_q on [0, 1], and the weights."""
+    x, w = gauss_legendre(points)
+    k = np.arange(degree + 1)
+    basis = k * x[:, None] ** np.maximum(k - 1, 0)
+    return basis, w
+
+
+def segment_lengths(a: np.ndarray, points: int = 24) -> np.ndarray:
+    """Arc length of each polynomial a[..., k, d] over u in [0, 1] by Gauss-Legendre quadrature.
 
     |r'(u)| is smooth (square root of a positive polynomial), so 24 points give round-off
-    accuracy on the blade segments here.
+    accuracy on the blade segments here. r'(u_q) = B @ a with the cached basis B.
     """
-    x, w = gauss_legendre(points)
-    u0 = np.asarray(u0, dtype=float)
-    u1 = np.asarray(u1, dtype=float)
-    span = u1 - u0
-    u = u0[..., None] + span[..., None] * x
-    d1 = evaluate(a[..., None, :, :], u, order=1)
-    return np.sum(np.linalg.norm(d1, axis=-1) * w, axis=-1) * span
+    basis, w = _speed_basis(a.shape[-2] - 1, points)
+    d1 = basis @ a
+    return np.sqrt(d1[..., 0] ** 2 + d1[..., 1] ** 2) @ w
 
 
 class PiecewiseCurve:
