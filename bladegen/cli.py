@@ -176,7 +176,7 @@ def summary_table(rows: list[tuple[str, dict, list]]) -> str:
         lines.append(
             f"{name:<16}{s['solver']:<8}{'yes' if s['converged'] else 'NO':<6}{s['iterations']:>6}{drop:>7}"
             f"{s['wall_s']:>8.2f}{s['cells']:>8}{s['exit_flow_angle_deg']:>10.2f}{exit_mach:>8}"
-            f"{s['mass_flow_error']:>10.1e}{s['loss']:>9.4f}  {reused}"
+            f"{s['mass_flow_error']:>10.1e}{s['loss']:>9.1e}  {reused}"
         )
     return "\n".join(lines)
 

@@ -78,7 +78,7 @@ def format_table(rows: list[dict]) -> str:
     for r in rows:
         lines.append(
             f"{r['case']:<16}{r['solver']:<8}{r['peak_suction_mach']:>8.3f}{r['peak_suction_x']:>8.3f}"
-            f"{r['diffusion_peak_to_te']:>9.3f}{r['exit_flow_angle_deg']:>10.2f}{r['loss']:>9.4f}"
+            f"{r['diffusion_peak_to_te']:>9.3f}{r['exit_flow_angle_deg']:>10.2f}{r['loss']:>9.1e}"
             f"{fmt(r['throat'], '>9.4f')}{fmt(r['lift_coefficient'], '>7.3f')}{fmt(r['zweifel'], '>9.3f')}"
         )
     return "\n".join(lines)
