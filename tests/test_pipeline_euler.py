@@ -82,3 +82,25 @@ def test_compare_table_from_the_run(euler_run):
     table = json.loads((out / "compare.json").read_text())["cases"]
     assert [r["case"] for r in table] == ["A1", "A2"]
     assert all(r["solver"] == "euler" and r["converged"] for r in table)
+
+
+@pytest.fixture(scope="module")
+def b_run(tmp_path_factory):
+    """B1 and B2 (high deflection, 100 deg). The paper: B2 peaks slightly higher and further aft
+    than B1 (x about 0.75 against 0.60). Ours: B2 peaks further aft (0.72 against 0.64 on the
+    coarse mesh) but 0.016 lower (0.932 against 0.948, the same on the medium mesh)."""
+    out = tmp_path_factory.mktemp("euler_b")
+    assert main(["--quiet", "run", str(CASES / "B1"), str(CASES / "B2"), "--level", "coarse",
+                 "--out", str(out)]) == EXIT_OK
+    return {r["case"]: r for r in json.loads((out / "compare.json").read_text())["cases"]}
+
+
+def test_b2_peaks_further_aft_than_b1(b_run):
+    assert 0.55 < b_run["B1"]["peak_suction_x"] < 0.70
+    assert b_run["B2"]["peak_suction_x"] > b_run["B1"]["peak_suction_x"] + 0.04
+
+
+@pytest.mark.xfail(strict=True, reason="B2 from Table 1 peaks 0.016 lower than B1 with our solver and geometry; "
+                   "see the b_run fixture")
+def test_b2_peaks_slightly_higher_than_b1(b_run):
+    assert b_run["B2"]["peak_suction_mach"] > b_run["B1"]["peak_suction_mach"]
