@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 
 from .area import blade_area
 from .blade import Blade
-from .checks import count_sign_changes, nearest_distance, polylines_cross, sign_change_indices
+from .checks import nearest_distance, polylines_cross, sign_change_indices
 from .polycurve import curvature_terms
 from .surface import Surface
 
@@ -73,7 +73,7 @@ def surface_report(surface: Surface) -> dict:
     tau = surface.sample_parameters(SAMPLES_PER_PART)
     spline_tau = tau[tau >= 1.0]
     g = surface.geometry(spline_tau)
-    curvature, slope = g["curvature"], g["dcurvature_ds"]
+    curvature = g["curvature"]
     le_tau = tau[tau <= 1.0][1:]
     w = surface.leading_edge.w1 * le_tau**2
     thickness = surface.leading_edge.thickness(w)

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -38,10 +37,7 @@ from .case import Case
 from .checks import polylines_cross
 from .coordinates import SeligFile, load_selig, signed_area
 from .errors import CaseError
-from .plots import plot_cascade, plot_curvature
-from .staging import staged_outputs
 from .surface import Surface
-from .writers import write_blade_csv, write_json, write_selig
 
 SPLINE_DEGREE = 5
 ROUNDED_TE_TURN_DEG = 120.0  # a closed loop turning less than this at its TE point has a rounded TE
@@ -327,20 +323,3 @@ def analyse_imported(blade: ImportedBlade) -> dict:
         "max_thickness": max_thickness(blade),
         "surfaces": {s.name: imported_surface_report(s) for s in blade.surfaces()},
     }
-
-
-# --------------------------------------------------------------------------- outputs
-
-IMPORTED_DESIGN_OUTPUTS = ("blade.csv", "blade.dat", "geometry.json", "cascade.png", "curvature.png")
-
-
-def write_imported_design(blade: ImportedBlade, report: dict, out_dir: Path) -> list[Path]:
-    """Write blade.csv, blade.dat (re-clustered, Selig order), geometry.json, cascade.png (with the
-    throat as the shortest distance from the neighbour's trailing edge) and curvature.png."""
-    with staged_outputs(out_dir) as stage:
-        write_blade_csv(blade, stage / "blade.csv")
-        write_selig(blade, stage / "blade.dat")
-        write_json(report, stage / "geometry.json")
-        plot_cascade(blade, stage / "cascade.png")
-        plot_curvature(blade, stage / "curvature.png")
-    return [out_dir / name for name in IMPORTED_DESIGN_OUTPUTS]

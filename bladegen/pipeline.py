@@ -62,13 +62,7 @@ def design_stage(case: Case, out_dir: Path):
     blade = load_blade(case)
     reused = stages.is_current(out_dir, "design", key)
     if not reused:
-        report = analyse_case_blade(blade)
-        if case.coordinates is not None:
-            from .imported import write_imported_design
-
-            written = write_imported_design(blade, report, out_dir)
-        else:
-            written = write_design(blade, report, out_dir)
+        written = write_design(blade, analyse_case_blade(blade), out_dir)
         stages.record(out_dir, "design", key, written)
     return blade, StageResult("design", key, reused, time.perf_counter() - start)
 

@@ -5,9 +5,7 @@ Run: .venv/bin/python docs/make_figures.py
 
 from __future__ import annotations
 
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import matplotlib

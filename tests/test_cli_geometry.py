@@ -8,7 +8,6 @@ import shutil
 import subprocess
 import sys
 
-import pytest
 
 from bladegen.cli import EXIT_CHECK_FAILED, EXIT_INPUT, EXIT_OK, main
 from bladegen.design import DESIGN_OUTPUTS

@@ -19,9 +19,10 @@ from bladegen.analysis import max_thickness
 from bladegen.area import blade_area
 from bladegen.case import load_case
 from bladegen.coordinates import read_selig
+from bladegen.design import write_design
 from bladegen.errors import CaseError
 from bladegen.imported import (EXIT_FROM_METAL, InterpolatedSurface, LoopSpline, analyse_imported,
-                               build_imported_blade, imported_surface_report, write_imported_design)
+                               build_imported_blade, imported_surface_report)
 from bladegen.points import MAX_SPACING_RATIO, cluster
 from bladegen.writers import selig_points
 
@@ -290,7 +291,7 @@ def test_interpolated_surface_derivatives_are_consistent(imported):
 
 
 def test_write_imported_design(tmp_path, imported, report):
-    written = write_imported_design(imported, report, tmp_path / "out")
+    written = write_design(imported, report, tmp_path / "out")
     assert [p.name for p in written] == ["blade.csv", "blade.dat", "geometry.json", "cascade.png", "curvature.png"]
     assert all(p.exists() for p in written)
     assert json.loads((tmp_path / "out" / "geometry.json").read_text())["throat"]["value"] == report["throat"]["value"]

@@ -113,7 +113,7 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
     history, outputs, phi = [], [], None
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
     bar = tqdm(total=settings.max_iterations, disable=not settings.progress, desc="euler", leave=False)
-    iteration, cfl = 0, settings.cfl_start
+    iteration, cfl, relax = 0, settings.cfl_start, 1.0
     previous = None
     while True:
         evaluation = disc.evaluate(U, settings.second_order, phi)
