@@ -3,7 +3,7 @@
 Each surface is y(x) = c0 sqrt(x) + c1 x + c2 x^2 + c3 x^3 + c4 x^4 on 0 <= x <= 1, with
 c0 = +-sqrt(2 R) (a rounded nose of radius R at the origin) and c1..c4 solved so the curve
 passes exactly through the four nodes of the paper's blade A1 (Table 1 of
-/work/shared/method.md); both surfaces end at the point trailing edge (1, -1). Points are
+shared/method.md); both surfaces end at the point trailing edge (1, -1). Points are
 clustered by curvature (fine at the nose) and towards the trailing edge.
 
 The blade area has the closed form  A = int_0^1 (y_s - y_p) dx = (4/3) sqrt(2R) +
