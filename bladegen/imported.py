@@ -1,7 +1,9 @@
 """A blade from a coordinate file: interpolated surfaces, naming by the turning, and its analysis.
 
 One parametric quintic interpolating spline r(t) (scipy make_interp_spline, k = 5, C4; periodic
-when the trailing edge is rounded) runs through the whole Selig loop, trailing edge -> upper surface -> leading edge -> lower surface
+when the trailing edge is rounded, else with natural ends, third and fourth derivatives zero at
+the trailing edge, which do not overshoot there as not-a-knot ends do) runs through the whole
+Selig loop, trailing edge -> upper surface -> leading edge -> lower surface
 -> trailing edge, with the cumulative chord length as parameter,
     t_0 = 0,  t_{i+1} = t_i + |p_{i+1} - p_i|        [b],
 so the nose is as smooth as the rest. The leading edge is the most upstream input point along
@@ -77,8 +79,9 @@ class LoopSpline:
         self.points = np.asarray(points, dtype=float)
         self.t = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.points, axis=0), axis=1))])
         self.periodic = rounded_trailing_edge(self.points)
+        natural = ([(3, np.zeros(2)), (4, np.zeros(2))],) * 2  # third and fourth derivatives 0 at a wedge TE
         spline = make_interp_spline(self.t, self.points, k=SPLINE_DEGREE,
-                                    bc_type="periodic" if self.periodic else None)
+                                    bc_type="periodic" if self.periodic else natural)
         self._derivative = [spline] + [spline.derivative(k) for k in (1, 2, 3)]
 
     def derivatives(self, t, order: int = 3) -> list[np.ndarray]:

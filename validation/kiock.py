@@ -8,11 +8,15 @@ exit Mach 0.78, p01 = 100 kPa, T01 = 300 K; it then runs through the same pipeli
 
 Reported: the mean absolute deviation of the computed isentropic surface Mach number from each
 tunnel's data, per surface, for 0.05 <= x/C <= 0.95 (computed values interpolated in x/C at the
-measured points). Floor (issue 4): 0.03 against every tunnel... taken here as the mean over the
-four tunnels on each surface; the per-tunnel figures are printed, and the tunnels' spread is the
-honest band of the data (0.02-0.05 in Mach).
+measured points). Floor (issue 4): 0.03, taken as the mean over the four tunnels on each
+surface; the per-tunnel figures are printed (the tunnels' spread, 0.02-0.05 in Mach, is the
+honest band of the data).
 
-Run: .venv/bin/python validation/kiock.py [--level coarse|medium|fine]   (asserts and prints)
+With the file's rounded trailing edge the inviscid solution has no Kutta point and does not
+settle; --sharpen-from XC replaces the rounding by a wedge (see `sharpen`), a modelling choice
+that changes the blade behind x/C = XC.
+
+Run: .venv/bin/python validation/kiock.py [--level coarse|medium|fine] [--sharpen-from 0.985]
 """
 
 from __future__ import annotations
@@ -62,10 +66,35 @@ def read_measurements(path: Path) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in blocks.items()}
 
 
-def write_case(directory: Path) -> None:
+def sharpen(suction: np.ndarray, pressure: np.ndarray, cut: float) -> tuple[np.ndarray, np.ndarray]:
+    """Replace the rounded trailing edge by a wedge (an inviscid Kutta point), a modelling option.
+
+    Each surface is cut at x/C = cut and continued along its tangent there (from a quadratic fit
+    to its points over the last 0.06 of chord before the cut) to where the two tangents meet.
+    The blade then ends at that point, downstream of x/C = 1 by a few per cent.
+    """
+    ends = []
+    for surface in (suction, pressure):
+        near = (surface[:, 0] > cut - 0.06) & (surface[:, 0] <= cut)
+        fit = np.polyfit(surface[near, 0], surface[near, 1], 2)
+        ends.append((np.polyval(np.polyder(fit), cut), np.polyval(fit, cut)))
+    (m_s, y_s), (m_p, y_p) = ends
+    x_te = cut + (y_p - y_s) / (m_s - m_p)
+    extension = np.linspace(cut, x_te, 6)[1:]
+    out = []
+    for surface, (m, y) in zip((suction, pressure), ends):
+        kept = surface[surface[:, 0] <= cut]
+        out.append(np.vstack([kept, np.column_stack([extension, y + m * (extension - cut)])]))
+    out[1][-1] = out[0][-1]
+    return out[0], out[1]
+
+
+def write_case(directory: Path, sharpen_from: float | None = None) -> None:
     """The Kiock blade as a coordinate case (Selig order: TE, suction, LE, pressure, TE)."""
     suction = np.loadtxt(KIOCK / "suct_surface.dat")
     pressure = np.loadtxt(KIOCK / "press_surface.dat")
+    if sharpen_from is not None:
+        suction, pressure = sharpen(suction, pressure, sharpen_from)
     loop = rotate_to_cascade(np.vstack([suction[::-1], pressure[1:]]), suction[0])
     directory.mkdir(parents=True, exist_ok=True)
     (directory / "blade.dat").write_text(
@@ -141,13 +170,13 @@ def plot(computed: dict, le: np.ndarray, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def run(level: str, work: Path) -> dict:
+def run(level: str, work: Path, sharpen_from: float | None = None) -> dict:
     """Build, mesh and solve the Kiock case under `work`; return the deviations and the summary."""
     from bladegen.case import load_case
     from bladegen.pipeline import design_stage, mesh_stage, solve_stage
     import json
 
-    write_case(work / "Kiock")
+    write_case(work / "Kiock", sharpen_from)
     case = load_case(work / "Kiock")
     out = work / "Kiock" / "output"
     blade, design = design_stage(case, out)
@@ -164,12 +193,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--level", default="medium", choices=("coarse", "medium", "fine"))
     parser.add_argument("--out", default=str(REPO / "validation" / "output"))
+    parser.add_argument("--sharpen-from", type=float, metavar="XC",
+                        help="replace the rounded trailing edge by a wedge from x/C = XC on (see sharpen)")
     args = parser.parse_args()
     if not KIOCK.exists():
         print(f"skipped: {KIOCK} is absent (the Kiock data live in the team's shared folder)")
         return
     with tempfile.TemporaryDirectory() as tmp:
-        r = run(args.level, Path(tmp))
+        r = run(args.level, Path(tmp), args.sharpen_from)
         s = r["summary"]
         print(f"Kiock cascade, {args.level} mesh: {s['cells']} cells, converged {s['converged']} "
               f"({s['iterations']} iterations, {s['residual_drop']:.1f} orders, {s['wall_s']:.1f} s), "
@@ -182,7 +213,8 @@ def main() -> None:
             print(f"  {surface:9s} " + "  ".join(f"{t} {v:.4f}" for t, v in zip(TUNNELS, values))
                   + f"   mean {per_surface[surface]:.4f}")
         Path(args.out).mkdir(parents=True, exist_ok=True)
-        png = Path(args.out) / f"kiock_{args.level}.png"
+        variant = "" if args.sharpen_from is None else f"_sharp{args.sharpen_from:g}"
+        png = Path(args.out) / f"kiock_{args.level}{variant}.png"
         plot(r["computed"], r["le"], png, f"Kiock cascade, M2is 0.78: bladegen Euler ({args.level}, "
              f"{s['cells']} cells) against four wind tunnels")
         print(f"plot: {png}")
