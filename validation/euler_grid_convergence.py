@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from euler_common import solve_case
-from solver.plots import plot_surface_mach, surface_distributions
+from solver.plots import plot_surface_mach
 
 ROOT = Path(__file__).parents[1]
 STATIONS = np.linspace(0.05, 0.95, 181)
@@ -23,10 +23,11 @@ STATIONS = np.linspace(0.05, 0.95, 181)
 
 def main(case):
     levels = ("coarse", "medium", "fine")
-    runs = {level: solve_case(case, level)[2] for level in levels}
+    solved = {level: solve_case(case, level) for level in levels}
+    runs = {level: s[2] for level, s in solved.items()}
     mach, entropy = {}, {}
     for level, r in runs.items():
-        surfaces = surface_distributions(r)
+        surfaces = solved[level][3]
         mach[level] = np.concatenate([np.interp(STATIONS, x, m) for x, m, _ in surfaces.values()])
         areas = r.cell_areas
         entropy[level] = np.sqrt(np.sum(areas * (r.entropy / r.conditions.gas_constant) ** 2) / areas.sum())
@@ -45,7 +46,7 @@ def main(case):
     out.mkdir(exist_ok=True)
     combined = {}
     for level, r in runs.items():
-        for side, data in surface_distributions(r).items():
+        for side, data in solved[level][3].items():
             combined[f"{side} {level}"] = data
     plot_surface_mach(combined, out / f"euler_{name}_grid_convergence.png", f"{name}: coarse / medium / fine")
     assert all(r.converged for r in runs.values()), "a level did not converge"
