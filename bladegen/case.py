@@ -220,6 +220,8 @@ class Case:
     """Solver choice."""
     coordinates: Path | None
     """Absolute path of the blade coordinate file; None in a spline case."""
+    coordinate_smoothing: float = 0.0
+    """RMS distance a smoothing spline may leave from the coordinate file's points [b]; 0 interpolates."""
 
     @property
     def kind(self) -> str:
@@ -642,14 +644,16 @@ def _parse_solver(t: _Table) -> SolverSpec:
     return SolverSpec(name=t.choice("name", SOLVERS, SolverSpec.name))
 
 
-def _parse_blade(t: _Table, directory: Path) -> Path:
-    t.check_keys(("coordinates",))
+def _parse_blade(t: _Table, directory: Path) -> tuple[Path, float]:
+    """The coordinate file's absolute path and the smoothing distance [b]."""
+    t.check_keys(("coordinates", "smoothing"))
     name = t.string("coordinates")
     path = (directory / name).resolve()
     if not path.is_file():
         t.fail("coordinates", name,
                f"file not found: {path} (paths are relative to the case directory)")
-    return path
+    smoothing = t.number("smoothing", _Interval(0.0, 0.01, lo_closed=True, hi_closed=True), default=0.0)
+    return path, smoothing
 
 
 # --------------------------------------------------------------------------- entry points
@@ -669,11 +673,11 @@ def parse_case(data: Mapping[str, Any], source: str, directory: Path) -> Case:
     description = top.string("description", "", empty=True)
     cascade = _parse_cascade(top.table("cascade"), coordinates)
     if coordinates:
-        blade = _parse_blade(top.table("blade"), directory)
+        blade, smoothing = _parse_blade(top.table("blade"), directory)
         leading_edge = suction = pressure = None
         search: Mapping[str, SearchSpec] = MappingProxyType({})
     else:
-        blade = None
+        blade, smoothing = None, 0.0
         leading_edge = _parse_leading_edge(top.table("leading_edge"))
         suction = _parse_surface(top.table("suction"), cascade.trailing_edge, suction=True)
         pressure = _parse_surface(top.table("pressure"), cascade.trailing_edge, suction=False)
@@ -683,7 +687,8 @@ def parse_case(data: Mapping[str, Any], source: str, directory: Path) -> Case:
                 cascade=cascade, leading_edge=leading_edge, suction=suction, pressure=pressure,
                 search=search, flow=_parse_flow(top.table("flow", required=False)),
                 mesh=_parse_mesh(top.table("mesh", required=False)),
-                solver=_parse_solver(top.table("solver", required=False)), coordinates=blade)
+                solver=_parse_solver(top.table("solver", required=False)), coordinates=blade,
+                coordinate_smoothing=smoothing)
 
 
 def load_case(case_dir: str | Path) -> Case:

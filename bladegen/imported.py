@@ -30,7 +30,7 @@ from functools import cached_property
 from types import SimpleNamespace
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import make_interp_spline, splev, splprep
 
 from .analysis import _extreme, _located, _sign_changes, flow_width, max_thickness, throat_report
 from .area import blade_area
@@ -75,19 +75,24 @@ def rounded_trailing_edge(points: np.ndarray) -> bool:
 class LoopSpline:
     """The quintic interpolating spline r(t) through the Selig loop, t = cumulative chord [b]."""
 
-    def __init__(self, points: np.ndarray):
+    def __init__(self, points: np.ndarray, smoothing: float = 0.0):
         self.points = np.asarray(points, dtype=float)
         self.t = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.points, axis=0), axis=1))])
         self.periodic = rounded_trailing_edge(self.points)
-        natural = ([(3, np.zeros(2)), (4, np.zeros(2))],) * 2  # third and fourth derivatives 0 at a wedge TE
-        spline = make_interp_spline(self.t, self.points, k=SPLINE_DEGREE,
-                                    bc_type="periodic" if self.periodic else natural)
-        self._derivative = [spline] + [spline.derivative(k) for k in (1, 2, 3)]
+        if smoothing > 0.0:  # FITPACK smoothing: sum of squared distances <= N smoothing^2
+            tck, _ = splprep(self.points.T, u=self.t, k=SPLINE_DEGREE, s=self.points.shape[0] * smoothing**2,
+                             per=int(self.periodic))
+            self._derivative = [lambda t, k=k: np.stack(splev(t, tck, der=k), axis=-1) for k in range(4)]
+        else:
+            natural = ([(3, np.zeros(2)), (4, np.zeros(2))],) * 2  # third and fourth derivatives 0 at a wedge TE
+            spline = make_interp_spline(self.t, self.points, k=SPLINE_DEGREE,
+                                        bc_type="periodic" if self.periodic else natural)
+            self._derivative = [spline] + [spline.derivative(k) for k in (1, 2, 3)]
 
     def derivatives(self, t, order: int = 3) -> list[np.ndarray]:
         """r and its t-derivatives up to `order` (<= 3), each (..., 2)."""
         t = np.asarray(t, dtype=float)
-        return [self._derivative[k](t) for k in range(order + 1)]
+        return [np.asarray(self._derivative[k](t)) for k in range(order + 1)]
 
     def leading_edge(self, inlet_angle: float) -> tuple[float, int]:
         """(t_LE, i): the input point most upstream along the inlet flow direction [deg]."""
@@ -208,7 +213,7 @@ def build_imported_blade(case: Case) -> ImportedBlade:
         raise CaseError(f"{case.source}: [blade] coordinates is missing: this is a spline case; "
                         f"build it with bladegen.blade.build_blade")
     selig = load_selig(case.coordinates)
-    loop = LoopSpline(selig.points)
+    loop = LoopSpline(selig.points, case.coordinate_smoothing)
     t_le, nearest = loop.leading_edge(case.cascade.inlet_angle)
     n = selig.points.shape[0]
     if not MIN_SIDE_POINTS <= nearest <= n - 1 - MIN_SIDE_POINTS:

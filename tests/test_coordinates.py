@@ -297,3 +297,30 @@ def test_write_imported_design(tmp_path, imported, report):
     assert json.loads((tmp_path / "out" / "geometry.json").read_text())["throat"]["value"] == report["throat"]["value"]
     again = read_selig(tmp_path / "out" / "blade.dat")  # re-clustered points lie on the imported loop
     assert distance_to_blade(imported, again).max() < 1e-10
+
+
+def test_smoothing_recovers_curvature_from_noisy_points(tmp_path, a2):
+    """Digitised points carry scatter. Interpolating them turns 1e-5 of noise into curvature
+    errors of O(noise / h^2); a smoothing spline allowed that RMS distance keeps the curvature
+    near the exact one (compared over 0.2 < x < 0.8 on the suction surface)."""
+    clean = read_selig(CASES / "A2_coordinates" / "blade.dat")
+    rng = np.random.default_rng(7)
+    noisy = clean + rng.normal(scale=1e-5, size=clean.shape)
+    noisy[-1] = noisy[0]  # keep the loop closed at the trailing edge
+    errors = {}
+    for smoothing in (0.0, 1e-5):
+        case_dir = tmp_path / f"s{smoothing:g}"
+        case_dir.mkdir()
+        (case_dir / "blade.dat").write_text("noisy A2\n" + "\n".join(f"{x:.12f} {y:.12f}" for x, y in noisy) + "\n")
+        (case_dir / "case.toml").write_text(
+            f'[blade]\ncoordinates = "blade.dat"\nsmoothing = {smoothing}\n'
+            "[cascade]\npitch = 1.1547005383792515\ninlet_angle = 0.0\nexit_angle = -60.0\n")
+        blade = build_imported_blade(load_case(case_dir))
+        tau = blade.suction.sample_parameters(4)
+        g = blade.suction.geometry(tau)
+        inside = (g["point"][:, 0] > 0.2) & (g["point"][:, 0] < 0.8)
+        t_exact, _ = project(a2.suction, g["point"][inside])
+        exact = a2.suction.geometry(t_exact)["curvature"]
+        errors[smoothing] = np.abs(g["curvature"][inside] - exact).max()
+    assert errors[1e-5] < 0.2 * errors[0.0]
+    assert errors[1e-5] < 0.5

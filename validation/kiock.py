@@ -37,6 +37,7 @@ PITCH = 0.71
 TUNNELS = {"BS": "DFVLR Braunschweig", "GO": "DFVLR Goettingen", "OX": "Oxford", "RG": "VKI Rhode-St-Genese"}
 X_RANGE = (0.05, 0.95)
 FLOOR = 0.03
+SMOOTHING = 1e-4  # [chord]: the digitised points carry 4 decimals and the digitiser's scatter
 
 
 def rotate_to_cascade(points: np.ndarray, le: np.ndarray) -> np.ndarray:
@@ -89,7 +90,7 @@ def sharpen(suction: np.ndarray, pressure: np.ndarray, cut: float) -> tuple[np.n
     return out[0], out[1]
 
 
-def write_case(directory: Path, sharpen_from: float | None = None) -> None:
+def write_case(directory: Path, sharpen_from: float | None = None, smoothing: float = 0.0) -> None:
     """The Kiock blade as a coordinate case (Selig order: TE, suction, LE, pressure, TE)."""
     suction = np.loadtxt(KIOCK / "suct_surface.dat")
     pressure = np.loadtxt(KIOCK / "press_surface.dat")
@@ -103,6 +104,7 @@ def write_case(directory: Path, sharpen_from: float | None = None) -> None:
 description = "Kiock et al. (1986) turbine cascade, subsonic exit point"
 [blade]
 coordinates = "blade.dat"
+smoothing = {smoothing}
 [cascade]
 pitch = {PITCH}
 inlet_angle = 30.0
@@ -170,13 +172,13 @@ def plot(computed: dict, le: np.ndarray, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def run(level: str, work: Path, sharpen_from: float | None = None) -> dict:
+def run(level: str, work: Path, sharpen_from: float | None = None, smoothing: float = 0.0) -> dict:
     """Build, mesh and solve the Kiock case under `work`; return the deviations and the summary."""
     from bladegen.case import load_case
     from bladegen.pipeline import design_stage, mesh_stage, solve_stage
     import json
 
-    write_case(work / "Kiock", sharpen_from)
+    write_case(work / "Kiock", sharpen_from, smoothing)
     case = load_case(work / "Kiock")
     out = work / "Kiock" / "output"
     blade, design = design_stage(case, out)
@@ -193,6 +195,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--level", default="medium", choices=("coarse", "medium", "fine"))
     parser.add_argument("--out", default=str(REPO / "validation" / "output"))
+    parser.add_argument("--smoothing", type=float, default=SMOOTHING, metavar="D",
+                        help=f"RMS distance of the smoothing spline from the digitised points (default {SMOOTHING})")
     parser.add_argument("--sharpen-from", type=float, metavar="XC",
                         help="replace the rounded trailing edge by a wedge from x/C = XC on (see sharpen)")
     args = parser.parse_args()
@@ -200,7 +204,7 @@ def main() -> None:
         print(f"skipped: {KIOCK} is absent (the Kiock data live in the team's shared folder)")
         return
     with tempfile.TemporaryDirectory() as tmp:
-        r = run(args.level, Path(tmp), args.sharpen_from)
+        r = run(args.level, Path(tmp), args.sharpen_from, args.smoothing)
         s = r["summary"]
         print(f"Kiock cascade, {args.level} mesh: {s['cells']} cells, converged {s['converged']} "
               f"({s['iterations']} iterations, {s['residual_drop']:.1f} orders, {s['wall_s']:.1f} s), "
