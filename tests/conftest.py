@@ -23,3 +23,12 @@ def paper_cases():
 @pytest.fixture(scope="session")
 def paper_blades(paper_cases):
     return {name: build_blade(case) for name, case in paper_cases.items()}
+
+
+def run_coarse(out: Path, solver: str, *names: str) -> tuple[int, Path]:
+    """`bladegen run` of the named paper cases on the coarse mesh into `out`; (exit status, out)."""
+    from bladegen.cli import main
+
+    status = main(["--quiet", "run", *(str(CASES / n) for n in names), "--solver", solver,
+                   "--level", "coarse", "--out", str(out)])
+    return status, out

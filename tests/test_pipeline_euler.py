@@ -13,30 +13,20 @@ marked as a known, strict failure.
 
 from __future__ import annotations
 
-import csv
 import json
 
 import numpy as np
 import pytest
 
-from bladegen.cli import EXIT_OK, main
+from bladegen.cli import EXIT_OK
+from bladegen.compare import read_columns
 from bladegen.metrics import suction_bump
-from conftest import CASES
-
-
-def read_surface(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {name: {k: np.array([float(r[k]) for r in rows if r["surface"] == name]) for k in rows[0] if k != "surface"}
-            for name in ("suction", "pressure")}
+from conftest import run_coarse
 
 
 @pytest.fixture(scope="module")
 def euler_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("euler")
-    status = main(["--quiet", "run", str(CASES / "A1"), str(CASES / "A2"), "--solver", "euler",
-                   "--level", "coarse", "--out", str(out)])
-    return status, out
+    return run_coarse(tmp_path_factory.mktemp("euler"), "euler", "A1", "A2")
 
 
 def test_run_converges_and_writes_every_output(euler_run):
@@ -52,7 +42,7 @@ def test_run_converges_and_writes_every_output(euler_run):
         assert abs(summary["exit_mach"] - 0.8) < 0.02
         assert -63.0 < summary["exit_flow_angle_deg"] < -58.0
         assert summary["loss"] < 0.01  # inviscid: numerical entropy only
-        surface = read_surface(out / name / "surface.csv")
+        surface = read_columns(out / name / "surface.csv")
         for side in ("suction", "pressure"):
             assert np.all(np.diff(surface[side]["s"]) > 0)
             assert np.all((surface[side]["mach_is"] >= 0) & (surface[side]["mach_is"] < 1.6))
@@ -60,7 +50,7 @@ def test_run_converges_and_writes_every_output(euler_run):
 
 def test_a1_has_a_leading_edge_rise_and_fall(euler_run):
     _, out = euler_run
-    s = read_surface(out / "A1" / "surface.csv")["suction"]
+    s = read_columns(out / "A1" / "surface.csv")["suction"]
     bump = suction_bump(s["x"], s["mach_is"])
     assert bump["depth"] > 0.01
     assert 0.02 < bump["x_max"] < 0.15
@@ -72,7 +62,7 @@ def test_a2_removes_the_suction_bump_of_a1(euler_run):
     _, out = euler_run
     bumps = {}
     for name in ("A1", "A2"):
-        s = read_surface(out / name / "surface.csv")["suction"]
+        s = read_columns(out / name / "surface.csv")["suction"]
         bumps[name] = suction_bump(s["x"], s["mach_is"])["depth"]
     assert bumps["A2"] < 0.5 * bumps["A1"]
 
@@ -89,9 +79,8 @@ def b_run(tmp_path_factory):
     """B1 and B2 (high deflection, 100 deg). The paper: B2 peaks slightly higher and further aft
     than B1 (x about 0.75 against 0.60). Ours: B2 peaks further aft (0.72 against 0.64 on the
     coarse mesh) but 0.016 lower (0.932 against 0.948, the same on the medium mesh)."""
-    out = tmp_path_factory.mktemp("euler_b")
-    assert main(["--quiet", "run", str(CASES / "B1"), str(CASES / "B2"), "--level", "coarse",
-                 "--out", str(out)]) == EXIT_OK
+    status, out = run_coarse(tmp_path_factory.mktemp("euler_b"), "euler", "B1", "B2")
+    assert status == EXIT_OK
     return {r["case"]: r for r in json.loads((out / "compare.json").read_text())["cases"]}
 
 

@@ -11,15 +11,12 @@ import pytest
 
 from bladegen.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.stages import load_record
-from conftest import CASES
+from conftest import CASES, run_coarse
 
 
 @pytest.fixture(scope="module")
 def panel_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("run")
-    status = main(["--quiet", "run", str(CASES / "A1"), str(CASES / "A2"), "--solver", "panel",
-                   "--level", "coarse", "--out", str(out)])
-    return status, out
+    return run_coarse(tmp_path_factory.mktemp("run"), "panel", "A1", "A2")
 
 
 def test_run_writes_surface_and_summary(panel_run):

@@ -15,15 +15,15 @@ import json
 import numpy as np
 
 from bladegen.cli import EXIT_OK, main
+from bladegen.compare import read_columns
 from conftest import CASES
-from test_pipeline_euler import read_surface
 
 
 def test_imported_a2_gives_the_parametric_flow(tmp_path):
     for name in ("A2", "A2_coordinates"):
         assert main(["--quiet", "solve", str(CASES / name), "--solver", "euler", "--level", "coarse",
                      "--out", str(tmp_path / name)]) == EXIT_OK
-    a, b = (read_surface(tmp_path / n / "surface.csv") for n in ("A2", "A2_coordinates"))
+    a, b = (read_columns(tmp_path / n / "surface.csv") for n in ("A2", "A2_coordinates"))
     for side in ("suction", "pressure"):
         inside = (a[side]["x"] > 0.05) & (a[side]["x"] < 0.95)
         other = np.interp(a[side]["s"], b[side]["s"], b[side]["mach_is"])

@@ -22,7 +22,6 @@ Run: .venv/bin/python validation/kiock.py [--level coarse|medium|fine] [--sharpe
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import tempfile
 from pathlib import Path
@@ -118,14 +117,10 @@ gas_constant = 287.0
 
 
 def computed_surfaces(out_dir: Path) -> dict[str, np.ndarray]:
-    with open(out_dir / "surface.csv") as f:
-        rows = list(csv.DictReader(f))
-    out = {}
-    for name in ("suction", "pressure"):
-        mine = [r for r in rows if r["surface"] == name]
-        xy = np.array([[float(r["x"]), float(r["y"])] for r in mine])
-        out[name] = np.column_stack([xy[:, 0], xy[:, 1], [float(r["mach_is"]) for r in mine]])
-    return out
+    """{surface: (n, 3) of x, y, isentropic Mach} from the case's surface.csv."""
+    from bladegen.compare import read_columns
+
+    return {name: np.column_stack([c["x"], c["y"], c["mach_is"]]) for name, c in read_columns(out_dir / "surface.csv").items()}
 
 
 def deviations(computed: dict, le: np.ndarray) -> dict:
