@@ -5,9 +5,12 @@ SuperLU's default partial pivoting destroys the ordering: 32x the fill-in and 15
 measured at 2k cells). Two savings, both measured on the A2 medium matrix (94,200 unknowns,
 1.5 M non-zeros, 11.4 M in L + U):
 
-- the fill-reducing ordering depends on the pattern only, so it is computed by the first
-  factorisation and reused: later matrices are permuted symmetrically by it and factorised with
-  the NATURAL ordering (same fill; 0.59 s instead of 0.72 s in double precision);
+- the fill-reducing ordering depends on the pattern only, so it is computed once, before the
+  first factorisation, and reused: every matrix is permuted symmetrically by it and factorised
+  with the NATURAL ordering (same fill; 0.59 s instead of 0.72 s in double precision). The
+  ordering is METIS nested dissection of the cell graph (``ordering.py``; 0.30 s instead of
+  0.35 s on A2 medium in single precision, 0.63 s instead of 0.79 s on fine); without pymetis it
+  is the MMD_AT_PLUS_A ordering of SuperLU's first factorisation;
 - ``precision="single"`` factorises in float32 (0.42 s instead of 0.59 s, solves 0.018 s instead
   of 0.025 s, half the memory of the factors). The factors only precondition or approximate a
   Newton step whose matrix (the first-order Jacobian) is itself approximate: the backward error
@@ -21,6 +24,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from .errors import EulerInputError
+from .ordering import nested_dissection
 
 PRECISIONS = {"single": np.float32, "double": np.float64}
 PIVOTING = dict(diag_pivot_thresh=0.1, options={"SymmetricMode": True})
@@ -34,13 +38,15 @@ class LUFactors:
             raise EulerInputError(f"factorisation precision {precision!r} is not known; allowed: {sorted(PRECISIONS)}")
         self.dtype = PRECISIONS[precision]
         self.lu = None
-        self.order = None  # symmetric permutation from the first factorisation, None before it
+        self.order = None  # symmetric permutation of the unknowns, None before the first factorisation
         self.permuted = False  # whether self.lu factorises the permuted matrix
 
     def factorise(self, matrix):
         self.lu = None  # free the old factors first: two sets at once added ~85 MB (A2 medium)
         matrix = matrix.astype(self.dtype)
         if self.order is None:
+            self.order = nested_dissection(matrix)
+        if self.order is None:  # no METIS: SuperLU's minimum degree, kept for later matrices
             self.lu = spla.splu(matrix, permc_spec="MMD_AT_PLUS_A", **PIVOTING)
             self.order = np.argsort(self.lu.perm_c)
             self.permuted = False

@@ -1,11 +1,12 @@
 """LU factors of the implicit matrix: both precisions solve the system, and later factorisations
-on the same pattern (the ordering reused through a symmetric permutation) solve it too."""
+on the same pattern (the ordering reused through a symmetric permutation) solve it too, with
+METIS's nested dissection and with SuperLU's minimum degree where pymetis is missing."""
 
 import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerInputError, EulerSettings
+from solver.euler import EulerInputError, EulerSettings, ordering
 from solver.euler.bcs import BoundaryData
 from solver.euler.discretisation import Discretisation
 from solver.euler.factors import LUFactors
@@ -29,15 +30,21 @@ def _matrices():
     return [assembler.matrix(U, spectral_sum(disc, U) / cfl) for cfl in (10.0, 1e6)]
 
 
+@pytest.mark.parametrize("metis", [True, False], ids=["metis", "no-metis"])
 @pytest.mark.parametrize("precision, tolerance", [("double", 1e-12), ("single", 1e-5)])
-def test_factors_solve_and_reuse_the_ordering(precision, tolerance):
-    """|A x - b| / |b| at round-off of the precision for the first factorisation (SuperLU's own
-    ordering) and for a refactorisation of another matrix on the same pattern (permuted)."""
+def test_factors_solve_and_reuse_the_ordering(precision, tolerance, metis, monkeypatch):
+    """|A x - b| / |b| at round-off of the precision for the first factorisation and for a
+    refactorisation of another matrix on the same pattern. With METIS every matrix is permuted
+    by its ordering; without it the first uses SuperLU's own ordering, later ones are permuted."""
+    if metis:
+        pytest.importorskip("pymetis", reason="the fast extra (pymetis) is not installed")
+    else:
+        monkeypatch.setattr(ordering, "pymetis", None)
     b = np.random.default_rng(0).normal(size=_matrices()[0].shape[0])
     factors = LUFactors(precision)
     for number, matrix in enumerate(_matrices()):
         factors.factorise(matrix)
-        assert factors.permuted == (number > 0)
+        assert factors.permuted == (metis or number > 0)
         x = factors.solve(b)
         assert x.dtype == np.float64
         assert np.linalg.norm(matrix @ x - b) / np.linalg.norm(b) < tolerance
@@ -49,3 +56,17 @@ def test_unknown_precision_raises():
         LUFactors("half")
     with pytest.raises(EulerInputError, match="factorisation_precision = 'half'"):
         EulerSettings(factorisation_precision="half")
+
+
+def test_nested_dissection_orders_whole_cells():
+    """The METIS ordering is a permutation of the unknowns that keeps each cell's four together,
+    built on the symmetric cell graph (no self loops) of the matrix's block pattern."""
+    pytest.importorskip("pymetis", reason="the fast extra (pymetis) is not installed")
+    matrix = _matrices()[0]
+    graph = ordering.cell_graph(matrix)
+    assert (graph != graph.T).nnz == 0 and graph.diagonal().sum() == 0
+    assert graph.shape == (matrix.shape[0] // 4,) * 2
+    p = ordering.nested_dissection(matrix)
+    assert np.array_equal(np.sort(p), np.arange(matrix.shape[0]))
+    cells = p.reshape(-1, 4)
+    assert np.array_equal(cells, 4 * (cells[:, :1] // 4) + np.arange(4))
