@@ -78,6 +78,7 @@ class BackwardEuler:
         self.factors = LUFactors(settings.factorisation_precision)
         self.cfl_factorised, self.last_norm = None, None
         self.factorisations = 0
+        self.steps_on_factors = 0  # steps taken with the current factors
         self.solves = 0
 
     def _stale(self, norm, cfl):
@@ -94,6 +95,7 @@ class BackwardEuler:
         self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl))
         self.cfl_factorised = cfl
         self.factorisations += 1
+        self.steps_on_factors = 0
 
     def _solve(self, b):
         self.solves += 1
@@ -104,6 +106,7 @@ class BackwardEuler:
         if self._stale(norm, cfl):
             self._factorise(U, cfl)
         self.last_norm = norm
+        self.steps_on_factors += 1
         return self._solve(-residual.ravel()).reshape(U.shape)
 
 
@@ -150,7 +153,11 @@ class NewtonKrylov(BackwardEuler):
     quadratically; and never below 0.5 r_target / r_n (the safeguard of Eisenstat & Walker
     against oversolving the last step), r the density-residual norm and r_target its value at
     the convergence tolerance (``tolerance_orders`` below the first). The factors are renewed when GMRES missed its tolerance or the residual
-    rose. Unlike the defect correction this converges quadratically at the end, where J1 and
+    rose, and at the first Newton step unless they were made at the step before, so that the
+    preconditioner is J1 at the state Newton starts from (A2 at exit Mach 0.8: on the finer level,
+    84,632 cells, whose factors were two steps old, 67 instead of 128 preconditioned solves and
+    29.6 instead of 38.9 s; on fine 59 instead of 74 solves for one more factorisation, the same
+    time; coarse and medium enter Newton with one-step-old factors and are unchanged). Unlike the defect correction this converges quadratically at the end, where J1 and
     dR/dU differ most (stagnation regions with tiny cells); in the CFL ramp the plain lagged
     steps are cheaper and at least as robust (GMRES steps on dR/dU from CFL 10 took 18
     iterations but 193 products on A2 medium).
@@ -175,7 +182,8 @@ class NewtonKrylov(BackwardEuler):
             self.last_full_norm = None
             return super().step(U, residual, cfl, residual_function)
         full_norm = _norm(residual)
-        if self.failed or norm > self.last_norm:
+        entering = self.last_full_norm is None
+        if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1):
             self._factorise(U, cfl)
         rtol = KRYLOV_RTOL
         if self.last_full_norm is not None:
@@ -192,6 +200,7 @@ class NewtonKrylov(BackwardEuler):
             return diagonal * v + (shifted - r_flat) / e
 
         dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX)
+        self.steps_on_factors += 1
         self.krylov_iterations += iterations
         self.failed = relative > rtol
         return dU.reshape(U.shape)
