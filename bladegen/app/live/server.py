@@ -4,11 +4,13 @@ The server process evaluates designs with one BLAS thread: the panel method's de
 gains nothing from a second one, and on a shared two-core machine a second BLAS thread waiting
 for a busy core made the evaluation about three times slower (measured; see
 benchmarks/bench_live.py). Ctrl-C (or SIGTERM) stops the server and the Euler solves it
-started; nothing is written anywhere by the server itself.
+started; nothing is written anywhere by the server itself. SIGUSR1 prints the stack of every
+thread to stderr (faulthandler), for a server that seems stuck.
 """
 
 from __future__ import annotations
 
+import faulthandler
 import signal
 import socket
 import sys
@@ -66,6 +68,8 @@ def serve(case_dir: Path, host: str, port: int, open_browser: bool, say: Callabl
     if open_browser:
         server.io_loop.add_callback(webbrowser.open, url)
     _stop_on_sigterm()
+    if hasattr(signal, "SIGUSR1"):
+        faulthandler.register(signal.SIGUSR1, all_threads=True)
     try:
         server.io_loop.start()
     except KeyboardInterrupt:

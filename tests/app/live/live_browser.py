@@ -102,12 +102,15 @@ class LiveServer:
                 time.sleep(0.2)
 
     def stop(self) -> int:
-        """Ctrl-C, then a kill if the server has not ended within STOP_SECONDS; its exit code."""
+        """Ctrl-C, then a kill if the server has not ended within STOP_SECONDS (first asking it
+        for its threads' stacks, which land in ``output``); its exit code."""
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGINT)
             try:
                 self.process.wait(STOP_SECONDS)
             except subprocess.TimeoutExpired:
+                self.process.send_signal(signal.SIGUSR1)  # its threads' stacks into the output
+                time.sleep(2.0)
                 self.process.kill()
                 self.process.wait()
         return self.process.returncode

@@ -153,7 +153,7 @@ def test_a_coordinate_case_opens_with_geometry_and_flow_views(browser, tmp_path,
 
 
 def test_ctrl_c_stops_the_server_and_nothing_was_written(server, case_dir):
-    assert server.stop() == 0
+    assert server.stop() == 0, "".join(server.output)
     assert "bladegen live: stopped" in "".join(server.output)
     assert sorted(p.name for p in case_dir.iterdir()) == ["case.toml"]
     assert (case_dir / "case.toml").read_text() == (CASES / "A1" / "case.toml").read_text()  # never saved
