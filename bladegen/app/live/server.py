@@ -45,11 +45,21 @@ def _free_port(host: str) -> int:
         return probe.getsockname()[1]
 
 
-def _stop_on_sigterm() -> None:
-    def handler(signum, frame):
-        raise KeyboardInterrupt
+def _stop_on_signals(io_loop) -> None:
+    """Ctrl-C (SIGINT) and SIGTERM stop the event loop, through the loop itself.
 
-    signal.signal(signal.SIGTERM, handler)
+    A process-directed signal may be delivered to any thread. Python's own handler then only sets
+    a flag for the main thread, which sleeps in the loop's select() until its next timer (Bokeh's
+    are 10-20 s apart): the server ignored Ctrl-C for over 15 s in some test runs (caught with
+    faulthandler's stacks: main thread idle in select). The loop's signal handlers write to its
+    wake-up file descriptor, so the loop wakes at once whichever thread the signal reached. Where
+    the loop cannot take signal handlers (Windows), Ctrl-C raises KeyboardInterrupt as usual."""
+    loop = io_loop.asyncio_loop
+    for number in (signal.SIGINT, signal.SIGTERM):
+        try:
+            loop.add_signal_handler(number, io_loop.stop)
+        except (NotImplementedError, RuntimeError):
+            return
 
 
 def serve(case_dir: Path, host: str, port: int, open_browser: bool, say: Callable[[str], None]) -> None:
@@ -67,7 +77,7 @@ def serve(case_dir: Path, host: str, port: int, open_browser: bool, say: Callabl
     sys.stdout.flush()
     if open_browser:
         server.io_loop.add_callback(webbrowser.open, url)
-    _stop_on_sigterm()
+    _stop_on_signals(server.io_loop)
     if hasattr(signal, "SIGUSR1"):
         faulthandler.register(signal.SIGUSR1, all_threads=True)
     try:
