@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer]
         [--repeat 5] [--quads] [--flux roe|hllc] [--stepper newton_krylov|backward_euler|backward_euler_direct]
-        [--precision single|double]
+        [--precision single|double] [--linear-solver auto|pardiso|superlu]
 
 Options not given keep the solver's defaults (``EulerSettings``).
 
@@ -100,14 +100,17 @@ def main():
     parser.add_argument("--flux")
     parser.add_argument("--stepper")
     parser.add_argument("--precision")
+    parser.add_argument("--linear-solver")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    fields = {"flux": args.flux, "stepper": args.stepper, "factorisation_precision": args.precision}
+    fields = {"flux": args.flux, "stepper": args.stepper, "factorisation_precision": args.precision,
+              "linear_solver": args.linear_solver}
     options = {k: v for k, v in fields.items() if v is not None}
     if args.worker:
         return worker(args.worker, options)
     flags = [f"--{name}={value}" for name, value in
-             (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision)) if value]
+             (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
+              ("linear-solver", args.linear_solver)) if value]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for level in args.levels:

@@ -17,6 +17,7 @@ from solver.interface import FlowProblem, FlowSolution, FlowSummary, SurfaceFlow
 
 from .conditions import EulerSettings, FlowConditions
 from .errors import MeshError
+from .factors import AUTO, LU_SOLVERS
 from .fluxes import FLUXES
 from .gradients import GRADIENTS
 from .implicit import STEPPERS
@@ -69,7 +70,8 @@ class EulerSolver:
     settings_keys = tuple(f.name for f in dataclasses.fields(EulerSettings)
                           if f.name not in ("progress", "boundary_conditions"))
     settings_choices = {"flux": tuple(FLUXES.names()), "limiter": tuple(LIMITERS.names()),
-                        "gradient": tuple(GRADIENTS.names()), "stepper": tuple(STEPPERS.names())}
+                        "gradient": tuple(GRADIENTS.names()), "stepper": tuple(STEPPERS.names()),
+                        "linear_solver": (AUTO, *LU_SOLVERS.names())}
     outputs = ("flow.vtu",)
     plot_outputs = ("mach_contours.png", "convergence.png")
 

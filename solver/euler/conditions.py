@@ -9,7 +9,9 @@ import numpy as np
 from bladegen.angles import AXIAL_LIMIT
 from solver.gas import EXIT_MACH_MAX, GAMMA_MAX, GAMMA_MIN
 
+from . import pardiso
 from .errors import EulerInputError
+from .factors import AUTO, LU_SOLVERS
 
 
 def _check(name, value, ok, allowed):
@@ -75,6 +77,9 @@ class EulerSettings:
     stepper: str = "newton_krylov"
     """Pseudo-time stepper: 'newton_krylov' (lagged LU, then Newton-GMRES), 'backward_euler'
     (lagged LU throughout) or 'backward_euler_direct' (see ``implicit.py``)."""
+    linear_solver: str = "auto"
+    """Sparse LU library: 'auto' (MKL PARDISO where installed, else SuperLU), 'pardiso' or
+    'superlu' (see ``factors.py``); the converged solution is the same with either."""
     factorisation_precision: str = "single"
     """Precision of the sparse LU factors of V/dt + J1: 'single' or 'double' (see ``factors.py``;
     the residual, the updates and the converged solution are double precision either way)."""
@@ -112,6 +117,10 @@ class EulerSettings:
         _check("limiter_k", self.limiter_k, self.limiter_k > 0, "use K > 0")
         if self.limiter_length is not None:
             _check("limiter_length", self.limiter_length, self.limiter_length > 0, "use L > 0 or None")
+        solvers = (AUTO, *LU_SOLVERS.names())
+        _check("linear_solver", self.linear_solver, self.linear_solver in solvers, f"use one of {solvers}")
+        _check("linear_solver", self.linear_solver, self.linear_solver != "pardiso" or pardiso.available(),
+               "MKL is not installed (pip install 'bladegen[fast]'); use 'auto' or 'superlu'")
         _check("factorisation_precision", self.factorisation_precision,
                self.factorisation_precision in ("single", "double"), "use 'single' or 'double'")
         _check("boundary_conditions", self.boundary_conditions,

@@ -9,3 +9,7 @@ class EulerInputError(ValueError):
 
 class MeshError(EulerInputError):
     """The passage mesh given to the solver is inconsistent (message names the attribute)."""
+
+
+class LinearSolverError(RuntimeError):
+    """A sparse factorisation or solve failed (the message names the library's error)."""

@@ -1,5 +1,15 @@
 """Sparse LU factors of the implicit matrix V/dt + J1, refreshed many times on one sparsity pattern.
 
+Two libraries, chosen by name (``LU_SOLVERS``; ``EulerSettings.linear_solver``): "pardiso"
+(MKL PARDISO, ``pardiso.py``: analysed once, numerical refactorisations threaded over the cores)
+and "superlu" (scipy). "auto", the default, takes PARDISO where MKL loads (the ``fast`` extra)
+and SuperLU otherwise; should PARDISO report an error, it goes on with SuperLU for the rest of
+the solve. Both are solved in the same precision (``factorisation_precision``) and give the
+same converged solution (the factors only set the path to it). Measured on A2 at exit Mach 0.8
+(``benchmarks/bench_euler.py``, same iterations, factorisations and solves with either; one
+numerical factorisation / one solve, single precision): medium 0.13 / 0.012 s with PARDISO,
+0.43-0.50 / 0.025 s with SuperLU; finer (84,634 cells) 0.38 / 0.030 s and 1.6-2.2 / 0.08-0.10 s.
+
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;
 SuperLU's default partial pivoting destroys the ordering: 32x the fill-in and 150x the time,
 measured at 2k cells). Two savings, both measured on the A2 medium matrix (94,200 unknowns,
@@ -23,20 +33,31 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .errors import EulerInputError
+from . import pardiso
+from .errors import EulerInputError, LinearSolverError
 from .ordering import nested_dissection
+from .registry import Registry
 
 PRECISIONS = {"single": np.float32, "double": np.float64}
 PIVOTING = dict(diag_pivot_thresh=0.1, options={"SymmetricMode": True})
 
 
-class LUFactors:
+LU_SOLVERS = Registry("linear solver")
+AUTO = "auto"
+
+
+def _dtype(precision: str):
+    if precision not in PRECISIONS:
+        raise EulerInputError(f"factorisation precision {precision!r} is not known; allowed: {sorted(PRECISIONS)}")
+    return PRECISIONS[precision]
+
+
+@LU_SOLVERS.register("superlu")
+class SuperLUFactors:
     """``factorise(matrix)`` (CSC, any values on the fixed pattern), then ``solve(b)`` (float64)."""
 
     def __init__(self, precision: str = "single"):
-        if precision not in PRECISIONS:
-            raise EulerInputError(f"factorisation precision {precision!r} is not known; allowed: {sorted(PRECISIONS)}")
-        self.dtype = PRECISIONS[precision]
+        self.dtype = _dtype(precision)
         self.lu = None
         self.order = None  # symmetric permutation of the unknowns, None before the first factorisation
         self.permuted = False  # whether self.lu factorises the permuted matrix
@@ -61,3 +82,50 @@ class LUFactors:
         x = np.empty(len(b))
         x[self.order] = self.lu.solve(b[self.order].astype(self.dtype))
         return x
+
+
+@LU_SOLVERS.register("pardiso")
+def pardiso_factors(precision: str = "single") -> pardiso.PardisoLU:
+    """MKL PARDISO factors (``pardiso.py``); EulerInputError where MKL is not installed."""
+    dtype = _dtype(precision)
+    if not pardiso.available():
+        raise EulerInputError("linear_solver = 'pardiso' needs MKL, which is not installed "
+                              "(pip install 'bladegen[fast]'); allowed without it: 'auto', 'superlu'")
+    return pardiso.PardisoLU(dtype)
+
+
+class AutoFactors:
+    """PARDISO where MKL loads, else SuperLU; after a PARDISO error, SuperLU for the rest of the
+    solve (the failed matrix is factorised again by SuperLU; ``fallback`` holds the error)."""
+
+    def __init__(self, precision: str = "single"):
+        self.precision = precision
+        self.factors = pardiso_factors(precision) if pardiso.available() else SuperLUFactors(precision)
+        self.matrix = None
+        self.fallback = None
+
+    def _fall_back(self, error):
+        self.fallback = str(error)
+        self.factors = SuperLUFactors(self.precision)
+        self.factors.factorise(self.matrix)
+
+    def factorise(self, matrix):
+        self.matrix = matrix
+        try:
+            self.factors.factorise(matrix)
+        except LinearSolverError as error:
+            self._fall_back(error)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        try:
+            return self.factors.solve(b)
+        except LinearSolverError as error:
+            self._fall_back(error)
+            return self.factors.solve(b)
+
+
+def lu_factors(name: str, precision: str):
+    """Factors by library name: one of ``LU_SOLVERS`` or "auto"."""
+    if name == AUTO:
+        return AutoFactors(precision)
+    return LU_SOLVERS.get(name)(precision)

@@ -7,7 +7,7 @@ gives the LU's precision (see ``factors.py``) and the convergence tolerance.
 Backward Euler in local pseudo-time, linearised with the first-order Jacobian J1:
   (V_i/dt_i I + J1) dU = -R(U),   dt_i = CFL V_i / sum_faces (|un| + a) |face|.
 As CFL -> infinity this becomes a defect-correction (approximate Newton) iteration; the residual
-R stays second order. Linear solves: SuperLU LU factors (``factors.LUFactors``).
+R stays second order. Linear solves: sparse LU factors (MKL PARDISO or SuperLU, ``factors.py``).
 "direct" factorises every step. "backward_euler" lags the factorisation: the last LU factors
 of (V/dt + J1) are reused (each reuse costs one triangular solve, ~1/25 of a factorisation).
 While the factorised CFL number is below NEWTON_CFL (V/dt still matters) they are renewed when
@@ -34,7 +34,7 @@ from functools import partial
 
 import numpy as np
 
-from .factors import LUFactors
+from .factors import lu_factors
 from .registry import Registry
 from .state import sound_speed, to_primitive
 
@@ -75,7 +75,7 @@ class BackwardEuler:
 
     def __init__(self, disc, assembler, settings, lagged=True):
         self.disc, self.assembler, self.lagged = disc, assembler, lagged
-        self.factors = LUFactors(settings.factorisation_precision)
+        self.factors = lu_factors(settings.linear_solver, settings.factorisation_precision)
         self.cfl_factorised, self.last_norm = None, None
         self.factorisations = 0
         self.steps_on_factors = 0  # steps taken with the current factors

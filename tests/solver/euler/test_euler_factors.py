@@ -1,15 +1,18 @@
 """LU factors of the implicit matrix: both precisions solve the system, and later factorisations
 on the same pattern (the ordering reused through a symmetric permutation) solve it too, with
-METIS's nested dissection and with SuperLU's minimum degree where pymetis is missing."""
+METIS's nested dissection and with SuperLU's minimum degree where pymetis is missing; MKL
+PARDISO's factors do the same, and "auto" takes PARDISO, SuperLU where MKL is missing or once
+PARDISO has failed."""
 
 import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerInputError, EulerSettings, ordering
+from solver.euler import EulerInputError, EulerSettings, factors, ordering, pardiso
 from solver.euler.bcs import BoundaryData
 from solver.euler.discretisation import Discretisation
-from solver.euler.factors import LUFactors
+from solver.euler.errors import LinearSolverError
+from solver.euler.factors import AutoFactors, SuperLUFactors, lu_factors
 from solver.euler.implicit import spectral_sum
 from solver.euler.jacobian import JacobianAssembler
 from solver.euler.mesh import build_face_mesh
@@ -41,11 +44,11 @@ def test_factors_solve_and_reuse_the_ordering(precision, tolerance, metis, monke
     else:
         monkeypatch.setattr(ordering, "pymetis", None)
     b = np.random.default_rng(0).normal(size=_matrices()[0].shape[0])
-    factors = LUFactors(precision)
+    lu = SuperLUFactors(precision)
     for number, matrix in enumerate(_matrices()):
-        factors.factorise(matrix)
-        assert factors.permuted == (metis or number > 0)
-        x = factors.solve(b)
+        lu.factorise(matrix)
+        assert lu.permuted == (metis or number > 0)
+        x = lu.solve(b)
         assert x.dtype == np.float64
         assert np.linalg.norm(matrix @ x - b) / np.linalg.norm(b) < tolerance
         assert np.abs(x - np.linalg.solve(matrix.toarray(), b)).max() < 1e3 * tolerance * np.abs(x).max()
@@ -53,7 +56,7 @@ def test_factors_solve_and_reuse_the_ordering(precision, tolerance, metis, monke
 
 def test_unknown_precision_raises():
     with pytest.raises(EulerInputError, match="precision 'half' is not known"):
-        LUFactors("half")
+        SuperLUFactors("half")
     with pytest.raises(EulerInputError, match="factorisation_precision = 'half'"):
         EulerSettings(factorisation_precision="half")
 
@@ -70,3 +73,83 @@ def test_nested_dissection_orders_whole_cells():
     assert np.array_equal(np.sort(p), np.arange(matrix.shape[0]))
     cells = p.reshape(-1, 4)
     assert np.array_equal(cells, 4 * (cells[:, :1] // 4) + np.arange(4))
+
+
+def _solves(lu, tolerance):
+    """Factorise both matrices in turn with ``lu`` and check |A x - b| / |b| < tolerance."""
+    b = np.random.default_rng(1).normal(size=_matrices()[0].shape[0])
+    for matrix in _matrices():
+        lu.factorise(matrix)
+        x = lu.solve(b)
+        assert x.dtype == np.float64
+        assert np.linalg.norm(matrix @ x - b) / np.linalg.norm(b) < tolerance
+
+
+needs_mkl = pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
+
+
+@needs_mkl
+@pytest.mark.parametrize("precision, tolerance", [("double", 1e-12), ("single", 1e-5)])
+def test_pardiso_factors_solve_and_refactorise(precision, tolerance):
+    """PARDISO's analysis of the first matrix serves the second (same pattern, other values):
+    both solve to round-off of the precision (the same bounds as SuperLU's)."""
+    _solves(lu_factors("pardiso", precision), tolerance)
+
+
+@needs_mkl
+def test_pardiso_refuses_another_pattern():
+    lu = lu_factors("pardiso", "double")
+    matrix = _matrices()[0]
+    lu.factorise(matrix)
+    smaller = matrix[:-4, :-4].tocsc()
+    with pytest.raises(LinearSolverError, match="pattern changed"):
+        lu.factorise(smaller)
+
+
+def test_auto_takes_pardiso_where_mkl_loads_else_superlu(monkeypatch):
+    auto = AutoFactors("single")
+    assert isinstance(auto.factors, pardiso.PardisoLU) == pardiso.available()
+    monkeypatch.setattr(pardiso, "MKL", None)
+    auto = AutoFactors("single")
+    assert isinstance(auto.factors, SuperLUFactors)
+    _solves(auto, 1e-5)
+
+
+@needs_mkl
+def test_auto_falls_back_to_superlu_when_pardiso_fails(monkeypatch):
+    """A PARDISO error (here: a zero pivot reported by a stand-in) leaves the solve to SuperLU,
+    which factorises the same matrix; the error is kept."""
+
+    def fail(self, matrix):
+        raise LinearSolverError("PARDISO phase 22 failed: error -4 (zero pivot)")
+
+    monkeypatch.setattr(pardiso.PardisoLU, "factorise", fail)
+    auto = AutoFactors("double")
+    _solves(auto, 1e-12)
+    assert isinstance(auto.factors, SuperLUFactors)
+    assert "error -4" in auto.fallback
+
+
+def test_pardiso_without_mkl_is_a_clear_error(monkeypatch):
+    monkeypatch.setattr(pardiso, "MKL", None)
+    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso' needs MKL"):
+        lu_factors("pardiso", "single")
+    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso' is not allowed; MKL is not installed"):
+        EulerSettings(linear_solver="pardiso")
+    with pytest.raises(EulerInputError, match="linear_solver = 'umfpack' is not allowed"):
+        EulerSettings(linear_solver="umfpack")
+    assert isinstance(factors.lu_factors("auto", "single").factors, SuperLUFactors)
+
+
+@needs_mkl
+def test_pardiso_repeats_bit_for_bit():
+    """MKL's conditional numerical reproducibility is on: new factors of one matrix solve to the
+    same bits every time (the threaded factorisation does not reorder its sums)."""
+    matrix = _matrices()[1]
+    b = np.random.default_rng(2).normal(size=matrix.shape[0])
+    answers = []
+    for _ in range(5):
+        lu = lu_factors("pardiso", "single")
+        lu.factorise(matrix)
+        answers.append(lu.solve(b))
+    assert all(np.array_equal(answer, answers[0]) for answer in answers)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, solve_passage
+from solver.euler import EulerSettings, FlowConditions, pardiso, solve_passage
 from solver.euler.implicit import STEPPERS, gmres
 
 
@@ -65,3 +65,17 @@ def test_single_and_double_precision_factors_reach_the_same_flow(stepper):
     assert single.converged and double.converged
     assert abs(single.exit_flow_angle_deg - double.exit_flow_angle_deg) < 1e-6
     assert np.abs(single.wall.mach_is - double.wall.mach_is).max() < 1e-6
+
+
+@pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
+def test_pardiso_and_superlu_reach_the_same_flow():
+    """The LU library changes the path of the iteration at most at round-off, not the fixed point:
+    the converged exit angle and surface Mach numbers agree to 1e-6."""
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
+    mkl = solve_passage(mesh, conditions, EulerSettings(linear_solver="pardiso", **common))
+    superlu = solve_passage(mesh, conditions, EulerSettings(linear_solver="superlu", **common))
+    assert mkl.converged and superlu.converged
+    assert abs(mkl.exit_flow_angle_deg - superlu.exit_flow_angle_deg) < 1e-6
+    assert np.abs(mkl.wall.mach_is - superlu.wall.mach_is).max() < 1e-6

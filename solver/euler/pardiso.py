@@ -1,0 +1,160 @@
+"""Intel oneMKL PARDISO through ctypes: one sparsity pattern analysed once, refactorised many times.
+
+PARDISO (Schenk & Gärtner, Future Gener. Comput. Syst. 20, 2004; oneMKL Developer Reference,
+"pardiso" and "pardiso iparm Parameter") is a supernodal direct solver whose dense kernels are
+MKL's level-3 BLAS, threaded (OpenMP) over the machine's cores. Its phases are called apart:
+11 (fill-reducing METIS ordering, symbolic factorisation; done once for the fixed pattern of
+V/dt + J1), 22 (numerical factorisation; every refresh), 33 (solve), -1 (release). Matrix type
+11 (real, non-symmetric) with ``pardisoinit``'s defaults for it: scaling and maximum weighted
+matching, pivots perturbed below 1e-13 |A| (static pivoting).
+
+The matrices come in CSC (as SuperLU takes them). The CSC arrays of A are the CSR arrays of
+A^T, so PARDISO factorises A^T and solves with iparm[11] = 2 (the transposed system):
+(A^T)^T x = A x = b.
+
+``pardisoinit`` also asks for two steps of iterative refinement in every solve (three
+triangular solves and two products): iparm[7] = 0 leaves refinement to perturbed pivots only,
+0.030 s instead of 0.117 s a solve on the finer level. Backward error |A x - b| / |b| without
+it: 2-4e-4 in single precision (SuperLU's partial pivoting: ~4e-6), 5e-13 in double. The
+factors only set the step or precondition GMRES: the iterations, factorisations and solves of
+A2 medium and finer are the same as with SuperLU's factors, and the solution too.
+
+Measured in the solver on A2 at exit Mach 0.8 (2 cores; medians; SuperLU with the same
+METIS ordering; same iterations, factorisations and solves with either library):
+
+=========  =======  ==============================  ===============================
+mesh       cells    PARDISO single / double         SuperLU single
+=========  =======  ==============================  ===============================
+medium     23,550   0.13 / 0.20 s, solve 0.012 s    0.43-0.50 s, solve 0.022-0.030 s
+finer      84,634   0.38 / 0.62 s, solve 0.030 s    1.55-2.20 s, solve 0.07-0.10 s
+=========  =======  ==============================  ===============================
+
+The analysis costs 0.25 s (medium) and 0.8-1.1 s (finer), once per solve. MKL runs OpenMP
+threads over the cores (MKL_NUM_THREADS or OMP_NUM_THREADS limit them; Dask's workers set both
+to 1). MKL comes from PyPI (the ``mkl`` wheel of the ``fast`` extra); where
+libmkl_rt cannot be loaded, ``available()`` is False and SuperLU is used.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import glob
+import os
+import sys
+import weakref
+
+import numpy as np
+
+from .errors import LinearSolverError
+
+MATRIX_TYPE = 11  # real, non-symmetric
+PHASE_ANALYSIS, PHASE_FACTORISATION, PHASE_SOLVE, PHASE_RELEASE = 11, 22, 33, -1
+TRANSPOSED = 2  # iparm[11]: solve A^T x = b
+MKL_THREADING_INTEL, MKL_THREADING_GNU = 0, 3
+MKL_CBWR_AUTO = 2  # conditional numerical reproducibility: the same results every run
+ERRORS = {-1: "input inconsistent", -2: "not enough memory", -3: "reordering problem",
+          -4: "zero pivot, numerical factorisation or iterative refinement problem",
+          -5: "unclassified (internal) error", -6: "reordering failed", -7: "diagonal matrix is singular",
+          -8: "32-bit integer overflow", -9: "not enough memory for out-of-core", -10: "error opening OOC files",
+          -11: "read/write error with OOC files", -12: "pardiso_64 called from 32-bit library"}
+
+
+def _candidates():
+    """Paths to try for libmkl_rt: the loader's search, then the environment's lib directory
+    (where the mkl wheel puts it: ``<prefix>/lib/libmkl_rt.so.N``)."""
+    found = ctypes.util.find_library("mkl_rt")
+    names = [found] if found else []
+    names += sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
+    return names
+
+
+def _load():
+    """libmkl_rt with its threading layer chosen, or None. The GNU OpenMP layer is chosen where
+    libgomp is present (gmsh already loads it: one OpenMP runtime in the process), else Intel's.
+    Conditional numerical reproducibility is switched on (``MKL_CBWR_Set``): without it the
+    threaded factorisation sums in a varying order, and two solves of one case differed by up
+    to 3e-10 in surface Mach number (A2 coarse); with it, repeated factorisations of an A2
+    medium matrix were bit-identical in 10 of 10 runs (4 of 10 differed without), no slower."""
+    for name in _candidates():
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError:
+            continue
+        layer = MKL_THREADING_GNU if ctypes.util.find_library("gomp") else MKL_THREADING_INTEL
+        lib.MKL_Set_Threading_Layer.argtypes = [ctypes.c_int]
+        lib.MKL_Set_Threading_Layer(layer)
+        lib.MKL_CBWR_Set.argtypes = [ctypes.c_int]
+        lib.MKL_CBWR_Set(MKL_CBWR_AUTO)
+        lib.pardiso.restype = None
+        lib.pardisoinit.restype = None
+        return lib
+    return None
+
+
+MKL = _load()
+
+
+def available() -> bool:
+    return MKL is not None
+
+
+def _release(lib, handle, iparm, n):
+    error = ctypes.c_int32(0)
+    one, mtype, phase = ctypes.c_int32(1), ctypes.c_int32(MATRIX_TYPE), ctypes.c_int32(PHASE_RELEASE)
+    lib.pardiso(handle.ctypes.data_as(ctypes.c_void_p), ctypes.byref(one), ctypes.byref(one), ctypes.byref(mtype),
+                ctypes.byref(phase), ctypes.byref(ctypes.c_int32(n)), None, None, None, None, ctypes.byref(one),
+                iparm.ctypes.data_as(ctypes.c_void_p), ctypes.byref(ctypes.c_int32(0)), None, None, ctypes.byref(error))
+
+
+class PardisoLU:
+    """LU factors of CSC matrices on one fixed pattern: ``factorise(matrix)``, ``solve(b)``.
+
+    ``dtype`` np.float64 or np.float32 (iparm[27]: single-precision factors and solves)."""
+
+    def __init__(self, dtype=np.float64):
+        if MKL is None:
+            raise LinearSolverError("MKL PARDISO is not available (install the 'fast' extra: the mkl wheel)")
+        self.dtype = np.dtype(dtype)
+        self.handle = np.zeros(64, np.int64)  # pt: PARDISO's internal pointers, zero before the first call
+        self.iparm = np.zeros(64, np.int32)
+        MKL.pardisoinit(self.handle.ctypes.data_as(ctypes.c_void_p), ctypes.byref(ctypes.c_int32(MATRIX_TYPE)),
+                        self.iparm.ctypes.data_as(ctypes.c_void_p))
+        self.iparm[7] = 0  # no iterative refinement unless a pivot was perturbed (pardisoinit: 2 steps always)
+        self.iparm[11] = TRANSPOSED
+        self.iparm[27] = 1 if self.dtype == np.float32 else 0
+        self.iparm[34] = 1  # zero-based indices
+        self.pattern = None  # (indptr, indices) as int32, analysed
+        self.values = None  # the factorised matrix's values (PARDISO may read them in the solve's refinement)
+        self._finalizer = None
+
+    def _call(self, phase, values=None, b=None, x=None, nrhs=1):
+        indptr, indices = self.pattern
+        error = ctypes.c_int32(0)
+        one = ctypes.c_int32(1)
+        ptr = lambda a: None if a is None else a.ctypes.data_as(ctypes.c_void_p)  # noqa: E731
+        MKL.pardiso(ptr(self.handle), ctypes.byref(one), ctypes.byref(one), ctypes.byref(ctypes.c_int32(MATRIX_TYPE)),
+                    ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(len(indptr) - 1)), ptr(values),
+                    ptr(indptr), ptr(indices), None, ctypes.byref(ctypes.c_int32(nrhs)), ptr(self.iparm),
+                    ctypes.byref(ctypes.c_int32(0)), ptr(b), ptr(x), ctypes.byref(error))
+        if error.value != 0:
+            raise LinearSolverError(f"PARDISO phase {phase} failed: error {error.value} "
+                                   f"({ERRORS.get(error.value, 'unknown')})")
+
+    def factorise(self, matrix):
+        """Numerical factorisation of ``matrix`` (CSC, sorted indices, the pattern of the first call)."""
+        values = np.ascontiguousarray(matrix.data, dtype=self.dtype)
+        if self.pattern is None:
+            self.pattern = (matrix.indptr.astype(np.int32), matrix.indices.astype(np.int32))
+            self._call(PHASE_ANALYSIS, values)
+            self._finalizer = weakref.finalize(self, _release, MKL, self.handle, self.iparm, len(self.pattern[0]) - 1)
+        elif len(values) != len(self.pattern[1]):
+            raise LinearSolverError("PARDISO factors: the matrix pattern changed after the analysis")
+        self._call(PHASE_FACTORISATION, values)
+        self.values = values
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        rhs = np.ascontiguousarray(b, dtype=self.dtype)
+        x = np.empty_like(rhs)
+        self._call(PHASE_SOLVE, self.values, rhs, x)
+        return x.astype(np.float64)
