@@ -47,6 +47,7 @@ KRYLOV_RTOL_MIN = 1e-3
 KRYLOV_MAX = 30
 FD_STEP = 1e-7
 NEWTON_ORDERS = 2.5
+NEWTON_DISSIPATION = 0.75
 
 
 def _norm(x):
@@ -91,8 +92,8 @@ class BackwardEuler:
             return rate > 1.0
         return cfl > REFACTOR_CFL_GROWTH * self.cfl_factorised or rate > REFACTOR_RATE
 
-    def _factorise(self, U, cfl):
-        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl))
+    def _factorise(self, U, cfl, dissipation=1.0):
+        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation))
         self.cfl_factorised = cfl
         self.factorisations += 1
         self.steps_on_factors = 0
@@ -157,7 +158,13 @@ class NewtonKrylov(BackwardEuler):
     preconditioner is J1 at the state Newton starts from (A2 at exit Mach 0.8: on the finer level,
     84,632 cells, whose factors were two steps old, 67 instead of 128 preconditioned solves and
     29.6 instead of 38.9 s; on fine 59 instead of 74 solves for one more factorisation, the same
-    time; coarse and medium enter Newton with one-step-old factors and are unchanged). Unlike the defect correction this converges quadratically at the end, where J1 and
+    time; coarse and medium enter Newton with one-step-old factors and are unchanged). Factors made in the Newton phase are of
+    J1 with its upwind dissipation scaled by NEWTON_DISSIPATION (``jacobian.py``), closer to the
+    second-order operator: A2 at exit Mach 0.8, fine 37 -> 26 GMRES iterations (59 -> 48 solves),
+    finer 62 -> 49 (84 -> 71), the same iterations and factorisations, surface Mach RMS change
+    4e-8; 0.6 gave 25 and 47; coarse and medium make no factors in the Newton phase. Scaling it in
+    the CFL ramp too made the defect correction stall (0.5: 128 instead of 21 iterations on
+    medium). Unlike the defect correction this converges quadratically at the end, where J1 and
     dR/dU differ most (stagnation regions with tiny cells); in the CFL ramp the plain lagged
     steps are cheaper and at least as robust (GMRES steps on dR/dU from CFL 10 took 18
     iterations but 193 products on A2 medium).
@@ -184,7 +191,7 @@ class NewtonKrylov(BackwardEuler):
         full_norm = _norm(residual)
         entering = self.last_full_norm is None
         if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1):
-            self._factorise(U, cfl)
+            self._factorise(U, cfl, NEWTON_DISSIPATION)
         rtol = KRYLOV_RTOL
         if self.last_full_norm is not None:
             rtol = float(np.clip(0.9 * (full_norm / self.last_full_norm) ** 2, KRYLOV_RTOL_MIN, KRYLOV_RTOL))

@@ -11,6 +11,12 @@ flux out of o):
 boundary face: J[o,o] += dF(q_b(U_o))/dU_o |f|. The system matrix is diag(V/dt) + J in CSC with a
 structure computed once from the cell-level pattern (4x4 blocks); each assembly is one
 ``np.bincount`` onto it.
+
+``dissipation`` sigma < 1 differentiates the interior flux with its upwind dissipation scaled,
+F_sigma = sigma F + (1 - sigma) (F(q_L) + F(q_R))/2 (the central part of F kept): a
+preconditioner closer to the second-order operator, whose reconstruction takes away part of the
+first-order scheme's dissipation (the same idea as Pueyo & Zingg's tuned dissipation in the
+preconditioner, AIAA J. 36(11), 1998). Boundary blocks are unchanged.
 """
 
 from __future__ import annotations
@@ -71,17 +77,22 @@ class JacobianAssembler:
         self.indices, self.indptr, self.position, self.nnz = _block_pattern(block_row, block_col, fm.n_cells)
         self.size = 4 * fm.n_cells
 
-    def blocks(self, U):
-        """Face Jacobian blocks of the first-order fluxes (times face length)."""
+    def blocks(self, U, dissipation=1.0):
+        """Face Jacobian blocks of the first-order fluxes (times face length); ``dissipation``: sigma."""
         disc, fm, g = self.disc, self.disc.fm, self.disc.gamma
+        flux = disc.flux
+        if dissipation != 1.0:
+            def flux(qa, qb, normal, gamma, upwind=disc.flux):
+                central = 0.5 * (physical_flux(qa, normal, gamma) + physical_flux(qb, normal, gamma))
+                return dissipation * upwind(qa, qb, normal, gamma) + (1.0 - dissipation) * central
         UL, UR = U[fm.face_owner], U[fm.face_neighbour]
         normal4 = np.tile(fm.face_normal, (4, 1))
         length = fm.face_length[:, None, None]
         qL, qR = to_primitive(UL, g), to_primitive(UR, g)
-        base = disc.flux(qL, qR, fm.face_normal, g)
+        base = flux(qL, qR, fm.face_normal, g)
         qL4, qR4 = np.tile(qL, (4, 1)), np.tile(qR, (4, 1))
-        dL = forward_blocks(lambda a: disc.flux(to_primitive(a, g), qR4, normal4, g), UL, base) * length
-        dR = forward_blocks(lambda b: disc.flux(qL4, to_primitive(b, g), normal4, g), UR, base) * length
+        dL = forward_blocks(lambda a: flux(to_primitive(a, g), qR4, normal4, g), UL, base) * length
+        dR = forward_blocks(lambda b: flux(qL4, to_primitive(b, g), normal4, g), UR, base) * length
         parts = [dL, dR, -dL, -dR]
         for tag, faces in fm.boundaries.items():
             bc, normal = disc.bcs[tag], faces.normal
@@ -95,9 +106,9 @@ class JacobianAssembler:
                          * faces.length[:, None, None])
         return parts
 
-    def matrix(self, U, diagonal):
+    def matrix(self, U, diagonal, dissipation=1.0):
         """CSC matrix diag(diagonal) (x) I4 + dR1/dU; ``diagonal`` (C,) = V_i / dt_i."""
-        parts = self.blocks(U)
+        parts = self.blocks(U, dissipation)
         parts.append(diagonal[:, None, None] * np.eye(4)[None])
         values = np.concatenate(parts).ravel()
         data = np.bincount(self.position, weights=values, minlength=self.nnz)

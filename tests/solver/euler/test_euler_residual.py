@@ -68,3 +68,21 @@ def test_jacobian_matches_finite_differences(flux):
         down = disc.evaluate(U - step.reshape(U.shape), False).residual
         columns.append(((up - down) / (2 * h)).ravel())
     assert np.abs(J - np.array(columns).T).max() < 1e-7 * np.abs(J).max()
+
+
+def test_jacobian_dissipation_scales_only_the_upwind_part():
+    """J(sigma) = sigma J(1) + (1 - sigma) J(0): the flux differentiated is sigma F + (1 - sigma)
+    times the central flux, so the blocks are linear in sigma (to the forward differences'
+    round-off, ~1e-8 relative; tolerance 1e-6 of max |J|), and sigma < 1 does change them."""
+    fm = build_face_mesh(plate_cascade(n_up=3, n_blade=4, n_down=3, ny=3, cell="triangle", wave=0.1, jitter=0.3))
+    disc = Discretisation(fm, EulerSettings(), BoundaryData(GAMMA, np.array([1.0, 0.0]), 0.7))
+    c = fm.centres
+    q = np.stack([0.9 + 0.1 * np.sin(c[:, 0]), 0.5 + 0.05 * np.cos(c[:, 1]), 0.1 * np.cos(3 * c[:, 0]),
+                  0.75 + 0.02 * np.sin(2 * c[:, 1])], axis=1)
+    U = to_conservative(q, GAMMA)
+    diagonal = np.ones(fm.n_cells)
+    assembler = JacobianAssembler(disc)
+    full, central, scaled = (assembler.matrix(U, diagonal, sigma).toarray() for sigma in (1.0, 0.0, 0.75))
+    scale = np.abs(full).max()
+    assert np.abs(scaled - (0.75 * full + 0.25 * central)).max() < 1e-6 * scale
+    assert np.abs(scaled - full).max() > 1e-3 * scale
