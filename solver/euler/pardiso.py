@@ -51,7 +51,6 @@ from .errors import LinearSolverError
 MATRIX_TYPE = 11  # real, non-symmetric
 PHASE_ANALYSIS, PHASE_FACTORISATION, PHASE_SOLVE, PHASE_RELEASE = 11, 22, 33, -1
 TRANSPOSED = 2  # iparm[11]: solve A^T x = b
-SOLVE_SCHEME = 1  # iparm[24]: parallelisation scheme of the forward and backward solves
 MKL_THREADING_INTEL, MKL_THREADING_GNU = 0, 3
 MKL_CBWR_AUTO = 2  # conditional numerical reproducibility: the same results every run
 ERRORS = {-1: "input inconsistent", -2: "not enough memory", -3: "reordering problem",
@@ -77,9 +76,8 @@ def _load():
     threaded factorisation and solves sum in a varying order, and two solves of one case
     differed by up to 3e-10 in surface Mach number (A2 coarse); with it, repeated factorisations
     and solves of A2 medium and finer matrices were bit-identical (10 of 10; 4 of 10 differed
-    without). It costs in the solves: 0.014 -> 0.033 s (medium) and 0.048 -> 0.10-0.12 s
-    (finer) with the default solve scheme, 0.029-0.031 s and 0.067-0.092 s with iparm[24] = 1
-    (SOLVE_SCHEME), which is used; factorisations take the same time either way."""
+    without). Interleaved runs in one process showed no cost: factorisation 0.10-0.15 s and solve
+    0.008-0.012 s with it on A2 medium, the same without; finer 0.37-0.58 s and 0.028-0.048 s."""
     for name in _candidates():
         try:
             lib = ctypes.CDLL(name)
@@ -126,7 +124,6 @@ class PardisoLU:
                         self.iparm.ctypes.data_as(ctypes.c_void_p))
         self.iparm[7] = 0  # no iterative refinement unless a pivot was perturbed (pardisoinit: 2 steps always)
         self.iparm[11] = TRANSPOSED
-        self.iparm[24] = SOLVE_SCHEME
         self.iparm[27] = 1 if self.dtype == np.float32 else 0
         self.iparm[34] = 1  # zero-based indices
         self.pattern = None  # (indptr, indices) as int32, analysed
