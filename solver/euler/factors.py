@@ -7,7 +7,8 @@ and SuperLU otherwise; should PARDISO report an error, it goes on with SuperLU f
 the solve. Both are solved in the same precision (``factorisation_precision``) and give the
 same converged solution (the factors only set the path to it). Measured on A2 at exit Mach 0.8
 (``benchmarks/bench_euler.py``, same iterations, factorisations and solves with either; one
-numerical factorisation / one solve, single precision): medium 0.13 / 0.012 s with PARDISO,
+numerical factorisation / one solve, single precision): medium 0.13 / 0.012 s with PARDISO
+(0.027 s a solve with MKL's numerical reproducibility, which is on: see ``pardiso.py``),
 0.43-0.50 / 0.025 s with SuperLU; finer (84,634 cells) 0.38 / 0.030 s and 1.6-2.2 / 0.08-0.10 s.
 
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;
@@ -29,6 +30,8 @@ measured at 2k cells). Two savings, both measured on the A2 medium matrix (94,20
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -106,6 +109,7 @@ class AutoFactors:
 
     def _fall_back(self, error):
         self.fallback = str(error)
+        warnings.warn(f"{error}; SuperLU takes over for the rest of this solve", RuntimeWarning, stacklevel=3)
         self.factors = SuperLUFactors(self.precision)
         self.factors.factorise(self.matrix)
 

@@ -125,7 +125,8 @@ def test_auto_falls_back_to_superlu_when_pardiso_fails(monkeypatch):
 
     monkeypatch.setattr(pardiso.PardisoLU, "factorise", fail)
     auto = AutoFactors("double")
-    _solves(auto, 1e-12)
+    with pytest.warns(RuntimeWarning, match="error -4.*SuperLU takes over"):
+        _solves(auto, 1e-12)
     assert isinstance(auto.factors, SuperLUFactors)
     assert "error -4" in auto.fallback
 
