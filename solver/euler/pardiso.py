@@ -76,8 +76,10 @@ def _load():
     threaded factorisation and solves sum in a varying order, and two solves of one case
     differed by up to 3e-10 in surface Mach number (A2 coarse); with it, repeated factorisations
     and solves of A2 medium and finer matrices were bit-identical (10 of 10; 4 of 10 differed
-    without). Interleaved runs in one process showed no cost: factorisation 0.10-0.15 s and solve
-    0.008-0.012 s with it on A2 medium, the same without; finer 0.37-0.58 s and 0.028-0.048 s."""
+    without). It costs in the solves, not in the factorisations: three interleaved pairs of A2
+    medium solves (exit Mach 0.8, 45 linear solves each) spent 1.21-1.30 s in the solves with it
+    and 0.50-0.72 s without, 5.18-5.60 s against 4.03-5.27 s in all; the factorisations took
+    1.13-1.22 s and 1.11-1.44 s. Reproducible runs are worth that."""
     for name in _candidates():
         try:
             lib = ctypes.CDLL(name)
