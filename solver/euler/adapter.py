@@ -17,7 +17,7 @@ from solver.interface import FlowProblem, FlowSolution, FlowSummary, SurfaceFlow
 
 from .conditions import EulerSettings, FlowConditions
 from .errors import MeshError
-from .factors import AUTO, LU_SOLVERS
+from .factors import linear_solver_names
 from .fluxes import FLUXES
 from .gradients import GRADIENTS
 from .implicit import STEPPERS
@@ -71,7 +71,7 @@ class EulerSolver:
                           if f.name not in ("progress", "boundary_conditions"))
     settings_choices = {"flux": tuple(FLUXES.names()), "limiter": tuple(LIMITERS.names()),
                         "gradient": tuple(GRADIENTS.names()), "stepper": tuple(STEPPERS.names()),
-                        "linear_solver": (AUTO, *LU_SOLVERS.names())}
+                        "linear_solver": linear_solver_names()}
     outputs = ("flow.vtu",)
     plot_outputs = ("mach_contours.png", "convergence.png")
 

@@ -11,7 +11,7 @@ from solver.gas import EXIT_MACH_MAX, GAMMA_MAX, GAMMA_MIN
 
 from . import pardiso
 from .errors import EulerInputError
-from .factors import AUTO, LU_SOLVERS
+from .factors import MKL_MISSING, linear_solver_names
 
 
 def _check(name, value, ok, allowed):
@@ -117,10 +117,9 @@ class EulerSettings:
         _check("limiter_k", self.limiter_k, self.limiter_k > 0, "use K > 0")
         if self.limiter_length is not None:
             _check("limiter_length", self.limiter_length, self.limiter_length > 0, "use L > 0 or None")
-        solvers = (AUTO, *LU_SOLVERS.names())
-        _check("linear_solver", self.linear_solver, self.linear_solver in solvers, f"use one of {solvers}")
-        _check("linear_solver", self.linear_solver, self.linear_solver != "pardiso" or pardiso.available(),
-               "MKL is not installed (pip install 'bladegen[fast]'); use 'auto' or 'superlu'")
+        _check("linear_solver", self.linear_solver, self.linear_solver in linear_solver_names(),
+               f"use one of {linear_solver_names()}")
+        _check("linear_solver", self.linear_solver, self.linear_solver != "pardiso" or pardiso.available(), MKL_MISSING)
         _check("factorisation_precision", self.factorisation_precision,
                self.factorisation_precision in ("single", "double"), "use 'single' or 'double'")
         _check("boundary_conditions", self.boundary_conditions,

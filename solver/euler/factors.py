@@ -47,6 +47,12 @@ PIVOTING = dict(diag_pivot_thresh=0.1, options={"SymmetricMode": True})
 
 LU_SOLVERS = Registry("linear solver")
 AUTO = "auto"
+MKL_MISSING = "MKL is not installed (pip install 'bladegen[fast]'); use 'auto' or 'superlu'"
+
+
+def linear_solver_names() -> tuple[str, ...]:
+    """The values ``EulerSettings.linear_solver`` takes: "auto" and the registered libraries."""
+    return (AUTO, *LU_SOLVERS.names())
 
 
 def _dtype(precision: str):
@@ -92,8 +98,7 @@ def pardiso_factors(precision: str = "single") -> pardiso.PardisoLU:
     """MKL PARDISO factors (``pardiso.py``); EulerInputError where MKL is not installed."""
     dtype = _dtype(precision)
     if not pardiso.available():
-        raise EulerInputError("linear_solver = 'pardiso' needs MKL, which is not installed "
-                              "(pip install 'bladegen[fast]'); allowed without it: 'auto', 'superlu'")
+        raise EulerInputError(f"linear_solver = 'pardiso': {MKL_MISSING}")
     return pardiso.PardisoLU(dtype)
 
 

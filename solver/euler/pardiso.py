@@ -29,7 +29,7 @@ medium     23,550   0.13 / 0.20 s, solve 0.012 s    0.43-0.50 s, solve 0.022-0.0
 finer      84,634   0.38 / 0.62 s, solve 0.030 s    1.55-2.20 s, solve 0.07-0.10 s
 =========  =======  ==============================  ===============================
 
-The analysis costs 0.25 s (medium) and 0.8-1.1 s (finer), once per solve. MKL runs OpenMP
+(solves without the reproducibility of ``_load``, which doubles them). The analysis costs 0.25 s (medium) and 0.8-1.1 s (finer), once per solve. MKL runs OpenMP
 threads over the cores (MKL_NUM_THREADS or OMP_NUM_THREADS limit them; Dask's workers set both
 to 1). MKL comes from PyPI (the ``mkl`` wheel of the ``fast`` extra); where
 libmkl_rt cannot be loaded, ``available()`` is False and SuperLU is used.
@@ -103,12 +103,22 @@ def available() -> bool:
     return MKL is not None
 
 
-def _release(lib, handle, iparm, n):
+def _address(array):
+    return None if array is None else array.ctypes.data_as(ctypes.c_void_p)
+
+
+def _pardiso(handle, iparm, phase, n, values=None, indptr=None, indices=None, b=None, x=None):
+    """One call of ``pardiso`` (one matrix, one right-hand side, no messages); LinearSolverError
+    naming PARDISO's error code on failure."""
     error = ctypes.c_int32(0)
-    one, mtype, phase = ctypes.c_int32(1), ctypes.c_int32(MATRIX_TYPE), ctypes.c_int32(PHASE_RELEASE)
-    lib.pardiso(handle.ctypes.data_as(ctypes.c_void_p), ctypes.byref(one), ctypes.byref(one), ctypes.byref(mtype),
-                ctypes.byref(phase), ctypes.byref(ctypes.c_int32(n)), None, None, None, None, ctypes.byref(one),
-                iparm.ctypes.data_as(ctypes.c_void_p), ctypes.byref(ctypes.c_int32(0)), None, None, ctypes.byref(error))
+    one = ctypes.c_int32(1)
+    MKL.pardiso(_address(handle), ctypes.byref(one), ctypes.byref(one), ctypes.byref(ctypes.c_int32(MATRIX_TYPE)),
+                ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(n)), _address(values),
+                _address(indptr), _address(indices), None, ctypes.byref(one), _address(iparm),
+                ctypes.byref(ctypes.c_int32(0)), _address(b), _address(x), ctypes.byref(error))
+    if error.value != 0:
+        raise LinearSolverError(f"PARDISO phase {phase} failed: error {error.value} "
+                                f"({ERRORS.get(error.value, 'unknown')})")
 
 
 class PardisoLU:
@@ -130,20 +140,10 @@ class PardisoLU:
         self.iparm[34] = 1  # zero-based indices
         self.pattern = None  # (indptr, indices) as int32, analysed
         self.values = None  # the factorised matrix's values (PARDISO may read them in the solve's refinement)
-        self._finalizer = None
 
-    def _call(self, phase, values=None, b=None, x=None, nrhs=1):
+    def _call(self, phase, values, b=None, x=None):
         indptr, indices = self.pattern
-        error = ctypes.c_int32(0)
-        one = ctypes.c_int32(1)
-        ptr = lambda a: None if a is None else a.ctypes.data_as(ctypes.c_void_p)  # noqa: E731
-        MKL.pardiso(ptr(self.handle), ctypes.byref(one), ctypes.byref(one), ctypes.byref(ctypes.c_int32(MATRIX_TYPE)),
-                    ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(len(indptr) - 1)), ptr(values),
-                    ptr(indptr), ptr(indices), None, ctypes.byref(ctypes.c_int32(nrhs)), ptr(self.iparm),
-                    ctypes.byref(ctypes.c_int32(0)), ptr(b), ptr(x), ctypes.byref(error))
-        if error.value != 0:
-            raise LinearSolverError(f"PARDISO phase {phase} failed: error {error.value} "
-                                   f"({ERRORS.get(error.value, 'unknown')})")
+        _pardiso(self.handle, self.iparm, phase, len(indptr) - 1, values, indptr, indices, b, x)
 
     def factorise(self, matrix):
         """Numerical factorisation of ``matrix`` (CSC, sorted indices, the pattern of the first call)."""
@@ -151,7 +151,7 @@ class PardisoLU:
         if self.pattern is None:
             self.pattern = (matrix.indptr.astype(np.int32), matrix.indices.astype(np.int32))
             self._call(PHASE_ANALYSIS, values)
-            self._finalizer = weakref.finalize(self, _release, MKL, self.handle, self.iparm, len(self.pattern[0]) - 1)
+            weakref.finalize(self, _pardiso, self.handle, self.iparm, PHASE_RELEASE, len(self.pattern[0]) - 1)
         elif len(values) != len(self.pattern[1]):
             raise LinearSolverError("PARDISO factors: the matrix pattern changed after the analysis")
         self._call(PHASE_FACTORISATION, values)

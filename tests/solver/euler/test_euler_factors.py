@@ -133,7 +133,7 @@ def test_auto_falls_back_to_superlu_when_pardiso_fails(monkeypatch):
 
 def test_pardiso_without_mkl_is_a_clear_error(monkeypatch):
     monkeypatch.setattr(pardiso, "MKL", None)
-    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso' needs MKL"):
+    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso': MKL is not installed"):
         lu_factors("pardiso", "single")
     with pytest.raises(EulerInputError, match="linear_solver = 'pardiso' is not allowed; MKL is not installed"):
         EulerSettings(linear_solver="pardiso")
