@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import csv
 import json
-import shutil
 import subprocess
 import sys
 
-from helpers import CASES
+from helpers import CASES, fresh_case
 
 from bladegen.app.cli import EXIT_CHECK_FAILED, EXIT_INPUT, EXIT_OK, main
 from bladegen.app.outputs import GEOMETRY_PLOTS, GEOMETRY_TABLES, SPLINE_PLOTS
@@ -77,7 +76,7 @@ def test_unreachable_throat_is_a_clean_error(tmp_path, capsys):
 
 def test_failed_design_leaves_earlier_outputs_intact(tmp_path):
     case = tmp_path / "A1"
-    shutil.copytree(CASES / "A1", case, ignore=shutil.ignore_patterns("output"))
+    fresh_case("A1", case)
     assert main(["--quiet", "design", str(case)]) == EXIT_OK
     before = {p.name: p.read_bytes() for p in (case / "output").iterdir()}
     text = (case / "case.toml").read_text()

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import json
-import shutil
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import CASES, fresh_case
 from helpers.blades import A2_PITCH, a2_points, write_coordinate_case
 
 from bladegen.app.case import load_case
@@ -59,7 +58,7 @@ def test_any_unit_gives_the_same_fit(tmp_path, a2_fit):
 
 def test_solve_compares_the_flows(tmp_path):
     case = tmp_path / "A2_coordinates"
-    shutil.copytree(CASES / "A2_coordinates", case, ignore=shutil.ignore_patterns("output"))
+    fresh_case("A2_coordinates", case)
     (case / "case.toml").write_text((case / "case.toml").read_text() + '\n[mesh]\nlevel = "coarse"\n')
     out = fitted_case(tmp_path, case, "--solve")
     solve = json.loads((out / "fit" / "fit.json").read_text())["solve"]

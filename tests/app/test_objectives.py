@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import shutil
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import fresh_case
 
 from bladegen.app.objectives import (
     TERMS,
@@ -76,7 +75,7 @@ def test_the_loss_term_is_the_boundary_layers_profile_loss(tmp_path):
     from bladegen.app.viscous import boundary_layers
 
     case = tmp_path / "A2"
-    shutil.copytree(CASES / "A2", case, ignore=shutil.ignore_patterns("output"))
+    fresh_case("A2", case)
     text = (case / "case.toml").read_text().replace("exit_mach = 0.8", "exit_mach = 0.3")
     (case / "case.toml").write_text(text + "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\n")
     run = evaluate(load_case(case), "panel", "coarse")
@@ -91,7 +90,7 @@ def test_the_loss_term_needs_a_viscous_table(tmp_path):
     from bladegen.app.case import load_case
 
     case = tmp_path / "A1"
-    shutil.copytree(CASES / "A1", case, ignore=shutil.ignore_patterns("output"))
+    fresh_case("A1", case)
     text = (case / "case.toml").read_text()
     start = text.index("[optimise.objective]")
     (case / "case.toml").write_text(text[:start] + "[optimise.objective]\nloss = 1.0\n" +

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import json
-import shutil
 
-from helpers import CASES
+from helpers import fresh_case
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.app.pipeline import MESH_PLOTS, MESH_TABLES, load_mesh
@@ -14,7 +13,7 @@ from bladegen.app.stages import load_record
 
 def copy_case(tmp_path, name="A2"):
     case = tmp_path / name
-    shutil.copytree(CASES / name, case, ignore=shutil.ignore_patterns("output"))
+    fresh_case(name, case)
     return case
 
 

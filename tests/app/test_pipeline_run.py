@@ -5,10 +5,9 @@ from __future__ import annotations
 import csv
 import json
 import re
-import shutil
 
 import pytest
-from helpers import CASES, run_coarse
+from helpers import CASES, fresh_case, run_coarse
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.app.stages import load_record
@@ -86,7 +85,7 @@ def test_report_without_outputs_is_a_clean_error(tmp_path, capsys):
 
 def test_compare_of_unsolved_case_is_a_clean_error(tmp_path, capsys):
     for name in ("B1", "B2"):
-        shutil.copytree(CASES / name, tmp_path / name, ignore=shutil.ignore_patterns("output"))
+        fresh_case(name, tmp_path / name)
     assert main(["compare", str(tmp_path / "B1"), str(tmp_path / "B2"), "--out", str(tmp_path / "cmp")]) == EXIT_INPUT
     assert "cannot read" in capsys.readouterr().err
     assert not (tmp_path / "cmp" / "compare.png").exists()

@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import csv
 import json
-import shutil
 
 import pytest
-from helpers import CASES
+from helpers import fresh_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
@@ -24,7 +23,7 @@ COLUMNS = ["surface", "s", "x", "ue_over_u2", "theta", "delta_star", "H", "cf", 
 def copy_case(tmp_path, name: str, extra: str = VISCOUS, replace: tuple[str, str] = ("", "")):
     """The paper case in tmp_path/cases/name with ``extra`` appended to its case file."""
     directory = tmp_path / "cases" / name
-    shutil.copytree(CASES / name, directory, ignore=shutil.ignore_patterns("output"))
+    fresh_case(name, directory)
     path = directory / "case.toml"
     path.write_text(path.read_text().replace(*replace) + extra)
     return directory

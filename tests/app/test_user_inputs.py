@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -19,7 +18,7 @@ import time
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import CASES, fresh_case
 from helpers.blades import A2_PITCH, a2_points, naca_four_digit, write_coordinate_case
 
 from bladegen.app.case import load_case
@@ -31,7 +30,7 @@ from meshing.quality import MeshQuality, check_quality
 
 def copy_case(tmp_path, name, new_name=None):
     target = tmp_path / (new_name or name)
-    shutil.copytree(CASES / name, target, ignore=shutil.ignore_patterns("output"))
+    fresh_case(name, target)
     return target
 
 

@@ -6,12 +6,20 @@ stay in ``conftest.py``.
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 CASES = REPO / "cases"
 PAPER_BLADES = ("A1", "A2", "B1", "B2")
 SHARED = REPO.parent / "shared"
+
+
+def fresh_case(name: str, target: Path) -> Path:
+    """A copy of ``cases/<name>`` at ``target`` without its ``output`` folder (a user's run of the
+    README's main job leaves one there); returns ``target``."""
+    shutil.copytree(CASES / name, target, ignore=shutil.ignore_patterns("output"))
+    return target
 
 
 def run_coarse(out: Path, solver: str, *names: str) -> tuple[int, Path]:

@@ -8,11 +8,10 @@ $LIVE_SCREENSHOTS when it is set (else to the test's temporary directory).
 """
 
 import os
-import shutil
 from pathlib import Path
 
 import pytest
-from helpers import CASES
+from helpers import CASES, fresh_case
 from live_browser import Browser, LiveServer, missing
 
 pytestmark = pytest.mark.skipif(missing() is not None, reason=str(missing()))
@@ -33,7 +32,7 @@ def shots(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def case_dir(tmp_path_factory) -> Path:
     target = tmp_path_factory.mktemp("live") / "A1"
-    shutil.copytree(CASES / "A1", target)
+    fresh_case("A1", target)
     return target
 
 
@@ -137,7 +136,7 @@ def test_two_tabs_are_independent_sessions(page, server):
 
 
 def test_a_coordinate_case_opens_with_geometry_and_flow_views(browser, tmp_path, shots):
-    shutil.copytree(CASES / "A2_coordinates", tmp_path / "coordinates")
+    fresh_case("A2_coordinates", tmp_path / "coordinates")
     server = LiveServer(tmp_path / "coordinates")
     try:
         browser.driver.switch_to.new_window("tab")

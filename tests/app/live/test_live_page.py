@@ -1,9 +1,8 @@
 """The page's Python side without a browser: a node dragged on the cascade becomes one change."""
 
-import shutil
 
 import pytest
-from helpers import CASES
+from helpers import fresh_case
 
 pytest.importorskip("bokeh")
 
@@ -14,7 +13,7 @@ from bladegen.app.live.page import LivePage  # noqa: E402
 
 @pytest.fixture
 def page(tmp_path):
-    shutil.copytree(CASES / "A1", tmp_path / "A1")
+    fresh_case("A1", tmp_path / "A1")
     page = LivePage(Document(), tmp_path / "A1")
     page._show((page.session.evaluate(), page.session.baseline_view()), None, 1)
     yield page

@@ -1,11 +1,10 @@
 """The design session behind the live page: change, evaluate, undo, save, Euler jobs; no browser."""
 
-import shutil
 import time
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import fresh_case
 
 pytest.importorskip("tomlkit")
 
@@ -30,7 +29,7 @@ class Clock:
 
 @pytest.fixture
 def a1(tmp_path):
-    shutil.copytree(CASES / "A1", tmp_path / "A1")
+    fresh_case("A1", tmp_path / "A1")
     return tmp_path / "A1"
 
 
@@ -132,7 +131,7 @@ def test_a_dragged_slider_is_one_undo_step(session):
 
 def test_undo_of_a_key_the_file_did_not_hold_restores_the_file(tmp_path):
     case = tmp_path / "A1"
-    shutil.copytree(CASES / "A1", case)
+    fresh_case("A1", case)
     text = (case / "case.toml").read_text()
     flow = text.index("[flow]")
     text = text[:flow] + text[text.index("[mesh]"):]
@@ -174,7 +173,7 @@ def test_save_as_writes_a_new_case_and_goes_on_there(session, a1, tmp_path):
 
 
 def test_a_coordinate_case_opens_and_saves_as_with_its_file(tmp_path):
-    shutil.copytree(CASES / "A2_coordinates", tmp_path / "coordinates")
+    fresh_case("A2_coordinates", tmp_path / "coordinates")
     session = DesignSession(tmp_path / "coordinates")
     assert session.kind == "coordinates"
     assert not any(c.key.startswith(("suction", "pressure", "leading_edge")) for c in session.controls())
