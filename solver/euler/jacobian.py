@@ -63,6 +63,16 @@ def _block_pattern(block_row, block_col, n_cells):
     return scalar_indices, indptr, position[inverse].ravel(), 16 * len(unique)
 
 
+def _scaled_dissipation(upwind, sigma):
+    """The flux sigma F + (1 - sigma) (F(q_L) + F(q_R))/2 of the upwind flux function F."""
+
+    def flux(qa, qb, normal, gamma):
+        central = 0.5 * (physical_flux(qa, normal, gamma) + physical_flux(qb, normal, gamma))
+        return sigma * upwind(qa, qb, normal, gamma) + (1.0 - sigma) * central
+
+    return flux
+
+
 class JacobianAssembler:
     """Builds the CSC matrix diag(V/dt) + dR1/dU for a ``Discretisation``."""
 
@@ -80,11 +90,7 @@ class JacobianAssembler:
     def blocks(self, U, dissipation=1.0):
         """Face Jacobian blocks of the first-order fluxes (times face length); ``dissipation``: sigma."""
         disc, fm, g = self.disc, self.disc.fm, self.disc.gamma
-        flux = disc.flux
-        if dissipation != 1.0:
-            def flux(qa, qb, normal, gamma, upwind=disc.flux):
-                central = 0.5 * (physical_flux(qa, normal, gamma) + physical_flux(qb, normal, gamma))
-                return dissipation * upwind(qa, qb, normal, gamma) + (1.0 - dissipation) * central
+        flux = disc.flux if dissipation == 1.0 else _scaled_dissipation(disc.flux, dissipation)
         UL, UR = U[fm.face_owner], U[fm.face_neighbour]
         normal4 = np.tile(fm.face_normal, (4, 1))
         length = fm.face_length[:, None, None]
