@@ -8,7 +8,7 @@ the solve. Both are solved in the same precision (``factorisation_precision``) a
 same converged solution (the factors only set the path to it). Measured on A2 at exit Mach 0.8
 (``benchmarks/bench_euler.py``, same iterations, factorisations and solves with either; one
 numerical factorisation / one solve, single precision): medium 0.13 / 0.012 s with PARDISO
-(0.027 s a solve with MKL's numerical reproducibility, which is on: see ``pardiso.py``),
+(0.017-0.019 s a solve with PARDISO's numerical reproducibility, which is on: see ``pardiso.py``),
 0.43-0.50 / 0.025 s with SuperLU; finer (84,634 cells) 0.38 / 0.030 s and 1.6-2.2 / 0.08-0.10 s.
 
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;

@@ -29,9 +29,9 @@ medium     23,550   0.13 / 0.20 s, solve 0.012 s    0.43-0.50 s, solve 0.022-0.0
 finer      84,634   0.38 / 0.62 s, solve 0.030 s    1.55-2.20 s, solve 0.07-0.10 s
 =========  =======  ==============================  ===============================
 
-(solves without the reproducibility of ``_load``, which doubles them). The analysis costs 0.25 s (medium) and 0.8-1.1 s (finer), once per solve. MKL runs OpenMP
-threads over the cores (MKL_NUM_THREADS or OMP_NUM_THREADS limit them; Dask's workers set both
-to 1). MKL comes from PyPI (the ``mkl`` wheel of the ``fast`` extra); where
+(solves without reproducibility, see ``PardisoLU``). The analysis costs 0.25 s (medium) and
+0.8-1.2 s (finer), once per solve. MKL runs OpenMP threads over the cores (MKL_NUM_THREADS or
+OMP_NUM_THREADS limit them; Dask's workers set both to 1). MKL comes from PyPI (the ``mkl`` wheel of the ``fast`` extra); where
 libmkl_rt cannot be loaded, ``available()`` is False and SuperLU is used.
 """
 
@@ -52,7 +52,6 @@ MATRIX_TYPE = 11  # real, non-symmetric
 PHASE_ANALYSIS, PHASE_FACTORISATION, PHASE_SOLVE, PHASE_RELEASE = 11, 22, 33, -1
 TRANSPOSED = 2  # iparm[11]: solve A^T x = b
 MKL_THREADING_INTEL, MKL_THREADING_GNU = 0, 3
-MKL_CBWR_AUTO = 2  # conditional numerical reproducibility: the same results every run
 ERRORS = {-1: "input inconsistent", -2: "not enough memory", -3: "reordering problem",
           -4: "zero pivot, numerical factorisation or iterative refinement problem",
           -5: "unclassified (internal) error", -6: "reordering failed", -7: "diagonal matrix is singular",
@@ -71,15 +70,7 @@ def _candidates():
 
 def _load():
     """libmkl_rt with its threading layer chosen, or None. The GNU OpenMP layer is chosen where
-    libgomp is present (gmsh already loads it: one OpenMP runtime in the process), else Intel's.
-    Conditional numerical reproducibility is switched on (``MKL_CBWR_Set``): without it the
-    threaded factorisation and solves sum in a varying order, and two solves of one case
-    differed by up to 3e-10 in surface Mach number (A2 coarse); with it, repeated factorisations
-    and solves of A2 medium and finer matrices were bit-identical (10 of 10; 4 of 10 differed
-    without). It costs in the solves, not in the factorisations: three interleaved pairs of A2
-    medium solves (exit Mach 0.8, 45 linear solves each) spent 1.21-1.30 s in the solves with it
-    and 0.50-0.72 s without, 5.18-5.60 s against 4.03-5.27 s in all; the factorisations took
-    1.13-1.22 s and 1.11-1.44 s. Reproducible runs are worth that."""
+    libgomp is present (gmsh already loads it: one OpenMP runtime in the process), else Intel's."""
     for name in _candidates():
         try:
             lib = ctypes.CDLL(name)
@@ -88,8 +79,6 @@ def _load():
         layer = MKL_THREADING_GNU if ctypes.util.find_library("gomp") else MKL_THREADING_INTEL
         lib.MKL_Set_Threading_Layer.argtypes = [ctypes.c_int]
         lib.MKL_Set_Threading_Layer(layer)
-        lib.MKL_CBWR_Set.argtypes = [ctypes.c_int]
-        lib.MKL_CBWR_Set(MKL_CBWR_AUTO)
         lib.pardiso.restype = None
         lib.pardisoinit.restype = None
         return lib
@@ -124,7 +113,17 @@ def _pardiso(handle, iparm, phase, n, values=None, indptr=None, indices=None, b=
 class PardisoLU:
     """LU factors of CSC matrices on one fixed pattern: ``factorise(matrix)``, ``solve(b)``.
 
-    ``dtype`` np.float64 or np.float32 (iparm[27]: single-precision factors and solves)."""
+    ``dtype`` np.float64 or np.float32 (iparm[27]: single-precision factors and solves).
+
+    Runs are reproducible: iparm[33] > 0 is PARDISO's conditional numerical reproducibility
+    for that number of OpenMP threads (MKL's current maximum). Without it the threaded
+    factorisation and solves sum in a varying order: repeated factorisations of one A2 medium
+    matrix solved to the same bits 1-4 times in 6, and two solves of one case differed by up to
+    3e-10 in surface Mach number (A2 coarse). With it, 6 in 6 and 10 in 10 on A2 medium and
+    finer matrices. It costs in the solves: 17-19 ms against 11-12 ms without (A2 medium, 2
+    threads), 62-68 ms against 41-49 ms (finer); factorisations take the same time. MKL's
+    global reproducibility mode (``MKL_CBWR_Set(AUTO)``), which this replaces, gave the same bits
+    but took 26-27 ms and 78-108 ms a solve."""
 
     def __init__(self, dtype=np.float64):
         if MKL is None:
@@ -137,6 +136,7 @@ class PardisoLU:
         self.iparm[7] = 0  # no iterative refinement unless a pivot was perturbed (pardisoinit: 2 steps always)
         self.iparm[11] = TRANSPOSED
         self.iparm[27] = 1 if self.dtype == np.float32 else 0
+        self.iparm[33] = MKL.MKL_Get_Max_Threads()  # reproducible with this many threads (see the class docstring)
         self.iparm[34] = 1  # zero-based indices
         self.pattern = None  # (indptr, indices) as int32, analysed
         self.values = None  # the factorised matrix's values (PARDISO may read them in the solve's refinement)

@@ -144,7 +144,7 @@ def test_pardiso_without_mkl_is_a_clear_error(monkeypatch):
 
 @needs_mkl
 def test_pardiso_repeats_bit_for_bit():
-    """MKL's conditional numerical reproducibility is on: new factors of one matrix solve to the
+    """PARDISO's conditional numerical reproducibility is on: new factors of one matrix solve to the
     same bits every time (the threaded factorisation does not reorder its sums)."""
     matrix = _matrices()[1]
     b = np.random.default_rng(2).normal(size=matrix.shape[0])
