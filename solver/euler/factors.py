@@ -34,6 +34,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from . import pardiso
@@ -63,7 +64,7 @@ def _dtype(precision: str):
 
 @LU_SOLVERS.register("superlu")
 class SuperLUFactors:
-    """``factorise(matrix)`` (CSC, any values on the fixed pattern), then ``solve(b)`` (float64)."""
+    """``factorise(matrix)`` (scipy sparse, any values on the fixed pattern), then ``solve(b)`` (float64)."""
 
     def __init__(self, precision: str = "single"):
         self.dtype = _dtype(precision)
@@ -73,7 +74,7 @@ class SuperLUFactors:
 
     def factorise(self, matrix):
         self.lu = None  # free the old factors first: two sets at once added ~85 MB (A2 medium)
-        matrix = matrix.astype(self.dtype)
+        matrix = sp.csc_matrix(matrix, dtype=self.dtype)
         if self.order is None:
             self.order = nested_dissection(matrix)
         if self.order is None:  # no METIS: SuperLU's minimum degree, kept for later matrices

@@ -8,9 +8,9 @@ both ~1e-8, far below what the implicit step needs (its LU is single precision) 
 flux evaluations of central differences (16 per face). Interior face f (owner o, neighbour n,
 flux out of o):
   J[o,o] += A_L |f|, J[o,n] += A_R |f|, J[n,o] -= A_L |f|, J[n,n] -= A_R |f|;
-boundary face: J[o,o] += dF(q_b(U_o))/dU_o |f|. The system matrix is diag(V/dt) + J in CSC with a
-structure computed once from the cell-level pattern (4x4 blocks); each assembly is one
-``np.bincount`` onto it.
+boundary face: J[o,o] += dF(q_b(U_o))/dU_o |f|. The system matrix is diag(V/dt) + J in block-CSR
+form (scipy's BSR, 4x4 blocks on the cell-level pattern, computed once); each assembly is one
+``np.bincount`` onto the blocks' values.
 
 ``dissipation`` sigma < 1 differentiates the interior flux with its upwind dissipation scaled,
 F_sigma = sigma F + (1 - sigma) (F(q_L) + F(q_R))/2 (the central part of F kept): a
@@ -44,24 +44,11 @@ def forward_blocks(function, U, base):
 
 
 def _block_pattern(block_row, block_col, n_cells):
-    """CSC indices/indptr of the (4C, 4C) matrix whose non-zero 4x4 blocks are (row, col) pairs,
-    and for every listed block the position of its 16 entries (a, c order: row a, column c)."""
-    key = block_col.astype(np.int64) * n_cells + block_row
-    unique, inverse = np.unique(key, return_inverse=True)
-    rows, cols = unique % n_cells, unique // n_cells
-    per_col = np.bincount(cols, minlength=n_cells)  # blocks in each block column
-    col_start = np.concatenate([[0], np.cumsum(per_col)])  # first block of each block column
-    rank = np.arange(len(unique)) - col_start[cols]  # position of the block in its block column
-    a = np.arange(4)
-    # scalar column 4J + c starts at 16 col_start[J] + 4 c per_col[J]; block k adds 4 rank + a
-    start = 16 * col_start[cols][:, None, None] + 4 * a[None, None, :] * per_col[cols][:, None, None]
-    position = start + 4 * rank[:, None, None] + a[None, :, None]  # (blocks, a, c)
-    indices = np.broadcast_to(4 * rows[:, None, None] + a[None, :, None], position.shape)
-    order = np.empty(16 * len(unique), np.int64)
-    order[position.ravel()] = np.arange(16 * len(unique))
-    scalar_indices = indices.ravel()[order].astype(np.int32)
-    indptr = np.concatenate([[0], np.cumsum(np.repeat(4 * per_col, 4))]).astype(np.int32)
-    return scalar_indices, indptr, position[inverse].ravel(), 16 * len(unique)
+    """Block-CSR structure (indptr, indices over blocks, sorted) of the matrix whose non-zero 4x4
+    blocks are the listed (row, col) pairs, and for every listed pair the index of its block."""
+    unique, block_of = np.unique(block_row.astype(np.int64) * n_cells + block_col, return_inverse=True)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(unique // n_cells, minlength=n_cells))])
+    return indptr.astype(np.int32), (unique % n_cells).astype(np.int32), block_of
 
 
 def _scaled_dissipation(upwind, sigma):
@@ -95,7 +82,8 @@ class JacobianAssembler:
         cells = np.arange(fm.n_cells)
         block_row = np.concatenate([o, o, n, n, *owners, cells])
         block_col = np.concatenate([o, n, o, n, *owners, cells])
-        self.indices, self.indptr, self.position, self.nnz = _block_pattern(block_row, block_col, fm.n_cells)
+        self.indptr, self.indices, block_of = _block_pattern(block_row, block_col, fm.n_cells)
+        self.entries = (16 * block_of[:, None] + np.arange(16)[None]).ravel()  # of every block value
         self.size = 4 * fm.n_cells
 
     def blocks(self, U, dissipation=1.0):
@@ -129,9 +117,9 @@ class JacobianAssembler:
         return parts
 
     def matrix(self, U, diagonal, dissipation=1.0):
-        """CSC matrix diag(diagonal) (x) I4 + dR1/dU; ``diagonal`` (C,) = V_i / dt_i."""
+        """Block-CSR matrix (4x4 blocks) diag(diagonal) (x) I4 + dR1/dU; ``diagonal`` (C,) = V_i / dt_i."""
         parts = self.blocks(U, dissipation)
         parts.append(diagonal[:, None, None] * np.eye(4)[None])
         values = np.concatenate(parts).ravel()
-        data = np.bincount(self.position, weights=values, minlength=self.nnz)
-        return sp.csc_matrix((data, self.indices, self.indptr), shape=(self.size, self.size))
+        data = np.bincount(self.entries, weights=values, minlength=16 * len(self.indices))
+        return sp.bsr_matrix((data.reshape(-1, 4, 4), self.indices, self.indptr), shape=(self.size, self.size))

@@ -101,7 +101,7 @@ def test_pardiso_refuses_another_pattern():
     lu = lu_factors("pardiso", "double")
     matrix = _matrices()[0]
     lu.factorise(matrix)
-    smaller = matrix[:-4, :-4].tocsc()
+    smaller = matrix.tocsr()[:-4, :-4].tobsr(blocksize=(4, 4))
     with pytest.raises(LinearSolverError, match="pattern changed"):
         lu.factorise(smaller)
 
