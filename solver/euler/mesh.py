@@ -168,6 +168,8 @@ def build_face_mesh(mesh) -> FaceMesh:
         )
     twice = first_index[counts == 2]
     e_own, e_nb = order[twice], order[twice + 1]
+    by_owner = np.argsort(edge_cell[e_own], kind="stable")  # faces in cell order: local gathers and scatters
+    e_own, e_nb = e_own[by_owner], e_nb[by_owner]
     once = order[first_index[counts == 1]]
 
     def edge_geometry(edges):
