@@ -113,20 +113,24 @@ class BackwardEuler:
 
 def gmres(matvec, precondition, rhs, rtol, max_iterations):
     """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
-    Krylov space of A M^-1, x = M^-1 y. Orthogonalisation by classical Gram-Schmidt applied twice
-    (CGS2: as stable as modified Gram-Schmidt, but two products with the whole basis instead of
-    2k vector operations). The products are einsums, not BLAS calls: threaded BLAS on a busy
-    2-core machine took 9.7 ms for a 20-vector product that einsum does in 1.7-5.6 ms (94,200
-    unknowns). Returns (x, iterations, relative residual)."""
+    Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
+    (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
+    LU solve saved per Newton step; the pages of unused rows are never touched). Orthogonalisation
+    by classical Gram-Schmidt applied twice (CGS2: as stable as modified Gram-Schmidt, but two
+    products with the whole basis instead of 2k vector operations). The products are einsums, not
+    BLAS calls: threaded BLAS on a busy 2-core machine took 9.7 ms for a 20-vector product that
+    einsum does in 1.7-5.6 ms (94,200 unknowns). Returns (x, iterations, relative residual)."""
     beta = _norm(rhs)
     basis = np.empty((max_iterations + 1, len(rhs)))
+    directions = np.empty((max_iterations, len(rhs)))
     hessenberg = np.zeros((max_iterations + 1, max_iterations))
     basis[0] = rhs / beta
     e1 = np.zeros(max_iterations + 1)
     e1[0] = beta
     relative, k = 1.0, 0
     for k in range(1, max_iterations + 1):
-        w = matvec(precondition(basis[k - 1]))
+        directions[k - 1] = precondition(basis[k - 1])
+        w = matvec(directions[k - 1])
         for _ in range(2):
             h = np.einsum("ij,j->i", basis[:k], w)
             w -= np.einsum("i,ij->j", h, basis[:k])
@@ -137,7 +141,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
         if relative <= rtol or hessenberg[k, k - 1] <= 1e-14 * beta:
             break
         basis[k] = w / hessenberg[k, k - 1]
-    return precondition(np.einsum("i,ij->j", y, basis[:k])), k, relative
+    return np.einsum("i,ij->j", y, directions[:k]), k, relative
 
 
 class NewtonKrylov(BackwardEuler):
