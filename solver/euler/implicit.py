@@ -44,6 +44,7 @@ NEWTON_CFL = 1e4
 REFACTOR_RATE = 0.85
 KRYLOV_RTOL = 0.1
 KRYLOV_RTOL_MIN = 1e-3
+KRYLOV_RTOL_LAST = 0.5
 KRYLOV_MAX = 30
 FD_STEP = 1e-7
 NEWTON_ORDERS = 2.5
@@ -155,9 +156,11 @@ class NewtonKrylov(BackwardEuler):
     (SIAM J. Sci. Comput. 17, 1996, choice 2): eta_n = 0.9 (|R_n| / |R_n-1|)^2, clipped to
     [KRYLOV_RTOL_MIN, KRYLOV_RTOL], |R| the 2-norm of the whole residual, so that the steps are
     solved loosely while the residual falls slowly and tightly once Newton converges
-    quadratically; and never below 0.5 r_target / r_n (the safeguard of Eisenstat & Walker
-    against oversolving the last step), r the density-residual norm and r_target its value at
-    the convergence tolerance (``tolerance_orders`` below the first). The factors are renewed when GMRES missed its tolerance or the residual
+    quadratically; and never below 0.5 r_target / r_n, up to KRYLOV_RTOL_LAST (the safeguard of
+    Eisenstat & Walker against oversolving the last step; capped at KRYLOV_RTOL the last step on
+    A2 finer took 13 GMRES iterations instead of 11), r the density-residual norm and r_target
+    its value at the convergence tolerance (``tolerance_orders`` below the first). The factors
+    are renewed when GMRES missed its tolerance or the residual
     rose, and at the first Newton step unless they were made at the step before, so that the
     preconditioner is J1 at the state Newton starts from (A2 at exit Mach 0.8: on the finer level,
     84,632 cells, whose factors were two steps old, 67 instead of 128 preconditioned solves and
@@ -199,7 +202,7 @@ class NewtonKrylov(BackwardEuler):
         rtol = KRYLOV_RTOL
         if self.last_full_norm is not None:
             rtol = float(np.clip(0.9 * (full_norm / self.last_full_norm) ** 2, KRYLOV_RTOL_MIN, KRYLOV_RTOL))
-        rtol = max(rtol, min(0.5 * self.target / norm, KRYLOV_RTOL))
+        rtol = max(rtol, min(0.5 * self.target / norm, KRYLOV_RTOL_LAST))
         self.last_norm, self.last_full_norm = norm, full_norm
         diagonal = np.repeat(spectral_sum(self.disc, U) / cfl, 4)
         u_flat, r_flat = U.ravel(), residual.ravel()
