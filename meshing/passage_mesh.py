@@ -16,6 +16,7 @@ import numpy as np
 from bladegen.polygons import signed_area
 from meshing.errors import MeshingError
 from meshing.gmsh_model import add_passage, read_mesh
+from meshing.ordering import z_order
 from meshing.passage import build_domain
 from meshing.session import gmsh_session
 from meshing.sizing import sizing as level_sizing_of
@@ -98,7 +99,7 @@ def _surface_nodes(blade_nodes, n_suction, point_trailing_edge):
 
 def _assemble(node_tags, points, triangles, quads, edges, periodic, blade_tags, pitch, n_suction,
               point_trailing_edge):
-    """Renumber gmsh tags to 0-based indices of the used nodes only; orient; verify."""
+    """Renumber gmsh tags to 0-based indices of the used nodes only; orient; cells in Z-order; verify."""
     used = np.unique(np.concatenate([triangles.ravel(), quads.ravel()]))
     index = np.full(int(node_tags.max()) + 1, -1, dtype=np.int64)
     index[node_tags] = np.arange(len(node_tags))
@@ -115,6 +116,7 @@ def _assemble(node_tags, points, triangles, quads, edges, periodic, blade_tags, 
 
     tri = _counter_clockwise(pts, local(triangles).reshape(-1, 3))
     quad = _counter_clockwise(pts, local(quads).reshape(-1, 4))
+    tri, quad = tri[z_order(pts, tri)], quad[z_order(pts, quad)]  # neighbours near in memory
     boundary = {name: _fluid_on_left(local(e), [tri, quad], len(pts)) for name, e in edges.items()}
     pairs = local(periodic)
     pairs = pairs[np.argsort(pts[pairs[:, 0], 0], kind="stable")]  # inlet to outlet
