@@ -30,9 +30,10 @@ medium     23,550   0.13 / 0.20 s, solve 0.012 s    0.43-0.50 s, solve 0.022-0.0
 finer      84,634   0.38 / 0.62 s, solve 0.030 s    1.55-2.20 s, solve 0.07-0.10 s
 =========  =======  ==============================  ===============================
 
-(solves without reproducibility, see ``PardisoLU``). The analysis costs 0.25 s (medium) and
-0.8-1.2 s (finer), once per solve. MKL runs OpenMP threads over the cores (MKL_NUM_THREADS or
-OMP_NUM_THREADS limit them; Dask's workers set both to 1). MKL comes from PyPI (the ``mkl`` wheel of the ``fast`` extra); where
+(solves without reproducibility, see ``PardisoLU``). The analysis of the block pattern costs
+0.05 s (medium) and 0.22 s (finer), once per solve. MKL runs OpenMP threads over the cores
+(MKL_NUM_THREADS or OMP_NUM_THREADS limit them; Dask's workers set both to 1). MKL comes from
+PyPI (the ``mkl`` wheel of the ``fast`` extra); where
 libmkl_rt cannot be loaded, ``available()`` is False and SuperLU is used.
 """
 
