@@ -47,7 +47,7 @@ KRYLOV_RTOL_MIN = 1e-3
 KRYLOV_RTOL_LAST = 0.5
 KRYLOV_MAX = 30
 FD_STEP = 1e-7
-NEWTON_ORDERS = 2.5
+NEWTON_ORDERS = 2.75
 NEWTON_DISSIPATION = 0.75
 
 
@@ -149,7 +149,10 @@ class NewtonKrylov(BackwardEuler):
     """Lagged backward-Euler steps (as "backward_euler") until the factorised CFL number has reached
     NEWTON_CFL and the density residual has fallen NEWTON_ORDERS below its first value (earlier
     Newton steps are outside the basin: on A2 fine from 2.0 orders they took 6 steps and 78
-    products, from 2.5 orders 4 steps and 51); then Newton steps with the second-order Jacobian, Jacobian-free:
+    products, from 2.5 orders 4 steps and 51; on A2 finer 2.75 orders gave 53 linear solves
+    against 65 from 2.5, 52 from 3.0 (one more iteration) and 56 from 3.5 (26 iterations), while
+    fine took one more iteration and solve and coarse, medium and the 13 runs of
+    ``validation/euler_robustness.py`` were unchanged); then Newton steps with the second-order Jacobian, Jacobian-free:
     (V/dt + dR/dU) dU = -R solved by right-preconditioned GMRES (at most KRYLOV_MAX iterations)
     with products dR/dU v = (R(U + e v) - R(U)) / e, e = FD_STEP (1 + |U|) / |v|, preconditioned
     by the lagged LU factors of V/dt + J1. The relative tolerance follows Eisenstat & Walker
