@@ -146,38 +146,44 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
 
 
 class NewtonKrylov(BackwardEuler):
-    """Lagged backward-Euler steps (as "backward_euler") until the factorised CFL number has reached
-    NEWTON_CFL and the density residual has fallen NEWTON_ORDERS below its first value (earlier
-    Newton steps are outside the basin: on A2 fine from 2.0 orders they took 6 steps and 78
-    products, from 2.5 orders 4 steps and 51; on A2 finer 2.75 orders gave 53 linear solves
+    """Lagged backward-Euler steps (as "backward_euler") until the factorised CFL number has
+    reached NEWTON_CFL and the density residual has fallen NEWTON_ORDERS below its first value;
+    then Newton steps with the second-order Jacobian, Jacobian-free.
+
+    Entry: earlier Newton steps are outside the basin (A2 fine: from 2.0 orders 6 steps and 78
+    products, from 2.5 orders 4 steps and 51). On A2 finer 2.75 orders gave 53 linear solves
     against 65 from 2.5, 52 from 3.0 (one more iteration) and 56 from 3.5 (26 iterations), while
     fine took one more iteration and solve and coarse, medium and the 13 runs of
-    ``validation/euler_robustness.py`` were unchanged); then Newton steps with the second-order Jacobian, Jacobian-free:
-    (V/dt + dR/dU) dU = -R solved by right-preconditioned GMRES (at most KRYLOV_MAX iterations)
-    with products dR/dU v = (R(U + e v) - R(U)) / e, e = FD_STEP (1 + |U|) / |v|, preconditioned
-    by the lagged LU factors of V/dt + J1. The relative tolerance follows Eisenstat & Walker
-    (SIAM J. Sci. Comput. 17, 1996, choice 2): eta_n = 0.9 (|R_n| / |R_n-1|)^2, clipped to
-    [KRYLOV_RTOL_MIN, KRYLOV_RTOL], |R| the 2-norm of the whole residual, so that the steps are
-    solved loosely while the residual falls slowly and tightly once Newton converges
+    ``validation/euler_robustness.py`` were unchanged.
+
+    Newton step: (V/dt + dR/dU) dU = -R solved by right-preconditioned GMRES (at most KRYLOV_MAX
+    iterations) with products dR/dU v = (R(U + e v) - R(U)) / e, e = FD_STEP (1 + |U|) / |v|,
+    preconditioned by the lagged LU factors of V/dt + J1. The relative tolerance follows
+    Eisenstat & Walker (SIAM J. Sci. Comput. 17, 1996, choice 2): eta_n = 0.9 (|R_n| / |R_n-1|)^2,
+    clipped to [KRYLOV_RTOL_MIN, KRYLOV_RTOL], |R| the 2-norm of the whole residual, so that the
+    steps are solved loosely while the residual falls slowly and tightly once Newton converges
     quadratically; and never below 0.5 r_target / r_n, up to KRYLOV_RTOL_LAST (the safeguard of
     Eisenstat & Walker against oversolving the last step; capped at KRYLOV_RTOL the last step on
     A2 finer took 13 GMRES iterations instead of 11), r the density-residual norm and r_target
-    its value at the convergence tolerance (``tolerance_orders`` below the first). The factors
-    are renewed when GMRES missed its tolerance or the residual
-    rose, and at the first Newton step unless they were made at the step before, so that the
-    preconditioner is J1 at the state Newton starts from (A2 at exit Mach 0.8: on the finer level,
-    84,632 cells, whose factors were two steps old, 67 instead of 128 preconditioned solves and
-    29.6 instead of 38.9 s; on fine 59 instead of 74 solves for one more factorisation, the same
-    time; coarse and medium enter Newton with one-step-old factors and are unchanged). Factors made in the Newton phase are of
-    J1 with its upwind dissipation scaled by NEWTON_DISSIPATION (``jacobian.py``), closer to the
-    second-order operator: A2 at exit Mach 0.8, fine 37 -> 26 GMRES iterations (59 -> 48 solves),
-    finer 62 -> 49 (84 -> 71), the same iterations and factorisations, surface Mach RMS change
-    4e-8; 0.6 gave 25 and 47; coarse and medium make no factors in the Newton phase. Scaling it in
-    the CFL ramp too made the defect correction stall (0.5: 128 instead of 21 iterations on
-    medium). Unlike the defect correction this converges quadratically at the end, where J1 and
-    dR/dU differ most (stagnation regions with tiny cells); in the CFL ramp the plain lagged
-    steps are cheaper and at least as robust (GMRES steps on dR/dU from CFL 10 took 18
-    iterations but 193 products on A2 medium).
+    its value at the convergence tolerance (``tolerance_orders`` below the first).
+
+    Factors: renewed when GMRES missed its tolerance or the residual rose, and at the first
+    Newton step unless they were made at the step before, so that the preconditioner is J1 at
+    the state Newton starts from (A2 at exit Mach 0.8: on the finer level, 84,632 cells, whose
+    factors were two steps old, 67 instead of 128 preconditioned solves and 29.6 instead of
+    38.9 s; on fine 59 instead of 74 solves for one more factorisation, the same time; coarse and
+    medium enter Newton with one-step-old factors and are unchanged). Factors made in the Newton
+    phase are of J1 with its upwind dissipation scaled by NEWTON_DISSIPATION (``jacobian.py``),
+    closer to the second-order operator: A2 at exit Mach 0.8, fine 37 -> 26 GMRES iterations
+    (59 -> 48 solves), finer 62 -> 49 (84 -> 71), the same iterations and factorisations,
+    surface Mach RMS change 4e-8; 0.6 gave 25 and 47; coarse and medium make no factors in the
+    Newton phase. Scaling it in the CFL ramp too made the defect correction stall (0.5: 128
+    instead of 21 iterations on medium).
+
+    Unlike the defect correction this converges quadratically at the end, where J1 and dR/dU
+    differ most (stagnation regions with tiny cells); in the CFL ramp the plain lagged steps are
+    cheaper and at least as robust (GMRES steps on dR/dU from CFL 10 took 18 iterations but 193
+    products on A2 medium).
     """
 
     def __init__(self, disc, assembler, settings):

@@ -2,7 +2,7 @@
 
 Face blocks A = dF/dU (4x4 per face and side) are one-sided differences of the registered flux
 and boundary functions, A[:, :, j] = (F(U + h_j e_j) - F(U)) / h_j with h_j = STEP (|U_j| + 1),
-evaluated for all faces and all four columns in one call (any flux or BC works unchanged).
+evaluated for all four columns in one call per batch of faces (any flux or BC works unchanged).
 STEP ~ sqrt(machine epsilon) balances truncation (~STEP |F''|) and round-off (~eps |F| / STEP):
 both ~1e-8, far below what the implicit step needs (its LU is single precision) and 4/9 of the
 flux evaluations of central differences (16 per face). Interior face f (owner o, neighbour n,

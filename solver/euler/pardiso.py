@@ -140,6 +140,7 @@ class PardisoLU:
         self.iparm[33] = MKL.MKL_Get_Max_Threads()  # reproducible with this many threads (see the class docstring)
         self.iparm[34] = 1  # zero-based indices
         self.pattern = None  # (indptr, indices) as int32, analysed
+        self.block = None  # block size of the analysed pattern (1: CSR)
         self.values = None  # the factorised matrix's values (PARDISO may read them in the solve's refinement)
 
     def _call(self, phase, values, b=None, x=None):
@@ -155,10 +156,11 @@ class PardisoLU:
         values = np.ascontiguousarray(matrix.data, dtype=self.dtype).ravel()  # BSR: row-major blocks
         if self.pattern is None:
             self.pattern = (matrix.indptr.astype(np.int32), matrix.indices.astype(np.int32))
+            self.block = block
             self.iparm[36] = block if block > 1 else 0
             self._call(PHASE_ANALYSIS, values)
             weakref.finalize(self, _pardiso, self.handle, self.iparm, PHASE_RELEASE, len(self.pattern[0]) - 1)
-        elif len(values) != len(self.pattern[1]) * block * block or block != max(self.iparm[36], 1):
+        elif block != self.block or len(values) != len(self.pattern[1]) * block * block:
             raise LinearSolverError("PARDISO factors: the matrix pattern changed after the analysis")
         self._call(PHASE_FACTORISATION, values)
         self.values = values

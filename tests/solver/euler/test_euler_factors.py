@@ -97,6 +97,19 @@ def test_pardiso_factors_solve_and_refactorise(precision, tolerance):
 
 
 @needs_mkl
+def test_pardiso_takes_a_matrix_not_in_block_form_as_csr():
+    """A scalar sparse matrix (here the Jacobian in CSC) is factorised as CSR, to the same bound."""
+    lu = lu_factors("pardiso", "double")
+    b = np.random.default_rng(1).normal(size=_matrices()[0].shape[0])
+    for matrix in _matrices():
+        lu.factorise(matrix.tocsc())
+        assert np.linalg.norm(matrix @ lu.solve(b) - b) / np.linalg.norm(b) < 1e-12
+    assert lu.block == 1
+    with pytest.raises(LinearSolverError, match="pattern changed"):
+        lu.factorise(_matrices()[0])  # the same matrix in 4x4 blocks: another pattern
+
+
+@needs_mkl
 def test_pardiso_refuses_another_pattern():
     lu = lu_factors("pardiso", "double")
     matrix = _matrices()[0]
