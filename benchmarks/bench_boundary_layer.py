@@ -2,9 +2,9 @@
 
     .venv/bin/python benchmarks/bench_boundary_layer.py [euler|panel] [coarse|medium|fine]
 
-The inviscid solution comes from the run pipeline (bladegen.app.pipeline.evaluate, solved once,
+The inviscid solution comes from the run pipeline (bladegen.app.run.pipeline.evaluate, solved once,
 not timed). Two calls are timed: solve_boundary_layers (stagnation split, both marches and the
-profile loss) and the application's bladegen.app.viscous.boundary_layers, which adds the inputs
+profile loss) and the application's bladegen.app.viscous.inputs.boundary_layers, which adds the inputs
 from the flow solution (scaling to axial chords, the checks), the trailing-edge region and the
 warnings: what `bladegen run` and `bladegen bl` spend on the boundary layers besides the files.
 """

@@ -47,8 +47,8 @@ def bench_design(name: str) -> None:
 def bench_stack(name: str) -> None:
     """The three-section stack to blade3d.step and blade3d.stl (sections built, checked, placed,
     lofted and meshed; sections.csv and stack.json included, pictures not)."""
-    from bladegen.app.stack import run_stack
-    from bladegen.app.stack_case import load_stack
+    from bladegen.app.stack.command import run_stack
+    from bladegen.app.stack.case import load_stack
 
     spec = load_stack(REPO / "cases" / name)
     with tempfile.TemporaryDirectory() as tmp:

@@ -13,7 +13,7 @@ level: cells, iterations, factorisations, linear solves, solver wall time (media
 the runs; CPU time too, less sensitive to other load on the machine), peak memory; then the exponent b of a least-squares fit wall ~ cells^b of the medians.
 Levels: coarse, medium and fine as the pipeline builds them (100 / 200 / 400 clustered points
 per surface) and "finer" (800 points, the cap on the cell size 0.0165 pitch, ~90k cells), a
-benchmark-only level. Blade surfaces come from the pipeline (``bladegen.app.pipeline``).
+benchmark-only level. Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
 """
 
 import argparse
@@ -39,7 +39,7 @@ MESH_FIELDS = ("points", "triangles", "quads", "periodic_pairs")
 def build(case_dir, level, quads=False):
     """(blade section, PassageMesh) of a case at a benchmark level (quad-dominant if ``quads``)."""
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import case_section, passage_spec
+    from bladegen.app.run.pipeline import case_section, passage_spec
     from bladegen.points import cluster
     from meshing.passage_mesh import build_passage_mesh
     from meshing.sizing import Sizing

@@ -34,7 +34,7 @@ from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
 from bladegen.app.cli import main as bladegen  # noqa: E402 - after sys.path.insert
 from bladegen.coordinates import read_coordinates  # noqa: E402 - after sys.path.insert
 from bladegen.app.fitting import blade_points  # noqa: E402 - after sys.path.insert
-from bladegen.app.pipeline import case_section  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.pipeline import case_section  # noqa: E402 - after sys.path.insert
 from bladegen.fit import BladePoints, fit_blade  # noqa: E402 - after sys.path.insert
 from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.insert
 

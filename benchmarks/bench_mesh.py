@@ -12,7 +12,7 @@ import sys
 import time
 
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import case_section, passage_spec, surface_points
+from bladegen.app.run.pipeline import case_section, passage_spec, surface_points
 from meshing.passage_mesh import build_passage_mesh
 from meshing.quality import mesh_quality
 from meshing.sizing import LEVELS

@@ -24,10 +24,10 @@ import time
 from pathlib import Path
 
 from bladegen.app.case import load_case
-from bladegen.app.distributed import cluster
-from bladegen.app.optimise import run_optimise
-from bladegen.app.studies import SweepRange, SweepSpec
-from bladegen.app.sweep import run_sweep
+from bladegen.app.studies.executor import cluster
+from bladegen.app.studies.optimise import run_optimise
+from bladegen.app.studies.spec import SweepRange, SweepSpec
+from bladegen.app.studies.sweep import run_sweep
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 FRONT = {"suction.start_angle": SweepRange(2.0, 10.0), "suction.start_curvature": SweepRange(-5.0, -2.5),

@@ -5,7 +5,7 @@
 Each repeat runs the whole pipeline into a fresh output directory (nothing reused) and splits
 the wall time into the stages: design (blade, analysis, geometry files and plots), mesh (gmsh,
 mesh files, mesh.png) and solve (the solver's own wall time, then everything written after it).
-Prints the median of the repeats with a run's default pictures (bladegen.app.plotting) and
+Prints the median of the repeats with a run's default pictures (bladegen.app.run.pictures) and
 with none (--no-plots). Goal (issue 9): at most 2 s outside the
 solver for A2 at the medium level.
 """
@@ -19,8 +19,8 @@ import time
 from pathlib import Path
 
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import run_case
-from bladegen.app.plotting import KEY_PLOTS_ONLY, NO_PLOTS, Plots
+from bladegen.app.run.pipeline import run_case
+from bladegen.app.run.pictures import KEY_PLOTS_ONLY, NO_PLOTS, Plots
 
 
 def one_run(case_dir: Path, level: str, solver: str, plots: Plots) -> dict[str, float]:

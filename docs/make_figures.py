@@ -18,7 +18,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
-from bladegen.app.pipeline import case_section  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.pipeline import case_section  # noqa: E402 - after sys.path.insert
 from bladegen.plots import outline, plot_cascade, plot_curvature  # noqa: E402 - after sys.path.insert
 
 

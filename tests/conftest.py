@@ -6,7 +6,7 @@ import pytest
 from helpers import CASES, PAPER_BLADES
 
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 
 
 @pytest.fixture(scope="session")

@@ -13,7 +13,7 @@ isentropic exit state) and Tu = 1 % and 4 %, with the default methods (two-equat
 Abu-Ghannam & Shaw transition with Mayle's short-bubble criterion, lag-entrainment), exactly as
 `bladegen run` does with a [viscous] table. Printed and written to validation/output/
 (boundary_layer_claims.json, .png): theta_te, transition x and kind, separation x (upstream of
-the trailing-edge region; a separation inside it is listed apart, see bladegen.app.viscous) and
+the trailing-edge region; a separation inside it is listed apart, see bladegen.app.viscous.inputs) and
 the profile loss Y per blade and Tu; the figure shows the curvature, the surface Mach number,
 theta and H on both surfaces at Tu = 1 %.
 """

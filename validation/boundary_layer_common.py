@@ -1,6 +1,6 @@
 """Shared piece of the boundary-layer studies and benchmark: a paper case solved in memory by the
-run pipeline (bladegen.app.pipeline.evaluate, no files), and its boundary layers through the
-application (bladegen.app.viscous), as `bladegen run` computes them with a [viscous] table."""
+run pipeline (bladegen.app.run.pipeline.evaluate, no files), and its boundary layers through the
+application (bladegen.app.viscous.inputs), as `bladegen run` computes them with a [viscous] table."""
 
 import sys
 from functools import cache
@@ -10,8 +10,8 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import Case, ViscousSpec, load_case  # noqa: E402 - after sys.path.insert
-from bladegen.app.pipeline import Evaluation, evaluate  # noqa: E402 - after sys.path.insert
-from bladegen.app.viscous import ViscousResult, boundary_layers, distributions  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.pipeline import Evaluation, evaluate  # noqa: E402 - after sys.path.insert
+from bladegen.app.viscous.inputs import ViscousResult, boundary_layers, distributions  # noqa: E402 - after sys.path.insert
 from bladegen.cubic import build_cubic_blade  # noqa: E402 - after sys.path.insert
 from solver.boundary_layer import BoundaryLayerSettings  # noqa: E402 - after sys.path.insert
 

@@ -2,8 +2,8 @@
 
     .venv/bin/python validation/boundary_layer_sweep.py [euler|panel] [coarse|medium|fine]
 
-On the inviscid solution of the run pipeline (bladegen.app.pipeline.evaluate, solved once), the
-boundary layers as `bladegen run` computes them with a [viscous] table (bladegen.app.viscous).
+On the inviscid solution of the run pipeline (bladegen.app.run.pipeline.evaluate, solved once), the
+boundary layers as `bladegen run` computes them with a [viscous] table (bladegen.app.viscous.inputs).
 Writes validation/output/boundary_layer_sweep.png (profile loss Y against Re per Tu; suction- and
 pressure-side transition x against Tu per Re) and boundary_layer_sweep.json, and prints the
 numbers. Default methods: two-equation laminar, Abu-Ghannam & Shaw transition, lag-entrainment.

@@ -10,7 +10,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import dataclasses
 
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import evaluate
+from bladegen.app.run.pipeline import evaluate
 from solver.euler import EulerSettings
 
 

@@ -6,8 +6,8 @@
 
 Each airfoil is a bladegen coordinate case (the Selig file XFOIL loaded,
 validation/xfoil/airfoils/), solved by the panel method through the application
-(bladegen.app.pipeline: case_section, surface_points, solve) and its boundary layers by
-bladegen.app.viscous.boundary_layers, as `bladegen run` does with a [viscous] table, in memory.
+(bladegen.app.run.pipeline: case_section, surface_points, solve) and its boundary layers by
+bladegen.app.viscous.inputs.boundary_layers, as `bladegen run` does with a [viscous] table, in memory.
 
 The isolated airfoil as a cascade. A cascade of pitch S = PITCH chords. Far upstream the flow is
 V1 at alpha1, far downstream V2 at alpha2; the blade itself sees the vector mean
@@ -85,8 +85,8 @@ import numpy as np  # noqa: E402 - after sys.path.insert
 from bladegen.app import case as case_module  # noqa: E402 - after sys.path.insert
 from bladegen.app.case import Case, parse_case  # noqa: E402 - after sys.path.insert
 from bladegen.errors import CaseError  # noqa: E402 - after sys.path.insert
-from bladegen.app.pipeline import case_section, solve, surface_points  # noqa: E402 - after sys.path.insert
-from bladegen.app.viscous import ViscousResult, boundary_layers  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.pipeline import case_section, solve, surface_points  # noqa: E402 - after sys.path.insert
+from bladegen.app.viscous.inputs import ViscousResult, boundary_layers  # noqa: E402 - after sys.path.insert
 from bladegen.section import BladeSection  # noqa: E402 - after sys.path.insert
 from solver.interface import FlowSolution  # noqa: E402 - after sys.path.insert
 

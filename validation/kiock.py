@@ -133,7 +133,7 @@ def computed_surfaces(out_dir: Path) -> dict[str, np.ndarray]:
     (in axial chords from the leading edge) and the frame of its geometry.json."""
     import json
 
-    from bladegen.app.compare import read_columns
+    from bladegen.app.review.compare import read_columns
 
     frame = json.loads((out_dir / "geometry.json").read_text())["details"]["frame"]
     scale, origin = frame["axial_chord"], np.array(frame["origin"])
@@ -188,7 +188,7 @@ def plot(computed: dict, le: np.ndarray, path: Path, title: str) -> None:
 def run(level: str, work: Path, smoothing: float = SMOOTHING, closure: float | None = CLOSURE) -> dict:
     """Build, mesh and solve the Kiock case under `work`; return the deviations and the summary."""
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import run_case
+    from bladegen.app.run.pipeline import run_case
 
     write_case(work / "Kiock", smoothing, closure)
     case = load_case(work / "Kiock")

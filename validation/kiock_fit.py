@@ -28,9 +28,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import kiock
 
 from bladegen.app.case import load_case
-from bladegen.app.compare import read_columns
+from bladegen.app.review.compare import read_columns
 from bladegen.app.fitting import fit_case
-from bladegen.app.pipeline import run_case
+from bladegen.app.run.pipeline import run_case
 from solver.interface import FlowSummary
 
 

@@ -42,7 +42,7 @@ from solver.boundary_layer.registry import load_all as load_boundary_layer_metho
 from solver.interface import FlowConditions, FlowInputError
 from solver.solvers import DEFAULT_SOLVER, SOLVERS
 
-from .studies import OptimiseSpec, SweepSpec, parse_optimise, parse_sweep
+from bladegen.app.studies.spec import OptimiseSpec, SweepSpec, parse_optimise, parse_sweep
 
 CASE_FILE = "case.toml"
 APPLICATION_TABLES = ("name", "description", "flow", "mesh", "solver", "viscous", "optimise", "sweep", "cad")
@@ -149,9 +149,9 @@ class Case:
     viscous: ViscousSpec | None = None
     """The boundary-layer analysis; None without a [viscous] table."""
     optimise: OptimiseSpec | None = None
-    """The [optimise] table (bladegen.app.studies), if any."""
+    """The [optimise] table (bladegen.app.studies.spec), if any."""
     sweep: SweepSpec | None = None
-    """The [sweep] table (bladegen.app.studies), if any."""
+    """The [sweep] table (bladegen.app.studies.spec), if any."""
     cad: CadSpec = CadSpec()
     """Unit and size of the CAD files ([cad])."""
 
@@ -285,8 +285,8 @@ def parse_case(data: Mapping[str, Any], source: str, directory: Path) -> Case:
 def _check_key_paths(data: Mapping[str, Any], paths: list[str], source: str) -> None:
     """Every key path of [optimise.variables] and [sweep.vary] names a number of the case file, for
     every command (a typo was seen only by `bladegen optimise`); their bounds are tried by the
-    study itself (bladegen.app.design_space)."""
-    from .design_space import lookup, parse_key_path
+    study itself (bladegen.app.studies.variables)."""
+    from bladegen.app.studies.variables import lookup, parse_key_path
 
     for path in paths:
         lookup(data, parse_key_path(path, source), source, path)

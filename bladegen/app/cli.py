@@ -24,13 +24,13 @@ from meshing.errors import MeshingError
 from meshing.sizing import ELEMENTS, LEVELS
 from solver.solvers import SOLVERS
 
-from .plotting import ALL_PLOTS, KEY_PLOTS_ONLY, NO_PLOTS, Plots
+from bladegen.app.run.pictures import ALL_PLOTS, KEY_PLOTS_ONLY, NO_PLOTS, Plots
 
 if TYPE_CHECKING:
     from bladegen.geometry_report import GeometryReport
 
     from .case import Case
-    from .run_summary import RunSummary
+    from bladegen.app.run.summary import RunSummary
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_CHECK_FAILED, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 USER_ERRORS = (CaseError, ThroatError, LeadingEdgeError, MeshingError)
@@ -98,14 +98,14 @@ def format_checks(report: GeometryReport) -> str:
 
 
 def stage_note(stage) -> str:
-    """'reused', or the stage's time and why it ran (bladegen.app.stages.rerun_reason), for --verbose."""
+    """'reused', or the stage's time and why it ran (bladegen.app.run.reuse.rerun_reason), for --verbose."""
     return "reused" if stage.reused else f"{stage.seconds:.2f} s, ran because {stage.reason}"
 
 
 def cmd_design(args, console: Console) -> int:
     from bladegen.analysis import analyse
 
-    from .pipeline import design_stage
+    from bladegen.app.run.pipeline import design_stage
 
     case = load_case(args.case)
     out = output_dir(args.case, args.out)
@@ -133,8 +133,8 @@ def cmd_search(args, console: Console) -> int:
     from bladegen.search import search
     from bladegen.sections import build_section
 
-    from .staging import staged_outputs
-    from .writers import write_json
+    from bladegen.app.run.atomic import staged_outputs
+    from bladegen.app.run.writers import write_json
 
     case = load_case(args.case)
     if case.kind != "spline":
@@ -161,7 +161,7 @@ def cmd_search(args, console: Console) -> int:
 
 
 def cmd_mesh(args, console: Console) -> int:
-    from .pipeline import design_stage, mesh_stage, passage_spec, surface_points
+    from bladegen.app.run.pipeline import design_stage, mesh_stage, passage_spec, surface_points
 
     case = load_case(args.case)
     out = output_dir(args.case, args.out)
@@ -191,7 +191,7 @@ def chosen_plots(args, default: Plots) -> Plots:
 def run_stages(case: Case, out: Path, solver: str, level: str, elements: str, console: Console,
                plots: Plots = KEY_PLOTS_ONLY):
     """Design, mesh (solvers that need one) and solve, reusing current stages; (summary, stages)."""
-    from .pipeline import run_case
+    from bladegen.app.run.pipeline import run_case
 
     summary, done = run_case(case, out, solver, level, elements, plots, console.progress,
                              announce=lambda stage: console.info(f"{case.name}: {stage} ..."))
@@ -255,7 +255,7 @@ def cmd_solve(args, console: Console) -> int:
 def load_cases(case_dirs: list[Path], out_root: str | None) -> list[tuple[Path, Case]]:
     """Every case validated, and its blade built, before any is run; two cases may not share an
     output folder."""
-    from .pipeline import case_section
+    from bladegen.app.run.pipeline import case_section
 
     given: dict[Path, Path] = {}
     for d in map(Path, case_dirs):
@@ -291,13 +291,13 @@ def solve_cases(cases: list[tuple[Path, Case]], args, console: Console) -> int:
         if coupling_failed(case.name, summary, console):
             status = EXIT_NOT_CONVERGED
     console.info(summary_table(rows))
-    from .viscous_stage import format_viscous
+    from bladegen.app.viscous.stage import format_viscous
 
     for name, summary, _ in rows:
         if "profile_loss" in summary.viscous:
             console.info(format_viscous(name, summary.viscous))
     if len(cases) > 1:
-        from .compare import compare_cases, format_table
+        from bladegen.app.review.compare import compare_cases, format_table
 
         target = Path(args.out) if args.out else outs[-1]
         console.info(format_table(compare_cases([c for _, c in cases], outs, target)))
@@ -310,8 +310,8 @@ def cmd_run(args, console: Console) -> int:
 
 
 def cmd_bl(args, console: Console) -> int:
-    from .pipeline import case_section
-    from .viscous_stage import current_solve, format_viscous, viscous_stage
+    from bladegen.app.run.pipeline import case_section
+    from bladegen.app.viscous.stage import current_solve, format_viscous, viscous_stage
 
     case = load_case(args.case)
     if case.viscous is None:
@@ -319,7 +319,7 @@ def cmd_bl(args, console: Console) -> int:
                         f"isentropic exit state) and turbulence_intensity [%] to compute the boundary layers")
     out = output_dir(args.case, args.out)
     solve = current_solve(case, out)
-    from .run_summary import RunSummary
+    from bladegen.app.run.summary import RunSummary
 
     layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS))
     summary = RunSummary.from_json(layers)
@@ -330,7 +330,7 @@ def cmd_bl(args, console: Console) -> int:
 
 
 def cmd_compare(args, console: Console) -> int:
-    from .compare import compare_cases, format_table
+    from bladegen.app.review.compare import compare_cases, format_table
 
     cases = load_cases(args.cases, None)
     outs = [output_dir(case_dir, None) for case_dir, _ in cases]
@@ -341,7 +341,7 @@ def cmd_compare(args, console: Console) -> int:
 
 
 def cmd_report(args, console: Console) -> int:
-    from .report import write_report
+    from bladegen.app.review.report import write_report
 
     case = load_case(args.case)
     out = output_dir(args.case, args.out)
@@ -389,8 +389,8 @@ def cmd_live(args, console: Console) -> int:
 
 
 def cmd_optimise(args, console: Console) -> int:
-    from .distributed import cluster, require_extra
-    from .optimise import run_optimise
+    from bladegen.app.studies.executor import cluster, require_extra
+    from bladegen.app.studies.optimise import run_optimise
 
     require_extra("optimise", "distributed")
     case = load_case(args.case)
@@ -409,8 +409,8 @@ def cmd_optimise(args, console: Console) -> int:
 
 
 def cmd_sweep(args, console: Console) -> int:
-    from .distributed import cluster, require_extra
-    from .sweep import run_sweep, sweep_spec
+    from bladegen.app.studies.executor import cluster, require_extra
+    from bladegen.app.studies.sweep import run_sweep, sweep_spec
 
     require_extra("sweep", "distributed", "pyarrow")
     case = load_case(args.case)
@@ -425,8 +425,8 @@ def cmd_sweep(args, console: Console) -> int:
 
 
 def cmd_stack(args, console: Console) -> int:
-    from .stack import run_stack
-    from .stack_case import load_stack
+    from bladegen.app.stack.command import run_stack
+    from bladegen.app.stack.case import load_stack
 
     spec = load_stack(args.case)
     out = output_dir(args.case, args.out)

@@ -26,8 +26,8 @@ from bladegen.fit import BladePoints, FitResult, fit_blade, rounding_start
 from bladegen.fit.plot import plot_fit
 
 from .case import CASE_FILE, Case, load_case
-from .pipeline import case_section, evaluate
-from .staging import staged_outputs
+from bladegen.app.run.pipeline import case_section, evaluate
+from bladegen.app.run.atomic import staged_outputs
 
 CARRIED_TABLES = ("flow", "mesh", "solver", "viscous")
 """The original case's tables the fitted case keeps."""

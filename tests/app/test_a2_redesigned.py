@@ -2,7 +2,7 @@
 paper's A1 -> A2 iteration redone by the tool, judged with the Euler solver on the coarse mesh
 (the medium-mesh figures are in cases/A2_redesigned/optimise/result.json and the README).
 
-Criteria of the issue: the suction bump (bladegen.app.metrics, 0.02 < x < 0.30) at most a
+Criteria of the issue: the suction bump (bladegen.app.run.metrics, 0.02 < x < 0.30) at most a
 quarter of A1's, the peak suction Mach number no higher than A1's, every geometric check that A1
 passes still passed, and the throat, CL and angles unchanged. The printed A2 is left as it is
 (its strict xfail stays in test_pipeline_euler)."""
@@ -14,8 +14,8 @@ from helpers import CASES
 
 from bladegen.analysis import analyse
 from bladegen.app.case import load_case, read_case_file
-from bladegen.app.metrics import peak, suction_bump
-from bladegen.app.pipeline import evaluate
+from bladegen.app.run.metrics import peak, suction_bump
+from bladegen.app.run.pipeline import evaluate
 
 REDESIGNED = CASES / "A2_redesigned"
 

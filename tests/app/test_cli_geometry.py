@@ -10,7 +10,7 @@ import sys
 from helpers import CASES, fresh_case
 
 from bladegen.app.cli import EXIT_CHECK_FAILED, EXIT_INPUT, EXIT_OK, main
-from bladegen.app.outputs import GEOMETRY_PLOTS, GEOMETRY_TABLES, SPLINE_PLOTS
+from bladegen.app.run.geometry_outputs import GEOMETRY_PLOTS, GEOMETRY_TABLES, SPLINE_PLOTS
 
 
 def test_design_writes_every_output(tmp_path):

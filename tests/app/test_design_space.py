@@ -9,7 +9,7 @@ import pytest
 from helpers import CASES
 
 from bladegen.app.case import parse_case, read_case_file
-from bladegen.app.design_space import design_space, parse_key_path, write_values
+from bladegen.app.studies.variables import design_space, parse_key_path, write_values
 from bladegen.errors import CaseError
 
 A1 = CASES / "A1"

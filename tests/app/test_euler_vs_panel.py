@@ -18,7 +18,7 @@ import pytest
 from helpers import CASES
 
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import evaluate
+from bladegen.app.run.pipeline import evaluate
 
 EXIT_MACH = 0.20
 

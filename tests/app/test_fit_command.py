@@ -11,7 +11,7 @@ from helpers.blades import A2_PITCH, a2_points, write_coordinate_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 
 
 def fitted_case(tmp_path, source, *extra):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bladegen.app.metrics import peak, suction_bump
+from bladegen.app.run.metrics import peak, suction_bump
 
 
 def test_monotonic_acceleration_has_no_bump():

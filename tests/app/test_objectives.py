@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from helpers import fresh_case
 
-from bladegen.app.objectives import (
+from bladegen.app.studies.objectives import (
     TERMS,
     TRAILING_EDGE_CUT,
     TermInputs,
@@ -67,12 +67,12 @@ def test_bad_target_files(tmp_path, text, message):
 
 
 def test_the_loss_term_is_the_boundary_layers_profile_loss(tmp_path):
-    """`loss` = Y of bladegen.app.viscous on the evaluated design (the case's [viscous] table)."""
+    """`loss` = Y of bladegen.app.viscous.inputs on the evaluated design (the case's [viscous] table)."""
     import dataclasses
 
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import evaluate
-    from bladegen.app.viscous import boundary_layers
+    from bladegen.app.run.pipeline import evaluate
+    from bladegen.app.viscous.inputs import boundary_layers
 
     case = tmp_path / "A2"
     fresh_case("A2", case)

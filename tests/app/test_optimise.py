@@ -13,12 +13,12 @@ from helpers import CASES
 from helpers.extras import needs
 
 from bladegen.analysis import analyse
-from bladegen.app import optimise
+from bladegen.app.studies import optimise
 from bladegen.app.case import load_case, read_case_file
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.designs import case_files, payload
-from bladegen.app.distributed import Executor
-from bladegen.app.optimise import (
+from bladegen.app.studies.candidate import case_files, payload
+from bladegen.app.studies.executor import Executor
+from bladegen.app.studies.optimise import (
     CandidateTask,
     SearchSettings,
     evaluate_candidate,
@@ -26,7 +26,7 @@ from bladegen.app.optimise import (
     search,
     search_settings,
 )
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 
 SMALL = """
 [optimise]

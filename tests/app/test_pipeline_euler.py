@@ -20,8 +20,8 @@ import pytest
 from helpers import run_coarse
 
 from bladegen.app.cli import EXIT_OK
-from bladegen.app.compare import read_columns
-from bladegen.app.metrics import suction_bump
+from bladegen.app.review.compare import read_columns
+from bladegen.app.run.metrics import suction_bump
 
 pytestmark = pytest.mark.slow  # two runs of two cases with Euler
 

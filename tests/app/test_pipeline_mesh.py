@@ -8,8 +8,8 @@ import pytest
 from helpers import fresh_case
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.pipeline import MESH_PLOTS, MESH_TABLES, load_mesh
-from bladegen.app.stages import load_record
+from bladegen.app.run.pipeline import MESH_PLOTS, MESH_TABLES, load_mesh
+from bladegen.app.run.reuse import load_record
 
 
 def copy_case(tmp_path, name="A2"):
@@ -53,7 +53,7 @@ def test_mesh_of_unmeshable_geometry_is_a_clean_error(tmp_path, capsys):
     case = copy_case(tmp_path, "A2_coordinates")
     text = (case / "case.toml").read_text()
     # a pitch of 0.05 chords makes the blade overlap its neighbour: refused before meshing (and
-    # before the panel method, which needs no mesh: bladegen.app.pipeline.require_passage)
+    # before the panel method, which needs no mesh: bladegen.app.run.pipeline.require_passage)
     (case / "case.toml").write_text(text.replace("pitch = 1.1547005383792515", "pitch = 0.05"))
     assert main(["mesh", str(case)]) == EXIT_INPUT
     err = capsys.readouterr().err

@@ -10,7 +10,7 @@ import pytest
 from helpers import CASES, fresh_case, run_coarse
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.stages import load_record
+from bladegen.app.run.reuse import load_record
 
 
 @pytest.fixture(scope="module")

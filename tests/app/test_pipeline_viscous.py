@@ -11,9 +11,9 @@ from helpers import fresh_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.compare import compare_cases, read_columns
-from bladegen.app.stages import load_record
-from bladegen.app.viscous import SUMMARY_KEYS
+from bladegen.app.review.compare import compare_cases, read_columns
+from bladegen.app.run.reuse import load_record
+from bladegen.app.viscous.inputs import SUMMARY_KEYS
 from solver.boundary_layer import STATES
 
 VISCOUS = "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\ninteraction = false\n"
@@ -137,7 +137,7 @@ def test_removing_the_table_removes_the_boundary_layer(tmp_path):
 
 @pytest.mark.slow
 def test_the_panel_method_is_refused_and_leaves_no_stale_layers(tmp_path, capsys):
-    """Its trailing-edge speed is its Kutta point's (bladegen.app.viscous.refuse_singular_trailing_edge)."""
+    """Its trailing-edge speed is its Kutta point's (bladegen.app.viscous.inputs.refuse_singular_trailing_edge)."""
     case = copy_case(tmp_path, "A2", replace=("exit_mach = 0.8", "exit_mach = 0.3"))
     out = tmp_path / "out"
     assert run("run", case, "--level", "coarse", "--no-plots", "--out", out) == EXIT_OK

@@ -12,7 +12,7 @@ from helpers import fresh_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.report import build_report
+from bladegen.app.review.report import build_report
 from bladegen.errors import CaseError
 from solver.interface import FlowSummary
 

@@ -17,7 +17,7 @@ import pytest
 from helpers import CASES
 
 from bladegen.app.cli import EXIT_OK, main
-from bladegen.app.compare import read_columns
+from bladegen.app.review.compare import read_columns
 
 
 @pytest.mark.slow

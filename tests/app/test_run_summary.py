@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from bladegen.app.case import load_case
-from bladegen.app.compare import KeyFigures, key_figures
-from bladegen.app.pipeline import run_case
-from bladegen.app.plotting import NO_PLOTS
-from bladegen.app.run_summary import ClosureNote, RunSummary
+from bladegen.app.review.compare import KeyFigures, key_figures
+from bladegen.app.run.pipeline import run_case
+from bladegen.app.run.pictures import NO_PLOTS
+from bladegen.app.run.summary import ClosureNote, RunSummary
 from bladegen.errors import CaseError
 from solver.interface import FlowSummary
 

@@ -25,8 +25,8 @@ from helpers import CASES
 from scipy.spatial import cKDTree
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
-from bladegen.app.stack import run_stack
-from bladegen.app.stack_case import Interpolator, load_stack
+from bladegen.app.stack.command import run_stack
+from bladegen.app.stack.case import Interpolator, load_stack
 from bladegen.area import blade_area
 from bladegen.sections import build_section
 from meshing.cad import spanwise_cut
@@ -146,7 +146,7 @@ def test_solid_closed_sections_cut_back_and_stl_watertight(tmp_path):
 
 def test_given_sections_are_their_cases_exactly(tmp_path):
     from bladegen.app.case import parse_case, read_case_file
-    from bladegen.app.design_space import assign, parse_key_path
+    from bladegen.app.studies.variables import assign, parse_key_path
 
     spec = load_stack(write_stack(tmp_path, TWISTED))
     inputs = Interpolator(spec)
@@ -246,7 +246,7 @@ def test_annular_mid_section_cut_back_from_the_solid(tmp_path):
     """A2_stacked's mid section (A2 at r = 250 mm), cut from the solid on its cylinder (the lateral
     faces solved for r = 250 by Newton's method), lies on the wrapped designed section within
     1e-7 axial chords (its B-spline is within 1e-9 chords of it)."""
-    from bladegen.app.stack_case import load_stack
+    from bladegen.app.stack.case import load_stack
     from meshing.cad import _straddles
 
     result = run_stack(load_stack(CASES / "A2_stacked"), tmp_path, plots=False)

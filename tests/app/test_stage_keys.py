@@ -7,7 +7,7 @@ import re
 
 from helpers import fresh_case
 
-from bladegen.app import stages
+from bladegen.app.run import reuse
 from bladegen.app.cli import EXIT_OK, main
 
 
@@ -22,18 +22,18 @@ def test_code_digest_follows_the_package_source(tmp_path, monkeypatch):
     (package / "__init__.py").write_text("")
     (package / "sub" / "model.py").write_text("A = 1\n")
     monkeypatch.syspath_prepend(str(tmp_path))
-    stages.code_digest.cache_clear()
-    first = stages.code_digest("digestpkg")
-    assert stages.code_digest("digestpkg") == first  # cached, and stable
+    reuse.code_digest.cache_clear()
+    first = reuse.code_digest("digestpkg")
+    assert reuse.code_digest("digestpkg") == first  # cached, and stable
     (package / "sub" / "model.py").write_text("A = 2\n")
-    assert stages.code_digest("digestpkg") == first  # once per process
-    stages.code_digest.cache_clear()
-    second = stages.code_digest("digestpkg")
+    assert reuse.code_digest("digestpkg") == first  # once per process
+    reuse.code_digest.cache_clear()
+    second = reuse.code_digest("digestpkg")
     assert second != first
     (package / "sub" / "notes.txt").write_text("not code")
-    stages.code_digest.cache_clear()
-    assert stages.code_digest("digestpkg") == second  # only *.py files count
-    stages.code_digest.cache_clear()
+    reuse.code_digest.cache_clear()
+    assert reuse.code_digest("digestpkg") == second  # only *.py files count
+    reuse.code_digest.cache_clear()
 
 
 def test_changed_solver_code_reruns_the_solve_and_says_why(tmp_path, monkeypatch, capsys):
@@ -47,14 +47,14 @@ def test_changed_solver_code_reruns_the_solve_and_says_why(tmp_path, monkeypatch
     assert main(command) == EXIT_OK  # nothing changed: both reused
     assert stage_lines(capsys.readouterr().out) == {"design": "reused", "solve_panel": "reused"}
 
-    real = stages.code_digest
-    monkeypatch.setattr(stages, "code_digest", lambda package: "0" * 64 if package == "solver" else real(package))
+    real = reuse.code_digest
+    monkeypatch.setattr(reuse, "code_digest", lambda package: "0" * 64 if package == "solver" else real(package))
     assert main(command) == EXIT_OK  # as after an upgrade of the solver package
     third = stage_lines(capsys.readouterr().out)
     assert third["design"] == "reused"
     assert third["solve_panel"].endswith("ran because changed: solver's code"), third
 
-    monkeypatch.setattr(stages, "code_digest", lambda package: "1" * 64 if package == "bladegen" else real(package))
+    monkeypatch.setattr(reuse, "code_digest", lambda package: "1" * 64 if package == "bladegen" else real(package))
     assert main(command) == EXIT_OK  # the geometry code changed: the design reruns, the solve follows it
     fourth = stage_lines(capsys.readouterr().out)
     assert fourth["design"].endswith("ran because changed: bladegen's code"), fourth
@@ -77,8 +77,8 @@ def test_edited_inputs_and_missing_outputs_are_the_reason(tmp_path, capsys):
 
 
 def test_a_record_without_inputs_is_rerun(tmp_path):
-    key = stages.StageKey.of("design", {"[cascade]": {"pitch": 1.0}}, ("bladegen",))
-    stages._store(tmp_path, {"design": {"digest": "an old digest", "outputs": []}})
-    assert stages.rerun_reason(tmp_path, "design", key, ()) == "recorded by an earlier bladegen without its inputs"
-    stages.record(tmp_path, "design", key, ())
-    assert stages.rerun_reason(tmp_path, "design", key, ()) is None
+    key = reuse.StageKey.of("design", {"[cascade]": {"pitch": 1.0}}, ("bladegen",))
+    reuse._store(tmp_path, {"design": {"digest": "an old digest", "outputs": []}})
+    assert reuse.rerun_reason(tmp_path, "design", key, ()) == "recorded by an earlier bladegen without its inputs"
+    reuse.record(tmp_path, "design", key, ())
+    assert reuse.rerun_reason(tmp_path, "design", key, ()) is None

@@ -8,8 +8,8 @@ import pytest
 from helpers import CASES
 
 from bladegen.app.case import parse_case, read_case_file
-from bladegen.app.studies import SweepRange
-from bladegen.app.sweep import parse_vary
+from bladegen.app.studies.spec import SweepRange
+from bladegen.app.studies.sweep import parse_vary
 from bladegen.errors import CaseError
 
 OPTIMISE = {"variables": {"suction.start_angle": [2.0, 8.0]}, "objective": {"suction_bump": 1.0}}

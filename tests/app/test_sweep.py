@@ -10,11 +10,11 @@ import pytest
 from helpers import CASES
 from helpers.extras import needs
 
-from bladegen.app import sweep as sweep_module
+from bladegen.app.studies import sweep as sweep_module
 from bladegen.app.case import load_case, read_case_file
 from bladegen.app.cli import EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, main
-from bladegen.app.design_space import design_space
-from bladegen.app.sweep import sample, sweep_spec
+from bladegen.app.studies.variables import design_space
+from bladegen.app.studies.sweep import sample, sweep_spec
 
 A1 = CASES / "A1"
 

@@ -1,7 +1,7 @@
 """The TOML and CSV writers read back to what they were given, with awkward keys and strings:
 ``bladegen.tables.toml_repr`` (any TOML value, by hypothesis), the fitted case of ``bladegen fit``
 (``FitResult.case_document`` and the original's tables it carries, comments and all), and
-``bladegen.app.writers.write_csv`` (fields with commas, quotes and line breaks)."""
+``bladegen.app.run.writers.write_csv`` (fields with commas, quotes and line breaks)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from bladegen.app.case import CASE_FILE, load_case
 from bladegen.app.fitting import fit_case
-from bladegen.app.writers import write_csv
+from bladegen.app.run.writers import write_csv
 from bladegen.tables import toml_repr
 
 AWKWARD = ["a b", "x.y", 'say "hi"', "back\\slash", "tab\there", "line\nbreak", "", "é ü 漢", "# not a comment",

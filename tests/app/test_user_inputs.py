@@ -23,7 +23,7 @@ from helpers.blades import A2_PITCH, a2_points, naca_four_digit, write_coordinat
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, main
-from bladegen.app.pipeline import evaluate
+from bladegen.app.run.pipeline import evaluate
 from meshing.errors import MeshingError
 from meshing.quality import MeshQuality, check_quality
 
@@ -279,7 +279,7 @@ def test_search_on_a_coordinate_case_says_why_not(capsys):
 BLOCKED_SOLVE = """
 import sys, threading
 from pathlib import Path
-import bladegen.app.pipeline as pipeline
+import bladegen.app.run.pipeline as pipeline
 from bladegen.app.cli import main
 
 def solve(*args, **kwargs):

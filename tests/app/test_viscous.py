@@ -1,4 +1,4 @@
-"""The boundary layers of a flow solution (bladegen.app.viscous), in memory on the Euler solver's
+"""The boundary layers of a flow solution (bladegen.app.viscous.inputs), in memory on the Euler solver's
 coarse mesh at exit Mach 0.3 (about 10 s per solution on a loaded 2-core machine). The panel
 method is refused: its trailing-edge speed is its Kutta point's (issue 23)."""
 
@@ -13,8 +13,8 @@ from helpers import CASES
 from helpers.two_circle_blade import rotate, two_circle_blade
 
 from bladegen.app.case import load_case, parse_case
-from bladegen.app.pipeline import evaluate
-from bladegen.app.viscous import (
+from bladegen.app.run.pipeline import evaluate
+from bladegen.app.viscous.inputs import (
     SUMMARY_KEYS,
     TRAILING_EDGE_REGION,
     ViscousResult,

@@ -23,7 +23,7 @@ from helpers.two_circle_blade import (
 
 from bladegen.analysis import analyse
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.closure import SEPARATION_FRACTION, close_trailing_edge
 from bladegen.coordinate_blade import LoopSpline
 from bladegen.errors import CaseError

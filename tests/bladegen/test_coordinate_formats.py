@@ -9,7 +9,7 @@ from helpers.blades import A2_PITCH, a2_points, write_coordinate_case
 
 from bladegen.analysis import analyse
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.coordinates import parse_coordinates, read_coordinates
 from bladegen.errors import CaseError
 

@@ -17,9 +17,9 @@ from scipy.spatial import cKDTree
 
 from bladegen.analysis import analyse, max_thickness
 from bladegen.app.case import load_case
-from bladegen.app.outputs import write_geometry
-from bladegen.app.pipeline import case_section
-from bladegen.app.writers import export_points, selig_points
+from bladegen.app.run.geometry_outputs import write_geometry
+from bladegen.app.run.pipeline import case_section
+from bladegen.app.run.writers import export_points, selig_points
 from bladegen.area import blade_area
 from bladegen.coordinate_blade import EXIT_FROM_METAL, InterpolatedSurface, LoopSpline
 from bladegen.coordinates import read_coordinates

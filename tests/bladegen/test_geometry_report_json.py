@@ -10,7 +10,7 @@ from helpers import CASES, PAPER_BLADES
 
 from bladegen.analysis import analyse
 from bladegen.app.case import load_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.geometry_report import Check, DesignFigures, FileFigures, GeometryReport
 
 

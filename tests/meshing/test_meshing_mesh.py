@@ -149,7 +149,7 @@ def test_paper_blade_a2():
     """The paper's blade A2 through the pipeline's points: a sound mesh whose blade nodes are
     exactly the given surface points (surface_nodes), in order."""
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import case_section, passage_spec, surface_points
+    from bladegen.app.run.pipeline import case_section, passage_spec, surface_points
     from bladegen.area import blade_area
 
     case = load_case(REPO / "cases" / "A2")

@@ -18,7 +18,7 @@ from tomlkit.items import Item
 
 from bladegen.app.case import CASE_FILE
 from bladegen.app.key_paths import Key
-from bladegen.app.staging import staged_outputs
+from bladegen.app.run.atomic import staged_outputs
 
 
 def lookup(data: Any, key: Key, default: Any = None) -> Any:

@@ -1,7 +1,7 @@
 """The warm Euler worker of the live page: a child process that has done its imports, keeps its
 meshes, and solves one job after another.
 
-A job is the run pipeline's in-memory evaluation (:func:`bladegen.app.pipeline.evaluate`: design,
+A job is the run pipeline's in-memory evaluation (:func:`bladegen.app.run.pipeline.evaluate`: design,
 mesh, solve) of one design; nothing is written to disk, the Mach contours are drawn into memory
 (:func:`solver.plots.plot_mach_contours`). A mesh is reused when a design meshes the same passage
 (same surface points, pitch, angles and domain lengths, level and elements: a change of the exit
@@ -110,7 +110,7 @@ def serve(jobs, messages, parent: int) -> None:
     from solver.plots import plot_mach_contours
 
     from ..case import parse_case
-    from ..pipeline import build_mesh, evaluate
+    from bladegen.app.run.pipeline import build_mesh, evaluate
 
     messages.put((None, "ready", None))
     current = [None]

@@ -26,7 +26,7 @@ from bladegen.sections import build_section
 
 from ..case import CASE_FILE, Case, parse_case, read_case_file
 from ..key_paths import Key, format_key, parse_key
-from ..stages import digest, input_file_digest
+from bladegen.app.run.reuse import digest, input_file_digest
 from .controls import Control, controls
 from .document import CaseDocument, lookup, with_value
 from .euler import EulerResult, EulerRuns, EulerStatus

@@ -35,7 +35,7 @@ from meshing.sizing import blade_points
 from solver.panel.compressible import surface_mach
 
 from ..case import Case
-from ..pipeline import solve
+from bladegen.app.run.pipeline import solve
 
 PREVIEW_SOLVER = "panel"
 CURVATURE_SAMPLES = 1600
@@ -137,7 +137,7 @@ class PointsCache:
         self._points: OrderedDict[str, SurfacePoints] = OrderedDict()
 
     def points(self, case: Case, section: BladeSection) -> dict[str, SurfacePoints]:
-        """The points of both surfaces at PREVIEW_LEVEL, as :func:`bladegen.app.pipeline.surface_points`
+        """The points of both surfaces at PREVIEW_LEVEL, as :func:`bladegen.app.run.pipeline.surface_points`
         makes them."""
         count = blade_points(PREVIEW_LEVEL, case.mesh.surface_points)
         return {s.name: self._surface_points(s, count) for s in section.surfaces()}

@@ -9,7 +9,7 @@ from helpers import fresh_case
 from bladegen.analysis import analyse
 from bladegen.app.case import load_case
 from bladegen.app.live.state import MERGE_SECONDS, DesignError, DesignSession
-from bladegen.app.pipeline import case_section, evaluate
+from bladegen.app.run.pipeline import case_section, evaluate
 
 EULER_SECONDS = 240.0
 """Bound on one coarse Euler solve in the background (some 10 s on an idle machine)."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bladegen.app.writers import export_points, selig_points
+from bladegen.app.run.writers import export_points, selig_points
 from bladegen.errors import CaseError
 from bladegen.fit import BladePoints, fit_blade, rounding_start
 

@@ -17,7 +17,7 @@ import pytest
 from fit_blades import KIOCK, kiock_points
 
 from bladegen.app.case import parse_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.fit import fit_blade
 from bladegen.fit.interpolation import PointCurve
 from bladegen.fit.model import slope_sign_changes

@@ -8,7 +8,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from bladegen.app.writers import export_points, selig_points
+from bladegen.app.run.writers import export_points, selig_points
 from bladegen.fit import BladePoints, fit_blade
 from bladegen.fit.plot import plot_fit
 

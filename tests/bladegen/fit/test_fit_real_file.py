@@ -20,7 +20,7 @@ from helpers.real_blade import write_real_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_OK, main
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.fit.engine import paper_sign_changes
 
 ROUNDING = 0.01 / 50.0 / np.sqrt(12.0)  # [b] RMS normal scatter of coordinates rounded to 0.01 mm

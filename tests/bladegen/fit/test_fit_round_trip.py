@@ -19,7 +19,7 @@ from fit_blades import exported
 from helpers import PAPER_BLADES
 
 from bladegen.app.case import parse_case
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.fit import BladePoints, fit_blade
 from bladegen.fit.projection import project
 

@@ -1,8 +1,8 @@
 """The run pipeline: case -> blade section -> surface points -> passage mesh -> flow solution
--> boundary layers ([viscous], bladegen.app.viscous_stage) -> outputs.
+-> boundary layers ([viscous], bladegen.app.viscous.stage) -> outputs.
 
 Each arrow is one function here; each stage is reused when the hash of its inputs is unchanged
-(:mod:`bladegen.app.stages`) and writes its files through a staging directory, so a failure or
+(:mod:`bladegen.app.run.reuse`) and writes its files through a staging directory, so a failure or
 Ctrl-C leaves the previous outputs as they were. This module (with the command line) is the only
 place that knows the geometry library, the mesher and the flow solvers together; the solvers
 are reached by name through ``solver.solvers.SOLVERS`` and the interface of ``solver.interface``.
@@ -29,15 +29,15 @@ from meshing.sizing import blade_points
 from solver.interface import FlowProblem, FlowSolution, Progress, SurfaceInput
 from solver.solvers import SOLVERS
 
-from . import stages
-from .case import Case
-from .outputs import geometry_outputs, write_geometry
-from .plotting import ALL_PLOTS, Plots
-from .run_summary import ClosureNote, RunSummary
-from .stages import StageResult
-from .staging import staged_outputs
-from .viscous_stage import clear_boundary_layer, viscous_stage
-from .writers import write_json, write_surface_csv
+from bladegen.app.run import reuse
+from bladegen.app.case import Case
+from bladegen.app.run.geometry_outputs import geometry_outputs, write_geometry
+from bladegen.app.run.pictures import ALL_PLOTS, Plots
+from bladegen.app.run.summary import ClosureNote, RunSummary
+from bladegen.app.run.reuse import StageResult
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage
+from bladegen.app.run.writers import write_json, write_surface_csv
 
 if TYPE_CHECKING:
     from meshing.passage_mesh import PassageMesh
@@ -63,12 +63,12 @@ def case_section(case: Case) -> BladeSection:
 def design_stage(case: Case, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[BladeSection, StageResult]:
     """Build the blade section; write the geometry outputs unless they are current."""
     start = time.perf_counter()
-    key = stages.design_key(case)
+    key = reuse.design_key(case)
     section = case_section(case)
-    reason = stages.rerun_reason(out_dir, "design", key, geometry_outputs(section, plots))
+    reason = reuse.rerun_reason(out_dir, "design", key, geometry_outputs(section, plots))
     if reason is not None:
         written = write_geometry(section, analyse(section), out_dir, plots, case.cad)
-        stages.record(out_dir, "design", key, written)
+        reuse.record(out_dir, "design", key, written)
     return section, StageResult("design", key.digest, reason is None, time.perf_counter() - start, reason)
 
 
@@ -146,9 +146,9 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
                elements: str, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[PassageMesh, StageResult]:
     """Mesh the passage; reuse the stored mesh when design and mesh settings are unchanged."""
     start = time.perf_counter()
-    key = stages.mesh_key(case, design.digest, level, elements)
+    key = reuse.mesh_key(case, design.digest, level, elements)
     outputs = MESH_TABLES + plots.select(MESH_PLOTS)
-    reason = stages.rerun_reason(out_dir, "mesh", key, outputs)
+    reason = reuse.rerun_reason(out_dir, "mesh", key, outputs)
     if reason is None:
         return load_mesh(out_dir / "passage_mesh.npz"), StageResult("mesh", key.digest, True,
                                                                      time.perf_counter() - start)
@@ -164,7 +164,7 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
 
             plot_mesh(mesh, stage / "mesh.png", title=f"{case.name}: {level} {elements} mesh, {quality.n_cells} cells")
         save_mesh(mesh, stage / "passage_mesh.npz")
-    stages.record(out_dir, "mesh", key, outputs, level=level, elements=elements)
+    reuse.record(out_dir, "mesh", key, outputs, level=level, elements=elements)
     return mesh, StageResult("mesh", key.digest, False, time.perf_counter() - start, reason)
 
 
@@ -220,11 +220,11 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     import json
 
     start = time.perf_counter()
-    key = stages.solve_key(case, upstream.name, upstream.digest, solver_name, level)
+    key = reuse.solve_key(case, upstream.name, upstream.digest, solver_name, level)
     stage_name = f"solve_{solver_name}"
     solver = SOLVERS.get(solver_name)
     outputs = SOLVE_TABLES + solver.outputs + plots.select(SOLVE_PLOTS + solver.plot_outputs)
-    reason = stages.rerun_reason(out_dir, stage_name, key, outputs)
+    reason = reuse.rerun_reason(out_dir, stage_name, key, outputs)
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
         return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start)
@@ -244,7 +244,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     stale = {o for other in others for o in SOLVERS.get(other).outputs + SOLVERS.get(other).plot_outputs}
     for name in stale - set(outputs):
         (out_dir / name).unlink(missing_ok=True)
-    stages.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
+    reuse.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
                   upstream=upstream.name)
     return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason)
 

@@ -7,10 +7,10 @@ from pathlib import Path
 from bladegen.geometry_report import GeometryReport
 from bladegen.section import BladeSection
 
-from .case import CadSpec
-from .plotting import ALL_PLOTS, Plots
-from .staging import staged_outputs
-from .writers import export_points, write_blade_csv, write_json, write_selig
+from bladegen.app.case import CadSpec
+from bladegen.app.run.pictures import ALL_PLOTS, Plots
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import export_points, write_blade_csv, write_json, write_selig
 
 GEOMETRY_TABLES = ("blade.csv", "blade.dat", "geometry.json", "blade.step", "blade.iges")
 GEOMETRY_PLOTS = ("cascade.png", "curvature.png")

@@ -1,14 +1,14 @@
 """``bladegen optimise``: the blade shape that minimises a weighted objective, as a new case.
 
-The ``[optimise]`` table (:mod:`bladegen.app.studies`) names the variables by key path with
-bounds (:mod:`bladegen.app.design_space`), the objective terms with weights
-(:mod:`bladegen.app.objectives`), the evaluator of the search and the optimiser
-(:mod:`bladegen.app.optimisers`). Everything else in the case stays as it is, so the throat,
+The ``[optimise]`` table (:mod:`bladegen.app.studies.spec`) names the variables by key path with
+bounds (:mod:`bladegen.app.studies.variables`), the objective terms with weights
+(:mod:`bladegen.app.studies.objectives`), the evaluator of the search and the optimiser
+(:mod:`bladegen.app.studies.optimisers`). Everything else in the case stays as it is, so the throat,
 the cascade angles, CL or pitch, the stagger and the trailing edge are kept by construction.
 
-Each generation is one batch on the cluster (:mod:`bladegen.app.distributed`): every candidate
+Each generation is one batch on the cluster (:mod:`bladegen.app.studies.executor`): every candidate
 is built, checked against every geometric check not in ``relax`` and solved by the search
-evaluator (:func:`bladegen.app.designs.assess`); a candidate that cannot be built or fails a
+evaluator (:func:`bladegen.app.studies.candidate.assess`); a candidate that cannot be built or fails a
 check is rejected with its reason, and scores REJECTION_PENALTY plus the number of failed checks
 (the optimiser needs a number; any accepted design scores below it). The winner, the best
 accepted design, is written into the case file (rounded to the digits written, and evaluated as
@@ -39,25 +39,25 @@ from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 from solver.interface import FlowSummary
 
-from .case import CASE_FILE, Case, load_case, read_case_file
-from .design_space import DesignSpace, design_space
-from .designs import Payload, assess, case_files, payload
-from .distributed import Executor
-from .metrics import peak, suction_bump
-from .objectives import (
+from bladegen.app.case import CASE_FILE, Case, load_case, read_case_file
+from bladegen.app.studies.variables import DesignSpace, design_space
+from bladegen.app.studies.candidate import Payload, assess, case_files, payload
+from bladegen.app.studies.executor import Executor
+from bladegen.app.run.metrics import peak, suction_bump
+from bladegen.app.studies.objectives import (
     TargetDistribution,
     TermInputs,
     objective,
     read_target,
     suction_distribution,
 )
-from .optimisers import OPTIMISERS, OptimisationProblem
-from .outputs import write_geometry
-from .pipeline import case_section
-from .plotting import NO_PLOTS
-from .run_summary import RunSummary
-from .studies import OptimiseSpec
-from .writers import write_json, write_surface_csv
+from bladegen.app.studies.optimisers import OPTIMISERS, OptimisationProblem
+from bladegen.app.run.geometry_outputs import write_geometry
+from bladegen.app.run.pipeline import case_section
+from bladegen.app.run.pictures import NO_PLOTS
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.studies.spec import OptimiseSpec
+from bladegen.app.run.writers import write_json, write_surface_csv
 
 CONFIRM_SOLVER, CONFIRM_LEVEL = "euler", "medium"
 """Every winner is confirmed by the Euler solver on the medium mesh."""
@@ -208,7 +208,7 @@ def optimised_text(text: str, values: Mapping[str, float], case: Case, name: str
     where it came from, and a header comment giving the command that wrote it."""
     import tomlkit
 
-    from .design_space import write_values
+    from bladegen.app.studies.variables import write_values
 
     document = tomlkit.parse(write_values(text, values))
     if "name" in document:
@@ -344,7 +344,7 @@ def write_confirmation(case: Case, confirmed: Confirmation, directory: Path) -> 
 def write_results(case: Case, new_case: Case, before: Confirmation, after: Confirmation, out: Path,
                   history: History, spec: OptimiseSpec, settings: SearchSettings, best: Candidate,
                   start_time: float, executor: Executor) -> None:
-    from .compare import compare_cases
+    from bladegen.app.review.compare import compare_cases
 
     write_confirmation(case, before, out / "before")
     write_confirmation(new_case, after, out / "after")

@@ -8,7 +8,7 @@ from bladegen.plots import COLOURS
 from bladegen.pyplot import plt
 from solver.interface import SURFACE_NAMES
 
-from .viscous import ViscousResult
+from bladegen.app.viscous.inputs import ViscousResult
 
 H_RANGE = (1.0, 4.5)
 """Shape-factor axis: laminar bubbles reach H of 10 and more, which would flatten the rest."""

@@ -22,10 +22,10 @@ import numpy as np
 from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 
-from .run_summary import RunSummary
-from .stages import require_current
-from .staging import staged_outputs
-from .writers import write_csv, write_json
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.run.reuse import require_current
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import write_csv, write_json
 
 
 def _damaged(path: Path, what: str) -> CaseError:

@@ -47,8 +47,8 @@ from solver.interaction import CoupledSolution
 from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 from solver.solvers import SOLVERS
 
-from .case import Case, ViscousSpec
-from .viscous_coupled import can_couple, coupled_solution
+from bladegen.app.case import Case, ViscousSpec
+from bladegen.app.viscous.coupled import can_couple, coupled_solution
 
 TRAILING_EDGE_REGION = 0.02
 """Length of the trailing-edge region, upstream of each surface's trailing edge [b] (module
@@ -69,7 +69,7 @@ class ViscousResult:
     warnings: tuple[str, ...]
     """About the inviscid answer it stands on and the march itself; empty when there is nothing to say."""
     coupled: CoupledSolution | None = None
-    """The coupled viscous-inviscid solution the layers come from (bladegen.app.viscous_coupled);
+    """The coupled viscous-inviscid solution the layers come from (bladegen.app.viscous.coupled);
     None for the one-way march."""
 
     @property

@@ -2,7 +2,7 @@
 
 It reads the stored flow solution (``surface.csv``, ``summary.json``), so it is the same stage
 whether the solve just ran or was reused, and writes ``boundary_layer.csv``, ``summary.json``
-with the keys of :data:`bladegen.app.viscous.SUMMARY_KEYS` added, and ``boundary_layer.png``,
+with the keys of :data:`bladegen.app.viscous.inputs.SUMMARY_KEYS` added, and ``boundary_layer.png``,
 atomically, with its own stage record (``viscous``): it is reused while the solution and the
 [viscous] table are unchanged. A new solution removes the boundary layers of the old one before
 its own are marched, and a case without [viscous] has its boundary-layer outputs and summary
@@ -29,14 +29,14 @@ from bladegen.errors import CaseError
 from bladegen.section import BladeSection
 from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 
-from . import stages
-from .case import Case
-from .compare import read_columns, read_json
-from .plotting import ALL_PLOTS, Plots
-from .stages import StageResult
-from .staging import staged_outputs
-from .viscous import SUMMARY_KEYS, ViscousResult, boundary_layers
-from .writers import write_csv, write_json
+from bladegen.app.run import reuse
+from bladegen.app.case import Case
+from bladegen.app.review.compare import read_columns, read_json
+from bladegen.app.run.pictures import ALL_PLOTS, Plots
+from bladegen.app.run.reuse import StageResult
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.viscous.inputs import SUMMARY_KEYS, ViscousResult, boundary_layers
+from bladegen.app.run.writers import write_csv, write_json
 
 STAGE = "viscous"
 TABLE = "boundary_layer.csv"
@@ -58,18 +58,18 @@ def stored_solution(out_dir: Path) -> tuple[dict[str, SurfaceFlow], FlowSummary,
 
 def current_solve(case: Case, out_dir: Path) -> StageResult:
     """The solve stage of the solution stored in out_dir, checked against the case as it is now
-    (bladegen.app.stages.stale_stages); CaseError when there is none or the case changed since
+    (bladegen.app.run.reuse.stale_stages); CaseError when there is none or the case changed since
     (for `bladegen bl`)."""
     run_first = f"run `bladegen run {case.directory}` first"
     if not (out_dir / "summary.json").exists():
         raise CaseError(f"{out_dir}: no flow solution (summary.json) yet; {run_first}")
     data = read_json(out_dir / "summary.json")
     name = f"solve_{data['solver']}"
-    entry = stages.load_record(out_dir).get(name)
-    stale = set(stages.stale_stages(case, out_dir)) - {STAGE}
+    entry = reuse.load_record(out_dir).get(name)
+    stale = set(reuse.stale_stages(case, out_dir)) - {STAGE}
     if entry is None or stale:
         raise CaseError(f"{out_dir}: the stored {data['solver']} solution ({data['level']} level) is out of date: "
-                        f"{stages.input_files(case)} changed since it was solved; {run_first}")
+                        f"{reuse.input_files(case)} changed since it was solved; {run_first}")
     return StageResult(name, entry["digest"], True, 0.0)
 
 
@@ -102,14 +102,14 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
     [viscous] is unchanged.
     Returns summary.json's content (with the boundary-layer keys) and the stage result."""
     start = time.perf_counter()
-    key = stages.viscous_key(case, solve.digest)
+    key = reuse.viscous_key(case, solve.digest)
     outputs = (TABLE, "summary.json") + plots.select((PLOT,))
-    reason = stages.rerun_reason(out_dir, STAGE, key, outputs) if solve.reused else "the solve ran"
+    reason = reuse.rerun_reason(out_dir, STAGE, key, outputs) if solve.reused else "the solve ran"
     if reason is None:
         return read_json(out_dir / "summary.json"), StageResult(STAGE, key.digest, True,
                                                                 time.perf_counter() - start)
     if not solve.reused:  # a new summary.json; the old boundary layers must not outlive it, should this march fail
-        stages.forget(out_dir, STAGE, keep=("summary.json",))
+        reuse.forget(out_dir, STAGE, keep=("summary.json",))
     surfaces, flow, data = stored_solution(out_dir)
     result = boundary_layers(case, section, surfaces, flow)
     summary = {**{k: v for k, v in data.items() if k not in SUMMARY_KEYS}, **result.summary()}
@@ -117,16 +117,16 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
         write_table(result, stage / TABLE)
         write_json(summary, stage / "summary.json")
         if plots(PLOT):
-            from .viscous_plot import plot_boundary_layer
+            from bladegen.app.viscous.picture import plot_boundary_layer
 
             plot_boundary_layer(result, stage / PLOT, plot_title(case, result))
-    stages.record(out_dir, STAGE, key, outputs, upstream=solve.name)
+    reuse.record(out_dir, STAGE, key, outputs, upstream=solve.name)
     return summary, StageResult(STAGE, key.digest, False, time.perf_counter() - start, reason)
 
 
 def clear_boundary_layer(out_dir: Path) -> None:
     """Remove the boundary-layer outputs and summary keys of an earlier run (module docstring)."""
-    stages.forget(out_dir, STAGE, keep=("summary.json",))
+    reuse.forget(out_dir, STAGE, keep=("summary.json",))
     path = out_dir / "summary.json"
     if not path.exists():
         return

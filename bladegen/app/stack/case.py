@@ -54,9 +54,9 @@ from bladegen.stacking import STACKING_POINTS
 from bladegen.tables import POSITIVE, Table
 from meshing.cad import UNITS
 
-from .case import CASE_FILE, Case, parse_case, read_case_file
-from .design_space import assign, lookup, parse_key_path
-from .key_paths import format_key
+from bladegen.app.case import CASE_FILE, Case, parse_case, read_case_file
+from bladegen.app.studies.variables import assign, lookup, parse_key_path
+from bladegen.app.key_paths import format_key
 
 STACK_FILE = "stack.toml"
 TOP_KEYS = ("name", "description", "base", "unit", "stacking", "linear", "annulus", "section")

@@ -13,14 +13,14 @@ The last TRAILING_EDGE_CUT of the axial chord is left out: the panel speed is si
 sharp trailing edge (the Kutta point; A1 coarse: V/V2 = 2.6 at x = 1 after 0.93 at x = 0.998).
 
 Terms (x in axial chords, q the quantity):
-- ``suction_bump``: the rise-and-fall depth of :func:`bladegen.app.metrics.suction_bump` over
+- ``suction_bump``: the rise-and-fall depth of :func:`bladegen.app.run.metrics.suction_bump` over
   0.02 < x < 0.30, max_i (q_i - min_{j>i} q_j);
 - ``peak_mach``: the suction peak, max q;
 - ``diffusion``: peak to trailing edge, q_peak - q(x_end), x_end the last point kept;
 - ``target``: inverse design, the RMS distance sqrt(mean_i (q(x_i) - q_i*)^2) to a target
   distribution (x_i, q_i*) read from a CSV file, q interpolated linearly at the target's x_i;
 - ``loss``: the profile loss Y of the boundary layers on the evaluated design's solution
-  (bladegen.app.viscous, the case's [viscous] table: Denton's mixed-out loss, README).
+  (bladegen.app.viscous.inputs, the case's [viscous] table: Denton's mixed-out loss, README).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from bladegen.errors import CaseError
 from solver.interface import SurfaceFlow
 from solver.registry import Registry
 
-from .metrics import peak, suction_bump
+from bladegen.app.run.metrics import peak, suction_bump
 
 TRAILING_EDGE_CUT = 0.01
 """Fraction of the axial chord before the trailing edge left out of every term."""
@@ -70,7 +70,7 @@ class TermInputs:
 
     target: TargetDistribution | None = None
     evaluation: Any = None
-    """The bladegen.app.pipeline.Evaluation of the design (for terms needing the whole solution)."""
+    """The bladegen.app.run.pipeline.Evaluation of the design (for terms needing the whole solution)."""
 
 
 def suction_distribution(surface: SurfaceFlow, quantity: str, chord: float = 1.0) -> Distribution:
@@ -99,7 +99,7 @@ def diffusion_term(d: Distribution, inputs: TermInputs) -> float:
 
 @TERMS.register("loss")
 def loss_term(d: Distribution, inputs: TermInputs) -> float:
-    from .viscous import boundary_layers
+    from bladegen.app.viscous.inputs import boundary_layers
 
     e = inputs.evaluation
     result = boundary_layers(e.case, e.section, e.solution.surfaces, e.solution.summary)

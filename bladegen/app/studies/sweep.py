@@ -2,16 +2,16 @@
 
 The points are a full factorial of ``[lo, hi, n]`` per input (np.linspace(lo, hi, n)) or a
 seeded latin hypercube of ``samples`` points over ``[lo, hi]`` (scipy.stats.qmc). Each point is
-the case with the inputs set (:class:`bladegen.app.design_space.DesignSpace`), designed, checked,
+the case with the inputs set (:class:`bladegen.app.studies.variables.DesignSpace`), designed, checked,
 meshed (if the evaluator needs a mesh) and solved on the cluster
-(:func:`bladegen.app.designs.assess`, which reuses a worker's section and mesh when only
+(:func:`bladegen.app.studies.candidate.assess`, which reuses a worker's section and mesh when only
 downstream inputs change). A point that fails is recorded with its reason and the sweep goes on.
 
 Every finished point is written at once to ``sweep/points/NNNN/`` (geometry.json, surface.csv,
 summary.json, then point.json, atomically), so an interrupted sweep resumes where it stopped:
 a point whose point.json has the digest of its inputs is not solved again. The table
 (``sweep.csv`` and ``sweep.parquet``) has the inputs, the status and every key figure of
-:func:`bladegen.app.compare.key_figures` per point, plus the suction bump; ``sweep_<input>.png``
+:func:`bladegen.app.review.compare.key_figures` per point, plus the suction bump; ``sweep_<input>.png``
 plots the key figures against each varied input.
 """
 
@@ -35,17 +35,17 @@ from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 from solver.interface import FlowSummary
 
-from . import stages
-from .case import CASE_FILE, Case, read_case_file
-from .compare import key_figures
-from .design_space import DesignSpace, design_space
-from .designs import Payload, assess, case_files, files_digest, payload
-from .distributed import Executor
-from .metrics import suction_bump
-from .run_summary import RunSummary
-from .staging import staged_outputs
-from .studies import MAX_SWEEP_POINTS, SweepRange, SweepSpec
-from .writers import write_json, write_surface_csv
+from bladegen.app.run import reuse
+from bladegen.app.case import CASE_FILE, Case, read_case_file
+from bladegen.app.review.compare import key_figures
+from bladegen.app.studies.variables import DesignSpace, design_space
+from bladegen.app.studies.candidate import Payload, assess, case_files, files_digest, payload
+from bladegen.app.studies.executor import Executor
+from bladegen.app.run.metrics import suction_bump
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.studies.spec import MAX_SWEEP_POINTS, SweepRange, SweepSpec
+from bladegen.app.run.writers import write_json, write_surface_csv
 
 FIGURES = ("peak_suction_mach", "peak_suction_x", "diffusion_peak_to_te", "suction_bump", "exit_flow_angle_deg",
            "loss", "throat", "lift_coefficient")
@@ -216,7 +216,7 @@ def tasks_for(case: Case, space: DesignSpace, spec: SweepSpec, points: np.ndarra
     tasks = []
     for index, x in enumerate(points):
         values, data = space.values(x), space.apply(x)
-        digest = stages.digest("sweep-point", data, files_digest(p0), spec.evaluator, spec.level)
+        digest = reuse.digest("sweep-point", data, files_digest(p0), spec.evaluator, spec.level)
         tasks.append(PointTask(index, values, payload(case, data, files), spec.evaluator, spec.level, digest))
     return tasks
 

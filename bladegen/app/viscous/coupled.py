@@ -27,7 +27,7 @@ from solver.interaction import (
 )
 from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 
-from .case import Case
+from bladegen.app.case import Case
 
 
 def can_couple(section: BladeSection, summary: FlowSummary) -> str | None:

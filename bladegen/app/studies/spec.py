@@ -4,7 +4,7 @@ Read with the rest of the case (:func:`bladegen.app.case.parse_case`): unknown k
 and names that are not known (objective terms, optimisers, solvers, levels) are errors naming
 the key and what is allowed. What needs the whole case (each variable's key path, its bounds
 against the key's own range, the check names of ``relax``) is validated when the command builds
-its design space (:func:`bladegen.app.design_space.design_space`).
+its design space (:func:`bladegen.app.studies.variables.design_space`).
 
 ```toml
 [optimise]
@@ -44,8 +44,8 @@ from bladegen.tables import MISSING, POSITIVE, Table
 from meshing.sizing import LEVELS
 from solver.solvers import SOLVERS
 
-from .objectives import SOLVER_QUANTITIES, TERMS
-from .optimisers import OPTIMISERS
+from bladegen.app.studies.objectives import SOLVER_QUANTITIES, TERMS
+from bladegen.app.studies.optimisers import OPTIMISERS
 
 SAMPLINGS = ("factorial", "latin_hypercube")
 MAX_SWEEP_POINTS = 10_000
@@ -62,7 +62,7 @@ class OptimiseSpec:
     variables: Mapping[str, tuple[float, float]]
     """Key path -> (lower, upper) bound."""
     objective: Mapping[str, float]
-    """Term name (bladegen.app.objectives.TERMS) -> weight > 0."""
+    """Term name (bladegen.app.studies.objectives.TERMS) -> weight > 0."""
     evaluator: str = "panel"
     """Flow solver of the search (solver.solvers.SOLVERS)."""
     level: str = "coarse"
@@ -70,7 +70,7 @@ class OptimiseSpec:
     quantity: str = "v_over_v2"
     """The surface distribution the terms read (objectives.QUANTITIES)."""
     optimiser: str = "differential_evolution"
-    """bladegen.app.optimisers.OPTIMISERS name."""
+    """bladegen.app.studies.optimisers.OPTIMISERS name."""
     seed: int = 1
     population: int = 20
     """Designs per generation (one parallel batch)."""

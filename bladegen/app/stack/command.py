@@ -4,7 +4,7 @@ into a solid and written as blade3d.step and blade3d.stl, with the sections' poi
 
 The sections are the stack file's own spans, and with ``count`` also ``count`` spans evenly
 from hub to tip (the given ones are always kept, so each of them is its case exactly). Each is
-designed from the interpolated inputs (bladegen.app.stack_case), checked like any design (the
+designed from the interpolated inputs (bladegen.app.stack.case), checked like any design (the
 throat is placed; the paper's checks are reported, a failed one is a warning naming the section),
 placed by bladegen.stacking and lofted by meshing.cad.
 """
@@ -30,10 +30,10 @@ from bladegen.throat import ThroatError
 from meshing.cad import LoftResult, write_loft
 from meshing.errors import MeshingError
 
-from .stack_case import Interpolator, StackSpec
-from .stack_plots import plot_blade3d, plot_spanwise
-from .staging import staged_outputs
-from .writers import write_json
+from bladegen.app.stack.case import Interpolator, StackSpec
+from bladegen.app.stack.pictures import plot_blade3d, plot_spanwise
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import write_json
 
 STACK_TABLES = ("blade3d.step", "blade3d.stl", "sections.csv", "stack.json")
 STACK_PLOTS = ("blade3d.png", "spanwise.png")

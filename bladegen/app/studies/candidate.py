@@ -5,7 +5,7 @@ its case file for messages and the bytes of the case directory's input files (a 
 file, say), which are laid out in a private directory of the worker process, so a worker needs
 only the installed package. :func:`assess` parses the data (:func:`bladegen.app.case.parse_case`),
 builds the section, runs the paper's geometric checks and, unless a check that is a constraint
-failed, solves the flow in memory (:func:`bladegen.app.pipeline.evaluate`'s stages). A design
+failed, solves the flow in memory (:func:`bladegen.app.run.pipeline.evaluate`'s stages). A design
 that cannot be built, meshed or solved, or that fails a constraint, comes back as a rejection
 with its reason, never as an exception.
 
@@ -30,9 +30,9 @@ from bladegen.geometry_report import GeometryReport
 from meshing import build_passage_mesh
 from solver.solvers import SOLVERS
 
-from . import stages
-from .case import CASE_FILE, Case, parse_case
-from .pipeline import Evaluation, case_section, passage_spec, solve, surface_points
+from bladegen.app.run import reuse
+from bladegen.app.case import CASE_FILE, Case, parse_case
+from bladegen.app.run.pipeline import Evaluation, case_section, passage_spec, solve, surface_points
 
 STAGE_CACHE_SIZE = 4
 """Designs (and, separately, meshed designs) whose stages a worker process keeps."""
@@ -129,7 +129,7 @@ def _meshed(case: Case, section, design_key: str, data: Mapping[str, Any], level
         mesh = (build_passage_mesh(passage_spec(case, section, points), level, quads=elements == "quad")
                 if needs_mesh else None)
         return points, mesh
-    return _cached(_meshes, stages.digest("mesh", design_key, data.get("mesh"), level, elements, needs_mesh), make)
+    return _cached(_meshes, reuse.digest("mesh", design_key, data.get("mesh"), level, elements, needs_mesh), make)
 
 
 def assess(p: Payload, solver_name: str | None, level: str | None, constraints: frozenset[str] | None) -> Assessment:
@@ -139,7 +139,7 @@ def assess(p: Payload, solver_name: str | None, level: str | None, constraints: 
     try:
         case = parse_case(p.data, p.source, worker_directory(p))
         solver_name, level = solver_name or case.solver.name, level or case.mesh.level
-        design_key = stages.digest("design", {k: p.data.get(k) for k in stages.DESIGN_SECTIONS}, files_digest(p))
+        design_key = reuse.digest("design", {k: p.data.get(k) for k in reuse.DESIGN_SECTIONS}, files_digest(p))
         section, report = _designed(case, design_key)
         failed = [name for name in report.failed_checks() if constraints is not None and name in constraints]
         if failed:

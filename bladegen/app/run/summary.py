@@ -2,7 +2,7 @@
 
 A run writes the solver's :class:`solver.interface.FlowSummary` with the case name, the mesh
 level, the trailing-edge closure of a coordinate blade and a hint for a flagged solution, then
-(with [viscous]) the boundary layer's figures (bladegen.app.viscous.SUMMARY_KEYS). ``to_json``
+(with [viscous]) the boundary layer's figures (bladegen.app.viscous.inputs.SUMMARY_KEYS). ``to_json``
 gives exactly that content, key order included; ``from_json`` reads a stored summary.json back.
 """
 
@@ -52,7 +52,7 @@ class RunSummary:
     hint: str | None = None
     """What to change when the solution is flagged (a rounded trailing edge), if known."""
     viscous: Mapping[str, Any] = field(default_factory=dict)
-    """The boundary layer's figures (bladegen.app.viscous.SUMMARY_KEYS) as written; empty
+    """The boundary layer's figures (bladegen.app.viscous.inputs.SUMMARY_KEYS) as written; empty
     without [viscous]."""
 
     @property

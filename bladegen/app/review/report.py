@@ -21,9 +21,9 @@ from bladegen.geometry_report import GeometryReport
 from meshing.quality import MeshQuality
 from solver.interface import SURFACE_NAMES, FlowSummary
 
-from .compare import KeyFigures, key_figures, read_json, typed
-from .run_summary import RunSummary
-from .report_rows import (
+from bladegen.app.review.compare import KeyFigures, key_figures, read_json, typed
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.review.report_rows import (
     DIMENSIONLESS,
     Row,
     boundary_layer_rows,
@@ -37,8 +37,8 @@ from .report_rows import (
     surface_rows,
     where,
 )
-from .stages import require_current
-from .staging import staged_outputs
+from bladegen.app.run.reuse import require_current
+from bladegen.app.run.atomic import staged_outputs
 
 FIGURES = (
     ("Cascade", "cascade.png"),

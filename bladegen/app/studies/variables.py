@@ -31,8 +31,8 @@ from bladegen.errors import CaseError
 from bladegen.spec import throat_index
 from bladegen.tables import toml_repr
 
-from .case import parse_case
-from .key_paths import Key, format_key, parse_key
+from bladegen.app.case import parse_case
+from bladegen.app.key_paths import Key, format_key, parse_key
 
 SHAPE_TABLES = ("leading_edge", "suction", "pressure")
 """Tables whose numbers an optimisation may vary (the blade shape)."""

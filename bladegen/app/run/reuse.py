@@ -29,7 +29,7 @@ from bladegen import __version__
 from bladegen.errors import CaseError
 from bladegen.parse import COORDINATE_TABLES, SPLINE_TABLES
 
-from .case import CASE_FILE, read_case_file
+from bladegen.app.case import CASE_FILE, read_case_file
 
 RECORD = "stages.json"
 DESIGN_SECTIONS = ("name", "cad") + tuple(dict.fromkeys(SPLINE_TABLES + COORDINATE_TABLES))

@@ -1,0 +1,1 @@
+"""Reading solved cases back: `compare` across cases and `report`'s HTML page."""

@@ -1,0 +1,1 @@
+"""`bladegen stack`: stack.toml, sections interpolated over span, the lofted solid and its pictures."""
