@@ -107,7 +107,7 @@ STAGES = (
     ("SurfacePoints", "bladegen.points", "geometry"),
     ("PassageMesh", "meshing", "meshing"),
     ("FlowSolution", "solver.solvers[name]", "solver"),
-    ("outputs", "bladegen.app: writers,\nplots, report, compare", "app"),
+    ("outputs", "bladegen.app.run\nand .review", "app"),
 )
 COLOURS = {"file": "0.9", "app": "#fde2c8", "geometry": "#cfe3f7", "meshing": "#d8f0d2", "solver": "#f3d3e6"}
 
