@@ -16,7 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
-from bladegen.sections import build_section  # noqa: E402 - after sys.path.insert
+from bladegen.section_builder import build_section  # noqa: E402 - after sys.path.insert
 from meshing.cad import write_profile  # noqa: E402 - after sys.path.insert
 
 RUNS = 5

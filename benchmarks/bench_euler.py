@@ -69,10 +69,10 @@ def load_mesh(path):
 
 def worker(path, options):
     """One solve of a saved mesh with the given EulerSettings fields; prints its figures as JSON."""
-    from solver.euler import EulerSettings, FlowConditions, solve_passage
+    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
 
     mesh, inlet_angle, exit_angle = load_mesh(path)
-    conditions = FlowConditions(inlet_angle, EXIT_MACH, exit_angle_guess_deg=exit_angle)
+    conditions = EulerFlowConditions(inlet_angle, EXIT_MACH, exit_angle_guess_deg=exit_angle)
     settings = EulerSettings(progress=False, **options)
     cpu = time.process_time()
     r = solve_passage(mesh, conditions, settings)

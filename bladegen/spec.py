@@ -6,7 +6,7 @@
 - :class:`CoordinateBladeSpec`: the blade is read from a coordinate file, the cascade gives the
   inlet angle, the pitch and optionally the exit angle.
 
-``BladeSpec`` is either; :func:`bladegen.sections.build_section` is the one place that turns it
+``BladeSpec`` is either; :func:`bladegen.section_builder.build_section` is the one place that turns it
 into a blade section. Lengths are in axial chords b; angles in degrees from the x axis,
 counter-clockwise positive, normalised to (-180, 180] (:mod:`bladegen.angles`). Nothing is
 computed here; :mod:`bladegen.parse` reads and validates the TOML tables into these types.

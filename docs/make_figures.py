@@ -19,7 +19,7 @@ sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
 from bladegen.app.run.pipeline import case_section  # noqa: E402 - after sys.path.insert
-from bladegen.plots import outline, plot_cascade, plot_curvature  # noqa: E402 - after sys.path.insert
+from bladegen.blade_pictures import outline, plot_cascade, plot_curvature  # noqa: E402 - after sys.path.insert
 
 
 def arc(ax, centre, radius, start_deg, end_deg, text, colour):
@@ -103,7 +103,7 @@ STAGES = (
     ("case.toml", "the case directory", "file"),
     ("Case", "bladegen.app.case", "app"),
     ("BladeSpec", "bladegen.spec / parse", "geometry"),
-    ("BladeSection", "bladegen.sections", "geometry"),
+    ("BladeSection", "bladegen.section_builder", "geometry"),
     ("SurfacePoints", "bladegen.points", "geometry"),
     ("PassageMesh", "meshing", "meshing"),
     ("FlowSolution", "solver.solvers[name]", "solver"),

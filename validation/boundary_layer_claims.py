@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from boundary_layer_common import OUTPUT, SPLINES, boundary_layer, inviscid
 
-from bladegen.plots import COLOURS
+from bladegen.blade_pictures import COLOURS
 
 BLADES = ("A1", "A2")
 REYNOLDS = 8e5

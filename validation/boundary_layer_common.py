@@ -10,7 +10,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import Case, ViscousSpec, load_case  # noqa: E402 - after sys.path.insert
-from bladegen.app.run.pipeline import Evaluation, evaluate  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.pipeline import SolvedCase, evaluate  # noqa: E402 - after sys.path.insert
 from bladegen.app.viscous.inputs import ViscousResult, boundary_layers, distributions  # noqa: E402 - after sys.path.insert
 from bladegen.cubic import build_cubic_blade  # noqa: E402 - after sys.path.insert
 from solver.boundary_layer import BoundaryLayerSettings  # noqa: E402 - after sys.path.insert
@@ -21,7 +21,7 @@ SPLINES = ("quartic", "cubic")
 
 @cache
 def inviscid(case: str, solver: str = "euler", level: str = "coarse",
-             spline: str = "quartic") -> tuple[Case, Evaluation]:
+             spline: str = "quartic") -> tuple[Case, SolvedCase]:
     """A paper case and its flow solution, solved once per process; ``spline = "cubic"`` solves the
     blade whose surfaces are the cubic splines through the same nodes (bladegen.cubic)."""
     spec = load_case(REPO / "cases" / case)

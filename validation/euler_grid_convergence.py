@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from euler_common import solve_case
 
-from solver.plots import plot_surface_mach
+from solver.flow_pictures import plot_surface_mach
 
 ROOT = Path(__file__).parents[1]
 STATIONS = np.linspace(0.05, 0.95, 181)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from euler_common import solve_case
 
-from solver.plots import plot_convergence, plot_mach_contours, plot_surface_mach
+from solver.flow_pictures import plot_convergence, plot_mach_contours, plot_surface_mach
 
 OUT = Path(__file__).parent / "output"
 ROOT = Path(__file__).parents[1]

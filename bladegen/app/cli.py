@@ -118,7 +118,7 @@ def cmd_design(args, console: Console) -> int:
 
 def cmd_check(args, console: Console) -> int:
     from bladegen.analysis import analyse
-    from bladegen.sections import build_section
+    from bladegen.section_builder import build_section
 
     case = load_case(args.case)
     report = analyse(build_section(case.blade, case.name, case.source))
@@ -131,7 +131,7 @@ def cmd_search(args, console: Console) -> int:
     import time
 
     from bladegen.search import search
-    from bladegen.sections import build_section
+    from bladegen.section_builder import build_section
 
     from bladegen.app.run.atomic import staged_outputs
     from bladegen.app.run.writers import write_json

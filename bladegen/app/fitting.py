@@ -23,7 +23,7 @@ from bladegen.analysis import geometric_checks
 from bladegen.coordinate_blade import CoordinateBlade
 from bladegen.errors import CaseError
 from bladegen.fit import BladePoints, FitResult, fit_blade, rounding_start
-from bladegen.fit.plot import plot_fit
+from bladegen.fit.fit_picture import plot_fit
 
 from .case import CASE_FILE, Case, load_case
 from bladegen.app.run.pipeline import case_section, evaluate

@@ -7,7 +7,7 @@ The names below are imported on first use, so that a registry module of the pack
 from bladegen.lazy import lazy_exports
 
 EXPORTS = {"EulerInputError": "errors", "EulerResult": "solve", "EulerSettings": "conditions",
-           "FlowConditions": "conditions", "MeshError": "errors", "WallFaces": "postprocess",
+           "EulerFlowConditions": "conditions", "MeshError": "errors", "WallFaces": "postprocess",
            "solve_passage": "solve", "write_flow_vtu": "output"}
 __all__ = sorted(EXPORTS)
 __getattr__ = lazy_exports(__name__, EXPORTS)

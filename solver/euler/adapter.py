@@ -23,7 +23,7 @@ from solver.interface import (
     SurfaceFlow,
 )
 
-from .conditions import EulerSettings, FlowConditions
+from .conditions import EulerSettings, EulerFlowConditions
 from .errors import MeshError
 from .factors import linear_solver_names
 from .fluxes import FLUXES
@@ -89,7 +89,7 @@ class EulerSolver:
         from .solve import solve_passage  # imported by the first solve: reading a case needs only the settings
 
         c = problem.conditions
-        conditions = FlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
+        conditions = EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
                                     p01=c.total_pressure, T01=c.total_temperature, gamma=c.gamma,
                                     gas_constant=c.gas_constant, exit_angle_guess_deg=problem.exit_angle)
         def report(iteration: int, cap: int, residual: float) -> None:
@@ -101,7 +101,7 @@ class EulerSolver:
 
     def write(self, solution: FlowSolution, directory: Path, plots=lambda name: True) -> None:
         """flow.vtu, and the pictures ``plots(name)`` asks for."""
-        from solver.plots import plot_convergence, plot_mach_contours
+        from solver.flow_pictures import plot_convergence, plot_mach_contours
 
         from .output import write_flow_vtu  # meshio
 

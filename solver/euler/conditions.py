@@ -20,7 +20,7 @@ def _check(name, value, ok, allowed):
 
 
 @dataclass(frozen=True)
-class FlowConditions:
+class EulerFlowConditions:
     """Cascade flow conditions."""
 
     inlet_angle_deg: float

@@ -22,7 +22,7 @@ from .state import physical_flux, to_primitive
 
 
 @dataclass(frozen=True)
-class Evaluation:
+class ResidualEvaluation:
     """Residual (C, 4), limiter used (C, 4) or None, and per boundary: q inside, q_b, flux."""
 
     residual: np.ndarray
@@ -85,7 +85,7 @@ class Discretisation:
             phi = face_phi if phi is None else np.minimum(phi, face_phi)
         return phi
 
-    def evaluate(self, U, second_order=True, phi=None) -> Evaluation:
+    def evaluate(self, U, second_order=True, phi=None) -> ResidualEvaluation:
         """Residual of the conservative state U (C, 4); ``phi`` given: frozen limiter."""
         fm, g = self.fm, self.gamma
         q = to_primitive(U, g)
@@ -114,7 +114,7 @@ class Discretisation:
             b_flux = physical_flux(q_b, faces.normal, g) * faces.length[:, None]
             residual += _scatter(faces.owner, b_flux, fm.n_cells)
             boundary[tag] = (q_in, q_b, b_flux)
-        return Evaluation(residual=residual, phi=phi, boundary=boundary)
+        return ResidualEvaluation(residual=residual, phi=phi, boundary=boundary)
 
 
 def _group_table(start, total):

@@ -24,7 +24,7 @@ from solver.gas import isentropic_mach, total_to_static_pressure_ratio
 
 from . import postprocess
 from .bcs import BoundaryData
-from .conditions import EulerSettings, FlowConditions
+from .conditions import EulerSettings, EulerFlowConditions
 from .discretisation import Discretisation
 from .implicit import STEPPERS
 from .initial import initial_state, trailing_edge_angle_deg
@@ -73,7 +73,7 @@ class EulerResult:
     for inviscid shock-free flow, the numerical entropy error; with shocks it includes their loss [-]."""
     entropy: np.ndarray
     """s - s_inlet per cell [J/(kg K)]."""
-    conditions: FlowConditions
+    conditions: EulerFlowConditions
     factorisations: int
     linear_solves: int
 
@@ -94,7 +94,7 @@ def _relaxation(U, dU, gamma):
     return min(1.0, MAX_RELATIVE_CHANGE / worst) if worst > 0 else 1.0
 
 
-def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = EulerSettings(),
+def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(),
                   on_iteration: Callable[[int, int, float], None] | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation."""

@@ -26,7 +26,7 @@ from helpers import CASES, fresh_case
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.polycurve import curvature_terms
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from meshing.session import gmsh_session
 
 SAMPLES = 1000

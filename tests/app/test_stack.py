@@ -28,7 +28,7 @@ from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.app.stack.command import run_stack
 from bladegen.app.stack.case import Interpolator, load_stack
 from bladegen.area import blade_area
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from meshing.cad import spanwise_cut
 from meshing.session import gmsh_session
 

@@ -11,7 +11,7 @@ from helpers.synthetic_blade import a1_like_spec
 from meshing.errors import MeshingError
 from meshing.gmsh_model import BOUNDARY_NAMES
 from meshing.passage_mesh import build_passage_mesh
-from meshing.plot import plot_mesh
+from meshing.mesh_picture import plot_mesh
 from meshing.session import gmsh_session
 from meshing.writers import extensions, write_mesh
 from meshing.writers.su2 import read_markers

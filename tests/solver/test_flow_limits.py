@@ -8,7 +8,7 @@ import pytest
 
 from solver.boundary_layer import BoundaryLayerInputError, ViscousConditions
 from solver.euler import EulerInputError
-from solver.euler.conditions import FlowConditions as EulerFlowConditions
+from solver.euler.conditions import EulerFlowConditions
 from solver.gas import EXIT_MACH_MAX, GAMMA_MAX, GAMMA_MIN
 from solver.interface import FlowConditions, FlowInputError
 

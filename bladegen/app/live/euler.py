@@ -17,7 +17,7 @@ import queue
 import time
 from dataclasses import dataclass, replace
 
-from .euler_worker import EulerJob, EulerResult, serve
+from .euler_worker import EulerJob, LiveEulerAnswer, serve
 
 STOP_SECONDS = 5.0
 """How long an ended worker may take to go after SIGTERM before it is killed [s]."""
@@ -108,8 +108,8 @@ class EulerRuns:
 
     def __init__(self):
         self._context = multiprocessing.get_context("spawn")
-        self._results: dict[str, EulerResult] = {}
-        self._latest: tuple[str, EulerResult] | None = None
+        self._results: dict[str, LiveEulerAnswer] = {}
+        self._latest: tuple[str, LiveEulerAnswer] | None = None
         self._worker: Worker | None = None
         self._job = 0
         self._drawing: dict[int, str] = {}
@@ -133,11 +133,11 @@ class EulerRuns:
         if self._worker is None or not self._worker.process.is_alive():
             self._worker = Worker(self._context)
 
-    def result(self, digest: str) -> EulerResult | None:
+    def result(self, digest: str) -> LiveEulerAnswer | None:
         """The finished solve of design ``digest``, if there is one."""
         return self._results.get(digest)
 
-    def latest(self) -> tuple[str, EulerResult] | None:
+    def latest(self) -> tuple[str, LiveEulerAnswer] | None:
         """The digest and result of the solve that finished last, if any."""
         return self._latest
 
@@ -193,7 +193,7 @@ class EulerRuns:
             return replace(status, state="done", elapsed=elapsed, drawing=True)
         return replace(status, state="failed", error=payload, elapsed=elapsed)
 
-    def _keep(self, digest: str, result: EulerResult) -> None:
+    def _keep(self, digest: str, result: LiveEulerAnswer) -> None:
         self._results[digest] = result
         if self._latest is None or self._latest[0] == digest or result.contours_png is None:
             self._latest = (digest, result)

@@ -13,7 +13,7 @@ from html import escape
 
 from bokeh.document import Document
 
-from .euler import EulerResult, EulerStatus
+from .euler import LiveEulerAnswer, EulerStatus
 from .layout import COLOURS, PageModels
 from .state import DesignSession
 
@@ -73,7 +73,7 @@ class EulerPanel:
         self._models.contours.text = "" if result is None else contours_html(result, current)
 
 
-def contours_html(result: EulerResult, current: bool) -> str:
+def contours_html(result: LiveEulerAnswer, current: bool) -> str:
     """The result's figures in one line, and its Mach contours once drawn."""
     summary = result.summary
     state = "converged" if summary.converged else "<b style='color:#b00000'>NOT converged</b>"

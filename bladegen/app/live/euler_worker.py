@@ -3,14 +3,14 @@ meshes, and solves one job after another.
 
 A job is the run pipeline's in-memory evaluation (:func:`bladegen.app.run.pipeline.evaluate`: design,
 mesh, solve) of one design; nothing is written to disk, the Mach contours are drawn into memory
-(:func:`solver.plots.plot_mach_contours`). A mesh is reused when a design meshes the same passage
+(:func:`solver.flow_pictures.plot_mach_contours`). A mesh is reused when a design meshes the same passage
 (same surface points, pitch, angles and domain lengths, level and elements: a change of the exit
 Mach number, say). The worker speaks through two queues:
 
 - jobs in: :class:`EulerJob`, or None to end;
 - messages out, each ``(job number, kind, payload)``: ``(None, "ready", None)`` once the imports
   are done; ``(n, "stage", text)``; ``(n, "progress", SolveProgress)`` after each iteration;
-  ``(n, "done", EulerResult)`` without its picture, then ``(n, "contours", PNG bytes)`` (the
+  ``(n, "done", LiveEulerAnswer)`` without its picture, then ``(n, "contours", PNG bytes)`` (the
   answer is on the page while its contours are drawn); ``(n, "failed", "ErrorType: message")``.
 
 It ends itself when its parent (the server) is gone.
@@ -53,14 +53,14 @@ class EulerJob:
 
 
 @dataclass(frozen=True, eq=False)
-class EulerResult:
+class LiveEulerAnswer:
     """A finished Euler solve as the page shows it."""
 
     level: str
     surfaces: Mapping[str, SurfaceMach]
     summary: FlowSummary
     contours_png: bytes | None = None
-    """Mach contours over two passages (solver.plots.plot_mach_contours), PNG; None while drawn."""
+    """Mach contours over two passages (solver.flow_pictures.plot_mach_contours), PNG; None while drawn."""
     cpu_s: float = float("nan")
     """CPU time the worker spent on the answer (design, mesh, solve), all its threads [s]."""
 
@@ -107,7 +107,7 @@ def _end_with(parent: int) -> None:
 def serve(jobs, messages, parent: int) -> None:
     """The worker process: import, say ready, then solve each job until None comes."""
     threading.Thread(target=_end_with, args=(parent,), daemon=True).start()
-    from solver.plots import plot_mach_contours
+    from solver.flow_pictures import plot_mach_contours
 
     from ..case import parse_case
     from bladegen.app.run.pipeline import build_mesh, evaluate
@@ -125,7 +125,7 @@ def serve(jobs, messages, parent: int) -> None:
             surfaces = {name: SurfaceMach(f.x, f.mach_is, np.ones(f.x.shape, dtype=bool))
                         for name, f in evaluation.solution.surfaces.items()}
             summary = evaluation.solution.summary
-            messages.put((job.number, "done", EulerResult(job.level, surfaces, summary,
+            messages.put((job.number, "done", LiveEulerAnswer(job.level, surfaces, summary,
                                                           cpu_s=time.process_time() - cpu)))
             picture = io.BytesIO()
             plot_mach_contours(evaluation.mesh, evaluation.solution.result, picture)

@@ -22,14 +22,14 @@ from typing import Any
 
 from bladegen.errors import CaseError
 from bladegen.section import BladeSection
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 
 from ..case import CASE_FILE, Case, parse_case, read_case_file
 from ..key_paths import Key, format_key, parse_key
 from bladegen.app.run.reuse import digest, input_file_digest
 from .controls import Control, controls
 from .document import CaseDocument, lookup, with_value
-from .euler import EulerResult, EulerRuns, EulerStatus
+from .euler import LiveEulerAnswer, EulerRuns, EulerStatus
 from .view import LiveView, PointsCache, design_figures, design_view
 
 MERGE_SECONDS = 1.0
@@ -261,7 +261,7 @@ class DesignSession:
         """Start the Euler solve of the current design at ``level`` (a finished one is reused)."""
         return self.euler.start(self.design_digest(level), self.design.data, self.source, self.directory, level)
 
-    def euler_result(self, level: str) -> EulerResult | None:
+    def euler_result(self, level: str) -> LiveEulerAnswer | None:
         """The Euler result of the current design at ``level``, if it has been solved."""
         return self.euler.result(self.design_digest(level))
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from bladegen.analysis import analyse, geometric_checks, per_part
 from bladegen.geometry_report import Check
-from bladegen.plots import outline
+from bladegen.blade_pictures import outline
 from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
 from bladegen.surface import BladeSurface

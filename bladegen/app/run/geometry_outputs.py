@@ -34,7 +34,7 @@ def write_geometry(section: BladeSection, report: GeometryReport, out_dir: Path,
     names = geometry_outputs(section, plots)
     drawers = {}
     if plots.select(GEOMETRY_PLOTS + SPLINE_PLOTS):  # matplotlib only when a picture is drawn
-        from bladegen.plots import plot_cascade, plot_cubic_vs_quartic, plot_curvature
+        from bladegen.blade_pictures import plot_cascade, plot_cubic_vs_quartic, plot_curvature
 
         drawers = {"cascade.png": plot_cascade, "curvature.png": plot_curvature,
                    "cubic_vs_quartic.png": plot_cubic_vs_quartic}

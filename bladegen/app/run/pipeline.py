@@ -23,7 +23,7 @@ from bladegen.analysis import analyse, crossings, enclosed_area, neighbour_cross
 from bladegen.errors import CaseError
 from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from meshing.passage import PassageSpec
 from meshing.sizing import blade_points
 from solver.interface import FlowProblem, FlowSolution, Progress, SurfaceInput
@@ -160,7 +160,7 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
             write_mesh(mesh, stage / name)
         write_json({**quality.to_json(), "level": level, "elements": elements}, stage / "mesh_quality.json")
         if plots("mesh.png"):
-            from meshing.plot import plot_mesh
+            from meshing.mesh_picture import plot_mesh
 
             plot_mesh(mesh, stage / "mesh.png", title=f"{case.name}: {level} {elements} mesh, {quality.n_cells} cells")
         save_mesh(mesh, stage / "passage_mesh.npz")
@@ -234,7 +234,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         write_surface_csv(solution.surfaces, stage / "surface.csv")
         write_json(summary.to_json(), stage / "summary.json")
         if plots("mach_surface.png"):
-            from solver.plots import plot_surface_mach
+            from solver.flow_pictures import plot_surface_mach
 
             data = {name: (f.x, f.mach_is, f.p_over_p01) for name, f in solution.surfaces.items()}
             title = f"{case.name}: {solver_name}, isentropic exit Mach {case.flow.exit_mach:g}"
@@ -250,7 +250,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
 
 
 @dataclass(frozen=True, eq=False)
-class Evaluation:
+class SolvedCase:
     """A case solved in memory (no files): each stage's object, for scripts, sweeps and tests."""
 
     case: Case
@@ -261,7 +261,7 @@ class Evaluation:
 
 
 def evaluate(case: Case, solver_name: str | None = None, level: str | None = None, elements: str | None = None,
-             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> Evaluation:
+             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> SolvedCase:
     """Design, mesh (if the solver needs one) and solve ``case`` without writing anything;
     ``section``: solve this blade instead of the case's (a variant, e.g. bladegen.cubic's);
     ``mesher(spec, level, elements) -> (mesh, quality)``: build_mesh, or one that reuses meshes."""
@@ -272,7 +272,7 @@ def evaluate(case: Case, solver_name: str | None = None, level: str | None = Non
     mesh = None
     if SOLVERS.get(solver_name).needs_mesh:
         mesh, _ = mesher(passage_spec(case, section, points), level, elements or case.mesh.elements)
-    return Evaluation(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
+    return SolvedCase(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
 
 
 def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: str | None = None,

@@ -24,7 +24,7 @@ from bladegen.geometry_report import GeometryReport
 from bladegen.leading_edge import LeadingEdgeError
 from bladegen.points import cluster
 from bladegen.section import BladeSection
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from bladegen.stacking import Placement, stacking_point
 from bladegen.throat import ThroatError
 from meshing.cad import LoftResult, write_loft

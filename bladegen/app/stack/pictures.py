@@ -9,7 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from bladegen.plots import COLOURS
+from bladegen.blade_pictures import COLOURS
 
 SPANWISE = (("exit_angle", "exit angle alpha2 [deg]"), ("stagger", "stagger [deg]"),
             ("pitch", "pitch S/b [-]"), ("throat", "throat o/b [-]"),

@@ -32,7 +32,7 @@ from solver.solvers import SOLVERS
 
 from bladegen.app.run import reuse
 from bladegen.app.case import CASE_FILE, Case, parse_case
-from bladegen.app.run.pipeline import Evaluation, case_section, passage_spec, solve, surface_points
+from bladegen.app.run.pipeline import SolvedCase, case_section, passage_spec, solve, surface_points
 
 STAGE_CACHE_SIZE = 4
 """Designs (and, separately, meshed designs) whose stages a worker process keeps."""
@@ -92,7 +92,7 @@ class Assessment:
 
     case: Case | None
     report: GeometryReport | None
-    evaluation: Evaluation | None
+    evaluation: SolvedCase | None
     rejection: str | None = None
     """Why the design was rejected (None: accepted)."""
 
@@ -148,7 +148,7 @@ def assess(p: Payload, solver_name: str | None, level: str | None, constraints: 
         solution = solve(case, section, points, solver_name, mesh)
     except Exception as error:  # any design that cannot be built or solved is a rejection
         return Assessment(case, report, None, f"{type(error).__name__}: {error}")
-    evaluation = Evaluation(case, section, points, mesh, solution)
+    evaluation = SolvedCase(case, section, points, mesh, solution)
     if not solution.summary.converged:
         return Assessment(case, report, evaluation, f"flow solution did not converge ({solution.summary.reason})")
     return Assessment(case, report, evaluation)

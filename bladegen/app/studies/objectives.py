@@ -70,7 +70,7 @@ class TermInputs:
 
     target: TargetDistribution | None = None
     evaluation: Any = None
-    """The bladegen.app.run.pipeline.Evaluation of the design (for terms needing the whole solution)."""
+    """The bladegen.app.run.pipeline.SolvedCase of the design (for terms needing the whole solution)."""
 
 
 def suction_distribution(surface: SurfaceFlow, quantity: str, chord: float = 1.0) -> Distribution:

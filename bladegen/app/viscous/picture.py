@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bladegen.plots import COLOURS
+from bladegen.blade_pictures import COLOURS
 from bladegen.pyplot import plt
 from solver.interface import SURFACE_NAMES
 

@@ -10,7 +10,7 @@ import pytest
 
 from bladegen.app.run.writers import export_points, selig_points
 from bladegen.fit import BladePoints, fit_blade
-from bladegen.fit.plot import plot_fit
+from bladegen.fit.fit_picture import plot_fit
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,7 @@ def test_geometry_only():
     import subprocess
     import sys
 
-    code = ("import sys, bladegen.fit, bladegen.fit.plot; "
+    code = ("import sys, bladegen.fit, bladegen.fit.fit_picture; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('meshing', 'solver', 'gmsh')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

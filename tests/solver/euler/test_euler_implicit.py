@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, pardiso, solve_passage
+from solver.euler import EulerSettings, EulerFlowConditions, pardiso, solve_passage
 from solver.euler.implicit import STEPPERS, gmres
 
 
@@ -28,7 +28,7 @@ def test_steppers_reach_the_same_flow(stepper):
     """Unlimited second order (a frozen limiter would depend on the path to the freeze) and the
     residual criterion only: all steppers converge to the same discrete solution (1e-5)."""
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
     common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
     reference = solve_passage(mesh, conditions, EulerSettings(**common))
     r = solve_passage(mesh, conditions, EulerSettings(stepper=stepper, **common))
@@ -44,7 +44,7 @@ def test_newton_krylov_ends_with_newton_steps():
     than two orders (the lagged defect correction gains ~0.5 a step here), and it converges on
     the residual criterion before the output one."""
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
     r = solve_passage(mesh, conditions, EulerSettings(progress=False))
     assert EulerSettings().stepper == "newton_krylov"
     assert r.converged and r.reason.startswith("residual dropped"), r.reason
@@ -58,7 +58,7 @@ def test_single_and_double_precision_factors_reach_the_same_flow(stepper):
     """The LU's precision changes the path of the iteration at most slightly, not the fixed point:
     the converged exit angle and surface Mach numbers agree to 1e-6."""
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
     common = dict(stepper=stepper, limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
     single = solve_passage(mesh, conditions, EulerSettings(factorisation_precision="single", **common))
     double = solve_passage(mesh, conditions, EulerSettings(factorisation_precision="double", **common))
@@ -72,7 +72,7 @@ def test_pardiso_and_superlu_reach_the_same_flow():
     """The LU library changes the path of the iteration at most at round-off, not the fixed point:
     the converged exit angle and surface Mach numbers agree to 1e-6."""
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
     common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
     mkl = solve_passage(mesh, conditions, EulerSettings(linear_solver="pardiso", **common))
     superlu = solve_passage(mesh, conditions, EulerSettings(linear_solver="superlu", **common))

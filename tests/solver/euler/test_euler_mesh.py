@@ -5,7 +5,7 @@ import pytest
 from helpers.synthetic_passages import plate_cascade
 
 from meshing.passage_mesh import PassageMesh
-from solver.euler.conditions import EulerSettings, FlowConditions
+from solver.euler.conditions import EulerSettings, EulerFlowConditions
 from solver.euler.errors import MeshError
 from solver.euler.gradients import GRADIENTS
 from solver.euler.mesh import build_face_mesh
@@ -59,7 +59,7 @@ def test_mesh_errors_name_the_field():
     edges["wall"] = edges.pop("blade")  # a physical boundary the boundary conditions do not name
     with pytest.raises(MeshError, match=r"physical boundaries \['inlet', 'outlet', 'wall'\] are not those"):
         solve_passage(PassageMesh(mesh.points, mesh.triangles, mesh.quads, edges, mesh.periodic_pairs, mesh.pitch),
-                      FlowConditions(0.0, 0.5), EulerSettings(progress=False))
+                      EulerFlowConditions(0.0, 0.5), EulerSettings(progress=False))
     with pytest.raises(ValueError, match="limiter 'minmod' is not known"):
         from solver.euler.limiters import LIMITERS
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, solve_passage
+from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
 from solver.euler.output import cell_mach, write_flow_vtu
-from solver.plots import (
+from solver.flow_pictures import (
     plot_convergence,
     plot_mach_contours,
     plot_surface_mach,
@@ -18,7 +18,7 @@ from solver.plots import (
 @pytest.fixture(scope="module", params=["triangle", "quad"])
 def solved(request):
     mesh = plate_cascade(n_up=4, n_blade=8, n_down=4, ny=4, cell=request.param)
-    result = solve_passage(mesh, FlowConditions(0.0, 0.6), EulerSettings(max_iterations=10, progress=False))
+    result = solve_passage(mesh, EulerFlowConditions(0.0, 0.6), EulerSettings(max_iterations=10, progress=False))
     return mesh, result
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, solve_passage
+from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
 from solver.euler.bcs import BoundaryData
 from solver.euler.discretisation import Discretisation
 from solver.euler.jacobian import JacobianAssembler
@@ -30,7 +30,7 @@ def test_uniform_flow_stays_uniform(cell):
     residual vanishes to round-off, and the solver keeps the flow uniform (1e-12 relative)."""
     mesh = plate_cascade(n_up=6, n_blade=6, n_down=6, ny=6, cell=cell, blade=False, wave=0.15,
                          jitter=0.4)
-    conditions = FlowConditions(inlet_angle_deg=25.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=25.0, exit_mach_is=0.6)
     fm = build_face_mesh(mesh)
     q = _uniform(0.6, 25.0)
     data = BoundaryData(GAMMA, np.array([np.cos(np.radians(25.0)), np.sin(np.radians(25.0))]), q[3])

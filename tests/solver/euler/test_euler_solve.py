@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerInputError, EulerSettings, FlowConditions, solve_passage
+from solver.euler import EulerInputError, EulerSettings, EulerFlowConditions, solve_passage
 from solver.gas import total_to_static_pressure_ratio, total_to_static_temperature_ratio
 
-CONDITIONS = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+CONDITIONS = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +51,7 @@ def test_wall_faces_and_entropy(plate_results):
 def test_uniform_flow_postprocessing_is_exact():
     """Uniform flow (no blade): mass flow rho V cos(a) pitch, exit angle = a, M = M2is, loss 0."""
     mesh = plate_cascade(n_up=4, n_blade=4, n_down=4, ny=4, blade=False, wave=0.1)
-    c = FlowConditions(inlet_angle_deg=-20.0, exit_mach_is=0.5)
+    c = EulerFlowConditions(inlet_angle_deg=-20.0, exit_mach_is=0.5)
     r = solve_passage(mesh, c, EulerSettings(max_iterations=2, progress=False))
     t = c.T01 / total_to_static_temperature_ratio(0.5)
     rho = c.p01 / total_to_static_pressure_ratio(0.5) / (c.gas_constant * t)
@@ -96,7 +96,7 @@ def test_each_iteration_is_reported_as_data():
 )
 def test_bad_conditions_raise(field, kwargs, message):
     with pytest.raises(EulerInputError, match=message):
-        FlowConditions(**kwargs)
+        EulerFlowConditions(**kwargs)
 
 
 def test_unknown_piece_names_raise():
