@@ -62,10 +62,12 @@ assert load_case({str(case)!r}).solver.settings["euler"].linear_solver == "super
 
 
 def test_design_without_pictures_imports_no_plotting_or_mesher(tmp_path):
-    """gmsh is the one heavy module: its OpenCASCADE kernel writes blade.step and blade.iges."""
+    """gmsh is the one heavy module: its OpenCASCADE kernel writes blade.step and blade.iges. The
+    viscous-inviscid coupling (scipy.interpolate and the boundary-layer solver) waits for a run."""
     found = imported_after(f"""
 from bladegen.app.cli import main
 assert main(["--quiet", "design", "cases/A1", "--no-plots", "--out", {str(tmp_path)!r}]) == 0
+assert "solver.interaction" not in sys.modules and "scipy.interpolate" not in sys.modules, "coupling imported"
 """)
     assert found["modules"] == ["gmsh"] and not found["mkl_loaded"], found
     assert (tmp_path / "A1" / "blade.step").exists()

@@ -36,7 +36,6 @@ from bladegen.app.run.pictures import ALL_PLOTS, Plots
 from bladegen.app.run.summary import ClosureNote, RunSummary
 from bladegen.app.run.reuse import StageResult
 from bladegen.app.run.atomic import staged_outputs
-from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage
 from bladegen.app.run.writers import write_json, write_surface_csv
 
 if TYPE_CHECKING:
@@ -299,6 +298,8 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
     summary, solved = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir, progress,
                                   plots)
     done.append(solved)
+    from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
+
     if case.viscous is None:
         clear_boundary_layer(out_dir)
     else:
