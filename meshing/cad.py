@@ -351,7 +351,7 @@ def write_loft(sections: Sequence[Sequence[BSplineCurve]], step: Path, stl: Path
         try:
             volume = _loft(occ, wires, planar)
             occ.synchronize()
-        except Exception as error:
+        except Exception as error:  # noqa: BLE001 - gmsh's API raises bare Exception for every OCC failure
             raise MeshingError(f"OCC cannot loft the {len(wires)} sections into a solid: {error}") from None
         closed, faces = _closed_shell(gmsh, volume)
         if not closed:

@@ -130,5 +130,5 @@ def serve(jobs, messages, parent: int) -> None:
             picture = io.BytesIO()
             plot_mach_contours(evaluation.mesh, evaluation.solution.result, picture)
             messages.put((job.number, "contours", picture.getvalue()))
-        except Exception as error:  # the worker's boundary: every failure of a job goes to the page
+        except Exception as error:  # noqa: BLE001 - the worker process's boundary: every failure of a job goes to the page
             messages.put((job.number, "failed", f"{type(error).__name__}: {error}"))

@@ -56,7 +56,7 @@ class ViewScheduler:
             try:
                 views = (self._session.evaluate(), self._session.baseline_view())
                 failure = None
-            except Exception as error:  # a design that builds but cannot be evaluated: say so, go on
+            except Exception as error:  # noqa: BLE001 - the page's worker thread: a design that cannot be evaluated is shown, not raised
                 views, failure = None, f"{type(error).__name__}: {error}"
             self._doc.add_next_tick_callback(partial(self._show, views, failure, wanted))
             with self._wake:
@@ -73,7 +73,7 @@ class ViewScheduler:
     def _figures(self):
         try:
             return self._session.figures(), self._session.baseline_figures()
-        except Exception:  # the figures are extras; the view already said what failed
+        except Exception:  # noqa: BLE001 - the figures are extras; the view already said what failed
             return None
 
     def close(self) -> None:

@@ -146,7 +146,7 @@ def assess(p: Payload, solver_name: str | None, level: str | None, constraints: 
             return Assessment(case, report, None, f"failed check: {', '.join(failed)}")
         points, mesh = _meshed(case, section, design_key, p.data, level, SOLVERS.get(solver_name).needs_mesh)
         solution = solve(case, section, points, solver_name, mesh)
-    except Exception as error:  # any design that cannot be built or solved is a rejection
+    except Exception as error:  # noqa: BLE001 - a study's boundary: a design that cannot be built or solved is a rejection
         return Assessment(case, report, None, f"{type(error).__name__}: {error}")
     evaluation = SolvedCase(case, section, points, mesh, solution)
     if not solution.summary.converged:
