@@ -10,7 +10,10 @@ refused trailing-edge speed under [viscous] in test_viscous.py and test_pipeline
 from __future__ import annotations
 
 import json
+import os
 import socket
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -22,6 +25,7 @@ from helpers.blades import A2_PITCH, a2_points, write_coordinate_case
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 
+ROOT = Path(__file__).resolve().parents[2]
 PANEL = ("--solver", "panel", "--level", "coarse", "--no-plots")
 
 
@@ -178,6 +182,32 @@ def test_a_smaller_sweep_removes_the_points_of_the_larger_one(tmp_path, sweep_ex
     assert sorted(p.name for p in points.iterdir()) == ["0000", "0001"]
     lines = (tmp_path / "A1" / "sweep" / "sweep.csv").read_text().splitlines()
     assert len(lines) == 3
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused_while_the_first_runs(tmp_path, capsys, sweep_extras):
+    """Item 8: two concurrent sweeps in one folder removed and overwrote each other's points. A
+    first sweep (here a process holding its lock, as run_sweep does) keeps the folder; once it
+    ends, even killed, the next sweep runs."""
+    root = tmp_path / "A1" / "sweep"
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time\n"
+                               "from pathlib import Path\n"
+                               "from bladegen.app.studies.sweep import sweep_lock\n"
+                               f"with sweep_lock(Path({str(root)!r})):\n"
+                               "    print('held', flush=True)\n"
+                               "    time.sleep(120)\n"], stdout=subprocess.PIPE, text=True,
+                              env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        argv = ["sweep", CASES / "A1", "--vary", "flow.exit_mach=0.5:0.6:2", *PANEL, "--workers", "0",
+                "--out", tmp_path]
+        err = clear_error(capsys, *argv)
+        assert f"another sweep (process {holder.pid}, started " in err and "give this one its own --out" in err
+        assert not (root / "points").exists()
+    finally:
+        holder.kill()
+        holder.wait()
+    assert main(["--quiet", *map(str, argv)]) == EXIT_OK
+    assert sorted(p.name for p in (root / "points").iterdir()) == ["0000", "0001"]
 
 
 class JunkServer:

@@ -9,7 +9,9 @@ downstream inputs change). A point that fails is recorded with its reason and th
 
 Every finished point is written at once to ``sweep/points/NNNN/`` (geometry.json, surface.csv,
 summary.json, then point.json, atomically), so an interrupted sweep resumes where it stopped:
-a point whose point.json has the digest of its inputs is not solved again. The table
+a point whose point.json has the digest of its inputs is not solved again. One sweep at a time
+writes into a folder: a second is refused while the first holds ``sweep/.lock`` (an flock the
+system drops when its process ends, even by SIGKILL). The table
 (``sweep.csv`` and ``sweep.parquet``) has the inputs, the status and every key figure of
 :func:`bladegen.app.review.compare.key_figures` per point, plus the suction bump; ``sweep_<input>.png``
 plots the key figures against each varied input.
@@ -17,14 +19,17 @@ plots the key figures against each varied input.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
+import fcntl
 import itertools
 import json
+import os
 import re
 import shutil
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -51,6 +56,8 @@ FIGURES = ("peak_suction_mach", "peak_suction_x", "diffusion_peak_to_te", "sucti
            "loss", "throat", "lift_coefficient")
 """The plotted figures of a point (compare's key figures and the suction bump)."""
 POINT_RECORD = "point.json"
+LOCK = ".lock"
+"""The file a running sweep holds locked in its ``sweep`` folder; it says which process."""
 ESTIMATE_AFTER = 4
 """Points finished before the sweep estimates its remaining time."""
 
@@ -228,6 +235,28 @@ def estimate(done: int, todo: int, seconds: float, workers: int) -> str:
             f"{left / 60:.1f} min for the {todo - done} points left")
 
 
+@contextlib.contextmanager
+def sweep_lock(root: Path) -> Iterator[None]:
+    """Hold ``root/.lock`` for one sweep; CaseError when another process holds it."""
+    root.mkdir(parents=True, exist_ok=True)
+    with open(root / LOCK, "a+") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            holder = lock.read().strip() or "another process"
+            raise CaseError(f"{root}: another sweep ({holder}) is writing into this folder; wait for it to end, "
+                            f"or give this one its own --out") from None
+        lock.seek(0)
+        lock.truncate()
+        lock.write(f"process {os.getpid()}, started {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+        lock.flush()
+        try:
+            yield
+        finally:
+            lock.truncate(0)
+
+
 def run_sweep(case: Case, out: Path, spec: SweepSpec, executor: Executor, plots: bool = True,
               progress: Callable[[str], None] = lambda message: None,
               say: Callable[[str], None] = lambda message: None) -> SweepResult:
@@ -239,25 +268,26 @@ def run_sweep(case: Case, out: Path, spec: SweepSpec, executor: Executor, plots:
                                                                       spec.vary.items()},
                          case.source, case.directory, shape_only=False)
     tasks = tasks_for(case, space, spec, sample(space, spec))
-    remove_other_points(root, tasks)
-    rows = {t.index: row for t in tasks if (row := load_point(root, t)) is not None}
-    reused = len(rows)
-    todo = [t for t in tasks if t.index not in rows]
-    say(f"{case.name}: {len(tasks)} points ({reused} already solved), {spec.evaluator} {spec.level}, "
-        f"{executor.workers} worker(s) on {executor.address}")
-    running = time.perf_counter()
-    for done, outcome in enumerate(executor.as_completed(solve_point, todo), start=1):
-        row = record_point(root, outcome, case.name)
-        rows[row["index"]] = row
-        if done == min(ESTIMATE_AFTER, len(todo) - 1):
-            say(f"{case.name}: {estimate(done, len(todo), time.perf_counter() - running, executor.workers)}")
-        progress(f"point {row['index']}: {row['status']}{': ' + row['reason'] if row['reason'] else ''} "
-                 f"({len(rows)}/{len(tasks)})")
-    ordered = [rows[t.index] for t in tasks]
-    seconds = time.perf_counter() - start
-    write_table(ordered, space.names, root, plots, f"{case.name}: {spec.evaluator} {spec.level}")
-    solved = sum(r["status"] != "failed" for r in ordered)
-    return SweepResult(root, ordered, solved, len(ordered) - solved, reused, seconds, executor.workers)
+    with sweep_lock(root):
+        remove_other_points(root, tasks)
+        rows = {t.index: row for t in tasks if (row := load_point(root, t)) is not None}
+        reused = len(rows)
+        todo = [t for t in tasks if t.index not in rows]
+        say(f"{case.name}: {len(tasks)} points ({reused} already solved), {spec.evaluator} {spec.level}, "
+            f"{executor.workers} worker(s) on {executor.address}")
+        running = time.perf_counter()
+        for done, outcome in enumerate(executor.as_completed(solve_point, todo), start=1):
+            row = record_point(root, outcome, case.name)
+            rows[row["index"]] = row
+            if done == min(ESTIMATE_AFTER, len(todo) - 1):
+                say(f"{case.name}: {estimate(done, len(todo), time.perf_counter() - running, executor.workers)}")
+            progress(f"point {row['index']}: {row['status']}{': ' + row['reason'] if row['reason'] else ''} "
+                     f"({len(rows)}/{len(tasks)})")
+        ordered = [rows[t.index] for t in tasks]
+        seconds = time.perf_counter() - start
+        write_table(ordered, space.names, root, plots, f"{case.name}: {spec.evaluator} {spec.level}")
+        solved = sum(r["status"] != "failed" for r in ordered)
+        return SweepResult(root, ordered, solved, len(ordered) - solved, reused, seconds, executor.workers)
 
 
 def columns(rows: list[dict], inputs: tuple[str, ...]) -> list[str]:
