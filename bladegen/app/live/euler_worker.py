@@ -107,6 +107,12 @@ def _end_with(parent: int) -> None:
 def serve(jobs, messages, parent: int) -> None:
     """The worker process: import, say ready, then solve each job until None comes."""
     threading.Thread(target=_end_with, args=(parent,), daemon=True).start()
+    from tqdm import tqdm
+
+    # tqdm's first bar (the solver's, even disabled) makes a multiprocessing lock, a named
+    # semaphore the resource tracker counts as leaked when a cancel or the page's end terminates
+    # this process; one process needs only a thread lock
+    tqdm.set_lock(threading.RLock())
     from solver.flow_pictures import plot_mach_contours
 
     from ..case import parse_case

@@ -1,6 +1,10 @@
 """The design session behind the live page: change, evaluate, undo, save, Euler jobs; no browser."""
 
+import os
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -245,3 +249,31 @@ def test_a_running_euler_solve_is_cancelled(session):
     assert session.euler.process is not process and session.euler.process.is_alive()  # a fresh worker, warming
     session.close()
     assert session.euler.process is None
+
+
+@pytest.mark.slow
+def test_a_solve_cancelled_then_the_page_closed_leaks_no_semaphore(a1):
+    """The worker's solver makes a tqdm bar (disabled); tqdm's default lock is a multiprocessing
+    semaphore that a terminated worker never unlinks, and the resource tracker warns of it at the
+    server's exit. The worker uses a thread lock instead: nothing is left to warn about."""
+    code = f"""
+import subprocess
+import sys
+import time
+from pathlib import Path
+from bladegen.app.live.state import DesignSession
+session = DesignSession({str(a1)!r})
+status = session.run_euler("medium")
+deadline = time.monotonic() + {EULER_SECONDS}
+while status.running and status.iteration is None and time.monotonic() < deadline:
+    time.sleep(0.05)
+    status = session.euler.poll()
+assert status.iteration is not None, status
+session.euler.cancel()
+session.close()
+"""
+    repo = str(Path(__file__).resolve().parents[3])
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=2 * EULER_SECONDS,
+                          cwd=repo, env={**os.environ, "PYTHONPATH": repo})
+    assert done.returncode == 0, done.stderr
+    assert "leaked semaphore" not in done.stderr, done.stderr
