@@ -2,7 +2,8 @@
 
 Reads each case's outputs (surface.csv, blade.csv, summary.json, geometry.json) and writes
 compare.png, compare.csv (the plotted data side by side, one column block per case and surface)
-and compare.json (the key-figure table, also printed).
+and compare.json (the key-figure table, also printed, and the sources: each case's output folder
+and the digest of its stage record, so a report knows when a compared case was run again).
 Key figures: peak suction-surface isentropic Mach number and its x; diffusion from the peak to
 the trailing edge (M_peak - M_TE, the last finite value); exit flow angle; loss; throat; CL (the
 tangential lift coefficient on the axial chord, which is Zweifel's coefficient); and for cases
@@ -23,7 +24,7 @@ from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 
 from bladegen.app.run.summary import RunSummary
-from bladegen.app.run.reuse import require_current
+from bladegen.app.run.reuse import load_record, require_current
 from bladegen.app.run.atomic import staged_outputs
 from bladegen.app.run.writers import write_csv, write_json
 
@@ -177,6 +178,32 @@ def _write_side_by_side(blocks: dict[str, np.ndarray], path: Path) -> None:
                             for i in range(length)))
 
 
+def outputs_digest(out_dir: Path) -> str:
+    """What a case's outputs were made from: a digest of the stage keys of its stage record
+    (bladegen.app.run.reuse), which change with every input and code change of a stage."""
+    import hashlib
+
+    keys = {stage: entry["digest"] for stage, entry in load_record(out_dir).items()}
+    return hashlib.sha256(json.dumps(keys, sort_keys=True).encode()).hexdigest()
+
+
+def stale_comparison(target: Path) -> str | None:
+    """Why compare.png in ``target`` no longer shows the cases' current outputs (a compared case
+    edited and run again, its outputs gone, or a compare.json that does not say what it was made
+    from), or None when it does (or there is no comparison)."""
+    if not (target / "compare.png").exists():
+        return None
+    try:
+        sources = json.loads((target / "compare.json").read_text())["sources"]
+        changed = [s["name"] for s in sources if outputs_digest(Path(s["outputs"])) != s["stages"]]
+    except (OSError, ValueError, KeyError, TypeError):
+        return "compare.json is missing or damaged, so it cannot be told which outputs the comparison shows"
+    if not changed:
+        return None
+    return (f"{', '.join(changed)} {'was' if len(changed) == 1 else 'were'} run again since the comparison was made "
+            f"(its outputs changed); run `bladegen compare` on the cases again")
+
+
 def compare_cases(cases, out_dirs, target: Path) -> list[KeyFigures]:
     """Write compare.png, compare.csv and compare.json into target; return the key figures."""
     rows, blocks = [], {}
@@ -225,6 +252,9 @@ def compare_cases(cases, out_dirs, target: Path) -> list[KeyFigures]:
     with staged_outputs(target) as stage:
         fig.savefig(stage / "compare.png", dpi=110)
         _write_side_by_side(blocks, stage / "compare.csv")
-        write_json({"cases": [r.to_json() for r in rows], "table": format_table(rows)}, stage / "compare.json")
+        sources = [{"name": label, "outputs": str(Path(out).resolve()), "stages": outputs_digest(Path(out))}
+                   for label, out in zip(labels, out_dirs)]
+        write_json({"cases": [r.to_json() for r in rows], "table": format_table(rows), "sources": sources},
+                   stage / "compare.json")
     plt.close(fig)
     return rows

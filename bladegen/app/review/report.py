@@ -21,7 +21,7 @@ from bladegen.geometry_report import GeometryReport
 from meshing.quality import MeshQuality
 from solver.interface import SURFACE_NAMES, FlowSummary
 
-from bladegen.app.review.compare import KeyFigures, key_figures, read_json, typed
+from bladegen.app.review.compare import KeyFigures, key_figures, read_json, stale_comparison, typed
 from bladegen.app.run.summary import RunSummary
 from bladegen.app.review.report_rows import (
     DIMENSIONLESS,
@@ -64,7 +64,7 @@ tr.fail td,tr.fail th{color:#b00000;font-weight:bold}
 .verdict p{font-size:1.1em;margin:0.3em 0;padding:4px 8px;border-left:5px solid}
 .verdict p.ok{border-color:#1a7f1a}.verdict p.bad{border-color:#b00000;color:#b00000}
 .verdict p.warn{border-color:#c07000;color:#8a5000}
-ul.warnings li{color:#8a5000}
+ul.warnings li{color:#8a5000}p.stale{color:#8a5000;border-left:5px solid #c07000;padding:4px 8px}
 .figures{display:grid;grid-template-columns:repeat(auto-fill,minmax(500px,1fr));gap:1em}
 figure{margin:0}img{max-width:100%}figcaption{text-align:center;color:#555}
 pre{background:#f6f6f6;padding:0.5em;overflow-x:auto}
@@ -232,7 +232,11 @@ def build_report(case, out_dir: Path) -> str:
     quality = typed(out_dir / "mesh_quality.json", mesh, MeshQuality.from_json)
     run = typed(out_dir / "summary.json", _json(out_dir / "summary.json"), RunSummary.from_json)
     figures = key_figures(case.name, out_dir) if run is not None and geometry is not None else None
-    pictures = [_image(out_dir / name, caption) for caption, name in FIGURES if (out_dir / name).exists()]
+    stale = stale_comparison(out_dir)
+    pictures = [_image(out_dir / name, caption) for caption, name in FIGURES
+                if (out_dir / name).exists() and not (stale and name == "compare.png")]
+    if stale:
+        pictures.append(f"<p class='stale'>{_text('The comparison (compare.png) is left out: ' + stale + '.')}</p>")
     subtitle = " · ".join(p for p in (case.description or "", str(case.directory)) if p)
     parts = [f"<h1>{_text(case.name)}: bladegen report</h1><p class='subtitle'>{_text(subtitle)}</p>",
              verdict_section(run, figures, geometry)]
