@@ -83,3 +83,32 @@ def test_turbulent_flat_plate_at_mach_0_8_against_reference_temperature():
         re = 1e7 * XI[k]
         expected = schlichting(re / (ts * mus)) / ts / schlichting(re)
         assert compressible.cf[k] / incompressible.cf[k] == pytest.approx(expected, rel=0.03)
+
+
+def test_layer_past_natural_transition_is_not_held_at_the_turbulent_hk_limit():
+    """NACA 0012 at Re 3e6, alpha 0, Tu 0.07 %, e^N (N_crit 9) on the panel speeds: natural
+    transition near mid-chord, then a long transition zone (Mayle's spot rate at this Tu), where the
+    layer is nearly laminar. Its Hk may exceed the turbulent direct-mode limit 2.5 there; it was
+    held at exactly 2.5 in inverse mode and reported separated with Cf > 0 (x 0.50-0.73). The limit
+    of a transitional station is the intermittency-weighted one (lag_entrainment.direct_limit):
+    between transition and x = 0.95 (upstream of the trailing edge's outlier speeds) no station is
+    solved inverse or reported separated, and none sits at Hk = 2.5."""
+    from helpers.naca import naca
+
+    from solver.boundary_layer import SurfaceDistribution, solve_boundary_layers
+    from solver.panel.solve import solve_cascade
+
+    upper, lower = naca("0012", 121)
+    panel = solve_cascade(upper, lower, 0.0, 20.0, exit_mach=0.05)
+    surfaces = {name: SurfaceDistribution(name, s.s[:-1], s.x[:-1], s.y[:-1], s.mach_is[:-1])
+                for name, s in (("suction", panel.suction), ("pressure", panel.pressure))}
+    conditions = ViscousConditions(reynolds=3e6, turbulence_intensity=0.07, exit_mach=0.05, pitch=20.0,
+                                   exit_angle=panel.exit_flow_angle_deg)
+    layer = solve_boundary_layers(surfaces, conditions, BoundaryLayerSettings(transition="en", n_crit=9.0)).suction
+    assert layer.converged and layer.transition_kind == "natural"
+    assert 0.4 < layer.transition_x < 0.6
+    zone = (layer.x > layer.transition_x) & (layer.x < 0.95)
+    assert zone.sum() > 10
+    assert all(layer.state[k] != "separated" for k in np.flatnonzero(zone))
+    assert np.all(layer.cf[zone] > 0.0)
+    assert np.all(np.abs(layer.Hk[zone] - 2.5) > 1e-6)
