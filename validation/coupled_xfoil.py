@@ -1,16 +1,23 @@
 """The coupled panel + boundary-layer solution (solver.interaction) against XFOIL 6.99 on NACA
-sections: drag and transition, the table of issue 21 and a plot.
+sections: drag, transition and laminar separation bubbles, the tables of issue 21 and a plot.
 
     .venv/bin/python validation/coupled_xfoil.py [SECTIONS] [REYNOLDS] [ALPHAS]
     e.g. validation/coupled_xfoil.py 0012,4412 3e5,1e6,3e6 0,2,4,6   (the default)
 
-XFOIL numbers: tests/solver/interaction/xfoil_naca.csv (made with XFOIL 6.99, Ncrit 9, its header
-says how). An isolated airfoil is a cascade of pitch 20 chords at inlet angle alpha, Tu 0.07 %
-with N_crit 9, exit Mach 0.01 (XFOIL: Mach 0). Prints one row per case (CD of both, the error,
-the transition points of both and their differences, convergence, wall time) and the issue's
-floors (mean |CD error| <= 5 % and max <= 10 % over Re 3e5-3e6, alpha 0-6; transition within
-0.03 chord where XFOIL's is upstream of 0.99) over the converged cases, and writes
-validation/output/coupled_xfoil.png (CD against alpha per section and Re, both codes).
+XFOIL numbers: validation/xfoil/ (polars.csv, bubbles.csv; its README says how they were made:
+XFOIL 6.99, Ncrit 9, 240 panel nodes). The geometry is the file XFOIL loaded
+(validation/xfoil/airfoils/naca<mptt>.dat), split at its leading edge. An isolated airfoil is a
+cascade of pitch 20 chords whose vector-mean angle is XFOIL's alpha (solver.interaction.isolated:
+the inlet angle is found for it; alpha1 = alpha would put the blade 0.16-0.8 deg below alpha);
+the Reynolds number on V2 is XFOIL's on V_m times V2/V_m, the drag on V_m is the coupled
+solution's (on V1) times (V1/V_m)^2; Tu 0.07 % with N_crit 9, exit Mach 0.01 (XFOIL: Mach 0).
+
+Prints one row per case (CD of both, the error, the transition points of both, convergence, wall
+time), the issue's floors (mean |CD error| <= 5 % and max <= 10 % over Re 3e5-3e6, alpha 0-6;
+transition within 0.03 chord where XFOIL's is upstream of 0.99) over the converged cases, and
+the bubbles (laminar separation and reattachment per surface) against bubbles.csv. Writes
+validation/output/coupled_xfoil.png (CD against alpha per section and Re, both codes) and
+validation/coupled_xfoil_bubbles.csv (the bubble table, committed).
 """
 
 import csv
@@ -22,47 +29,86 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
-sys.path.append(str(REPO / "tests"))  # after the packages: tests/solver would shadow solver
-
-from helpers.naca import naca  # noqa: E402 - after sys.path.insert
 
 from solver.boundary_layer import ViscousConditions  # noqa: E402 - after sys.path.insert
 from solver.interaction import InteractionSettings, solve_coupled  # noqa: E402 - after sys.path.insert
+from solver.interaction.isolated import mean_angle_flow  # noqa: E402 - after sys.path.insert
 
-REFERENCE = REPO / "tests" / "solver" / "interaction" / "xfoil_naca.csv"
+XFOIL = REPO / "validation" / "xfoil"
 OUTPUT = REPO / "validation" / "output"
+BUBBLE_TABLE = REPO / "validation" / "coupled_xfoil_bubbles.csv"
+PITCH = 20.0
 
 
-def reference() -> dict:
-    with open(REFERENCE) as f:
-        rows = csv.DictReader(line for line in f if not line.startswith("#"))
-        return {(r["section"], float(r["reynolds"]), float(r["alpha"])): {k: float(v) for k, v in r.items()
-                                                                           if k != "section"} for r in rows}
+def polars() -> dict:
+    with open(XFOIL / "polars.csv") as f:
+        return {(r["airfoil"].split()[-1], float(r["Re"]), float(r["alpha"])): r for r in csv.DictReader(f)}
+
+
+def bubbles() -> dict:
+    with open(XFOIL / "bubbles.csv") as f:
+        return {(r["airfoil"].split()[-1], float(r["Re"]), float(r["alpha"]), r["surface"]): r
+                for r in csv.DictReader(f)}
+
+
+def section(designation: str) -> tuple[np.ndarray, np.ndarray]:
+    """(upper, lower) LE -> TE of the Selig file XFOIL loaded, split at its smallest x."""
+    points = np.loadtxt(XFOIL / "airfoils" / f"naca{designation}.dat", skiprows=1)
+    le = int(np.argmin(points[:, 0]))
+    return points[le::-1], points[le:]
+
+
+def coupled_point(designation: str, reynolds: float, alpha: float, settings: InteractionSettings):
+    """(CD on V_m and c, the CoupledSolution, wall seconds) of the isolated airfoil (module docstring)."""
+    upper, lower = section(designation)
+    start = time.perf_counter()
+    flow = mean_angle_flow(upper, lower, alpha, PITCH, settings.panel_points)
+    c = ViscousConditions(reynolds=reynolds * flow.v2_over_vm, turbulence_intensity=0.07, exit_mach=0.01,
+                          pitch=PITCH, exit_angle=flow.exit_angle)
+    r = solve_coupled(upper, lower, flow.inlet_angle, PITCH, c, settings)
+    return r.drag_coefficient * flow.v1_over_vm**2, r, time.perf_counter() - start
+
+
+def number(text: str):
+    return float(text) if text not in ("", None) else None
 
 
 def main(sections, reynolds, alphas) -> None:
-    ref = reference()
-    rows = []
+    ref, ref_bubbles = polars(), bubbles()
+    settings = InteractionSettings(n_crit=9.0)
+    rows, bubble_rows = [], []
     print("| case | Re | alpha | CD bladegen | CD XFOIL | error % | xtr top (XFOIL) | xtr bottom (XFOIL) | converged | s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    for section in sections:
-        upper, lower = naca(section)
+    for designation in sections:
         for re in reynolds:
             for alpha in alphas:
-                x = ref[(section, re, alpha)]
-                c = ViscousConditions(reynolds=re, turbulence_intensity=0.07, exit_mach=0.01, pitch=20.0,
-                                      exit_angle=alpha)
-                start = time.perf_counter()
-                r = solve_coupled(upper, lower, alpha, 20.0, c, InteractionSettings(n_crit=9.0))
-                wall = time.perf_counter() - start
-                top = r.boundary_layers.suction.transition_x
-                bottom = r.boundary_layers.pressure.transition_x
-                error = 100.0 * (r.drag_coefficient / x["cd"] - 1.0)
-                rows.append((section, re, alpha, r.drag_coefficient, x["cd"], error, top, x["xtr_top"], bottom,
-                             x["xtr_bot"], r.converged))
-                print(f"| NACA {section} | {re:.0e} | {alpha:g} | {r.drag_coefficient:.5f} | {x['cd']:.5f} | "
-                      f"{error:+.1f} | {top:.3f} ({x['xtr_top']:.3f}) | {bottom:.3f} ({x['xtr_bot']:.3f}) | "
+                x = ref[(designation, re, alpha)]
+                cd, r, wall = coupled_point(designation, re, alpha, settings)
+                top, bottom = r.boundary_layers.suction, r.boundary_layers.pressure
+                xt, xb = float(x["xtr_top"]), float(x["xtr_bot"])
+                error = 100.0 * (cd / float(x["CD"]) - 1.0)
+                rows.append((designation, re, alpha, cd, float(x["CD"]), error, top.transition_x, xt,
+                             bottom.transition_x, xb, r.converged))
+                print(f"| NACA {designation} | {re:.0e} | {alpha:g} | {cd:.5f} | {float(x['CD']):.5f} | "
+                      f"{error:+.1f} | {top.transition_x:.3f} ({xt:.3f}) | {bottom.transition_x:.3f} ({xb:.3f}) | "
                       f"{'yes' if r.converged else 'NO'} | {wall:.1f} |", flush=True)
+                for surface, layer in (("top", top), ("bottom", bottom)):
+                    b = ref_bubbles.get((designation, re, alpha, surface))
+                    if b is None:
+                        continue
+                    bubble_rows.append({
+                        "airfoil": f"NACA {designation}", "Re": f"{re:.0f}", "alpha": f"{alpha:g}", "surface": surface,
+                        "converged": r.converged,
+                        "separation_x": layer.laminar_separation_x, "separation_x_xfoil": number(b["bubble_start_x"]),
+                        "reattachment_x": layer.reattachment_x, "reattachment_x_xfoil": number(b["bubble_end_x"]),
+                        "transition_x": layer.transition_x, "transition_x_xfoil": float(b["xtr"])})
+    summary(rows)
+    if bubble_rows:
+        bubble_table(bubble_rows)
+    plot(rows)
+
+
+def summary(rows) -> None:
     ok = [row for row in rows if row[10]]
     if ok:
         errors = np.abs([row[5] for row in ok])
@@ -70,7 +116,28 @@ def main(sections, reynolds, alphas) -> None:
         print(f"\n{len(ok)} of {len(rows)} converged; over them mean |CD error| {errors.mean():.1f} %, max "
               f"{errors.max():.1f} %; transition |dx| mean {np.mean(dx):.3f}, max {np.max(dx):.3f} chord, "
               f"{sum(d > 0.03 for d in dx)} of {len(dx)} beyond 0.03")
-    plot(rows)
+
+
+def fmt(v) -> str:
+    return "-" if v is None else f"{v:.3f}"
+
+
+def bubble_table(rows) -> None:
+    """Print the bubble rows and write them to BUBBLE_TABLE."""
+    print("\n| case | Re | alpha | surface | separation (XFOIL) | reattachment (XFOIL) | transition (XFOIL) |")
+    print("|---|---|---|---|---|---|---|")
+    for b in rows:
+        print(f"| {b['airfoil']} | {float(b['Re']):.0e} | {b['alpha']} | {b['surface']} | "
+              f"{fmt(b['separation_x'])} ({fmt(b['separation_x_xfoil'])}) | "
+              f"{fmt(b['reattachment_x'])} ({fmt(b['reattachment_x_xfoil'])}) | "
+              f"{fmt(b['transition_x'])} ({fmt(b['transition_x_xfoil'])}) |")
+    with open(BUBBLE_TABLE, "w", newline="") as f:
+        f.write("# validation/coupled_xfoil.py: laminar separation and reattachment x/c per surface, the coupled\n"
+                "# solution against XFOIL 6.99 (validation/xfoil/bubbles.csv); empty: no bubble\n")
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        for b in rows:
+            writer.writerow({k: ("" if v is None else (f"{v:.4f}" if isinstance(v, float) else v)) for k, v in b.items()})
 
 
 def plot(rows) -> None:
@@ -82,8 +149,8 @@ def plot(rows) -> None:
     OUTPUT.mkdir(parents=True, exist_ok=True)
     groups = sorted({(row[0], row[1]) for row in rows})
     fig, axes = plt.subplots(1, len({g[0] for g in groups}), figsize=(11, 4.5), squeeze=False)
-    for ax, section in zip(axes[0], sorted({g[0] for g in groups})):
-        for k, (s, re) in enumerate(g for g in groups if g[0] == section):
+    for ax, designation in zip(axes[0], sorted({g[0] for g in groups})):
+        for k, (s, re) in enumerate(g for g in groups if g[0] == designation):
             pts = [row for row in rows if row[0] == s and row[1] == re]
             colour = f"C{k}"
             ax.plot([p[2] for p in pts], [p[4] for p in pts], "o-", color=colour, label=f"XFOIL Re {re:.0e}")
@@ -91,7 +158,7 @@ def plot(rows) -> None:
             for p in pts:
                 if not p[10]:
                     ax.plot(p[2], p[3], "s", mfc="none", color="k", ms=10)
-        ax.set_title(f"NACA {section}: drag coefficient (squares: not converged)", fontsize=9)
+        ax.set_title(f"NACA {designation}: drag coefficient (squares: not converged)", fontsize=9)
         ax.set_xlabel("alpha [deg]")
         ax.set_ylabel("CD")
         ax.grid(alpha=0.3)

@@ -11,15 +11,18 @@ interval equations, logarithmic differences, source terms integrated in ln(xi)):
   a = b with ln(ue_b/ue_a) = ln(xi_b/xi_a) = 1 (ue ~ xi behind the stagnation point), Hk of the
   closures' similarity solution for ue ~ xi (the energy equation has a second, separated root
   there that Newton can fall into), and N = 0;
-- laminar: momentum, energy, dN/dxi = the e^N envelope rate (solver.boundary_layer.transition.en),
-  N_i - N_p = (r_p + r_i)/2 (xi_i - xi_p);
+- laminar: momentum, energy, and the amplification equation N_i - N_p = A (xi_i - xi_p), A the
+  interval rate of XFOIL's AXSET (the RMS of the envelope rates at the two ends, XFOIL's default
+  DAMPL, plus a small term that keeps dN/dxi > 0 near N_crit; solver.boundary_layer.transition.en);
 - turbulent, and wake: momentum, energy, shear lag (the wake: Cf = 0, DLCON = 0.9, no wall term
   in the G-beta locus, solver.interaction.stations);
-- transition interval (p laminar, i turbulent, XFOIL TRDIF): transition at
-  xi_t = xi_p + w (xi_i - xi_p), w = (N_crit - N_p)/(r_p (xi_i - xi_p)) in [0, W_MAX] (the rate at the
-  laminar end), where theta, delta* and ue are interpolated linearly and the turbulent layer
-  starts with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL); the laminar equations p -> t plus the
-  turbulent ones t -> i, and the shear lag t -> i;
+- transition interval (p laminar, i turbulent, XFOIL TRCHEK2 and TRDIF): transition at
+  xi_t = xi_p + w (xi_i - xi_p), w the root in [0, 1] of N_p + A(p, t) w (xi_i - xi_p) = N_crit,
+  the interval's own amplification equation with the laminar closures at t, where theta, delta*
+  and ue are interpolated linearly; w is a continuous, differentiable function of the unknowns of
+  p and i (the implicit derivative, transition_fraction). The turbulent layer starts at t with
+  S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL); the rows are the laminar equations p -> t plus
+  the turbulent ones t -> i, and the shear lag t -> i;
 - wake station 0 joins the trailing edges: theta = theta_l + theta_u, delta* = delta*_l +
   delta*_u + h_te (the trailing-edge gap), S theta = S_l theta_l + S_u theta_u.
 """
@@ -30,11 +33,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.boundary_layer.closures.select import exp, maximum, minimum
+from solver.boundary_layer.closures.select import exp
 from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.interval import momentum_energy, shear_lag
 from solver.boundary_layer.laminar.two_equation import similarity
-from solver.boundary_layer.transition.en import amplification_rate
+from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .layout import Layout
@@ -42,10 +45,9 @@ from .stations import LAMINAR, TURBULENT, WAKE, Stations, evaluate
 
 DLCON = 0.9
 """Wake factor of the lag equation's equilibrium term (XFOIL BLPINI)."""
-W_MAX = 0.9
-"""Largest fraction of a transition interval that is laminar: at w = 1 the turbulent part has no
-length, its equations are 0 whatever the station's state, and Newton's matrix is singular there
-(a side laminar to the trailing edge, NACA 4412 Re 1e6 alpha 4: tiny residual, steps of 20 %)."""
+NEWTON_W = 12
+"""Newton iterations for the transition fraction w (quadratic convergence from w = 0.5)."""
+STEP_W = 1e-30
 HIEMENZ_HK = similarity(1.0)[0]
 """Hk of the closures' similarity solution ue ~ xi (m = 1), the stagnation-point flow."""
 
@@ -63,21 +65,60 @@ class Frozen:
     te_gap: float
 
 
-def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
-    """(w, laminar t, turbulent t) of transition intervals a -> b."""
-    rate = amplification_rate(a.hk, a.theta, a.rt)
-    dxi = b.xi - a.xi
-    w = minimum(maximum((n_crit - n_a) / maximum(rate * dxi, 1e-12), 0.0), W_MAX)
+def _real(st: Stations) -> Stations:
+    return Stations(**{k: np.real(v) for k, v in st.__dict__.items()})
 
+
+def _at(a: Stations, b: Stations, w, gas: EdgeGas, kind: int) -> Stations:
+    """The state interpolated linearly at fraction w of the intervals a -> b, with the closures of
+    ``kind``."""
     def at(u, v):
         return u + w * (v - u)
+    theta = at(a.theta, b.theta)
+    return evaluate(at(a.xi, b.xi), theta, at(a.delta_star, b.delta_star), at(a.ue, b.ue), 0.0 * theta,
+                    np.full(np.shape(theta), kind), gas)
 
-    xi, theta, dstar, ue = at(a.xi, b.xi), at(a.theta, b.theta), at(a.delta_star, b.delta_star), at(a.ue, b.ue)
-    lam = evaluate(xi, theta, dstar, ue, 0.0 * theta, np.full(np.shape(theta), LAMINAR), gas)
-    kind = np.full(np.shape(theta), TURBULENT)
-    probe = evaluate(xi, theta, dstar, ue, 0.0 * theta, kind, gas)
+
+def transition_gap(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, w):
+    """N_a + A(a, t) w (xi_b - xi_a) - N_crit at t = fraction w of the intervals a -> b (laminar
+    closures at the interpolated state, A the interval rate of XFOIL's AXSET with N_t = N_crit):
+    0 at the transition point (XFOIL TRCHEK2)."""
+    t = _at(a, b, w, gas, LAMINAR)
+    rate = interval_rate(envelope_rate(a.hk, a.theta, a.rt), envelope_rate(t.hk, t.theta, t.rt), n_a, n_crit,
+                         a.theta, t.theta, n_crit)
+    return n_a + rate * w * (b.xi - a.xi) - n_crit
+
+
+def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
+    """w in [0, 1] of the transition points of the intervals a -> b: the root of transition_gap,
+    a continuous function of both stations' states. Newton on the real parts (the derivative in w
+    by complex step), then one Newton step with the (complex) states themselves, which carries
+    the implicit derivative dw = -(df/dstate)/(df/dw) into w; w is held at 1 where N_crit is not
+    reached within the interval, at 0 where N_a is beyond it already."""
+    ra, rb, na = _real(a), _real(b), np.real(n_a)
+    w = np.full(np.shape(na), 0.5)
+    slope = np.ones_like(w)
+    for _ in range(NEWTON_W):
+        f = transition_gap(ra, rb, na, n_crit, gas, w + 1j * STEP_W)
+        slope = np.maximum(f.imag / STEP_W, 1e-12)
+        w = np.clip(w - f.real / slope, 0.0, 1.0)
+    inside = (w > 0.0) & (w < 1.0)
+    if not np.iscomplexobj(a.theta) and not np.iscomplexobj(n_a):
+        return w
+    f = transition_gap(a, b, n_a, n_crit, gas, w)
+    return np.where(inside, w - (f - np.real(f)) / slope, w + 0j)
+
+
+def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
+    """(w, laminar t, turbulent t) of transition intervals a -> b: t at fraction w
+    (transition_fraction), the turbulent layer starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t
+    (XFOIL TRDIF)."""
+    w = transition_fraction(a, b, n_a, n_crit, gas)
+    lam = _at(a, b, w, gas, LAMINAR)
+    probe = _at(a, b, w, gas, TURBULENT)
     s = CTRCON * exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
-    return w, lam, evaluate(xi, theta, dstar, ue, s, kind, gas)
+    kind = np.full(np.shape(lam.theta), TURBULENT)
+    return w, lam, evaluate(probe.xi, probe.theta, probe.delta_star, probe.ue, s, kind, gas)
 
 
 def residual(frozen: Frozen, c3, theta, dstar, ue):
@@ -98,9 +139,9 @@ def residual(frozen: Frozen, c3, theta, dstar, ue):
     mom, ke = momentum_energy(a, b)
     wake = kind[rows] == WAKE
     lag = shear_lag(a, b, lag_factor=np.where(wake, DLCON, 1.0), wall_term=np.where(wake, 0.0, 18.0))
-    rate_a = amplification_rate(a.hk, a.theta, a.rt)
-    rate_b = amplification_rate(b.hk, b.theta, b.rt)
-    ampl = c3[rows] - c3[prev] - 0.5 * (rate_a + rate_b) * (b.xi - a.xi)
+    rate = interval_rate(envelope_rate(a.hk, a.theta, a.rt), envelope_rate(b.hk, b.theta, b.rt), c3[prev],
+                         c3[rows], a.theta, b.theta, frozen.n_crit)
+    ampl = c3[rows] - c3[prev] - rate * (b.xi - a.xi)
     laminar = kind[rows] == LAMINAR
     r[rows, 0], r[rows, 1] = mom, ke
     r[rows, 2] = np.where(laminar, ampl, lag)

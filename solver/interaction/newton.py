@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.boundary_layer.transition.en import amplification_rate
+from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .equations import Frozen, junction_derivatives, residual
@@ -155,8 +155,9 @@ class Coupling:
 
     def transition(self, it: Iterate, xi, ue_c, dstar) -> np.ndarray:
         """Station kinds from the current state: per blade side, laminar up to the first interval
-        where N reaches N_crit (N of the iterate's laminar stations and the trapezoid of the
-        amplification equation), turbulent from its end;
+        where N reaches N_crit (N of the iterate's laminar stations; at the iterate's transition
+        interval its own amplification equation at w = 1, so a station turns laminar exactly where
+        the continuous transition point of the equations passes it), turbulent from its end;
         transition at the last interval if N_crit is not reached. Beyond the laminar stations of
         the iterate the state is turbulent and its laminar amplification rate means nothing, so N
         is extrapolated there with the rate of the last laminar station, at most MAX_ADVANCE
@@ -165,7 +166,7 @@ class Coupling:
         lay = self.layout
         kind = np.where(lay.branch == WAKE_BRANCH, WAKE, TURBULENT)
         lam = evaluate(xi, it.theta, dstar, ue_c, 0.0 * xi, np.full(xi.size, LAMINAR), self.gas)
-        rate = amplification_rate(lam.hk, lam.theta, lam.rt)
+        rate = envelope_rate(lam.hk, lam.theta, lam.rt)
         for b in (0, 1):
             ids = np.flatnonzero(lay.branch == b)
             kind[ids[0]] = LAMINAR
@@ -174,8 +175,11 @@ class Coupling:
                 i, j = ids[k], ids[k + 1]
                 if it.kind[i] == LAMINAR:
                     last = i
-                if it.kind[j] == LAMINAR:     # the trapezoid of the amplification equation
-                    grown = it.c3[i] + 0.5 * (rate[i] + rate[j]) * (xi[j] - xi[i])
+                if it.kind[j] == LAMINAR:     # its own amplification equation
+                    grown = it.c3[j]
+                elif last == i:               # the transition interval's: w = 1 (equations)
+                    grown = it.c3[i] + interval_rate(rate[i], rate[j], it.c3[i], self.n_crit, it.theta[i],
+                                                     it.theta[j], self.n_crit) * (xi[j] - xi[i])
                 else:
                     grown = it.c3[last] + rate[last] * (xi[j] - xi[last])
                 margin = HYSTERESIS if it.kind[j] != LAMINAR else 0.0

@@ -32,7 +32,7 @@ import numpy as np
 from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.inputs import ViscousConditions
 from solver.boundary_layer.laminar.thwaites import shear_and_shape
-from solver.boundary_layer.transition.en import amplification_rate, critical_n
+from solver.boundary_layer.transition.en import critical_n, envelope_rate
 from solver.panel.compressible import surface_mach
 from solver.panel.geometry import build_contour, check_flow
 
@@ -96,7 +96,7 @@ def initial_iterate(coupling: Coupling, xi, reynolds: float) -> Iterate:
         lam = th * th * reynolds * grad
         shape = np.array([shear_and_shape(v)[1] for v in lam])
         rt = reynolds * u * th
-        rate = amplification_rate(shape, th, np.maximum(rt, 1.0))
+        rate = envelope_rate(shape, th, np.maximum(rt, 1.0))
         n_amp = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(x))])
         ends = np.flatnonzero((n_amp >= coupling.n_crit) | (lam < -0.09))
         itr = int(ends[0]) if ends.size else ids.size - 1

@@ -8,7 +8,9 @@ Amplification of the most unstable Tollmien-Schlichting wave, integrated along t
   af = -0.05 + 2.7 h - 5.5 h^2 + 3 h^3 + 0.1 exp(-20 h),   h = 1/(Hk-1),
 blended for Hk 3.5 .. 4 (cubic in Hk) into the separated-profile rate
   dN/dxi = (0.086 tanh(1.2 (log10 Rt - 0.3 - 0.35 exp(-0.15 (Hk-5)))) - 0.25/(Hk-1)^1.5)/theta >= 0,
-so that the same criterion fires in a laminar separation bubble.
+so that the same criterion fires in a laminar separation bubble (amplification_rate, the
+one-way march's). XFOIL 6.99's default (DAMPL, envelope_rate, the coupled solver's) is the
+attached rate alone, with af without its last term; its interval mean is interval_rate (AXSET).
 Critical N from the turbulence intensity: Mack (1977), N = -8.43 - 2.4 ln(tau/100), with
 Drela's limiter tau = 2.5 tanh(Tu/2.5) (MISES 2.53 user guide), Tu in %. Transition where N
 reaches N_crit, located by linear interpolation of N in the interval.
@@ -18,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from ..closures.select import exp, log, maximum, minimum, tanh
+from ..closures.select import exp, log, maximum, minimum, sqrt, tanh
 from ..registry import TRANSITION
 from . import TransitionEvent, crossing, kind_of
 
@@ -38,20 +40,44 @@ def _ramp(t):
     return 3.0 * t * t - 2.0 * t * t * t
 
 
-def amplification_rate(hk, theta, rt):
-    """dN/dxi [1/b] of the envelope method; floats or arrays of stations (complex for
-    complex-step derivatives, closures/select.py)."""
+def _attached(hk, theta, rt, bubble_term: float):
+    """The envelope rate of the attached profiles; bubble_term: the weight of DAMPL2's
+    0.1 exp(-20 h) in af (0 in DAMPL)."""
     hmi = 1.0 / (hk - 1.0)
     grcrit = 2.492 * hmi ** 0.43 + 0.7 * (tanh(14.0 * hmi - 9.24) + 1.0)
     gr = log(rt) / math.log(10.0)
     rfac = _ramp((gr - (grcrit - RAMP)) / (2.0 * RAMP))
     dadr = 0.028 * (hk - 1.0) - 0.0345 * exp(-(3.87 * hmi - 2.52) ** 2)
-    af = -0.05 + 2.7 * hmi - 5.5 * hmi ** 2 + 3.0 * hmi ** 3 + 0.1 * exp(-20.0 * hmi)
-    attached = af * dadr / theta * rfac
+    af = -0.05 + 2.7 * hmi - 5.5 * hmi ** 2 + 3.0 * hmi ** 3 + bubble_term * 0.1 * exp(-20.0 * hmi)
+    return af * dadr / theta * rfac, gr
+
+
+def envelope_rate(hk, theta, rt):
+    """dN/dxi [1/b] of XFOIL 6.99's default envelope method (DAMPL, IDAMPV = 0): the attached
+    rate above at every Hk, without the separated-profile branch. The coupled solver uses it, as
+    the XFOIL it is compared with does."""
+    return _attached(hk, theta, rt, 0.0)[0]
+
+
+def amplification_rate(hk, theta, rt):
+    """dN/dxi [1/b] of the envelope method with the separated-profile branch (XFOIL DAMPL2);
+    floats or arrays of stations (complex for complex-step derivatives, closures/select.py)."""
+    attached, gr = _attached(hk, theta, rt, 1.0)
     hfac = _ramp((hk - HK_SEPARATED[0]) / (HK_SEPARATED[1] - HK_SEPARATED[0]))
     gr0 = 0.30 + 0.35 * exp(-0.15 * (hk - 5.0))
     separated = maximum((0.086 * tanh(1.2 * (gr - gr0)) - 0.25 / (hk - 1.0) ** 1.5) / theta, 0.0)
     return hfac * separated + (1.0 - hfac) * attached
+
+
+def interval_rate(rate_a, rate_b, n_a, n_b, theta_a, theta_b, n_crit: float):
+    """The mean rate of an interval, XFOIL 6.99 AXSET: the RMS of the end rates (XFOIL: "a little
+    better on coarse grids") plus 0.002/(theta_a + theta_b) exp(-20 (N_crit - (N_a + N_b)/2)) (the
+    exponential 1 once the mean N exceeds N_crit), which keeps dN/dxi > 0 near N_crit.
+    N_b = N_a + interval_rate (xi_b - xi_a) is the interval's amplification equation."""
+    mean_square = 0.5 * (rate_a * rate_a + rate_b * rate_b)
+    rms = sqrt(maximum(mean_square, 1e-300))
+    arg = minimum(20.0 * (n_crit - 0.5 * (n_a + n_b)), 20.0)
+    return rms + exp(-maximum(arg, 0.0)) * 0.002 / (theta_a + theta_b)
 
 
 @TRANSITION.register("en")

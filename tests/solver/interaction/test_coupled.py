@@ -166,9 +166,11 @@ def test_compressibility_outside_karman_tsien_is_refused_with_the_reason():
 def test_complex_step_jacobian_matches_finite_differences():
     """The residual's derivatives (complex step, two colours) against central differences of the
     residual at every station's own and upstream variables, on a mid-iteration state of NACA 0012
-    (laminar, transition, turbulent and wake rows). Tolerance 1e-5 relative to the row's largest
-    derivative: central differences with a step 1e-6 of the value are good to about 1e-8
-    (measured worst 8.7e-9)."""
+    (laminar, transition, turbulent and wake rows; the transition point an implicit function of
+    both stations of its interval, equations.transition_fraction). Tolerance 1e-5 relative to the
+    row's largest derivative: central differences with a step 1e-6 of the value (at least 1e-10:
+    N is ~1e-10 at the first stations, where a relative step drowns in rounding) are good to
+    about 1e-8."""
     from solver.boundary_layer.edge import EdgeGas
     from solver.boundary_layer.transition.en import critical_n
     from solver.interaction.equations import residual
@@ -199,7 +201,7 @@ def test_complex_step_jacobian_matches_finite_differences():
             for target, derivative in ((i, own), (layout.previous[i], up)):
                 if target < 0:
                     continue
-                h = 1e-6 * abs(args[q][target])
+                h = 1e-6 * max(abs(args[q][target]), 1e-4)   # N of the first stations is ~1e-10
                 plus = [a.copy() for a in args]
                 minus = [a.copy() for a in args]
                 plus[q][target] += h
