@@ -20,7 +20,7 @@ interval equations, logarithmic differences, source terms integrated in ln(xi)):
   xi_t = xi_p + w (xi_i - xi_p), w the root in [0, 1] of N_p + A(p, t) w (xi_i - xi_p) = N_crit,
   the interval's own amplification equation with the laminar closures at t, where theta, delta*
   and ue are interpolated linearly; w is a continuous, differentiable function of the unknowns of
-  p and i (the implicit derivative, transition_fraction). The turbulent layer starts at t with
+  p and i (the implicit derivative, transition_fraction), at most W_MAX in a side's last interval. The turbulent layer starts at t with
   S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL); the rows are the laminar equations p -> t plus
   the turbulent ones t -> i, and the shear lag t -> i;
 - wake station 0 joins the trailing edges: theta = theta_l + theta_u, delta* = delta*_l +
@@ -29,11 +29,12 @@ interval equations, logarithmic differences, source terms integrated in ln(xi)):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from solver.boundary_layer.closures.select import exp
+from solver.boundary_layer.closures.compressible import kinematic_from_shape
+from solver.boundary_layer.closures.select import exp, maximum, minimum, where
 from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.interval import momentum_energy, shear_lag
 from solver.boundary_layer.laminar.two_equation import similarity
@@ -41,12 +42,19 @@ from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .layout import Layout
-from .stations import LAMINAR, TURBULENT, WAKE, Stations, evaluate
+from .stations import HK_MIN, LAMINAR, TURBULENT, WAKE, Stations, evaluate
 
 DLCON = 0.9
 """Wake factor of the lag equation's equilibrium term (XFOIL BLPINI)."""
 NEWTON_W = 12
-"""Newton iterations for the transition fraction w (quadratic convergence from w = 0.5)."""
+"""Most Newton iterations for the transition fraction w (2-4 from the linear-in-N guess)."""
+W_TOLERANCE = 1e-12
+W_MAX = 0.9
+"""Largest w of a side's last interval (a layer laminar to, or nearly to, the trailing edge: XFOIL
+forces transition there). At w = 1 the trailing-edge station carries the laminar state itself,
+Hk 3-4 in the adverse pressure gradient there, near the laminar closures' separation point
+(dH*/dHk = 0), and Newton's steps cycled (NACA 4412 Re 3e6 alpha 4, lower side: H_te between 3.0
+and 4.1 for 100 iterations); with a turbulent part of a tenth of the interval it converges."""
 STEP_W = 1e-30
 HIEMENZ_HK = similarity(1.0)[0]
 """Hk of the closures' similarity solution ue ~ xi (m = 1), the stagnation-point flow."""
@@ -63,6 +71,9 @@ class Frozen:
     n_crit: float
     gas: EdgeGas
     te_gap: float
+    roots: dict = field(default_factory=dict)
+    """transition_fraction's real roots of this iteration's state, shared by its Jacobian's
+    evaluations."""
 
 
 def _real(st: Stations) -> Stations:
@@ -79,29 +90,62 @@ def _at(a: Stations, b: Stations, w, gas: EdgeGas, kind: int) -> Stations:
                     np.full(np.shape(theta), kind), gas)
 
 
+def _laminar_at(a: Stations, b: Stations, w, gas: EdgeGas):
+    """(Hk, theta, Re_theta) of the laminar state at fraction w of the intervals a -> b (what the
+    envelope rate reads, without the rest of the closures)."""
+    def at(u, v):
+        return u + w * (v - u)
+    theta = at(a.theta, b.theta)
+    msq, re_u = gas.state(at(a.ue, b.ue))
+    hk = maximum(kinematic_from_shape(at(a.delta_star, b.delta_star) / theta, msq), HK_MIN)
+    return hk, theta, re_u * theta
+
+
 def transition_gap(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, w):
     """N_a + A(a, t) w (xi_b - xi_a) - N_crit at t = fraction w of the intervals a -> b (laminar
     closures at the interpolated state, A the interval rate of XFOIL's AXSET with N_t = N_crit):
     0 at the transition point (XFOIL TRCHEK2)."""
-    t = _at(a, b, w, gas, LAMINAR)
-    rate = interval_rate(envelope_rate(a.hk, a.theta, a.rt), envelope_rate(t.hk, t.theta, t.rt), n_a, n_crit,
-                         a.theta, t.theta, n_crit)
+    hk, theta, rt = _laminar_at(a, b, w, gas)
+    rate = interval_rate(envelope_rate(a.hk, a.theta, a.rt), envelope_rate(hk, theta, rt), n_a, n_crit,
+                         a.theta, theta, n_crit)
     return n_a + rate * w * (b.xi - a.xi) - n_crit
 
 
-def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
-    """w in [0, 1] of the transition points of the intervals a -> b: the root of transition_gap,
-    a continuous function of both stations' states. Newton on the real parts (the derivative in w
-    by complex step), then one Newton step with the (complex) states themselves, which carries
-    the implicit derivative dw = -(df/dstate)/(df/dw) into w; w is held at 1 where N_crit is not
-    reached within the interval, at 0 where N_a is beyond it already."""
+def _real_root(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
+    """(w, df/dw) of transition_gap on the real parts: Newton from the linear-in-N guess with the
+    interval's end rates, the derivative in w by complex step."""
     ra, rb, na = _real(a), _real(b), np.real(n_a)
-    w = np.full(np.shape(na), 0.5)
+    rate = interval_rate(envelope_rate(ra.hk, ra.theta, ra.rt), envelope_rate(rb.hk, rb.theta, rb.rt), na,
+                         n_crit, ra.theta, rb.theta, n_crit)
+    w = np.clip((n_crit - na) / np.maximum(rate * (rb.xi - ra.xi), 1e-12), 0.0, 1.0)
     slope = np.ones_like(w)
     for _ in range(NEWTON_W):
         f = transition_gap(ra, rb, na, n_crit, gas, w + 1j * STEP_W)
         slope = np.maximum(f.imag / STEP_W, 1e-12)
-        w = np.clip(w - f.real / slope, 0.0, 1.0)
+        new = np.clip(w - f.real / slope, 0.0, 1.0)
+        done = np.all(np.abs(new - w) < W_TOLERANCE)
+        w = new
+        if done:
+            break
+    return w, slope
+
+
+def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, cache: dict | None = None):
+    """w in [0, 1] of the transition points of the intervals a -> b: the root of transition_gap,
+    a continuous function of both stations' states. Newton on the real parts (_real_root, kept in
+    ``cache`` for the complex-step evaluations of one Jacobian, which share them), then one Newton
+    step with the (complex) states themselves, which carries the implicit derivative
+    dw = -(df/dstate)/(df/dw) into w; w is held at 1 where N_crit is not reached within the
+    interval, at 0 where N_a is beyond it already."""
+    key = None
+    if cache is not None:
+        key = b"".join(np.real(v).tobytes() for v in (n_a, a.theta, b.theta, a.delta_star, b.delta_star, a.ue, b.ue))
+    if key is not None and key in cache:
+        w, slope = cache[key]
+    else:
+        w, slope = _real_root(a, b, n_a, n_crit, gas)
+        if key is not None:
+            cache[key] = (w, slope)
     inside = (w > 0.0) & (w < 1.0)
     if not np.iscomplexobj(a.theta) and not np.iscomplexobj(n_a):
         return w
@@ -109,11 +153,12 @@ def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeG
     return np.where(inside, w - (f - np.real(f)) / slope, w + 0j)
 
 
-def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
+def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, at_te, cache: dict | None = None):
     """(w, laminar t, turbulent t) of transition intervals a -> b: t at fraction w
-    (transition_fraction), the turbulent layer starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t
-    (XFOIL TRDIF)."""
-    w = transition_fraction(a, b, n_a, n_crit, gas)
+    (transition_fraction; at most W_MAX where b is a trailing edge, ``at_te``), the turbulent layer
+    starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL TRDIF)."""
+    w = transition_fraction(a, b, n_a, n_crit, gas, cache)
+    w = where(at_te, minimum(w, W_MAX), w)
     lam = _at(a, b, w, gas, LAMINAR)
     probe = _at(a, b, w, gas, TURBULENT)
     s = CTRCON * exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
@@ -150,7 +195,8 @@ def residual(frozen: Frozen, c3, theta, dstar, ue):
     if tr.any():
         i, p = rows[tr], prev[tr]
         a, b = st.take(p), st.take(i)
-        _, t_lam, t_turb = transition_start(a, b, c3[p], frozen.n_crit, frozen.gas)
+        at_te = np.isin(i, lay.trailing_edges)
+        _, t_lam, t_turb = transition_start(a, b, c3[p], frozen.n_crit, frozen.gas, at_te, frozen.roots)
         m1, k1 = momentum_energy(a, t_lam)
         m2, k2 = momentum_energy(t_turb, b)
         r[i, 0], r[i, 1], r[i, 2] = m1 + m2, k1 + k2, shear_lag(t_turb, b)

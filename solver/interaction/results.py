@@ -4,9 +4,10 @@
 Transition is where N reaches N_crit in the transition interval; a layer still laminar at the
 trailing edge is made turbulent there (kind 'trailing-edge', x the trailing edge). A laminar
 separation bubble on a side runs from the first laminar station with Cf < 0 (linear
-interpolation of Cf) to the first turbulent station downstream with Cf > 0 again
-(reattachment); a turbulent separation is the first turbulent station with Cf < 0 after attached
-turbulent flow, reported with its extent to the trailing edge (open separation).
+interpolation of Cf) to where Cf is positive again (reattachment, laminar or turbulent, linear
+interpolation of Cf: the definition of validation/xfoil/bubbles.csv); a turbulent separation is
+the first turbulent station with Cf < 0 after attached turbulent flow, reported with its extent
+to the trailing edge (open separation).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from solver.boundary_layer.inputs import ViscousConditions
 from solver.boundary_layer.loss import profile_loss
 from solver.boundary_layer.results import BoundaryLayerSolution, SurfaceBoundaryLayer
 
-from .equations import transition_start
+from .equations import W_MAX, transition_start
 from .layout import LOWER, UPPER
 from .layout import WAKE as WAKE_BRANCH
 from .newton import Coupling, Iterate, NewtonReport
@@ -88,7 +89,8 @@ def _side(name, ids, st, kind, x, y, xi, ue_c, ue_inv_c, converged, message, c3,
     w_tr = 1.0
     if itr is not None:
         a, b = ids[itr - 1], ids[itr]
-        w_tr, _, _ = transition_start(st.take(np.array([a])), st.take(np.array([b])), c3[[a]], n_crit, gas)
+        w_tr, _, _ = transition_start(st.take(np.array([a])), st.take(np.array([b])), c3[[a]], n_crit, gas,
+                                      np.array([itr == ids.size - 1]))
         w_tr = float(np.real(w_tr[0]))
     transition_x = None if itr is None else float(xs[itr - 1] + w_tr * (xs[itr] - xs[itr - 1]))
     transition_s = None if itr is None else float(xi[ids][itr - 1] + w_tr * (xi[ids][itr] - xi[ids][itr - 1]))
@@ -97,7 +99,12 @@ def _side(name, ids, st, kind, x, y, xi, ue_c, ue_inv_c, converged, message, c3,
         if sep > 0 else (None if sep is None else float(xs[sep]))
     reattach = None
     if sep is not None:
-        reattach = next((j for j in range(sep, ids.size) if k[j] != LAMINAR and cf[j] > 0.0), None)
+        reattach = next((j for j in range(sep, ids.size) if cf[j] > 0.0), None)
+    reattach_x = None
+    if reattach is not None:
+        j = reattach
+        reattach_x = float(xs[j - 1] + cf[j - 1] / (cf[j - 1] - cf[j]) * (xs[j] - xs[j - 1])) if cf[j - 1] < 0.0 \
+            else float(xs[j])
     turb_sep = None
     attached = False
     start = reattach if reattach is not None else (itr if itr is not None else ids.size)
@@ -115,10 +122,10 @@ def _side(name, ids, st, kind, x, y, xi, ue_c, ue_inv_c, converged, message, c3,
         theta=theta, delta_star=dstar, H=dstar / theta, Hk=st.hk[ids], cf=cf, re_theta=st.rt[ids],
         state=_state(k, cf), transition_x=transition_x, transition_s=transition_s,
         transition_kind=None if itr is None else (
-            "trailing-edge" if itr == ids.size - 1 and w_tr >= 1.0 else
+            "trailing-edge" if itr == ids.size - 1 and w_tr >= W_MAX else
             "separation-induced" if sep is not None and sep <= itr else "natural"),
         transition_criterion=None if itr is None else "en",
-        laminar_separation_x=lam_sep, reattachment_x=None if reattach is None else float(xs[reattach]),
+        laminar_separation_x=lam_sep, reattachment_x=reattach_x,
         turbulent_separation_x=turbulent_x, separation_x=separations[0] if separations else None,
         theta_te=float(theta[-1]), delta_star_te=float(dstar[-1]), converged=converged, message=message)
 

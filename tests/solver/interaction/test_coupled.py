@@ -2,9 +2,11 @@
 pieces against exact answers: the source influence, the complex-step Jacobian, the mirror image,
 bad input and a flagged non-converged result.
 
-XFOIL numbers: xfoil_naca.csv beside this file (how they were made is in its header). An
-isolated airfoil is modelled as a cascade of pitch 20 chords at inlet angle alpha (issue 21: within
-0.6 % of the isolated airfoil)."""
+XFOIL numbers: validation/xfoil/ (polars.csv, bubbles.csv; its README says how they were made,
+Ncrit 9, 240 panel nodes), on the same analytic NACA sections (helpers.naca). An isolated
+airfoil at XFOIL's alpha is a cascade of pitch 20 chords whose vector-mean angle is alpha
+(solver.interaction.isolated), Re and CD on V_m (validation/coupled_xfoil.py does the same for
+all 24 cases of issue 21)."""
 
 from __future__ import annotations
 
@@ -23,21 +25,35 @@ from solver.interaction import (
     solve_coupled,
 )
 from solver.interaction.influence import source_panels
+from solver.interaction.isolated import mean_angle_flow
 from solver.interaction.panelling import repanel
 from solver.panel.geometry import build_contour
 from solver.panel.kernel import nodal_influence, panel_influence
 
 PITCH = 20.0
-REFERENCE = Path(__file__).with_name("xfoil_naca.csv")
+XFOIL = Path(__file__).resolve().parents[3] / "validation" / "xfoil"
+
+
+def _rows(name: str) -> list[dict]:
+    with open(XFOIL / name) as f:
+        return list(csv.DictReader(f))
 
 
 def xfoil(section: str, reynolds: float, alpha: float) -> dict:
-    with open(REFERENCE) as f:
-        rows = csv.DictReader(line for line in f if not line.startswith("#"))
-        for row in rows:
-            if row["section"] == section and float(row["reynolds"]) == reynolds and float(row["alpha"]) == alpha:
-                return {k: float(v) for k, v in row.items() if k != "section"}
+    """XFOIL's polar row: CD, xtr_top, xtr_bot (floats)."""
+    for row in _rows("polars.csv"):
+        if row["airfoil"] == f"NACA {section}" and float(row["Re"]) == reynolds and float(row["alpha"]) == alpha:
+            return {k: float(row[k]) for k in ("CD", "xtr_top", "xtr_bot")}
     raise KeyError((section, reynolds, alpha))
+
+
+def xfoil_bubble(section: str, reynolds: float, alpha: float, surface: str) -> tuple[float, float]:
+    """XFOIL's (laminar separation x, reattachment x) on one surface (bubbles.csv)."""
+    for row in _rows("bubbles.csv"):
+        if (row["airfoil"] == f"NACA {section}" and float(row["Re"]) == reynolds and float(row["alpha"]) == alpha
+                and row["surface"] == surface):
+            return float(row["bubble_start_x"]), float(row["bubble_end_x"])
+    raise KeyError((section, reynolds, alpha, surface))
 
 
 def conditions(reynolds: float, alpha: float) -> ViscousConditions:
@@ -45,19 +61,41 @@ def conditions(reynolds: float, alpha: float) -> ViscousConditions:
                              exit_angle=alpha)
 
 
+def isolated(section: str, reynolds: float, alpha: float):
+    """(CD on V_m, CoupledSolution) of the isolated airfoil at alpha (module docstring)."""
+    upper, lower = naca(section)
+    settings = InteractionSettings(n_crit=9.0)
+    flow = mean_angle_flow(upper, lower, alpha, PITCH, settings.panel_points)
+    c = ViscousConditions(reynolds=reynolds * flow.v2_over_vm, turbulence_intensity=0.07, exit_mach=0.01,
+                          pitch=PITCH, exit_angle=flow.exit_angle)
+    r = solve_coupled(upper, lower, flow.inlet_angle, PITCH, c, settings)
+    return r.drag_coefficient * flow.v1_over_vm**2, r
+
+
 @pytest.fixture(scope="module")
 def naca0012_re1e6():
-    upper, lower = naca("0012")
-    return solve_coupled(upper, lower, 0.0, PITCH, conditions(1e6, 0.0), InteractionSettings(n_crit=9.0))
+    return isolated("0012", 1e6, 0.0)[1]
+
+
+def test_mean_angle_flow_puts_the_blade_at_alpha():
+    """tan(alpha_m) = (tan(alpha1) + tan(alpha2))/2 = tan(alpha) to the secant's tolerance, and
+    alpha1 above alpha by half the deflection (NACA 4412 at 4 deg, inviscid CL ~ 1.0: the
+    deflection CL c/(2 S) = 0.025 rad = 1.4 deg, so alpha1 - alpha ~ 0.7 deg)."""
+    upper, lower = naca("4412")
+    flow = mean_angle_flow(upper, lower, 4.0, PITCH, 81)
+    a1, a2 = np.radians(flow.inlet_angle), np.radians(flow.exit_angle)
+    assert np.degrees(np.arctan(0.5 * (np.tan(a1) + np.tan(a2)))) == pytest.approx(4.0, abs=1e-4)
+    assert 0.5 < flow.inlet_angle - 4.0 < 0.9
+    assert flow.v1_over_vm == pytest.approx(np.cos(np.radians(4.0)) / np.cos(a1), rel=1e-12)
 
 
 def test_naca0012_re1e6_alpha0_drag_and_transition_match_xfoil(naca0012_re1e6):
-    """XFOIL: CD 0.00533, transition at x = 0.6868 on both sides. Tolerances: the issue's floors
-    (CD 5 %, transition 0.03 chord); measured 0.2 % and 0.001."""
+    """XFOIL: CD 0.00533, transition at x = 0.6875 on both sides. Tolerances: the issue's floors
+    (CD 5 %, transition 0.03 chord); measured +0.1 % and 0.001."""
     ref = xfoil("0012", 1e6, 0.0)
     r = naca0012_re1e6
     assert r.converged, r.message
-    assert r.drag_coefficient == pytest.approx(ref["cd"], rel=0.05)
+    assert r.drag_coefficient == pytest.approx(ref["CD"], rel=0.05)
     for side in (r.boundary_layers.suction, r.boundary_layers.pressure):
         assert side.transition_x == pytest.approx(ref["xtr_top"], abs=0.03)
     # symmetric section at zero incidence: both sides alike
@@ -76,32 +114,41 @@ def test_wake_carries_both_layers_and_relaxes(naca0012_re1e6):
     assert r.drag_coefficient == pytest.approx(2 * theta * ue ** ((h + 5) / 2), rel=1e-3)
 
 
-def test_naca0012_re3e6_alpha2_matches_xfoil():
-    """XFOIL: CD 0.00525, transition 0.3277 (top), 0.7000 (bottom); measured 0.4 %, 0.010, 0.012."""
-    ref = xfoil("0012", 3e6, 2.0)
-    upper, lower = naca("0012")
-    r = solve_coupled(upper, lower, 2.0, PITCH, conditions(3e6, 2.0), InteractionSettings(n_crit=9.0))
+@pytest.mark.parametrize("section, reynolds, alpha", [
+    ("0012", 3e5, 2.0),   # laminar bubbles on both sides: cycled with the transition between stations
+    ("0012", 3e6, 2.0),
+    ("4412", 1e6, 4.0),   # laminar to the trailing edge below
+    ("4412", 3e6, 4.0),   # laminar nearly to the trailing edge below: cycled at w = 1 (equations.W_MAX)
+])
+def test_coupled_drag_and_transition_match_xfoil(section, reynolds, alpha):
+    """Converged, CD within the issue's mean floor of 5 % and transition within 0.03 chord where
+    XFOIL's is upstream of 0.99 (measured under load, validation/coupled_xfoil.py: -0.6 %,
+    +0.8 %, -0.7 %, -1.4 %; transition within 0.02)."""
+    ref = xfoil(section, reynolds, alpha)
+    cd, r = isolated(section, reynolds, alpha)
     assert r.converged, r.message
-    assert r.drag_coefficient == pytest.approx(ref["cd"], rel=0.05)
-    assert r.boundary_layers.suction.transition_x == pytest.approx(ref["xtr_top"], abs=0.03)
-    assert r.boundary_layers.pressure.transition_x == pytest.approx(ref["xtr_bot"], abs=0.03)
+    assert cd == pytest.approx(ref["CD"], rel=0.05)
+    for side, key in ((r.boundary_layers.suction, "xtr_top"), (r.boundary_layers.pressure, "xtr_bot")):
+        if ref[key] < 0.99:
+            assert side.transition_x == pytest.approx(ref[key], abs=0.03)
 
 
-@pytest.mark.parametrize("alpha", [2.0, 4.0])
-def test_naca4412_re1e6_converges_and_matches_xfoil(alpha):
-    """Cambered, laminar to the trailing edge below: the cases whose Newton steps cycled while the
-    two trailing-edge stations had independent speeds (solver.interaction.layout, Kutta) and
-    whose last transition interval had a turbulent part of no length (equations.W_MAX).
-    XFOIL: CD 0.00628 / 0.00722, transition 0.527 / 0.457 (top), 0.997 / 1.000 (bottom);
-    measured CD 0.00604 / 0.00685 (-3.8 / -5.1 %), transition 0.533 / 0.473, 0.999 / 0.999.
-    CD within the issue's per-case floor of 10 %, transition within 0.03 chord."""
-    ref = xfoil("4412", 1e6, alpha)
-    upper, lower = naca("4412")
-    r = solve_coupled(upper, lower, alpha, PITCH, conditions(1e6, alpha), InteractionSettings(n_crit=9.0))
+@pytest.mark.parametrize("section, reynolds, alpha, surface", [
+    ("0012", 3e5, 0.0, "top"), ("0012", 3e5, 2.0, "top"), ("4412", 3e5, 4.0, "top"), ("0012", 1e6, 4.0, "bottom"),
+])
+def test_laminar_bubble_extent_matches_xfoil(section, reynolds, alpha, surface):
+    """Laminar separation and reattachment (Cf changing sign, linear interpolation; XFOIL's from its
+    DUMP, validation/xfoil/bubbles.csv) within 0.03 chord: about one station spacing at mid-chord
+    (81 nodes a side), the resolution of both codes' Cf sign changes. The table of all 32 surfaces
+    is validation/coupled_xfoil_bubbles.csv."""
+    start, end = xfoil_bubble(section, reynolds, alpha, surface)
+    _, r = isolated(section, reynolds, alpha)
     assert r.converged, r.message
-    assert r.drag_coefficient == pytest.approx(ref["cd"], rel=0.10)
-    assert r.boundary_layers.suction.transition_x == pytest.approx(ref["xtr_top"], abs=0.03)
-    assert r.boundary_layers.pressure.transition_x == pytest.approx(ref["xtr_bot"], abs=0.03)
+    layer = r.boundary_layers.suction if surface == "top" else r.boundary_layers.pressure
+    assert layer.laminar_separation_x == pytest.approx(start, abs=0.03)
+    assert layer.reattachment_x == pytest.approx(end, abs=0.03)
+    assert r.bubbles["suction" if surface == "top" else "pressure"] == (layer.laminar_separation_x,
+                                                                         layer.reattachment_x)
 
 
 def test_unit_source_blows_through_its_panel_and_leaves_the_inside_at_rest():
