@@ -52,7 +52,7 @@ def mean_angle_flow(suction, pressure, alpha: float, pitch: float, panel_points:
     """The inlet angle at which the cascade of ``pitch`` sees the vector-mean angle ``alpha``
     (module docstring); suction, pressure and panel_points as solve_coupled takes them."""
     contour = build_contour(*repanel(np.asarray(suction, float), np.asarray(pressure, float), panel_points))
-    a, (ma, ea) = alpha, _mean(contour, alpha, pitch)
+    a, ma = alpha, _mean(contour, alpha, pitch)[0]
     b = alpha + (alpha - ma)
     for _ in range(20):
         mb, eb = _mean(contour, b, pitch)
