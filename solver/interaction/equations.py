@@ -42,7 +42,7 @@ from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .layout import Layout
-from .stations import HK_MIN, LAMINAR, TURBULENT, WAKE, Stations, evaluate
+from .stations import HK_MIN, LAMINAR, TURBULENT, WAKE, Stations, evaluate, with_shear
 
 DLCON = 0.9
 """Wake factor of the lag equation's equilibrium term (XFOIL BLPINI)."""
@@ -80,14 +80,16 @@ def _real(st: Stations) -> Stations:
     return Stations(**{k: np.real(v) for k, v in st.__dict__.items()})
 
 
-def _at(a: Stations, b: Stations, w, gas: EdgeGas, kind: int) -> Stations:
-    """The state interpolated linearly at fraction w of the intervals a -> b, with the closures of
-    ``kind``."""
+def _at(a: Stations, b: Stations, w, gas: EdgeGas) -> tuple[Stations, Stations]:
+    """The states interpolated linearly at fraction w of the intervals a -> b, with the laminar
+    and with the turbulent closures (S = 0), in one evaluation."""
     def at(u, v):
-        return u + w * (v - u)
+        return np.concatenate([u + w * (v - u)] * 2)
     theta = at(a.theta, b.theta)
-    return evaluate(at(a.xi, b.xi), theta, at(a.delta_star, b.delta_star), at(a.ue, b.ue), 0.0 * theta,
-                    np.full(np.shape(theta), kind), gas)
+    n = np.size(w)
+    kind = np.repeat([LAMINAR, TURBULENT], n)
+    both = evaluate(at(a.xi, b.xi), theta, at(a.delta_star, b.delta_star), at(a.ue, b.ue), 0.0 * theta, kind, gas)
+    return both.take(slice(0, n)), both.take(slice(n, 2 * n))
 
 
 def _laminar_at(a: Stations, b: Stations, w, gas: EdgeGas):
@@ -159,11 +161,8 @@ def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas,
     starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL TRDIF)."""
     w = transition_fraction(a, b, n_a, n_crit, gas, cache)
     w = where(at_te, minimum(w, W_MAX), w)
-    lam = _at(a, b, w, gas, LAMINAR)
-    probe = _at(a, b, w, gas, TURBULENT)
-    s = CTRCON * exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
-    kind = np.full(np.shape(lam.theta), TURBULENT)
-    return w, lam, evaluate(probe.xi, probe.theta, probe.delta_star, probe.ue, s, kind, gas)
+    lam, probe = _at(a, b, w, gas)
+    return w, lam, with_shear(probe, CTRCON * exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq)
 
 
 def residual(frozen: Frozen, c3, theta, dstar, ue):

@@ -61,3 +61,10 @@ def evaluate(xi, theta, delta_star, ue, s, kind, gas: EdgeGas) -> Stations:
     return Stations(xi=xi, theta=theta, hk=hk, ue=ue, s=s, h=h, msq=msq, rt=rt, hs=where(lam, hs_l, hs_t), hc=hc,
                     cf=where(lam, cf_l, cf_t), di=where(lam, di_l, di_t), us=us, cq=cq, delta=delta,
                     delta_star=delta_star)
+
+
+def with_shear(st: Stations, s) -> Stations:
+    """Turbulent blade stations ``st`` (evaluated with any S) with S = s: only the dissipation
+    depends on S (evaluate)."""
+    outer = turbulent.outer_dissipation(st.hk, st.rt, st.hs, st.us, st.cf, s)
+    return Stations(**{**st.__dict__, "s": s, "di": maximum(outer, laminar.dissipation_rt(st.hk) / st.rt)})
