@@ -36,6 +36,15 @@ GAMMA_MIN = 1.0
 """gamma must exceed this (cp > cv) [-]."""
 GAMMA_MAX = 5.0 / 3.0
 """...and may reach this, the monatomic perfect gas [-]; every solver accepts (GAMMA_MIN, GAMMA_MAX]."""
-EXIT_MACH_MAX = 1.0
-"""The isentropic exit Mach number is subsonic, 0 < M2is < EXIT_MACH_MAX: the outlet condition
-fixes the static pressure, which a supersonic outlet would not let it do [-]."""
+EXIT_MACH_MAX = 1.3
+"""The Euler solver's isentropic exit Mach numbers, 0 < M2is <= EXIT_MACH_MAX [-]: transonic
+exits (the range of high-pressure turbine vanes, VKI LS89 0.84-1.1) whose axial Mach number at
+the outlet stays below 1, so that the outlet still fixes one quantity, the mean static pressure
+(``solver/euler/bcs/outlet.py``); a solution whose outlet axial Mach number reaches
+AXIAL_MACH_MAX is flagged as not converged."""
+AXIAL_MACH_MAX = 1.0
+"""The mass-averaged axial Mach number at the outlet must stay below this [-] (a subsonic outlet)."""
+SUBSONIC_EXIT_MACH_MAX = 1.0
+"""Methods built on a subsonic exit take 0 < M2is < SUBSONIC_EXIT_MACH_MAX [-]: the panel method
+(its Karman-Tsien correction has no answer once the exit is sonic) and the integral boundary
+layer's exit state."""

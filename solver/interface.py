@@ -52,7 +52,8 @@ class FlowConditions:
     """The flow through the cascade (perfect gas), validated at construction."""
 
     exit_mach: float = 0.8
-    """Isentropic exit Mach number M2is, 0 < M2is < 1 [-]."""
+    """Isentropic exit Mach number M2is, 0 < M2is <= 1.3 (``solver.gas.EXIT_MACH_MAX``; the panel
+    method and the boundary layer below 1) [-]."""
     gamma: float = 1.4
     """Ratio of specific heats, 1 < gamma <= 5/3 [-]."""
     total_pressure: float = 100000.0
@@ -64,8 +65,9 @@ class FlowConditions:
 
     def __post_init__(self):
         checks = (
-            ("exit_mach", 0.0 < self.exit_mach < EXIT_MACH_MAX,
-             f"expected 0 < exit_mach < {EXIT_MACH_MAX:g} (a subsonic outlet)"),
+            ("exit_mach", 0.0 < self.exit_mach <= EXIT_MACH_MAX,
+             f"expected 0 < exit_mach <= {EXIT_MACH_MAX:g} (transonic exits with a subsonic axial outflow; "
+             f"the panel method and the boundary layer take exit_mach < 1 only)"),
             ("gamma", GAMMA_MIN < self.gamma <= GAMMA_MAX,
              f"expected {GAMMA_MIN:g} < gamma <= {GAMMA_MAX:.6g} (perfect gas: monatomic at most)"),
             ("total_pressure", self.total_pressure > 0.0, "expected a pressure > 0 [Pa]"),

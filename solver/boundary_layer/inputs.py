@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from solver.gas import EXIT_MACH_MAX, GAMMA_MAX, GAMMA_MIN
+from solver.gas import GAMMA_MAX, GAMMA_MIN, SUBSONIC_EXIT_MACH_MAX
 
 from .errors import BoundaryLayerInputError
 from .registry import LAMINAR, TRANSITION, TURBULENT, load_all
@@ -116,7 +116,7 @@ class ViscousConditions:
     def __post_init__(self):
         _finite_number("reynolds", self.reynolds, 1e3, 1e9)
         _finite_number("turbulence_intensity", self.turbulence_intensity, 0.01, 20.0)
-        _finite_number("exit_mach", self.exit_mach, 0.0, EXIT_MACH_MAX, open_low=True, open_high=True)
+        _finite_number("exit_mach", self.exit_mach, 0.0, SUBSONIC_EXIT_MACH_MAX, open_low=True, open_high=True)
         _finite_number("pitch", self.pitch, 0.0, 100.0, open_low=True)
         _finite_number("exit_angle", self.exit_angle, -89.0, 89.0)
         _finite_number("gamma", self.gamma, GAMMA_MIN, GAMMA_MAX, open_low=True)

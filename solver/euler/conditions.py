@@ -26,7 +26,7 @@ class FlowConditions:
     inlet_angle_deg: float
     """Inlet flow angle alpha1 from the x axis, ccw positive [deg]."""
     exit_mach_is: float
-    """Isentropic exit Mach number M2is; sets p2 = p01 / (p0/p)(M2is) [-]."""
+    """Isentropic exit Mach number M2is, 0 < M2is <= EXIT_MACH_MAX; sets p2 = p01 / (p0/p)(M2is) [-]."""
     p01: float = 1e5
     """Inlet total pressure [Pa]."""
     T01: float = 300.0
@@ -43,8 +43,8 @@ class FlowConditions:
         _check("inlet_angle_deg", self.inlet_angle_deg,
                np.isfinite(self.inlet_angle_deg) and abs(self.inlet_angle_deg) < AXIAL_LIMIT,
                f"use |angle| < {AXIAL_LIMIT:g} deg (the flow enters through the inlet)")
-        _check("exit_mach_is", self.exit_mach_is, 0.0 < self.exit_mach_is < EXIT_MACH_MAX,
-               "the outlet condition is subsonic: use 0 < M2is < 1")
+        _check("exit_mach_is", self.exit_mach_is, 0.0 < self.exit_mach_is <= EXIT_MACH_MAX,
+               f"use 0 < M2is <= {EXIT_MACH_MAX:g} (transonic exits whose outlet axial Mach number stays below 1)")
         _check("p01", self.p01, self.p01 > 0, "use a positive total pressure [Pa]")
         _check("T01", self.T01, self.T01 > 0, "use a positive total temperature [K]")
         _check("gamma", self.gamma, GAMMA_MIN < self.gamma <= GAMMA_MAX, f"use {GAMMA_MIN:g} < gamma <= 5/3")

@@ -9,6 +9,7 @@ to first order. Every piece (flux, gradient, limiter, boundary conditions) comes
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,6 +65,16 @@ class Discretisation:
         self.node_group_cells = fm.node_cells[_group_table(fm.node_start, len(fm.node_cells))]
         self.cell_node_groups = fm.cell_nodes[_group_table(fm.cell_start, len(fm.cell_nodes))]
 
+    def boundary_data(self, tag, q_in, copies=1):
+        """The data of boundary ``tag``'s condition for its inside states q_in, per-face values
+        repeated ``copies`` times (the Jacobian stacks that many perturbed copies of the faces)."""
+        face_data = getattr(self.bcs[tag], "face_data", None)
+        if face_data is None:
+            return self.data
+        faces = self.fm.boundaries[tag]
+        data = face_data(q_in, faces.normal, faces.length, self.data)
+        return dataclasses.replace(data, exit_pressure=np.tile(data.exit_pressure, copies))
+
     def gradients(self, q):
         """(C, 2, 4): d q / dx, d q / dy."""
         return np.stack([self.gx @ q, self.gy @ q], axis=1)
@@ -110,7 +121,7 @@ class Discretisation:
                 q_in = q_in + np.einsum("fk,fkv->fv", self.r_boundary[tag], slope[faces.owner])
                 bad = np.minimum(q_in[:, 0], q_in[:, 3]) <= 0
                 q_in[bad] = q[faces.owner[bad]]
-            q_b = self.bcs[tag](q_in, faces.normal, self.data)
+            q_b = self.bcs[tag](q_in, faces.normal, self.boundary_data(tag, q_in))
             b_flux = physical_flux(q_b, faces.normal, g) * faces.length[:, None]
             residual += _scatter(faces.owner, b_flux, fm.n_cells)
             boundary[tag] = (q_in, q_b, b_flux)

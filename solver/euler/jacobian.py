@@ -8,7 +8,7 @@ both ~1e-8, far below what the implicit step needs (its LU is single precision) 
 flux evaluations of central differences (16 per face). Interior face f (owner o, neighbour n,
 flux out of o):
   J[o,o] += A_L |f|, J[o,n] += A_R |f|, J[n,o] -= A_L |f|, J[n,n] -= A_R |f|;
-boundary face: J[o,o] += dF(q_b(U_o))/dU_o |f|. The system matrix is diag(V/dt) + J in block-CSR
+boundary face: J[o,o] += dF(q_b(U_o))/dU_o |f| (a condition's per-face data frozen). The system matrix is diag(V/dt) + J in block-CSR
 form (scipy's BSR, 4x4 blocks on the cell-level pattern, computed once); each assembly is one
 ``np.bincount`` onto the blocks' values.
 
@@ -108,12 +108,15 @@ class JacobianAssembler:
             bc, normal = disc.bcs[tag], faces.normal
             normal4 = np.tile(normal, (4, 1))
 
-            def boundary_flux(u, normal=normal, bc=bc):
-                return physical_flux(bc(to_primitive(u, g), normal, disc.data), normal, g)
-
             Ub = U[faces.owner]
-            parts.append(forward_blocks(lambda u, f=boundary_flux, n4=normal4: f(u, n4), Ub, boundary_flux(Ub))
-                         * faces.length[:, None, None])
+            data = disc.boundary_data(tag, to_primitive(Ub, g))
+            data4 = disc.boundary_data(tag, to_primitive(Ub, g), copies=4)
+
+            def boundary_flux(u, normal, data, bc=bc):
+                return physical_flux(bc(to_primitive(u, g), normal, data), normal, g)
+
+            parts.append(forward_blocks(lambda u, f=boundary_flux, n4=normal4, d=data4: f(u, n4, d), Ub,
+                                        boundary_flux(Ub, normal, data)) * faces.length[:, None, None])
         return parts
 
     def matrix(self, U, diagonal, dissipation=1.0):

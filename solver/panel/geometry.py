@@ -24,7 +24,7 @@ from typing import NoReturn
 import numpy as np
 
 from bladegen.angles import AXIAL_LIMIT
-from solver.gas import EXIT_MACH_MAX, GAMMA_MAX, GAMMA_MIN
+from solver.gas import GAMMA_MAX, GAMMA_MIN, SUBSONIC_EXIT_MACH_MAX
 
 
 class PanelInputError(ValueError):
@@ -121,7 +121,11 @@ def check_flow(inlet_angle, pitch, exit_mach, gamma) -> None:
         _fail("inlet_angle", inlet_angle, f"must be finite with |inlet_angle| < {AXIAL_LIMIT:g} deg")
     if pitch is not None and not (np.isfinite(pitch) and pitch > 0.0):
         _fail("pitch", pitch, "must be a finite number > 0, or None for an isolated airfoil")
-    if exit_mach is not None and not (np.isfinite(exit_mach) and 0.0 < exit_mach < EXIT_MACH_MAX):
-        _fail("exit_mach", exit_mach, f"must be in (0, {EXIT_MACH_MAX:g}) (subsonic), or None")
+    if exit_mach is not None and np.isfinite(exit_mach) and exit_mach >= SUBSONIC_EXIT_MACH_MAX:
+        _fail("exit_mach", exit_mach, f"the panel method has no answer at a sonic or supersonic exit (its "
+              f"Karman-Tsien compressibility correction needs exit_mach < {SUBSONIC_EXIT_MACH_MAX:g}); "
+              "solve transonic exits with the Euler solver (--solver euler)")
+    if exit_mach is not None and not (np.isfinite(exit_mach) and exit_mach > 0.0):
+        _fail("exit_mach", exit_mach, f"must be in (0, {SUBSONIC_EXIT_MACH_MAX:g}) (subsonic), or None")
     if not (np.isfinite(gamma) and GAMMA_MIN < gamma <= GAMMA_MAX):
         _fail("gamma", gamma, f"ratio of specific heats must be in ({GAMMA_MIN:g}, 5/3]")

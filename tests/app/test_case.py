@@ -275,7 +275,7 @@ BAD = {
                      ["[search.suction] weights[1] = -1.0", "> 0"]),
     "keep": ({("search", "suction", "keep"): 0}, ["[search.suction] keep = 0", ">= 1"]),
     "search surface": ({("search", "suctoin"): {"keep": 3}}, ["[search.suctoin]", 'did you mean "suction"']),
-    "exit mach": ({("flow", "exit_mach"): 1.2}, ["[flow] exit_mach = 1.2", "0 < exit_mach < 1"]),
+    "exit mach": ({("flow", "exit_mach"): 1.5}, ["[flow] exit_mach = 1.5", "0 < exit_mach <= 1.3"]),
     "gamma": ({("flow", "gamma"): 2.5}, ["[flow] gamma = 2.5", "1 < gamma <= 1.66667"]),
     "gamma above the monatomic gas": ({("flow", "gamma"): 1.8}, ["[flow] gamma = 1.8", "1 < gamma <= 1.66667"]),
     "pressure": ({("flow", "total_pressure"): -1.0}, ["[flow] total_pressure = -1.0", "> 0"]),

@@ -95,5 +95,5 @@ def test_sweep_input_errors(tmp_path, capsys):
     assert "nothing to sweep" in capsys.readouterr().err
     assert main(base + ["--vary", "flow.exit_mash=0.6:0.8:2"]) == EXIT_INPUT
     assert 'did you mean "flow.exit_mach"' in capsys.readouterr().err
-    assert main(base + ["--vary", "flow.exit_mach=0.6:1.2:2"]) == EXIT_INPUT
-    assert "bound 1.2 is outside the key's own range" in capsys.readouterr().err
+    assert main(base + ["--vary", "flow.exit_mach=0.6:1.5:2"]) == EXIT_INPUT
+    assert "bound 1.5 is outside the key's own range" in capsys.readouterr().err

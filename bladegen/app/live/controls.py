@@ -22,7 +22,7 @@ from typing import Any
 from bladegen.parse import CLOSURE_LENGTHS, SMOOTHING, is_coordinate_case
 from bladegen.spec import BladeSpec
 from bladegen.tables import AXIAL, POSITIVE, Interval
-from solver.gas import EXIT_MACH_MAX
+from solver.gas import SUBSONIC_EXIT_MACH_MAX
 from solver.interface import FlowConditions
 
 from ..key_paths import Key, format_key
@@ -48,7 +48,7 @@ SPANS = {
     "length": Span(0.1, 0.0, 0.001, None),
     "positive": Span(0.0, 0.5, 0.001, POSITIVE),
     "curvature": Span(1.0, 0.5, 0.01, None),
-    "exit_mach": Span(0.2, 0.0, 0.01, Interval(0.0, EXIT_MACH_MAX)),
+    "exit_mach": Span(0.2, 0.0, 0.01, Interval(0.0, SUBSONIC_EXIT_MACH_MAX)),  # the live panel view is subsonic
     "smoothing": Span(SMOOTHING.hi, 0.0, SMOOTHING.hi / 100, SMOOTHING),
     "closure": Span(CLOSURE_LENGTHS.hi, 0.0, 0.1, CLOSURE_LENGTHS),
 }

@@ -89,7 +89,7 @@ def test_each_iteration_is_reported_as_data():
 @pytest.mark.parametrize(
     "field, kwargs, message",
     [
-        ("exit_mach_is", {"inlet_angle_deg": 0.0, "exit_mach_is": 1.2}, "exit_mach_is = 1.2"),
+        ("exit_mach_is", {"inlet_angle_deg": 0.0, "exit_mach_is": 1.5}, "exit_mach_is = 1.5"),
         ("p01", {"inlet_angle_deg": 0.0, "exit_mach_is": 0.8, "p01": -1.0}, "p01 = -1.0"),
         ("inlet_angle_deg", {"inlet_angle_deg": 95.0, "exit_mach_is": 0.8}, "inlet_angle_deg = 95.0"),
     ],
