@@ -10,6 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from meshing.sizing import TRAILING_EDGE_BLEND, TRAILING_EDGE_DOWNSTREAM, TRAILING_EDGE_UPSTREAM
+
 BOUNDARY_NAMES = ("inlet", "outlet", "periodic_lower", "periodic_upper", "blade")
 
 
@@ -29,8 +31,9 @@ def translation(dy):
     return [1, 0, 0, 0, 0, 1, 0, dy, 0, 0, 1, 0, 0, 0, 0, 1]
 
 
-def add_passage(gmsh, domain, sizing, quads=False):
-    """Build the geometry, mesh constraints and physical groups of `domain`; return ModelTags."""
+def add_passage(gmsh, domain, sizing, quads=False, trailing_edge=None):
+    """Build the geometry, mesh constraints and physical groups of `domain`; return ModelTags.
+    trailing_edge: a `meshing.sizing.TrailingEdgeRegion` refined behind the blade, or None."""
     geo = gmsh.model.geo
     blade_points = [geo.addPoint(x, y, 0.0) for x, y in domain.blade]
     n = len(blade_points)
@@ -61,7 +64,8 @@ def add_passage(gmsh, domain, sizing, quads=False):
     field.setNumber(extend, "DistMax", sizing.blend_distance(domain.pitch))
     field.setNumber(extend, "SizeMax", h_max)
     field.setNumber(extend, "Power", 1.0)
-    field.setAsBackgroundMesh(extend)
+    field.setAsBackgroundMesh(extend if trailing_edge is None else
+                              _with_trailing_edge_region(field, extend, domain, h_max, trailing_edge))
     options = {
         "Mesh.MeshSizeExtendFromBoundary": 0,
         "Mesh.MeshSizeFromPoints": 0,
@@ -74,6 +78,19 @@ def add_passage(gmsh, domain, sizing, quads=False):
     for option, value in options.items():
         gmsh.option.setNumber(option, value)
     return ModelTags(surface=surface, curves=curves, upper=upper, lower=lower, blade_points=blade_points)
+
+
+def _with_trailing_edge_region(field, extend, domain, h_max, region):
+    """The field min(extend, box): ``region.factor`` h_max inside the trailing-edge band."""
+    x_te = float(np.max(domain.blade[:, 0]))
+    box = field.add("Box")
+    for name, value in {"VIn": region.factor * h_max, "VOut": h_max, "XMin": x_te - TRAILING_EDGE_UPSTREAM,
+                        "XMax": x_te + TRAILING_EDGE_DOWNSTREAM, "YMin": -1e6, "YMax": 1e6,
+                        "Thickness": TRAILING_EDGE_BLEND}.items():
+        field.setNumber(box, name, value)
+    smaller = field.add("Min")
+    field.setNumbers(smaller, "FieldsList", [extend, box])
+    return smaller
 
 
 def read_mesh(gmsh, tags):

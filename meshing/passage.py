@@ -23,6 +23,7 @@ import numpy as np
 from bladegen.angles import normalise_angle
 from bladegen.polygons import signed_area
 from meshing.errors import MeshingError
+from meshing.sizing import TrailingEdgeRegion
 from meshing.geometry import (
     crossing_segments,
     point_polyline_distance,
@@ -84,6 +85,8 @@ class PassageSpec:
     """Distance of the inlet line upstream of the leading edge [b]; DOMAIN_LENGTHS axial chords."""
     downstream: float = 1.5
     """Distance of the outlet line downstream of the trailing edge [b]; DOMAIN_LENGTHS axial chords."""
+    trailing_edge: TrailingEdgeRegion | None = None
+    """A fixed refinement region behind the trailing edge (transonic exits), or None."""
 
     def __post_init__(self):
         suction = _surface("suction", self.suction)

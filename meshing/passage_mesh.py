@@ -139,7 +139,7 @@ def build_passage_mesh(spec, level="medium", *, quads=False, verbose=False, min_
     level_sizing = level_sizing_of(level) if sizing is None else sizing
     domain = build_domain(spec, min_clearance=min_clearance)
     with gmsh_session(verbose=verbose) as gmsh:
-        tags = add_passage(gmsh, domain, level_sizing, quads=quads)
+        tags = add_passage(gmsh, domain, level_sizing, quads=quads, trailing_edge=spec.trailing_edge)
         gmsh.model.mesh.generate(2)
         raw = read_mesh(gmsh, tags)
     return _assemble(*raw, pitch=domain.pitch, n_suction=domain.n_suction,

@@ -44,6 +44,32 @@ LEVELS = {
     "fine": Sizing(size_max=0.025, points_factor=2.0),
 }
 """The refinement levels, coarsest first."""
+TRAILING_EDGE_UPSTREAM = 0.35
+"""The trailing-edge region starts this far upstream of the trailing edge [b] (the pressure-side
+shock reaches the neighbour's suction side about there on the paper's blades)..."""
+TRAILING_EDGE_DOWNSTREAM = 0.65
+"""...and ends this far downstream of it [b] (the reflected shock and the suction-side shock)."""
+TRAILING_EDGE_BLEND = 0.15
+"""Width over which the region's size blends back to the passage field [b]."""
+
+
+@dataclass(frozen=True)
+class TrailingEdgeRegion:
+    """A fixed refinement region for the shocks of a transonic exit: the band
+    x_te - TRAILING_EDGE_UPSTREAM <= x <= x_te + TRAILING_EDGE_DOWNSTREAM across the whole pitch
+    (x_te the blade's largest x), where cells are no larger than ``factor`` h_max (gmsh Box field,
+    combined with the blade field by Min; the size blends to the field outside over
+    TRAILING_EDGE_BLEND). It holds the trailing-edge shocks, their reflection off the
+    neighbour's suction side and the start of the wake."""
+
+    factor: float
+    """Cell size in the region over the level's cap h_max, 0 < factor <= 1 [--]."""
+
+    def __post_init__(self):
+        if not (isinstance(self.factor, (int, float)) and 0.0 < self.factor <= 1.0):
+            raise MeshingError(f"trailing-edge refinement factor = {self.factor!r}: expected 0 < factor <= 1")
+
+
 ELEMENTS = ("tri", "quad")
 """Element types: triangles, or quad-dominant by blossom recombination."""
 

@@ -67,6 +67,9 @@ class MeshSpec:
     """Outlet distance downstream of the trailing edge [axial chords]."""
     surface_points: int = 200
     """Points per blade surface at the medium level; the others scale by their points factor."""
+    trailing_edge_refinement: float = 1.0
+    """Cells of the fixed region behind the trailing edge (meshing.sizing.TrailingEdgeRegion) no
+    larger than this fraction of the level's cap, 0 < f <= 1; 1: no region (transonic exits: 0.4)."""
 
 
 @dataclass(frozen=True)
@@ -179,7 +182,9 @@ def _parse_mesh(t: Table) -> MeshSpec:
                     upstream=t.number("upstream", lengths, MeshSpec.upstream),
                     downstream=t.number("downstream", lengths, MeshSpec.downstream),
                     surface_points=t.integer("surface_points", MIN_SURFACE_POINTS, MAX_SURFACE_POINTS,
-                                             default=MeshSpec.surface_points))
+                                             default=MeshSpec.surface_points),
+                    trailing_edge_refinement=t.number("trailing_edge_refinement", Interval(0.0, 1.0, hi_closed=True),
+                                                      MeshSpec.trailing_edge_refinement))
 
 
 def _parse_cad(t: Table) -> CadSpec:

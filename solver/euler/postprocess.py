@@ -50,6 +50,14 @@ def exit_averages(evaluation, gamma):
     return float(weight @ angle), float(weight @ mach)
 
 
+def outlet_axial_mach(evaluation, gamma, normal):
+    """Mass-averaged Mach number of the velocity normal to the outlet, (V . n)/a, over its faces
+    (``normal`` (n, 2) the outlet's unit normals): the outlet fixes a pressure only while it is < 1."""
+    _, q_b, flux = evaluation.boundary["outlet"]
+    weight = flux[:, 0] / flux[:, 0].sum()
+    return float(weight @ ((q_b[:, 1] * normal[:, 0] + q_b[:, 2] * normal[:, 1]) / sound_speed(q_b, gamma)))
+
+
 @dataclass(frozen=True)
 class MixedOut:
     """Uniform state far downstream with the outlet's fluxes of mass, momentum and energy

@@ -7,7 +7,9 @@ relaxation of the last update (it keeps rho and p changes below MAX_RELATIVE_CHA
 number grows geometrically while the residual falls and is cut when it rises or steps are
 relaxed. Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
 angle and surface Mach numbers all change by less than ``output_tolerance`` for
-``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason.
+``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason;
+so has a solution whose mass-averaged axial Mach number at the outlet is not below
+``solver.gas.AXIAL_MACH_MAX`` (the outlet pressure is then not a condition the flow takes).
 Internally non-dimensional (see ``state.py``); results are SI with a 1 m axial chord.
 """
 
@@ -20,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from solver.gas import isentropic_mach, total_to_static_pressure_ratio
+from solver.gas import AXIAL_MACH_MAX, isentropic_mach, total_to_static_pressure_ratio
 
 from . import postprocess
 from .bcs import BoundaryData
@@ -159,6 +161,12 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
         iteration += 1
         bar.update(1)
     bar.close()
+    axial = postprocess.outlet_axial_mach(evaluation, g, fm.boundaries["outlet"].normal)
+    if axial >= AXIAL_MACH_MAX:
+        converged = False
+        reason = (f"the outlet's axial Mach number is {axial:.3f} >= {AXIAL_MACH_MAX:g}: a supersonic axial outflow "
+                  f"takes no outlet pressure, so this isentropic exit Mach number {conditions.exit_mach_is:g} "
+                  f"has no answer here (lower exit_mach; {reason})")
     return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
                    time.perf_counter() - start)
 

@@ -25,7 +25,7 @@ from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
 from bladegen.sections import build_section
 from meshing.passage import PassageSpec
-from meshing.sizing import blade_points
+from meshing.sizing import TrailingEdgeRegion, blade_points
 from solver.interface import FlowProblem, FlowSolution, Progress, SurfaceInput
 from solver.solvers import SOLVERS
 
@@ -111,7 +111,9 @@ def passage_spec(case: Case, section: BladeSection, points: dict[str, SurfacePoi
     chord = section.axial_chord
     return PassageSpec(suction=points["suction"].xy, pressure=points["pressure"].xy, pitch=section.pitch,
                        inlet_angle=section.inlet_angle, exit_angle=section.exit_angle,
-                       upstream=case.mesh.upstream * chord, downstream=case.mesh.downstream * chord)
+                       upstream=case.mesh.upstream * chord, downstream=case.mesh.downstream * chord,
+                       trailing_edge=(None if case.mesh.trailing_edge_refinement == 1.0
+                                      else TrailingEdgeRegion(case.mesh.trailing_edge_refinement)))
 
 
 def save_mesh(mesh: PassageMesh, path: Path) -> None:
