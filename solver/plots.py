@@ -67,7 +67,9 @@ def _blade_polygon(mesh, result):
 
 
 def plot_mach_contours(mesh, result, path, pitches: int = 2) -> None:
-    """Mach number contours (steps of MACH_STEP) over ``pitches`` passages, blades filled."""
+    """Mach number contours (steps of MACH_STEP) over ``pitches`` passages, blades filled; where
+    the flow is supersonic, the sonic line M = 1 in white (a shock is where the contour lines
+    bunch up downstream of it)."""
     tri = np.asarray(mesh.triangles).reshape(-1, 3)
     quad = np.asarray(mesh.quads).reshape(-1, 4)
     mach = cell_mach(result)
@@ -81,9 +83,12 @@ def plot_mach_contours(mesh, result, path, pitches: int = 2) -> None:
         shifted = Triangulation(points[:, 0], points[:, 1] + k * mesh.pitch, triangles)
         filled = ax.tricontourf(shifted, nodes, levels=levels, cmap="viridis")
         ax.tricontour(shifted, nodes, levels=levels, colors="k", linewidths=0.3)
+        if mach.max() > 1.0:
+            ax.tricontour(shifted, nodes, levels=[1.0], colors="w", linewidths=1.2)
         if blade is not None:
             ax.fill(blade[:, 0], blade[:, 1] + k * mesh.pitch, color="0.6", ec="k", lw=0.6)
-    fig.colorbar(filled, ax=ax, label=f"Mach number (contours every {MACH_STEP})")
+    sonic = ", white: M = 1" if mach.max() > 1.0 else ""
+    fig.colorbar(filled, ax=ax, label=f"Mach number (contours every {MACH_STEP}{sonic})")
     ax.set_aspect("equal")
     ax.set_xlabel("x / b")
     ax.set_ylabel("y / b")

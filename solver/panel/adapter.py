@@ -18,8 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from bladegen.polygons import signed_area
-from solver.gas import total_to_static_pressure_ratio
+from solver.gas import SUBSONIC_EXIT_MACH_MAX, total_to_static_pressure_ratio
 from solver.interface import (
+    FlowInputError,
     FlowProblem,
     FlowSolution,
     FlowSummary,
@@ -27,6 +28,7 @@ from solver.interface import (
     SurfaceFlow,
 )
 
+from .geometry import NO_SONIC_ANSWER
 from .solve import PanelResult, solve_cascade
 
 
@@ -81,6 +83,8 @@ class PanelSolver:
 
     def solve(self, problem: FlowProblem, settings: PanelSettings, mesh=None, progress: Progress = False) -> FlowSolution:
         c = problem.conditions
+        if c.exit_mach >= SUBSONIC_EXIT_MACH_MAX:
+            raise FlowInputError("exit_mach", c.exit_mach, NO_SONIC_ANSWER)
         sign = -1.0 if suction_below(problem) else 1.0
         mirror = np.array([1.0, sign])
         result = solve_cascade(problem.suction.xy * mirror, problem.pressure.xy * mirror, sign * problem.inlet_angle,

@@ -115,6 +115,11 @@ def build_contour(suction, pressure) -> Contour:
                    pressure=np.arange(le, head.size - 1, -1))
 
 
+NO_SONIC_ANSWER = (f"the panel method has no answer at a sonic or supersonic exit (its Karman-Tsien "
+                   f"compressibility correction needs exit_mach < {SUBSONIC_EXIT_MACH_MAX:g}); solve transonic "
+                   "exits with the Euler solver (--solver euler)")
+
+
 def check_flow(inlet_angle, pitch, exit_mach, gamma) -> None:
     """Validate the scalar flow inputs (angles in degrees, pitch in chord units)."""
     if not (np.isfinite(inlet_angle) and abs(inlet_angle) < AXIAL_LIMIT):
@@ -122,9 +127,7 @@ def check_flow(inlet_angle, pitch, exit_mach, gamma) -> None:
     if pitch is not None and not (np.isfinite(pitch) and pitch > 0.0):
         _fail("pitch", pitch, "must be a finite number > 0, or None for an isolated airfoil")
     if exit_mach is not None and np.isfinite(exit_mach) and exit_mach >= SUBSONIC_EXIT_MACH_MAX:
-        _fail("exit_mach", exit_mach, f"the panel method has no answer at a sonic or supersonic exit (its "
-              f"Karman-Tsien compressibility correction needs exit_mach < {SUBSONIC_EXIT_MACH_MAX:g}); "
-              "solve transonic exits with the Euler solver (--solver euler)")
+        _fail("exit_mach", exit_mach, NO_SONIC_ANSWER)
     if exit_mach is not None and not (np.isfinite(exit_mach) and exit_mach > 0.0):
         _fail("exit_mach", exit_mach, f"must be in (0, {SUBSONIC_EXIT_MACH_MAX:g}) (subsonic), or None")
     if not (np.isfinite(gamma) and GAMMA_MIN < gamma <= GAMMA_MAX):

@@ -26,7 +26,7 @@ from bladegen.section import BladeSection
 from bladegen.sections import build_section
 from meshing.passage import PassageSpec
 from meshing.sizing import TrailingEdgeRegion, blade_points
-from solver.interface import FlowProblem, FlowSolution, Progress, SurfaceInput
+from solver.interface import FlowInputError, FlowProblem, FlowSolution, Progress, SurfaceInput
 from solver.solvers import SOLVERS
 
 from bladegen.app.run import reuse
@@ -179,9 +179,13 @@ def flow_problem(case: Case, section: BladeSection, points: dict[str, SurfacePoi
 def solve(case: Case, section: BladeSection, points: dict[str, SurfacePoints], solver_name: str,
           mesh: PassageMesh | None = None, progress: Progress = False) -> FlowSolution:
     """The flow solution of the named solver (with its settings from the case); ``progress``: a
-    progress bar (True) or a callable given each iteration's SolveProgress."""
+    progress bar (True) or a callable given each iteration's SolveProgress. A flow condition the
+    solver has no answer for (the panel method at a sonic exit) is a CaseError naming it."""
     solver = SOLVERS.get(solver_name)
-    return solver.solve(flow_problem(case, section, points), case.solver.settings_for(solver_name), mesh, progress)
+    try:
+        return solver.solve(flow_problem(case, section, points), case.solver.settings_for(solver_name), mesh, progress)
+    except FlowInputError as error:
+        raise CaseError(f"{case.source}: [flow] {error.field} = {error.value!r}: {error.allowed}") from None
 
 
 def turning_warning(section: BladeSection, exit_flow_angle: float) -> str | None:
