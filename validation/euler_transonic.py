@@ -50,6 +50,22 @@ def outlet_entropy(result):
     return float(weight @ result.entropy[near] / weight.sum() / result.conditions.gas_constant)
 
 
+def shock_positions(run):
+    """Per surface: x of the steepest fall of the isentropic Mach number (dM/dx most negative)
+    downstream of the surface's Mach peak, and the fall across the three points around it."""
+    found = {}
+    for side, flow in run.solution.surfaces.items():
+        order_x = flow.x.argsort()
+        x, mach = flow.x[order_x], flow.mach_is[order_x]
+        peak = int(mach.argmax())
+        if peak >= len(x) - 3:
+            continue
+        slope = np.diff(mach[peak:]) / np.diff(x[peak:])
+        k = peak + int(slope.argmin())
+        found[side] = (float(x[k]), float(mach[max(k - 1, 0)] - mach[min(k + 2, len(x) - 1)]))
+    return found
+
+
 def report(label, run):
     r = run.solution.result
     print(f"{label}: cells={r.cells} converged={r.converged} ({r.reason}) it={r.iterations} "
@@ -57,6 +73,8 @@ def report(label, run):
           f"exit M={r.exit_mach:.4f} angle={r.exit_flow_angle_deg:.3f} mixed-out M={r.mixed_out_mach:.4f} "
           f"angle={r.mixed_out_angle_deg:.3f} loss Y={r.loss:.4f} outlet ds/R={outlet_entropy(r):.4f} "
           f"max wall M={r.wall.mach_is.max():.3f}", flush=True)
+    for side, (x, fall) in shock_positions(run).items():
+        print(f"    {side}: steepest Mach fall at x = {x:.3f} (dM = {fall:.3f} over 3 points)")
     return r
 
 
