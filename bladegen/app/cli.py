@@ -321,7 +321,8 @@ def cmd_bl(args, console: Console) -> int:
     solve = current_solve(case, out)
     from bladegen.app.run.summary import RunSummary
 
-    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS))
+    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS),
+                                  strict=True)
     summary = RunSummary.from_json(layers)
     print_warnings(case, summary, console)
     console.info(format_viscous(case.name, summary.viscous))

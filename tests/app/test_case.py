@@ -391,7 +391,9 @@ def with_viscous(**changes) -> dict:
 def test_viscous_table_is_optional_and_read_with_its_defaults():
     from solver.boundary_layer import BoundaryLayerSettings, ViscousConditions
 
-    assert parse(a1_data()).viscous is None
+    data = a1_data()
+    data.pop("viscous")
+    assert parse(data).viscous is None
     viscous = parse(with_viscous()).viscous
     assert (viscous.reynolds, viscous.turbulence_intensity) == (8e5, 1.0)
     assert viscous.settings == BoundaryLayerSettings()

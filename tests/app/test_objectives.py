@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import fresh_case
+from helpers import fresh_case, without_viscous
 
 from bladegen.app.studies.objectives import (
     TERMS,
@@ -76,7 +76,7 @@ def test_the_loss_term_is_the_boundary_layers_profile_loss(tmp_path):
 
     case = tmp_path / "A2"
     fresh_case("A2", case)
-    text = (case / "case.toml").read_text().replace("exit_mach = 0.8", "exit_mach = 0.3")
+    text = without_viscous((case / "case.toml").read_text()).replace("exit_mach = 0.8", "exit_mach = 0.3")
     (case / "case.toml").write_text(text + "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\n")
     run = evaluate(load_case(case), "euler", "coarse")  # the panel method is refused: its Kutta point
     value = TERMS.get("loss")(suction_distribution(run.solution.surfaces["suction"], "mach_is"),
@@ -91,7 +91,7 @@ def test_the_loss_term_needs_a_viscous_table(tmp_path):
 
     case = tmp_path / "A1"
     fresh_case("A1", case)
-    text = (case / "case.toml").read_text()
+    text = without_viscous((case / "case.toml").read_text())
     start = text.index("[optimise.objective]")
     (case / "case.toml").write_text(text[:start] + "[optimise.objective]\nloss = 1.0\n" +
                                     text[start:].split("\n", 1)[1])

@@ -7,7 +7,7 @@ import csv
 import json
 
 import pytest
-from helpers import fresh_case
+from helpers import fresh_case, without_viscous
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
@@ -25,7 +25,7 @@ def copy_case(tmp_path, name: str, extra: str = VISCOUS, replace: tuple[str, str
     directory = tmp_path / "cases" / name
     fresh_case(name, directory)
     path = directory / "case.toml"
-    path.write_text(path.read_text().replace(*replace) + extra)
+    path.write_text(without_viscous(path.read_text()).replace(*replace) + extra)
     return directory
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import csv
 import json
 
-from helpers import fresh_case
+from helpers import fresh_case, without_viscous
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 
@@ -17,7 +17,7 @@ def panel_case(tmp_path, extra: str = ""):
     directory = tmp_path / "cases" / "A2"
     fresh_case("A2", directory)
     path = directory / "case.toml"
-    path.write_text(path.read_text().replace("exit_mach = 0.8", "exit_mach = 0.3") + VISCOUS + extra)
+    path.write_text(without_viscous(path.read_text()).replace("exit_mach = 0.8", "exit_mach = 0.3") + VISCOUS + extra)
     return directory
 
 

@@ -22,6 +22,16 @@ def fresh_case(name: str, target: Path) -> Path:
     return target
 
 
+def without_viscous(text: str) -> str:
+    """A case file's text without its [viscous] table (A1 and A2 have one), for a test that
+    appends its own."""
+    import tomlkit
+
+    document = tomlkit.parse(text)
+    document.pop("viscous", None)
+    return tomlkit.dumps(document)
+
+
 def run_coarse(out: Path, solver: str, *names: str) -> tuple[int, Path]:
     """`bladegen run` of the named paper cases on the coarse mesh into `out`; (exit status, out)."""
     from bladegen.app.cli import main

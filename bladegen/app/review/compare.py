@@ -7,7 +7,9 @@ Key figures: peak suction-surface isentropic Mach number and its x; diffusion fr
 the trailing edge (M_peak - M_TE, the last finite value); exit flow angle; loss; throat; CL (the
 tangential lift coefficient on the axial chord, which is Zweifel's coefficient); and for cases
 with [viscous] the profile loss, theta_te and the transition x of each surface (None, printed
-"-", otherwise).
+"-", otherwise), the method that gave them (coupled or the one-way march) and whether it converged;
+the printed table ends with each case's profile loss against the first case's (the difference and
+its per cent), a flagged (not converged) one marked.
 """
 
 from __future__ import annotations
@@ -112,6 +114,10 @@ class KeyFigures:
     transition_x_suction: float | None
     """Axial position of transition [b], None where the layer stays laminar or has none."""
     transition_x_pressure: float | None
+    viscous_method: str | None = None
+    """"coupled (panel)" or "one-way march" (summary.json boundary_layer.interaction_method)."""
+    viscous_converged: bool | None = None
+    """False when the boundary layers or their coupling did not converge (their figures are flagged)."""
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -138,11 +144,15 @@ def key_figures(name: str, out_dir: Path) -> KeyFigures:
         profile_loss=layers.get("profile_loss"),
         theta_te_suction=per_side("theta_te", "suction"), theta_te_pressure=per_side("theta_te", "pressure"),
         transition_x_suction=per_side("transition_x", "suction"),
-        transition_x_pressure=per_side("transition_x", "pressure"))
+        transition_x_pressure=per_side("transition_x", "pressure"),
+        viscous_method=layers["boundary_layer"].get("interaction_method") if "boundary_layer" in layers else None,
+        viscous_converged=layers["boundary_layer"]["converged"] if "boundary_layer" in layers else None)
 
 
 OUTSIDE_RANGE_MARK = "*"
 """Marks a figure of a solution partly outside its method's range (the panel method at high Mach)."""
+FLAGGED_MARK = "!"
+"""Marks a profile loss whose boundary layers or coupling did not converge."""
 
 
 def _cell(value, width: int, spec: str) -> str:
@@ -160,14 +170,41 @@ def format_table(rows: list[KeyFigures]) -> str:
             f"{r.case:<16}{r.solver:<8}{peak:>8}{r.peak_suction_x:>8.3f}"
             f"{r.diffusion_peak_to_te:>9.3f}{r.exit_flow_angle_deg:>10.2f}{r.loss:>9.1e}"
             f"{_cell(r.throat, 9, '.4f')}{_cell(r.lift_coefficient, 7, '.3f')}"
-            f"{_cell(r.profile_loss, 8, '.4f')}{_cell(r.theta_te_suction, 9, '.5f')}"
+            f"{_loss_cell(r)}{_cell(r.theta_te_suction, 9, '.5f')}"
             f"{_cell(r.theta_te_pressure, 9, '.5f')}{_cell(r.transition_x_suction, 8, '.3f')}"
             f"{_cell(r.transition_x_pressure, 8, '.3f')}"
         )
     if any(not r.within_range for r in rows):
         lines.append(f"{OUTSIDE_RANGE_MARK} partly outside the method's range (the case's warnings say where): "
                      f"its Mach numbers there are not to be trusted")
+    if any(r.viscous_converged is False for r in rows):
+        lines.append(f"{FLAGGED_MARK} the boundary layers or their coupling did not converge: that profile loss is "
+                     f"flagged, not an answer")
+    lines += loss_differences(rows)
     return "\n".join(lines)
+
+
+def _loss_cell(r: KeyFigures) -> str:
+    """The profile loss's cell, marked when flagged."""
+    if r.profile_loss is None:
+        return _cell(None, 8, "")
+    return f"{format(r.profile_loss, '.4f') + (FLAGGED_MARK if r.viscous_converged is False else ''):>8}"
+
+
+def loss_differences(rows: list[KeyFigures]) -> list[str]:
+    """Lines of each case's profile loss Y against the first case with one: Y, its method, and
+    Y - Y_first with its per cent of Y_first; none with fewer than two such cases."""
+    with_loss = [r for r in rows if r.profile_loss is not None]
+    if len(with_loss) < 2:
+        return []
+    first = with_loss[0]
+    lines = [f"profile loss Y against {first.case}:"]
+    for r in with_loss:
+        flag = "" if r.viscous_converged is not False else ", NOT converged"
+        diff = "" if r is first else (f": {r.profile_loss - first.profile_loss:+.4f} "
+                                      f"({100 * (r.profile_loss / first.profile_loss - 1):+.1f} %)")
+        lines.append(f"  {r.case:<16}Y = {r.profile_loss:.4f} ({r.viscous_method}{flag}){diff}")
+    return lines
 
 
 def _write_side_by_side(blocks: dict[str, np.ndarray], path: Path) -> None:

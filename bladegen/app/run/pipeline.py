@@ -234,11 +234,11 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         write_surface_csv(solution.surfaces, stage / "surface.csv")
         write_json(summary.to_json(), stage / "summary.json")
         if plots("mach_surface.png"):
+            from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
             from solver.plots import plot_surface_mach
 
-            data = {name: (f.x, f.mach_is, f.p_over_p01) for name, f in solution.surfaces.items()}
-            title = f"{case.name}: {solver_name}, isentropic exit Mach {case.flow.exit_mach:g}"
-            plot_surface_mach(data, stage / "mach_surface.png", title=title)
+            plot_surface_mach(mach_surface_curves(solution.surfaces, section.leading_edge, section.axial_chord),
+                              stage / "mach_surface.png", mach_surface_title(case.name, solver_name, case.flow.exit_mach))
         solver.write(solution, stage, plots)
     others = [name for name in SOLVERS.names() if name != solver_name]
     stale = {o for other in others for o in SOLVERS.get(other).outputs + SOLVERS.get(other).plot_outputs}
@@ -300,7 +300,7 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
                                   plots)
     done.append(solved)
     if case.viscous is None:
-        clear_boundary_layer(out_dir)
+        clear_boundary_layer(case, section, out_dir)
     else:
         announce("boundary layer")
         layers, layered = viscous_stage(case, section, solved, out_dir, plots)

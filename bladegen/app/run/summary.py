@@ -58,7 +58,8 @@ class RunSummary:
     @property
     def warnings(self) -> list[str]:
         """The flow solution's warnings, then the boundary layer's."""
-        return list(self.flow.warnings) + list(self.viscous.get("boundary_layer", {}).get("warnings", []))
+        skipped = [self.viscous["boundary_layer_skipped"]] if "boundary_layer_skipped" in self.viscous else []
+        return list(self.flow.warnings) + list(self.viscous.get("boundary_layer", {}).get("warnings", [])) + skipped
 
     def to_json(self) -> dict:
         data = self.flow.to_json()

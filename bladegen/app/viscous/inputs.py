@@ -53,9 +53,17 @@ from bladegen.app.viscous.coupled import can_couple, coupled_solution
 TRAILING_EDGE_REGION = 0.02
 """Length of the trailing-edge region, upstream of each surface's trailing edge [b] (module
 docstring)."""
+SKIPPED_KEY = "boundary_layer_skipped"
+"""summary.json's key for why a run computed no boundary layers (EdgeVelocityUndefined)."""
 SUMMARY_KEYS = ("transition_x", "transition_kind", "transition_criterion", "separation_x", "theta_te",
-                "delta_star_te", "profile_loss", "boundary_layer")
+                "delta_star_te", "profile_loss", "boundary_layer", SKIPPED_KEY)
 """The keys the boundary layer adds to summary.json."""
+
+
+class EdgeVelocityUndefined(CaseError):
+    """The flow solution has no edge velocity where the boundary layer needs one (the panel
+    method's Karman-Tsien Mach number out of its range): no boundary layer can stand on it. A run
+    goes on without the boundary layers and says why; `bladegen bl` refuses."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -213,7 +221,7 @@ def distributions(case: Case, section: BladeSection, surfaces: Mapping[str, Surf
         bad = keep & ~np.isfinite(flow.mach_is)
         if bad.any():
             x = (flow.x[bad] - origin[0]) / chord
-            raise CaseError(
+            raise EdgeVelocityUndefined(
                 f"{case.source}: [viscous]: the {summary.solver} solution's {name}-surface Mach number is not "
                 f"defined at {int(bad.sum())} point{'s' if bad.sum() > 1 else ''} (x = {x.min():.3f}..{x.max():.3f})"
                 f"{': ' + '; '.join(summary.warnings) if summary.warnings else ''}. The boundary layer needs "

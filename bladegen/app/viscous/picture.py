@@ -1,12 +1,22 @@
-"""boundary_layer.png: theta, H and Cf against x on both surfaces, transition and separation marked."""
+"""boundary_layer.png: theta, H and Cf against x on both surfaces, transition and separation
+marked; mach_surface.png: the surface Mach number and p/p01 of the solution, with the coupled
+(viscous) ones over them when the boundary layers are coupled to the flow.
+
+The viscous surface Mach number is the isentropic one of the coupled edge velocity ue/u2
+(solver.boundary_layer.edge.EdgeGas: q = (ue/u2) q2, Me^2 = q^2 / (1 - (g-1)/2 q^2)), and
+p/p01 = (1 - (g-1)/2 q^2)^(g/(g-1)), from the same inlet total state as the inviscid solution.
+"""
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 import numpy as np
 
 from bladegen.plots import COLOURS
 from bladegen.pyplot import plt
-from solver.interface import SURFACE_NAMES
+from solver.boundary_layer.edge import EdgeGas
+from solver.interface import SURFACE_NAMES, SurfaceFlow
 
 from bladegen.app.viscous.inputs import ViscousResult
 
@@ -63,3 +73,36 @@ def plot_boundary_layer(result: ViscousResult, path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def viscous_mach(result: ViscousResult, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(x/b, Me, p/p01) of one surface's coupled edge velocity (module docstring)."""
+    layer, gas = result.surface(name), EdgeGas(result.conditions)
+    msq, _ = gas.state(np.asarray(layer.ue_over_u2, dtype=float))
+    ratio = (1.0 - gas.gm1h * (layer.ue_over_u2 * gas.q2) ** 2) ** (gas.gamma / (gas.gamma - 1.0))
+    return np.asarray(layer.x), np.sqrt(msq), ratio
+
+
+
+def mach_surface_curves(surfaces: Mapping[str, SurfaceFlow], origin=(0.0, 0.0), chord: float = 1.0,
+                        viscous: ViscousResult | None = None) -> dict[str, tuple]:
+    """The curves of mach_surface.png (solver.plots.plot_surface_mach): {label: (x/b, M, p/p01)}
+    of both surfaces of the solution, x from the leading edge ``origin`` in axial chords
+    ``chord``; with ``viscous`` (a coupled result) also those of its edge velocity."""
+    curves = {}
+    for name in SURFACE_NAMES:
+        flow = surfaces[name]
+        label = name if viscous is None else f"{name}, inviscid"
+        curves[label] = ((np.asarray(flow.x) - origin[0]) / chord, flow.mach_is, flow.p_over_p01)
+    if viscous is not None:
+        for name in SURFACE_NAMES:
+            curves[f"{name}, viscous (coupled)"] = viscous_mach(viscous, name)
+    return curves
+
+
+def mach_surface_title(case_name: str, solver_name: str, exit_mach: float, viscous: ViscousResult | None = None) -> str:
+    title = f"{case_name}: {solver_name}, isentropic exit Mach {exit_mach:g}"
+    if viscous is None:
+        return title
+    c = viscous.conditions
+    return f"{title}\ncoupled boundary layers at Re = {c.reynolds:.3g}, Tu = {c.turbulence_intensity:g} %"

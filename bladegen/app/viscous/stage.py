@@ -15,6 +15,11 @@ theta and delta*; ue/u2 is the edge velocity over the isentropic exit velocity, 
 inviscid one (the same where the layer is marched one way); state is one of laminar,
 transitional, turbulent, separated. The coupled solution adds the wake's rows (surface and state
 ``wake``; s continues the suction side's arc length, Cf = 0).
+
+mach_surface.png: a coupled solution draws the viscous surface Mach number over the inviscid one
+into the solve stage's picture (bladegen.app.viscous.picture); its stage record says so
+(``mach_surface``), and when the boundary layers are no longer coupled (or [viscous] is gone)
+the solve's inviscid picture is drawn again from surface.csv.
 """
 
 from __future__ import annotations
@@ -35,12 +40,19 @@ from bladegen.app.review.compare import read_columns, read_json
 from bladegen.app.run.pictures import ALL_PLOTS, Plots
 from bladegen.app.run.reuse import StageResult
 from bladegen.app.run.atomic import staged_outputs
-from bladegen.app.viscous.inputs import SUMMARY_KEYS, ViscousResult, boundary_layers
+from bladegen.app.viscous.inputs import (
+    SKIPPED_KEY,
+    SUMMARY_KEYS,
+    EdgeVelocityUndefined,
+    ViscousResult,
+    boundary_layers,
+)
 from bladegen.app.run.writers import write_csv, write_json
 
 STAGE = "viscous"
 TABLE = "boundary_layer.csv"
 PLOT = "boundary_layer.png"
+MACH_PLOT = "mach_surface.png"
 COLUMNS = ("s", "x", "ue_over_u2", "theta", "delta_star", "H", "cf", "re_theta", "ue_inviscid")
 """The numeric columns of boundary_layer.csv, after ``surface`` and before ``state``."""
 FIELDS = {"ue_inviscid": "ue_inviscid_over_u2"}
@@ -96,10 +108,29 @@ def plot_title(case: Case, result: ViscousResult) -> str:
             f"exit Mach {c.exit_mach:g}; profile loss Y = {result.profile_loss:.4f}")
 
 
+def draw_mach_surface(case: Case, section: BladeSection, out_dir: Path, stage: Path,
+                      result: ViscousResult | None = None) -> None:
+    """mach_surface.png into ``stage`` from the solution stored in out_dir, with the coupled
+    surface Mach number of ``result`` over it (module docstring)."""
+    from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
+    from solver.plots import plot_surface_mach
+
+    surfaces, flow, _ = stored_solution(out_dir)
+    plot_surface_mach(mach_surface_curves(surfaces, section.leading_edge, section.axial_chord, result),
+                      stage / MACH_PLOT, mach_surface_title(case.name, flow.solver, case.flow.exit_mach, result))
+
+
+def drew_mach_surface(out_dir: Path) -> bool:
+    """True when the recorded boundary layers drew the coupled surface Mach number."""
+    return bool(reuse.load_record(out_dir).get(STAGE, {}).get("params", {}).get("mach_surface"))
+
+
 def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir: Path,
-                  plots: Plots = ALL_PLOTS) -> tuple[dict, StageResult]:
+                  plots: Plots = ALL_PLOTS, strict: bool = False) -> tuple[dict, StageResult]:
     """The boundary layers of the stored solution; reused while the solve stage is reused and
-    [viscous] is unchanged.
+    [viscous] is unchanged. A solution without an edge velocity where the layers need one
+    (EdgeVelocityUndefined) gives no boundary layers: summary.json says why (SKIPPED_KEY, a
+    warning), unless ``strict`` (`bladegen bl`), which raises.
     Returns summary.json's content (with the boundary-layer keys) and the stage result."""
     start = time.perf_counter()
     key = reuse.viscous_key(case, solve.digest)
@@ -108,11 +139,19 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
     if reason is None:
         return read_json(out_dir / "summary.json"), StageResult(STAGE, key.digest, True,
                                                                 time.perf_counter() - start)
+    overlaid = solve.reused and drew_mach_surface(out_dir)
     if not solve.reused:  # a new summary.json; the old boundary layers must not outlive it, should this march fail
         reuse.forget(out_dir, STAGE, keep=("summary.json",))
     surfaces, flow, data = stored_solution(out_dir)
-    result = boundary_layers(case, section, surfaces, flow)
+    try:
+        result = boundary_layers(case, section, surfaces, flow)
+    except EdgeVelocityUndefined as error:
+        if strict:
+            raise
+        return skip_boundary_layers(case, section, out_dir, f"no boundary layers: {error}"), StageResult(
+            STAGE, key.digest, False, time.perf_counter() - start, reason)
     summary = {**{k: v for k, v in data.items() if k not in SUMMARY_KEYS}, **result.summary()}
+    overlay = result.coupled is not None and plots(MACH_PLOT) and (out_dir / MACH_PLOT).exists()
     with staged_outputs(out_dir) as stage:
         write_table(result, stage / TABLE)
         write_json(summary, stage / "summary.json")
@@ -120,28 +159,45 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
             from bladegen.app.viscous.picture import plot_boundary_layer
 
             plot_boundary_layer(result, stage / PLOT, plot_title(case, result))
-    reuse.record(out_dir, STAGE, key, outputs, upstream=solve.name)
+        if overlay or (overlaid and (out_dir / MACH_PLOT).exists()):
+            draw_mach_surface(case, section, out_dir, stage, result if overlay else None)
+    reuse.record(out_dir, STAGE, key, outputs, upstream=solve.name, mach_surface=overlay)
     return summary, StageResult(STAGE, key.digest, False, time.perf_counter() - start, reason)
 
 
-def clear_boundary_layer(out_dir: Path) -> None:
-    """Remove the boundary-layer outputs and summary keys of an earlier run (module docstring)."""
+def skip_boundary_layers(case: Case, section: BladeSection, out_dir: Path, why: str) -> dict:
+    """summary.json without boundary layers and with ``why`` (SKIPPED_KEY); nothing recorded, so
+    the next run tries again. Returns summary.json's content."""
+    clear_boundary_layer(case, section, out_dir)
+    data = {**read_json(out_dir / "summary.json"), SKIPPED_KEY: why}
+    with staged_outputs(out_dir) as stage:
+        write_json(data, stage / "summary.json")
+    return data
+
+
+def clear_boundary_layer(case: Case, section: BladeSection, out_dir: Path) -> None:
+    """Remove the boundary-layer outputs and summary keys of an earlier run, and its coupled
+    surface Mach number from mach_surface.png (module docstring)."""
+    overlaid = drew_mach_surface(out_dir) and (out_dir / MACH_PLOT).exists()
     reuse.forget(out_dir, STAGE, keep=("summary.json",))
     path = out_dir / "summary.json"
     if not path.exists():
         return
     data = json.loads(path.read_text())
-    if any(k in data for k in SUMMARY_KEYS):
+    if overlaid or any(k in data for k in SUMMARY_KEYS):
         with staged_outputs(out_dir) as stage:
             write_json({k: v for k, v in data.items() if k not in SUMMARY_KEYS}, stage / "summary.json")
+            if overlaid:
+                draw_mach_surface(case, section, out_dir, stage)
 
 
 def format_viscous(name: str, summary: dict) -> str:
     """One line per surface of a summary's boundary-layer figures, for the console."""
     bl = summary["boundary_layer"]
     fmt = lambda v: "-" if v is None else f"{v:.3f}"
-    lines = [f"{name}: boundary layers at Re {bl['reynolds']:.3g}, Tu {bl['turbulence_intensity']:g} %: "
-             f"profile loss Y = {summary['profile_loss']:.4f}"]
+    flag = "" if bl["converged"] else " (NOT converged: flagged)"
+    lines = [f"{name}: boundary layers at Re {bl['reynolds']:.3g}, Tu {bl['turbulence_intensity']:g} %, "
+             f"{bl['interaction_method']}: profile loss Y = {summary['profile_loss']:.4f}{flag}"]
     for side in SURFACE_NAMES:
         kind = summary["transition_kind"][side]
         lines.append(f"  {side:<9}transition x {fmt(summary['transition_x'][side])}"
