@@ -330,6 +330,20 @@ def cmd_bl(args, console: Console) -> int:
     return EXIT_NOT_CONVERGED if coupling_failed(case.name, summary, console) else EXIT_OK
 
 
+def cmd_bucket(args, console: Console) -> int:
+    from bladegen.app.viscous.bucket import at_exit_mach, format_bucket, parse_incidence, run_bucket
+
+    incidences = parse_incidence(args.incidence)
+    case = at_exit_mach(load_case(args.case), args.exit_mach)
+    points, root, seconds = run_bucket(case, output_dir(args.case, args.out), incidences, args.solver, args.level,
+                                       plots=not args.no_plots,
+                                       progress=lambda p: console.detail(f"  incidence {p.incidence:g}: {p.status}"))
+    console.info(format_bucket(points))
+    console.info(f"{case.name}: {len(points)} incidences in {seconds:.1f} s; written to {root}: bucket.csv, "
+                 f"bucket.json{'' if args.no_plots else ', bucket.png'}")
+    return EXIT_OK
+
+
 def cmd_compare(args, console: Console) -> int:
     from bladegen.app.review.compare import compare_cases, format_table
 
@@ -490,6 +504,12 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--solver", choices=solvers, help="flow solver (default: each case's [solver] name)")
         p.add_argument("--level", choices=levels, help="mesh level (default: each case's [mesh] level)")
     command("bl", cmd_bl, "march the boundary layers ([viscous]) on the case's stored flow solution", plots="all")
+    p = command("bucket", cmd_bucket, "profile loss, exit angle and transition against incidence (the loss bucket), "
+                "the blade kept, its boundary layers coupled ([viscous])", plots="all")
+    p.add_argument("--incidence", required=True, metavar="LO:HI:N", help="incidences from LO to HI [deg], N of them")
+    p.add_argument("--solver", choices=solvers, help="flow solver (default: panel, the one the layers couple to)")
+    p.add_argument("--level", choices=levels, help="point / mesh level (default: the case's [mesh] level)")
+    p.add_argument("--exit-mach", type=float, metavar="M", help="isentropic exit Mach number (default: the case's)")
     p = command("compare", cmd_compare, "overlay surface Mach, curvature and shapes of solved cases; key figures",
                 cases="many", out=False)
     p.add_argument("--out", metavar="DIR", type=directory_argument, help="directory of the comparison (default: the last case's output)")
