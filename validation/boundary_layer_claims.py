@@ -2,6 +2,7 @@
 spline through the same nodes and end conditions (the paper's Figure-3 comparison).
 
     .venv/bin/python validation/boundary_layer_claims.py [euler|panel] [coarse|medium|fine]
+    .venv/bin/python validation/boundary_layer_claims.py coupled [coarse|medium|fine]
 
 The paper argues that a continuous slope of curvature (its quartic splines) is better for the
 boundary layer than the slope-of-curvature corners a cubic spline has at its knots. Here each of
@@ -16,6 +17,15 @@ Abu-Ghannam & Shaw transition with Mayle's short-bubble criterion, lag-entrainme
 the trailing-edge region; a separation inside it is listed apart, see bladegen.app.viscous.inputs) and
 the profile loss Y per blade and Tu; the figure shows the curvature, the surface Mach number,
 theta and H on both surfaces at Tu = 1 %.
+
+``coupled``: the same claims with the coupled viscous-inviscid solution. The coupled method runs
+on the panel method, which is in its range at low Mach number only, so both methods are taken at
+isentropic exit Mach 0.3: the coupled panel answer and the one-way march on the Euler solution
+(the panel method's one-way march is refused at its singular trailing-edge speed). Blades A1, A2
+and A2_redesigned, each quartic (as designed) and cubic, at Re 8e5 and 3e6, Tu 1 %. Printed: Y
+of both methods, suction transition, convergence, the cubic's Y over the quartic's, and the
+ranking of A1, A2 and A2_redesigned per Re and method; written to
+validation/output/boundary_layer_claims_coupled.json.
 """
 
 import json
@@ -112,7 +122,63 @@ def plot(results: dict, solver: str, level: str, path) -> None:
     plt.close(fig)
 
 
+COUPLED_BLADES = ("A1", "A2", "A2_redesigned")
+COUPLED_REYNOLDS = (8e5, 3e6)
+COUPLED_EXIT_MACH = 0.3
+METHODS = (("one-way", "euler"), ("coupled", "panel"))
+"""(method, solver): the one-way march on Euler's solution, the coupled panel solution."""
+
+
+def coupled_claims(level: str) -> None:
+    """The ``coupled`` mode (module docstring)."""
+    rows = []
+    for blade in COUPLED_BLADES:
+        for spline in SPLINES:
+            for reynolds in COUPLED_REYNOLDS:
+                row = {"blade": blade, "spline": spline, "reynolds": reynolds}
+                for method, solver in METHODS:
+                    result = boundary_layer(blade, reynolds, TU[0], solver, level, spline,
+                                            exit_mach=COUPLED_EXIT_MACH)
+                    row[method] = {"profile_loss": result.profile_loss, "converged": result.converged,
+                                   "method": result.method,
+                                   "transition_x_suction": result.surface("suction").transition_x,
+                                   "transition_x_pressure": result.surface("pressure").transition_x}
+                rows.append(row)
+                print(f"{blade} {spline} Re {reynolds:.0e}: " + ", ".join(
+                    f"{m} Y {row[m]['profile_loss']:.4f}{'' if row[m]['converged'] else ' NOT CONVERGED'}"
+                    for m, _ in METHODS), flush=True)
+    print(f"\nexit Mach {COUPLED_EXIT_MACH}, Tu {TU[0]:g} %, {level} level; one-way: marched on the Euler solution; "
+          f"coupled: panel method (! = not converged)")
+    head = f"{'blade':<15}{'spline':<9}{'Re':>7}{'Y one-way':>11}{'Y coupled':>11}{'x_tr s 1-way':>14}{'x_tr s cpl':>12}"
+    print(head + "\n" + "-" * len(head))
+    for r in rows:
+        mark = lambda m, r=r: "" if r[m]["converged"] else "!"
+        print(f"{r['blade']:<15}{r['spline']:<9}{r['reynolds']:>7.0e}"
+              f"{r['one-way']['profile_loss']:>10.4f}{mark('one-way'):1}{r['coupled']['profile_loss']:>10.4f}"
+              f"{mark('coupled'):1}{_x(r['one-way']['transition_x_suction']):>14}"
+              f"{_x(r['coupled']['transition_x_suction']):>12}")
+    find = {(r["blade"], r["spline"], r["reynolds"]): r for r in rows}
+    print("\ncubic Y over quartic Y - 1 [%]:")
+    for blade in COUPLED_BLADES:
+        for reynolds in COUPLED_REYNOLDS:
+            q, c = find[(blade, "quartic", reynolds)], find[(blade, "cubic", reynolds)]
+            print(f"  {blade:<15}Re {reynolds:.0e}: " + ", ".join(
+                f"{m} {100 * (c[m]['profile_loss'] / q[m]['profile_loss'] - 1):+.1f}" for m, _ in METHODS))
+    print("\nranking of the quartic blades, lowest Y first:")
+    for reynolds in COUPLED_REYNOLDS:
+        for method, _ in METHODS:
+            order = sorted(COUPLED_BLADES, key=lambda b: find[(b, "quartic", reynolds)][method]["profile_loss"])
+            print(f"  Re {reynolds:.0e} {method:<8}: " + " < ".join(
+                f"{b} {find[(b, 'quartic', reynolds)][method]['profile_loss']:.4f}" for b in order))
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    (OUTPUT / "boundary_layer_claims_coupled.json").write_text(json.dumps(
+        {"level": level, "exit_mach": COUPLED_EXIT_MACH, "tu": TU[0], "rows": rows}, indent=1))
+
+
 def main() -> None:
+    if len(sys.argv) > 1 and sys.argv[1] == "coupled":
+        coupled_claims(sys.argv[2] if len(sys.argv) > 2 else "medium")
+        return
     solver = sys.argv[1] if len(sys.argv) > 1 else "euler"
     level = sys.argv[2] if len(sys.argv) > 2 else "medium"
     OUTPUT.mkdir(parents=True, exist_ok=True)

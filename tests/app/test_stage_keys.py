@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import re
 
-from helpers import fresh_case
+from helpers import fresh_case, without_viscous
 
 from bladegen.app.run import reuse
 from bladegen.app.cli import EXIT_OK, main
@@ -38,6 +38,7 @@ def test_code_digest_follows_the_package_source(tmp_path, monkeypatch):
 
 def test_changed_solver_code_reruns_the_solve_and_says_why(tmp_path, monkeypatch, capsys):
     case = fresh_case("A1", tmp_path / "A1")
+    (case / "case.toml").write_text(without_viscous((case / "case.toml").read_text()))  # design and solve only
     command = ["--verbose", "run", str(case), "--solver", "panel", "--no-plots"]
     assert main(command) == EXIT_OK
     first = stage_lines(capsys.readouterr().out)
@@ -63,6 +64,7 @@ def test_changed_solver_code_reruns_the_solve_and_says_why(tmp_path, monkeypatch
 
 def test_edited_inputs_and_missing_outputs_are_the_reason(tmp_path, capsys):
     case = fresh_case("A1", tmp_path / "A1")
+    (case / "case.toml").write_text(without_viscous((case / "case.toml").read_text()))  # design and solve only
     command = ["--verbose", "run", str(case), "--solver", "panel", "--no-plots"]
     assert main(command) == EXIT_OK
     capsys.readouterr()

@@ -20,7 +20,9 @@ Terms (x in axial chords, q the quantity):
 - ``target``: inverse design, the RMS distance sqrt(mean_i (q(x_i) - q_i*)^2) to a target
   distribution (x_i, q_i*) read from a CSV file, q interpolated linearly at the target's x_i;
 - ``loss``: the profile loss Y of the boundary layers on the evaluated design's solution
-  (bladegen.app.viscous.inputs, the case's [viscous] table: Denton's mixed-out loss, README).
+  (bladegen.app.viscous.inputs, the case's [viscous] table: Denton's mixed-out loss, README):
+  coupled to the flow on the panel method (the one-way march on Euler's); a design whose layers
+  or coupling do not converge is rejected, never scored.
 """
 
 from __future__ import annotations
@@ -105,6 +107,8 @@ def loss_term(d: Distribution, inputs: TermInputs) -> float:
     result = boundary_layers(e.case, e.section, e.solution.surfaces, e.solution.summary)
     if result.coupled is not None and not result.coupled.converged:   # the design is rejected with this reason
         raise ValueError(f"loss: the coupled viscous-inviscid solution did not converge ({result.coupled.message})")
+    if not result.converged:
+        raise ValueError(f"loss: the boundary layers did not converge ({'; '.join(result.warnings)})")
     return result.profile_loss
 
 

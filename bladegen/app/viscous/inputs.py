@@ -56,8 +56,10 @@ docstring)."""
 SKIPPED_KEY = "boundary_layer_skipped"
 """summary.json's key for why a run computed no boundary layers (EdgeVelocityUndefined)."""
 SUMMARY_KEYS = ("transition_x", "transition_kind", "transition_criterion", "separation_x", "theta_te",
-                "delta_star_te", "profile_loss", "boundary_layer", SKIPPED_KEY)
-"""The keys the boundary layer adds to summary.json."""
+                "delta_star_te", "profile_loss", "boundary_layer")
+"""The keys the boundary layers add to summary.json."""
+STAGE_KEYS = SUMMARY_KEYS + (SKIPPED_KEY,)
+"""Every key the boundary-layer stage may add to summary.json (and removes when it runs again)."""
 
 
 class EdgeVelocityUndefined(CaseError):

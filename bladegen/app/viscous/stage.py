@@ -2,7 +2,7 @@
 
 It reads the stored flow solution (``surface.csv``, ``summary.json``), so it is the same stage
 whether the solve just ran or was reused, and writes ``boundary_layer.csv``, ``summary.json``
-with the keys of :data:`bladegen.app.viscous.inputs.SUMMARY_KEYS` added, and ``boundary_layer.png``,
+with the keys of :data:`bladegen.app.viscous.inputs.STAGE_KEYS` added, and ``boundary_layer.png``,
 atomically, with its own stage record (``viscous``): it is reused while the solution and the
 [viscous] table are unchanged. A new solution removes the boundary layers of the old one before
 its own are marched, and a case without [viscous] has its boundary-layer outputs and summary
@@ -42,7 +42,7 @@ from bladegen.app.run.reuse import StageResult
 from bladegen.app.run.atomic import staged_outputs
 from bladegen.app.viscous.inputs import (
     SKIPPED_KEY,
-    SUMMARY_KEYS,
+    STAGE_KEYS,
     EdgeVelocityUndefined,
     ViscousResult,
     boundary_layers,
@@ -150,7 +150,7 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
             raise
         return skip_boundary_layers(case, section, out_dir, f"no boundary layers: {error}"), StageResult(
             STAGE, key.digest, False, time.perf_counter() - start, reason)
-    summary = {**{k: v for k, v in data.items() if k not in SUMMARY_KEYS}, **result.summary()}
+    summary = {**{k: v for k, v in data.items() if k not in STAGE_KEYS}, **result.summary()}
     overlay = result.coupled is not None and plots(MACH_PLOT) and (out_dir / MACH_PLOT).exists()
     with staged_outputs(out_dir) as stage:
         write_table(result, stage / TABLE)
@@ -184,9 +184,9 @@ def clear_boundary_layer(case: Case, section: BladeSection, out_dir: Path) -> No
     if not path.exists():
         return
     data = json.loads(path.read_text())
-    if overlaid or any(k in data for k in SUMMARY_KEYS):
+    if overlaid or any(k in data for k in STAGE_KEYS):
         with staged_outputs(out_dir) as stage:
-            write_json({k: v for k, v in data.items() if k not in SUMMARY_KEYS}, stage / "summary.json")
+            write_json({k: v for k, v in data.items() if k not in STAGE_KEYS}, stage / "summary.json")
             if overlaid:
                 draw_mach_surface(case, section, out_dir, stage)
 
