@@ -239,7 +239,7 @@ def not_converged_message(name: str, solver: str, summary: RunSummary) -> str:
 
 def coupling_failed(name: str, summary: RunSummary, console: Console) -> bool:
     """True (and an error line) when the coupled viscous-inviscid solution did not converge."""
-    coupled = summary.viscous.get("boundary_layer", {}).get("interaction")
+    coupled = None if summary.viscous is None else summary.viscous.interaction
     if coupled is None or coupled["converged"]:
         return False
     console.error(f"{name}: the coupled viscous-inviscid solution did not converge ({coupled['message']}); its "
@@ -294,7 +294,7 @@ def solve_cases(cases: list[tuple[Path, Case]], args, console: Console) -> int:
     from bladegen.app.viscous.stage import format_viscous
 
     for name, summary, _ in rows:
-        if "profile_loss" in summary.viscous:
+        if summary.viscous is not None:
             console.info(format_viscous(name, summary.viscous))
     if len(cases) > 1:
         from bladegen.app.review.compare import compare_cases, format_table

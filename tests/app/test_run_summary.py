@@ -14,6 +14,8 @@ from bladegen.app.review.compare import KeyFigures, key_figures
 from bladegen.app.run.pipeline import run_case
 from bladegen.app.run.pictures import NO_PLOTS
 from bladegen.app.run.summary import ClosureNote, RunSummary
+from bladegen.app.viscous.inputs import SUMMARY_KEYS
+from bladegen.app.viscous.summary import ViscousSummary
 from bladegen.errors import CaseError
 from solver.interface import FlowSummary
 
@@ -26,11 +28,13 @@ def flow_summary() -> FlowSummary:
 
 
 def test_the_json_holds_the_flow_then_the_run_then_the_boundary_layer():
-    layers = {"profile_loss": 0.02, "boundary_layer": {"warnings": ["a layer warning"], "converged": True}}
+    sides = lambda value: {"suction": value, "pressure": value}
+    layers = ViscousSummary(sides(0.3), sides("natural"), sides("en"), sides(None), sides(0.005), sides(0.008), 0.02,
+                            {"warnings": ["a layer warning"], "converged": True})
     run = RunSummary(flow_summary(), "X", "coarse", ClosureNote("rounded", 2.5, 0.01, True), "close it", layers)
     data = run.to_json()
     assert list(data) == [*flow_summary().to_json(), "case", "level", "trailing_edge_closure", "hint",
-                          "profile_loss", "boundary_layer"]
+                          *SUMMARY_KEYS]
     assert data["trailing_edge_closure"] == {"kind": "rounded", "length_ratio": 2.5, "thickness": 0.01,
                                              "automatic": True}
     back = RunSummary.from_json(json.loads(json.dumps(data)))
@@ -41,7 +45,15 @@ def test_the_json_holds_the_flow_then_the_run_then_the_boundary_layer():
 def test_without_closure_hint_or_layers_the_keys_are_absent():
     data = RunSummary(flow_summary(), "X", "coarse").to_json()
     assert {"trailing_edge_closure", "hint", "profile_loss"}.isdisjoint(data)
-    assert RunSummary.from_json(data).viscous == {}
+    assert RunSummary.from_json(data).viscous is None
+
+
+def test_a_run_without_boundary_layers_says_why_typed():
+    run = RunSummary(flow_summary(), "X", "coarse", viscous_skipped="no boundary layers: the panel solution ...")
+    data = run.to_json()
+    assert data["boundary_layer_skipped"] == "no boundary layers: the panel solution ..." and "profile_loss" not in data
+    back = RunSummary.from_json(json.loads(json.dumps(data)))
+    assert back == run and back.viscous is None and back.warnings[-1].startswith("no boundary layers")
 
 
 @pytest.fixture(scope="module")

@@ -70,11 +70,30 @@ def test_a_coupling_that_did_not_converge_is_an_error_line(capsys):
 
     from bladegen.app.cli import Console, coupling_failed
 
-    def summary(interaction):  # the part of a RunSummary that coupling_failed reads: its boundary-layer keys
-        return SimpleNamespace(viscous={"boundary_layer": {"interaction": interaction}})
+    def summary(interaction):  # the part of a RunSummary that coupling_failed reads: its coupling's figures
+        return SimpleNamespace(viscous=SimpleNamespace(interaction=interaction))
 
     flagged = summary({"converged": False, "message": "not converged in 120 Newton iterations"})
     assert coupling_failed("A2", flagged, Console())
     assert "A2: the coupled viscous-inviscid solution did not converge (not converged in 120" in capsys.readouterr().err
     assert not coupling_failed("A2", summary(None), Console())
     assert not coupling_failed("A2", summary({"converged": True}), Console())
+
+
+def test_the_coupled_solution_takes_the_given_viscous_spec_on_a_case_without_one():
+    """boundary_layers(..., spec) on a case without [viscous] (validation/boundary_layer_claims.py on
+    A2_redesigned): it raised AttributeError reading the case's n_crit."""
+    import dataclasses
+
+    from helpers import CASES
+
+    from bladegen.app.case import ViscousSpec, load_case
+    from bladegen.app.run.pipeline import evaluate
+    from bladegen.app.viscous.inputs import boundary_layers
+
+    case = load_case(CASES / "A2_redesigned")
+    assert case.viscous is None
+    case = dataclasses.replace(case, flow=dataclasses.replace(case.flow, exit_mach=0.3))
+    run = evaluate(case, "panel", "coarse")
+    result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary, ViscousSpec(8e5, 1.0))
+    assert result.method == "coupled (panel)" and 0.01 < result.profile_loss < 0.05

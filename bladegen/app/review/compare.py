@@ -134,19 +134,19 @@ def key_figures(name: str, out_dir: Path) -> KeyFigures:
     flow, layers = summary.flow, summary.viscous
 
     def per_side(key: str, side: str) -> float | None:
-        return layers[key][side] if key in layers else None
+        return None if layers is None else getattr(layers, key)[side]
 
     return KeyFigures(
         case=name, solver=flow.solver, converged=flow.converged, within_range=flow.within_range,
         peak_suction_mach=float(mach[peak]), peak_suction_x=float(x[peak]),
         diffusion_peak_to_te=float(mach[peak] - mach[-1]), exit_flow_angle_deg=flow.exit_flow_angle_deg,
         loss=flow.loss, throat=geometry.throat.value, lift_coefficient=geometry.lift_coefficient,
-        profile_loss=layers.get("profile_loss"),
+        profile_loss=None if layers is None else layers.profile_loss,
         theta_te_suction=per_side("theta_te", "suction"), theta_te_pressure=per_side("theta_te", "pressure"),
         transition_x_suction=per_side("transition_x", "suction"),
         transition_x_pressure=per_side("transition_x", "pressure"),
-        viscous_method=layers["boundary_layer"].get("interaction_method") if "boundary_layer" in layers else None,
-        viscous_converged=layers["boundary_layer"]["converged"] if "boundary_layer" in layers else None)
+        viscous_method=None if layers is None else layers.method,
+        viscous_converged=None if layers is None else layers.converged)
 
 
 OUTSIDE_RANGE_MARK = "*"

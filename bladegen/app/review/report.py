@@ -160,11 +160,11 @@ def key_rows(run: RunSummary | None, figures: KeyFigures | None, geometry: Geome
                      DIMENSIONLESS)]
     if summary is not None:
         rows.append(Row("loss coefficient, inviscid (mixed out)", small(summary.loss), DIMENSIONLESS))
-    if run is not None and "boundary_layer" in run.viscous:
+    if run is not None and run.viscous is not None:
         layers = run.viscous
-        rows.append(Row("profile loss Y (boundary layers, mixed out)", small(layers["profile_loss"]), DIMENSIONLESS))
+        rows.append(Row("profile loss Y (boundary layers, mixed out)", small(layers.profile_loss), DIMENSIONLESS))
         rows.append(Row("transition x, suction / pressure",
-                        " / ".join(number(layers["transition_x"][n], ".3f") for n in SURFACE_NAMES), "b"))
+                        " / ".join(number(layers.transition_x[n], ".3f") for n in SURFACE_NAMES), "b"))
     if summary is not None:
         rows.append(Row("mass-flow error (out - in) / in", number(summary.mass_flow_error, ".1e"), DIMENSIONLESS))
     if geometry is not None:
@@ -184,14 +184,13 @@ def verdict_section(run: RunSummary | None, figures: KeyFigures | None, geometry
         lines.append(("ok" if run.flow.converged else "bad", flow_sentence(run.flow, run.level)))
         if not run.flow.within_range:
             lines.append(("warn", "Part of the answer is outside the method's range: see the warnings below."))
-    if run is not None and "boundary_layer" in run.viscous:
-        bl = run.viscous["boundary_layer"]
-        method = ("the coupled viscous-inviscid solution" if bl.get("interaction") is not None
-                  else "the one-way march")
-        verdict = "converged" if bl["converged"] else "did NOT converge"
-        sentence = (f"Boundary layers (Re {bl['reynolds']:,.0f}, Tu {bl['turbulence_intensity']:g} %): {method} "
-                    f"{verdict}; profile loss Y = {small(run.viscous['profile_loss'])}.")
-        lines.append(("ok" if bl["converged"] else "bad", sentence))
+    if run is not None and run.viscous is not None:
+        layers = run.viscous
+        method = "the coupled viscous-inviscid solution" if layers.interaction is not None else "the one-way march"
+        verdict = "converged" if layers.converged else "did NOT converge"
+        sentence = (f"Boundary layers (Re {layers.reynolds:,.0f}, Tu {layers.turbulence_intensity:g} %): {method} "
+                    f"{verdict}; profile loss Y = {small(layers.profile_loss)}.")
+        lines.append(("ok" if layers.converged else "bad", sentence))
     if geometry is not None:
         lines.append(("ok" if geometry.all_checks_passed else "bad", checks_sentence(geometry)))
     parts = ["<section class='verdict' id='verdict'><h2>Verdict</h2>"]
@@ -217,7 +216,7 @@ def tables_section(geometry: GeometryReport | None, quality: MeshQuality | None,
         parts.append("<h2>Mesh</h2>" + _table(mesh_rows(quality, mesh.get("level"), mesh.get("elements")), "figure"))
     if run is not None:
         parts.append("<h2>Flow solution</h2>" + _table(flow_rows(run.flow, run.level), "figure"))
-    if run is not None and "boundary_layer" in run.viscous:
+    if run is not None and run.viscous is not None:
         parts.append("<h2>Boundary layer</h2>" + _table(boundary_layer_rows(run.viscous), "figure")
                      + _surface_table(boundary_layer_surface_rows(run.viscous)))
     return "".join(parts)

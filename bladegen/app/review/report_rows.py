@@ -11,7 +11,7 @@ exist; the boundary layer's figures are those summary.json holds.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import singledispatch
 from typing import Any
@@ -19,6 +19,8 @@ from typing import Any
 from bladegen.geometry_report import DesignFigures, Extreme, FileFigures, GeometryReport
 from meshing.quality import MeshQuality
 from solver.interface import SURFACE_NAMES, FlowSummary
+
+from bladegen.app.viscous.summary import ViscousSummary
 
 NONE = "–"
 """What a row shows where there is no value (a direct solve's residual drop, no separation)."""
@@ -207,15 +209,21 @@ def flow_rows(summary: FlowSummary, level: str | None) -> list[Row]:
     return rows + [_detail(key, value) for key, value in summary.details.items()]
 
 
-def boundary_layer_rows(summary: Mapping[str, Any]) -> list[Row]:
+def boundary_layer_rows(layers: ViscousSummary) -> list[Row]:
     """The conditions, the methods and the profile loss with its pieces (summary.json)."""
-    bl = summary["boundary_layer"]
+    bl = layers.boundary_layer
     loss = bl["loss"]
+    coupling = layers.interaction
+    coupled = [] if coupling is None else [
+        Row("coupling: converged, Newton iterations, last residual",
+            f"{'yes' if coupling['converged'] else 'NO'}, {coupling['iterations']}, {coupling['residual']:.1e}")]
     return [
         Row("Reynolds number (axial chord, isentropic exit state)", number(bl["reynolds"], ",.0f"), DIMENSIONLESS),
         Row("free-stream turbulence intensity Tu", number(bl["turbulence_intensity"], ".3g"), "%"),
         Row("methods", ", ".join(f"{part} {name}" for part, name in bl["methods"].items())),
-        Row("profile loss Y = (p01 - p02) / (p01 - p2), mixed out", small(summary["profile_loss"]), DIMENSIONLESS),
+        Row("method", layers.method),
+        *coupled,
+        Row("profile loss Y = (p01 - p02) / (p01 - p2), mixed out", small(layers.profile_loss), DIMENSIONLESS),
         Row("entropy loss coefficient zeta", small(loss["entropy_loss"]), DIMENSIONLESS),
         Row("zeta from the boundary layers, 2 (theta_s + theta_p) / w", small(loss["boundary_layer"]), DIMENSIONLESS),
         Row("zeta from the blockage, ((delta*_s + delta*_p + t) / w)²", small(loss["blockage"]), DIMENSIONLESS),
@@ -239,12 +247,12 @@ BOUNDARY_LAYER_SURFACE_ROWS = (
 boundary_layer block), format and unit."""
 
 
-def boundary_layer_surface_rows(summary: Mapping[str, Any]) -> list[tuple[str, list[str], str]]:
+def boundary_layer_surface_rows(layers: ViscousSummary) -> list[tuple[str, list[str], str]]:
     """(label, [suction, pressure], unit) of each per-surface boundary-layer figure."""
-    bl = summary["boundary_layer"]
+    bl = layers.boundary_layer
     rows = []
     for label, key, spec, unit in BOUNDARY_LAYER_SURFACE_ROWS:
-        values = summary[key] if key in summary else bl[key]
+        values = getattr(layers, key) if hasattr(layers, key) else bl[key]
         rows.append((label, [number(values[name], spec) if not isinstance(values[name], str) else values[name]
                              for name in SURFACE_NAMES], unit))
     return rows

@@ -214,9 +214,10 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult]:
+                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
-    different solver left in ``out_dir`` are removed (they would describe another answer)."""
+    different solver left in ``out_dir`` are removed (they would describe another answer).
+    Returns the summary, the stage result and the solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
@@ -227,7 +228,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     reason = reuse.rerun_reason(out_dir, stage_name, key, outputs)
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
-        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start)
+        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
     solution = solve(case, section, points, solver_name, mesh, progress)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
@@ -246,7 +247,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         (out_dir / name).unlink(missing_ok=True)
     reuse.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
                   upstream=upstream.name)
-    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason)
+    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason), solution
 
 
 @dataclass(frozen=True, eq=False)
@@ -296,14 +297,15 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         done.append(meshed)
         upstream = meshed
     announce(f"solve ({solver_name})")
-    summary, solved = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir, progress,
-                                  plots)
+    summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
+                                            progress, plots)
     done.append(solved)
     if case.viscous is None:
         clear_boundary_layer(case, section, out_dir)
     else:
         announce("boundary layer")
-        layers, layered = viscous_stage(case, section, solved, out_dir, plots)
+        fresh = None if solution is None else (solution.surfaces, summary)
+        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh)
         summary = RunSummary.from_json(layers)
         done.append(layered)
     return summary, done

@@ -2,20 +2,21 @@
 
 A run writes the solver's :class:`solver.interface.FlowSummary` with the case name, the mesh
 level, the trailing-edge closure of a coordinate blade and a hint for a flagged solution, then
-(with [viscous]) the boundary layer's figures (bladegen.app.viscous.inputs.SUMMARY_KEYS). ``to_json``
+(with [viscous]) the boundary layer's figures (bladegen.app.viscous.summary.ViscousSummary), or why
+there are none (``boundary_layer_skipped``). ``to_json``
 gives exactly that content, key order included; ``from_json`` reads a stored summary.json back.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass
 from typing import Any
 
 from solver.interface import FlowSummary
 
-RUN_KEYS = ("case", "level", "trailing_edge_closure", "hint")
-"""The keys a run adds to the flow summary."""
+from bladegen.app.viscous.summary import SKIPPED_KEY, ViscousSummary
+
 
 
 @dataclass(frozen=True)
@@ -51,15 +52,16 @@ class RunSummary:
     trailing_edge_closure: ClosureNote | None = None
     hint: str | None = None
     """What to change when the solution is flagged (a rounded trailing edge), if known."""
-    viscous: Mapping[str, Any] = field(default_factory=dict)
-    """The boundary layer's figures (bladegen.app.viscous.inputs.SUMMARY_KEYS) as written; empty
-    without [viscous]."""
+    viscous: ViscousSummary | None = None
+    """The boundary layers' figures; None without [viscous] or when none could be computed."""
+    viscous_skipped: str | None = None
+    """Why a run with [viscous] computed no boundary layers, if it did not."""
 
     @property
     def warnings(self) -> list[str]:
         """The flow solution's warnings, then the boundary layer's."""
-        skipped = [self.viscous["boundary_layer_skipped"]] if "boundary_layer_skipped" in self.viscous else []
-        return list(self.flow.warnings) + list(self.viscous.get("boundary_layer", {}).get("warnings", [])) + skipped
+        layers = [] if self.viscous is None else self.viscous.warnings
+        return list(self.flow.warnings) + layers + ([self.viscous_skipped] if self.viscous_skipped else [])
 
     def to_json(self) -> dict:
         data = self.flow.to_json()
@@ -68,13 +70,16 @@ class RunSummary:
             data["trailing_edge_closure"] = self.trailing_edge_closure.to_json()
         if self.hint:
             data["hint"] = self.hint
-        return {**data, **self.viscous}
+        if self.viscous is not None:
+            data.update(self.viscous.to_json())
+        if self.viscous_skipped:
+            data[SKIPPED_KEY] = self.viscous_skipped
+        return data
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> RunSummary:
         """The summary of a stored summary.json; KeyError when a field is missing."""
-        own = {f.name for f in fields(FlowSummary)} | set(RUN_KEYS)
         closure = data.get("trailing_edge_closure")
         return cls(FlowSummary.from_json(data), data["case"], data["level"],
                    None if closure is None else ClosureNote.from_json(closure), data.get("hint"),
-                   {key: value for key, value in data.items() if key not in own})
+                   ViscousSummary.from_json(data) if "boundary_layer" in data else None, data.get(SKIPPED_KEY))

@@ -42,12 +42,13 @@ def can_couple(section: BladeSection, summary: FlowSummary) -> str | None:
 
 
 def coupled_solution(case: Case, section: BladeSection, surfaces: Mapping[str, SurfaceFlow],
-                     conditions: ViscousConditions) -> CoupledSolution:
-    """The coupled solution of the stored panel surfaces; CaseError when it cannot be made."""
+                     conditions: ViscousConditions, n_crit: float | None) -> CoupledSolution:
+    """The coupled solution of the stored panel surfaces (``n_crit``: the [viscous] table's, None:
+    from Tu); CaseError when it cannot be made."""
     chord, origin = section.axial_chord, section.leading_edge
     points = {name: np.c_[(surfaces[name].x - origin[0]) / chord, (surfaces[name].y - origin[1]) / chord]
               for name in SURFACE_NAMES}
-    settings = InteractionSettings(n_crit=case.viscous.settings.n_crit)
+    settings = InteractionSettings(n_crit=n_crit)
     try:
         return solve_cascade_coupled(points["suction"], points["pressure"], section.inlet_angle,
                                      section.pitch / chord, conditions, settings)

@@ -49,12 +49,11 @@ from solver.solvers import SOLVERS
 
 from bladegen.app.case import Case, ViscousSpec
 from bladegen.app.viscous.coupled import can_couple, coupled_solution
+from bladegen.app.viscous.summary import SKIPPED_KEY
 
 TRAILING_EDGE_REGION = 0.02
 """Length of the trailing-edge region, upstream of each surface's trailing edge [b] (module
 docstring)."""
-SKIPPED_KEY = "boundary_layer_skipped"
-"""summary.json's key for why a run computed no boundary layers (EdgeVelocityUndefined)."""
 SUMMARY_KEYS = ("transition_x", "transition_kind", "transition_criterion", "separation_x", "theta_te",
                 "delta_star_te", "profile_loss", "boundary_layer")
 """The keys the boundary layers add to summary.json."""
@@ -255,7 +254,7 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
     warnings = flagged(summary)
     coupled = None
     if coupling:
-        coupled = coupled_solution(case, section, surfaces, conditions)
+        coupled = coupled_solution(case, section, surfaces, conditions, spec.settings.n_crit)
         solution = coupled.boundary_layers
         if not coupled.converged:
             warnings.append(f"the coupled viscous-inviscid solution did not converge ({coupled.message}): its "

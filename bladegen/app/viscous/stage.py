@@ -1,7 +1,8 @@
 """The boundary-layer stage: after the solve in `bladegen run`, or alone in `bladegen bl`.
 
-It reads the stored flow solution (``surface.csv``, ``summary.json``), so it is the same stage
-whether the solve just ran or was reused, and writes ``boundary_layer.csv``, ``summary.json``
+It takes the flow solution in memory when the solve just ran (``fresh``), and reads the stored
+one (``surface.csv``, ``summary.json``, through compare's readers) only when the solve was
+reused or for `bladegen bl`; it writes ``boundary_layer.csv``, ``summary.json``
 with the keys of :data:`bladegen.app.viscous.inputs.STAGE_KEYS` added, and ``boundary_layer.png``,
 atomically, with its own stage record (``viscous``): it is reused while the solution and the
 [viscous] table are unchanged. A new solution removes the boundary layers of the old one before
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +50,8 @@ from bladegen.app.viscous.inputs import (
     boundary_layers,
 )
 from bladegen.app.run.writers import write_csv, write_json
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.viscous.summary import ViscousSummary
 
 STAGE = "viscous"
 TABLE = "boundary_layer.csv"
@@ -108,14 +112,13 @@ def plot_title(case: Case, result: ViscousResult) -> str:
             f"exit Mach {c.exit_mach:g}; profile loss Y = {result.profile_loss:.4f}")
 
 
-def draw_mach_surface(case: Case, section: BladeSection, out_dir: Path, stage: Path,
-                      result: ViscousResult | None = None) -> None:
-    """mach_surface.png into ``stage`` from the solution stored in out_dir, with the coupled
-    surface Mach number of ``result`` over it (module docstring)."""
+def draw_mach_surface(case: Case, section: BladeSection, surfaces: Mapping[str, SurfaceFlow], flow: FlowSummary,
+                      stage: Path, result: ViscousResult | None = None) -> None:
+    """mach_surface.png into ``stage`` from the solution's ``surfaces``, with the coupled surface
+    Mach number of ``result`` over it (module docstring)."""
     from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
     from solver.plots import plot_surface_mach
 
-    surfaces, flow, _ = stored_solution(out_dir)
     plot_surface_mach(mach_surface_curves(surfaces, section.leading_edge, section.axial_chord, result),
                       stage / MACH_PLOT, mach_surface_title(case.name, flow.solver, case.flow.exit_mach, result))
 
@@ -126,11 +129,13 @@ def drew_mach_surface(out_dir: Path) -> bool:
 
 
 def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir: Path,
-                  plots: Plots = ALL_PLOTS, strict: bool = False) -> tuple[dict, StageResult]:
+                  plots: Plots = ALL_PLOTS, strict: bool = False,
+                  fresh: tuple[Mapping[str, SurfaceFlow], RunSummary] | None = None) -> tuple[dict, StageResult]:
     """The boundary layers of the stored solution; reused while the solve stage is reused and
     [viscous] is unchanged. A solution without an edge velocity where the layers need one
     (EdgeVelocityUndefined) gives no boundary layers: summary.json says why (SKIPPED_KEY, a
-    warning), unless ``strict`` (`bladegen bl`), which raises.
+    warning), unless ``strict`` (`bladegen bl`), which raises. ``fresh``: the surfaces and summary
+    of the solve that just ran (else the stored solution is read).
     Returns summary.json's content (with the boundary-layer keys) and the stage result."""
     start = time.perf_counter()
     key = reuse.viscous_key(case, solve.digest)
@@ -142,13 +147,17 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
     overlaid = solve.reused and drew_mach_surface(out_dir)
     if not solve.reused:  # a new summary.json; the old boundary layers must not outlive it, should this march fail
         reuse.forget(out_dir, STAGE, keep=("summary.json",))
-    surfaces, flow, data = stored_solution(out_dir)
+    if fresh is None:
+        surfaces, flow, data = stored_solution(out_dir)
+    else:
+        surfaces, run = fresh
+        flow, data = run.flow, run.to_json()
     try:
         result = boundary_layers(case, section, surfaces, flow)
     except EdgeVelocityUndefined as error:
         if strict:
             raise
-        return skip_boundary_layers(case, section, out_dir, f"no boundary layers: {error}"), StageResult(
+        return skip_boundary_layers(case, section, out_dir, data, f"no boundary layers: {error}"), StageResult(
             STAGE, key.digest, False, time.perf_counter() - start, reason)
     summary = {**{k: v for k, v in data.items() if k not in STAGE_KEYS}, **result.summary()}
     overlay = result.coupled is not None and plots(MACH_PLOT) and (out_dir / MACH_PLOT).exists()
@@ -160,16 +169,16 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
 
             plot_boundary_layer(result, stage / PLOT, plot_title(case, result))
         if overlay or (overlaid and (out_dir / MACH_PLOT).exists()):
-            draw_mach_surface(case, section, out_dir, stage, result if overlay else None)
+            draw_mach_surface(case, section, surfaces, flow, stage, result if overlay else None)
     reuse.record(out_dir, STAGE, key, outputs, upstream=solve.name, mach_surface=overlay)
     return summary, StageResult(STAGE, key.digest, False, time.perf_counter() - start, reason)
 
 
-def skip_boundary_layers(case: Case, section: BladeSection, out_dir: Path, why: str) -> dict:
-    """summary.json without boundary layers and with ``why`` (SKIPPED_KEY); nothing recorded, so
-    the next run tries again. Returns summary.json's content."""
+def skip_boundary_layers(case: Case, section: BladeSection, out_dir: Path, data: dict, why: str) -> dict:
+    """summary.json (``data``, the solve's) without boundary layers and with ``why`` (SKIPPED_KEY);
+    nothing recorded, so the next run tries again. Returns summary.json's content."""
     clear_boundary_layer(case, section, out_dir)
-    data = {**read_json(out_dir / "summary.json"), SKIPPED_KEY: why}
+    data = {**{k: v for k, v in data.items() if k not in STAGE_KEYS}, SKIPPED_KEY: why}
     with staged_outputs(out_dir) as stage:
         write_json(data, stage / "summary.json")
     return data
@@ -188,20 +197,20 @@ def clear_boundary_layer(case: Case, section: BladeSection, out_dir: Path) -> No
         with staged_outputs(out_dir) as stage:
             write_json({k: v for k, v in data.items() if k not in STAGE_KEYS}, stage / "summary.json")
             if overlaid:
-                draw_mach_surface(case, section, out_dir, stage)
+                surfaces, flow, _ = stored_solution(out_dir)
+                draw_mach_surface(case, section, surfaces, flow, stage)
 
 
-def format_viscous(name: str, summary: dict) -> str:
+def format_viscous(name: str, layers: ViscousSummary) -> str:
     """One line per surface of a summary's boundary-layer figures, for the console."""
-    bl = summary["boundary_layer"]
     fmt = lambda v: "-" if v is None else f"{v:.3f}"
-    flag = "" if bl["converged"] else " (NOT converged: flagged)"
-    lines = [f"{name}: boundary layers at Re {bl['reynolds']:.3g}, Tu {bl['turbulence_intensity']:g} %, "
-             f"{bl['interaction_method']}: profile loss Y = {summary['profile_loss']:.4f}{flag}"]
+    flag = "" if layers.converged else " (NOT converged: flagged)"
+    lines = [f"{name}: boundary layers at Re {layers.reynolds:.3g}, Tu {layers.turbulence_intensity:g} %, "
+             f"{layers.method}: profile loss Y = {layers.profile_loss:.4f}{flag}"]
     for side in SURFACE_NAMES:
-        kind = summary["transition_kind"][side]
-        lines.append(f"  {side:<9}transition x {fmt(summary['transition_x'][side])}"
-                     f"{f' ({kind})' if kind else ''}, separation x {fmt(summary['separation_x'][side])}, "
-                     f"in the TE region {fmt(bl['trailing_edge_separation_x'][side])}, "
-                     f"theta_te {summary['theta_te'][side]:.5f}, delta*_te {summary['delta_star_te'][side]:.5f}")
+        kind = layers.transition_kind[side]
+        lines.append(f"  {side:<9}transition x {fmt(layers.transition_x[side])}"
+                     f"{f' ({kind})' if kind else ''}, separation x {fmt(layers.separation_x[side])}, "
+                     f"in the TE region {fmt(layers.boundary_layer['trailing_edge_separation_x'][side])}, "
+                     f"theta_te {layers.theta_te[side]:.5f}, delta*_te {layers.delta_star_te[side]:.5f}")
     return "\n".join(lines)
