@@ -29,6 +29,7 @@ first separation upstream of it (a laminar bubble included: its reattachment is 
 from __future__ import annotations
 
 from collections.abc import Mapping
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +55,11 @@ from bladegen.app.viscous.summary import SKIPPED_KEY
 TRAILING_EDGE_REGION = 0.02
 """Length of the trailing-edge region, upstream of each surface's trailing edge [b] (module
 docstring)."""
+SEPARATED_LIMIT = 0.1
+"""Largest separated part of a surface (upstream of its trailing-edge region, by x) that the
+result carries without a warning [-]: a short laminar bubble (A2 at Re 5e4, Tu 1 %, coupled:
+x = 0.255..0.346) is resolved; a longer bubble or an open separation (A2 at Re 5e3: 20 % of the
+suction side) gets a warning, as the integral method only estimates its loss."""
 SUMMARY_KEYS = ("transition_x", "transition_kind", "transition_criterion", "separation_x", "theta_te",
                 "delta_star_te", "profile_loss", "boundary_layer")
 """The keys the boundary layers add to summary.json."""
@@ -102,6 +108,16 @@ class ViscousResult:
         """First separation upstream of the trailing-edge region [b], None when none."""
         return next((x for x in self._separations(name) if x < self.trailing_edge_start[name]), None)
 
+    def separated_fraction(self, name: str) -> float:
+        """The part of a surface's axial extent upstream of its trailing-edge region over which the
+        layer is separated (reversed wall shear, Cf < 0, at either end of an interval; by x) [-]."""
+        layer = self.surface(name)
+        x, end = np.asarray(layer.x), self.trailing_edge_start[name]
+        separated = np.asarray(layer.cf) < 0.0
+        inside = np.minimum(x[1:], end) - np.minimum(x[:-1], end)
+        length = end - float(x[0])
+        return float(np.sum(np.abs(inside) * (separated[1:] | separated[:-1]))) / length if length > 0 else 0.0
+
     def trailing_edge_separation_x(self, name: str) -> float | None:
         """First separation inside the trailing-edge region [b], None when none."""
         return next((x for x in self._separations(name) if x >= self.trailing_edge_start[name]), None)
@@ -142,6 +158,7 @@ class ViscousResult:
                 "turbulent_separation_x": field("turbulent_separation_x"),
                 "trailing_edge_region": TRAILING_EDGE_REGION,
                 "trailing_edge_separation_x": per(self.trailing_edge_separation_x),
+                "separated_fraction": per(self.separated_fraction),
                 "stagnation": self.solution.stagnation.to_json(),
                 "converged": self.converged,
                 "warnings": list(self.warnings),
@@ -276,4 +293,17 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
         if not layer.converged:
             warnings.append(f"{name} boundary layer: {layer.message}; its values there are flagged")
     te_start = {name: float(inputs[name].x[-1]) - TRAILING_EDGE_REGION for name in SURFACE_NAMES}
-    return ViscousResult(conditions, solution, te_start, tuple(warnings), coupled)
+    result = ViscousResult(conditions, solution, te_start, tuple(warnings), coupled)
+    return dataclasses.replace(result, warnings=result.warnings + separation_warnings(result))
+
+
+def separation_warnings(result: ViscousResult) -> tuple[str, ...]:
+    """A warning for each surface separated over more than SEPARATED_LIMIT of its extent."""
+    notes = []
+    for name in SURFACE_NAMES:
+        fraction = result.separated_fraction(name)
+        if fraction > SEPARATED_LIMIT:
+            notes.append(f"{name} boundary layer: separated over {100 * fraction:.0f} % of the surface upstream of "
+                         f"the trailing-edge region (first at x = {result.separation_x(name):.3f}): the integral "
+                         f"method only estimates the loss of so large a separation; take Y as an estimate")
+    return tuple(notes)
