@@ -131,7 +131,7 @@ def drew_mach_surface(out_dir: Path) -> bool:
 def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir: Path,
                   plots: Plots = ALL_PLOTS, strict: bool = False,
                   fresh: tuple[Mapping[str, SurfaceFlow], RunSummary] | None = None) -> tuple[dict, StageResult]:
-    """The boundary layers of the stored solution; reused while the solve stage is reused and
+    """The boundary layers of the flow solution; reused while the solve stage is reused and
     [viscous] is unchanged. A solution without an edge velocity where the layers need one
     (EdgeVelocityUndefined) gives no boundary layers: summary.json says why (SKIPPED_KEY, a
     warning), unless ``strict`` (`bladegen bl`), which raises. ``fresh``: the surfaces and summary
