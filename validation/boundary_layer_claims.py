@@ -162,14 +162,16 @@ def coupled_claims(level: str) -> None:
     for blade in COUPLED_BLADES:
         for reynolds in COUPLED_REYNOLDS:
             q, c = find[(blade, "quartic", reynolds)], find[(blade, "cubic", reynolds)]
+            flag = lambda m, q=q, c=c: "" if q[m]["converged"] and c[m]["converged"] else "!"
             print(f"  {blade:<15}Re {reynolds:.0e}: " + ", ".join(
-                f"{m} {100 * (c[m]['profile_loss'] / q[m]['profile_loss'] - 1):+.1f}" for m, _ in METHODS))
+                f"{m} {100 * (c[m]['profile_loss'] / q[m]['profile_loss'] - 1):+.1f}{flag(m)}" for m, _ in METHODS))
     print("\nranking of the quartic blades, lowest Y first:")
     for reynolds in COUPLED_REYNOLDS:
         for method, _ in METHODS:
             order = sorted(COUPLED_BLADES, key=lambda b: find[(b, "quartic", reynolds)][method]["profile_loss"])
             print(f"  Re {reynolds:.0e} {method:<8}: " + " < ".join(
-                f"{b} {find[(b, 'quartic', reynolds)][method]['profile_loss']:.4f}" for b in order))
+                f"{b} {find[(b, 'quartic', reynolds)][method]['profile_loss']:.4f}"
+                f"{'' if find[(b, 'quartic', reynolds)][method]['converged'] else '!'}" for b in order))
     OUTPUT.mkdir(parents=True, exist_ok=True)
     (OUTPUT / "boundary_layer_claims_coupled.json").write_text(json.dumps(
         {"level": level, "exit_mach": COUPLED_EXIT_MACH, "tu": TU[0], "rows": rows}, indent=1))
