@@ -506,7 +506,8 @@ def build_parser() -> argparse.ArgumentParser:
     command("bl", cmd_bl, "march the boundary layers ([viscous]) on the case's stored flow solution", plots="all")
     p = command("bucket", cmd_bucket, "profile loss, exit angle and transition against incidence (the loss bucket), "
                 "the blade kept, its boundary layers coupled ([viscous])", plots="all")
-    p.add_argument("--incidence", required=True, metavar="LO:HI:N", help="incidences from LO to HI [deg], N of them")
+    p.add_argument("--incidence", required=True, metavar="LO:HI:N",
+                   help="incidences from LO to HI [deg], N of them (--incidence=-10:10:11 for a negative LO)")
     p.add_argument("--solver", choices=solvers, help="flow solver (default: panel, the one the layers couple to)")
     p.add_argument("--level", choices=levels, help="point / mesh level (default: the case's [mesh] level)")
     p.add_argument("--exit-mach", type=float, metavar="M", help="isentropic exit Mach number (default: the case's)")
