@@ -28,7 +28,7 @@ import numpy as np
 from bladegen.app.case import load_case
 from bladegen.app.run.pipeline import evaluate
 from solver.euler import EulerSettings
-from solver.plots import plot_mach_contours, plot_surface_mach
+from solver.flow_pictures import plot_mach_contours, plot_surface_mach
 
 ROOT = Path(__file__).parents[1]
 OUT = Path(__file__).parent / "output"

@@ -239,7 +239,7 @@ def not_converged_message(name: str, solver: str, summary: RunSummary) -> str:
 
 def coupling_failed(name: str, summary: RunSummary, console: Console) -> bool:
     """True (and an error line) when the coupled viscous-inviscid solution did not converge."""
-    coupled = summary.viscous.get("boundary_layer", {}).get("interaction")
+    coupled = None if summary.viscous is None else summary.viscous.interaction
     if coupled is None or coupled["converged"]:
         return False
     console.error(f"{name}: the coupled viscous-inviscid solution did not converge ({coupled['message']}); its "
@@ -294,7 +294,7 @@ def solve_cases(cases: list[tuple[Path, Case]], args, console: Console) -> int:
     from bladegen.app.viscous.stage import format_viscous
 
     for name, summary, _ in rows:
-        if "profile_loss" in summary.viscous:
+        if summary.viscous is not None:
             console.info(format_viscous(name, summary.viscous))
     if len(cases) > 1:
         from bladegen.app.review.compare import compare_cases, format_table
@@ -321,12 +321,27 @@ def cmd_bl(args, console: Console) -> int:
     solve = current_solve(case, out)
     from bladegen.app.run.summary import RunSummary
 
-    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS))
+    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS),
+                                  strict=True)
     summary = RunSummary.from_json(layers)
     print_warnings(case, summary, console)
     console.info(format_viscous(case.name, summary.viscous))
     console.info(f"{case.name}: boundary layers {'up to date' if stage.reused else 'written'} in {out}")
     return EXIT_NOT_CONVERGED if coupling_failed(case.name, summary, console) else EXIT_OK
+
+
+def cmd_bucket(args, console: Console) -> int:
+    from bladegen.app.viscous.bucket import at_exit_mach, format_bucket, parse_incidence, run_bucket
+
+    incidences = parse_incidence(args.incidence)
+    case = at_exit_mach(load_case(args.case), args.exit_mach)
+    points, root, seconds = run_bucket(case, output_dir(args.case, args.out), incidences, args.solver, args.level,
+                                       plots=not args.no_plots,
+                                       progress=lambda p: console.detail(f"  incidence {p.incidence:g}: {p.status}"))
+    console.info(format_bucket(points))
+    console.info(f"{case.name}: {len(points)} incidences in {seconds:.1f} s; written to {root}: bucket.csv, "
+                 f"bucket.json{'' if args.no_plots else ', bucket.png'}")
+    return EXIT_OK
 
 
 def cmd_compare(args, console: Console) -> int:
@@ -489,6 +504,13 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--solver", choices=solvers, help="flow solver (default: each case's [solver] name)")
         p.add_argument("--level", choices=levels, help="mesh level (default: each case's [mesh] level)")
     command("bl", cmd_bl, "march the boundary layers ([viscous]) on the case's stored flow solution", plots="all")
+    p = command("bucket", cmd_bucket, "profile loss, exit angle and transition against incidence (the loss bucket), "
+                "the blade kept, its boundary layers coupled ([viscous])", plots="all")
+    p.add_argument("--incidence", required=True, metavar="LO:HI:N",
+                   help="incidences from LO to HI [deg], N of them (--incidence=-10:10:11 for a negative LO)")
+    p.add_argument("--solver", choices=solvers, help="flow solver (default: panel, the one the layers couple to)")
+    p.add_argument("--level", choices=levels, help="point / mesh level (default: the case's [mesh] level)")
+    p.add_argument("--exit-mach", type=float, metavar="M", help="isentropic exit Mach number (default: the case's)")
     p = command("compare", cmd_compare, "overlay surface Mach, curvature and shapes of solved cases; key figures",
                 cases="many", out=False)
     p.add_argument("--out", metavar="DIR", type=directory_argument, help="directory of the comparison (default: the last case's output)")

@@ -219,9 +219,10 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult]:
+                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
-    different solver left in ``out_dir`` are removed (they would describe another answer)."""
+    different solver left in ``out_dir`` are removed (they would describe another answer).
+    Returns the summary, the stage result and the solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
@@ -232,18 +233,18 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     reason = reuse.rerun_reason(out_dir, stage_name, key, outputs)
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
-        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start)
+        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
     solution = solve(case, section, points, solver_name, mesh, progress)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
         write_surface_csv(solution.surfaces, stage / "surface.csv")
         write_json(summary.to_json(), stage / "summary.json")
         if plots("mach_surface.png"):
+            from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
             from solver.flow_pictures import plot_surface_mach
 
-            data = {name: (f.x, f.mach_is, f.p_over_p01) for name, f in solution.surfaces.items()}
-            title = f"{case.name}: {solver_name}, isentropic exit Mach {case.flow.exit_mach:g}"
-            plot_surface_mach(data, stage / "mach_surface.png", title=title)
+            plot_surface_mach(mach_surface_curves(solution.surfaces, section.leading_edge, section.axial_chord),
+                              stage / "mach_surface.png", mach_surface_title(case.name, solver_name, case.flow.exit_mach))
         solver.write(solution, stage, plots)
     others = [name for name in SOLVERS.names() if name != solver_name]
     stale = {o for other in others for o in SOLVERS.get(other).outputs + SOLVERS.get(other).plot_outputs}
@@ -251,7 +252,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         (out_dir / name).unlink(missing_ok=True)
     reuse.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
                   upstream=upstream.name)
-    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason)
+    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason), solution
 
 
 @dataclass(frozen=True, eq=False)
@@ -301,16 +302,17 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         done.append(meshed)
         upstream = meshed
     announce(f"solve ({solver_name})")
-    summary, solved = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir, progress,
-                                  plots)
+    summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
+                                            progress, plots)
     done.append(solved)
     from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
 
     if case.viscous is None:
-        clear_boundary_layer(out_dir)
+        clear_boundary_layer(case, section, out_dir)
     else:
         announce("boundary layer")
-        layers, layered = viscous_stage(case, section, solved, out_dir, plots)
+        fresh = None if solution is None else (solution.surfaces, summary)
+        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh)
         summary = RunSummary.from_json(layers)
         done.append(layered)
     return summary, done
