@@ -348,6 +348,10 @@ def cmd_report(args, console: Console) -> int:
     if not (out / "geometry.json").exists():
         raise CaseError(f"{out}: no outputs yet; run `bladegen run {args.case}` (or design) first")
     console.info(f"{case.name}: report written to {write_report(case, out)}")
+    from bladegen.app.review.compare import stale_comparison
+
+    if stale := stale_comparison(out):
+        console.warn(f"{case.name}: the report leaves out compare.png: {stale}")
     return EXIT_OK
 
 
@@ -358,9 +362,11 @@ def cmd_fit(args, console: Console) -> int:
     source = Path(args.case).resolve()
     out = Path(args.out) if args.out else source.parent / f"{source.name}_fitted"
     outcome = fit_case(case, out, args.tolerance, args.nodes, solve=args.solve)
+    for note in outcome.notes:
+        console.warn(f"{case.name}: {note}")
     for surface in (outcome.result.suction, outcome.result.pressure):
         q = surface.quality
-        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, max deviation {q.max_deviation:.3g} b, RMS "
+        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, kept (fair) fit: max deviation {q.max_deviation:.3g} b, RMS "
                      f"{q.rms_deviation:.3g} b; tolerance {args.tolerance:g} {'met' if q.tolerance_met else 'NOT met: ' + q.reason}")
         signs = q.slope_sign_changes
         console.info(f"    slope-of-curvature sign changes after P1: points {signs['points']}, fit {signs['fit']} "

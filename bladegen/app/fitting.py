@@ -71,6 +71,20 @@ class FitOutcome:
     directory: Path
     solve: FlowComparison | None
     """The Euler comparison (levels, convergence, Mach differences), when asked for."""
+    notes: tuple[str, ...] = ()
+    """What the fitted case does not carry over from the original (the console warns of each)."""
+
+
+def smoothing_note(case: Case, result: FitResult) -> str | None:
+    """The fit takes the file's points, not the case's smoothing spline through them: with
+    [blade] smoothing > 0 the throat kept is the points', and the original's smoothed blade has
+    another."""
+    if case.blade.smoothing <= 0.0:
+        return None
+    smoothed = case_section(case).throat.radius
+    return (f"[blade] smoothing = {case.blade.smoothing:g} is not carried over: the fit takes the file's points "
+            f"and keeps their throat o = {result.throat:.6f}, where the case's smoothed blade has "
+            f"o = {smoothed:.6f}; the fit's own fairing smooths by the points' scatter instead")
 
 
 def surface_points(section: CoordinateBlade) -> dict[str, np.ndarray]:
@@ -167,10 +181,12 @@ def fit_case(case: Case, new_dir: Path, tolerance: float, nodes: int | None, sol
                        + (f"failed {', '.join(failed)}" if failed else "all passed"))
         report = result.report()
         report["checks"] = {name: check.passed for name, check in checks.items()}
+        notes = tuple(note for note in (smoothing_note(case, result),) if note is not None)
+        report["notes"] = list(notes)
         if solve:
             comparison, curves = compare_flows(case, fitted, case.mesh.level)
             plot_comparison(curves, stage / "fit" / "solve.png",
                             f"{case.name}: Euler ({case.mesh.level} mesh), original and fitted blade")
             report["solve"] = comparison.to_json()
         (stage / "fit" / "fit.json").write_text(json.dumps(report, indent=2) + "\n")
-    return FitOutcome(result, new_dir, comparison)
+    return FitOutcome(result, new_dir, comparison, notes)

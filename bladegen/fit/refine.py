@@ -182,8 +182,9 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
         attempts[name].append(_attempt(trial, name, helps))
         if not helps:
             before, after = deviations(solution, name)[1], deviations(trial, name)[1]
-            reasons[name] = (f"more nodes stop helping: node {count + 1} took the RMS deviation from {before:.3g} to "
-                             f"{after:.3g}, less gain than the Bayesian information criterion asks of two more "
+            reasons[name] = (f"more nodes stop helping: node {count + 1} took the least-squares fit's RMS deviation "
+                             f"from {before:.3g} ({count} nodes) to {after:.3g}, less gain than the Bayesian "
+                             f"information criterion asks of two more "
                              f"parameters (the floor: the points' own scatter, a shape these splines follow no "
                              f"closer, or a local optimum of the fit)")
             continue

@@ -334,6 +334,32 @@ def test_a_report_does_not_outlive_a_new_solve(damaged):
     assert not (case / "output" / "report.html").exists()
 
 
+def test_a_report_leaves_out_a_comparison_with_a_case_run_again_since(tmp_path, capsys):
+    """Item 3: `report A2` embedded the comparison with an A1 that had since been edited and run
+    again. compare.json records what each compared case's outputs were made from; the report
+    leaves out a comparison that no longer shows them, and says why."""
+    a1, a2 = case_copy(tmp_path, "A1"), case_copy(tmp_path, "A2")
+    assert main(["--quiet", "run", str(a1), str(a2), *PANEL]) == EXIT_OK
+    capsys.readouterr()
+    assert main(["report", str(a2)]) == EXIT_OK
+    assert "compare.png" not in capsys.readouterr().err
+    page = (a2 / "output" / "report.html").read_text()
+    assert "<figcaption>Comparison</figcaption>" in page and "is left out" not in page
+    text = (a1 / "case.toml").read_text()
+    (a1 / "case.toml").write_text(text.replace("start_angle = 4.8 ", "start_angle = 5.3 ", 1))
+    assert main(["--quiet", "run", str(a1), *PANEL]) == EXIT_OK
+    capsys.readouterr()
+    assert main(["report", str(a2)]) == EXIT_OK
+    err = capsys.readouterr().err
+    assert "the report leaves out compare.png: A1 was run again since the comparison was made" in err
+    page = (a2 / "output" / "report.html").read_text()
+    assert "<figcaption>Comparison</figcaption>" not in page
+    assert "The comparison (compare.png) is left out: A1 was run again since the comparison was made" in page
+    assert main(["--quiet", "compare", str(a1), str(a2)]) == EXIT_OK  # compared again: current again
+    assert main(["--quiet", "report", str(a2)]) == EXIT_OK
+    assert "<figcaption>Comparison</figcaption>" in (a2 / "output" / "report.html").read_text()
+
+
 # --------------------------------------------------------------------------- flags kept downstream
 
 def test_compare_marks_figures_outside_the_methods_range(solved, capsys):
@@ -526,3 +552,55 @@ def test_a_designed_blade_turning_against_its_angles_is_warned_of(tmp_path, caps
     assert main(["solve", str(case), *PANEL]) == EXIT_OK
     assert "from the section's exit angle 0 deg: the blade turns the flow the other way than the case says" in \
         capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_fit_says_that_it_keeps_the_points_throat_not_the_smoothed_blades(tmp_path, capsys):
+    """Item 9: with [blade] smoothing = 0.001 the fitted case's throat was the points' (the README
+    said the case's was kept). The fit takes the file's points (its fairing does the smoothing),
+    so it keeps their throat, and says that the case's smoothed blade has another."""
+    from bladegen.app.case import load_case
+    from bladegen.app.run.pipeline import case_section
+
+    case = write_coordinate_case(tmp_path / "smoothed", a2_points(), A2_PITCH, extra="smoothing = 0.001\n")
+    raw = write_coordinate_case(tmp_path / "raw", a2_points(), A2_PITCH)
+    smoothed_throat = case_section(load_case(case)).throat.radius
+    raw_throat = case_section(load_case(raw)).throat.radius
+    assert abs(smoothed_throat - raw_throat) > 1e-4  # the smoothing moves it: the note has something to say
+    capsys.readouterr()
+    assert main(["fit", str(case), "--out", str(tmp_path / "fitted")]) == EXIT_OK
+    err = capsys.readouterr().err
+    fitted = load_case(tmp_path / "fitted")
+    assert fitted.blade.cascade.throat == pytest.approx(raw_throat, abs=1e-9)
+    assert (f"smoothing = 0.001 is not carried over: the fit takes the file's points and keeps their throat "
+            f"o = {raw_throat:.6f}, where the case's smoothed blade has o = {smoothed_throat:.6f}") in err
+    notes = json.loads((tmp_path / "fitted" / "fit" / "fit.json").read_text())["notes"]
+    assert len(notes) == 1 and notes[0] in err
+
+
+@pytest.mark.slow
+def test_fit_s_refinement_sentence_quotes_the_fits_it_compares(tmp_path, capsys):
+    """Item 9: the console's "more nodes stop helping" sentence quoted RMS figures next to the kept
+    fit's without saying they are the least-squares fits' (the kept fit is the fair one). Noisy
+    points (sigma 2e-5, the tolerance) stop the refinement; the sentence's figures are the
+    least-squares attempts of fit.json, the line's own RMS is the kept fit's."""
+    points = a2_points()
+    points[1:-1] += 2e-5 * np.random.default_rng(3).standard_normal(points[1:-1].shape)
+    case = write_coordinate_case(tmp_path / "noisy", points, A2_PITCH)
+    capsys.readouterr()
+    assert main(["fit", str(case), "--tolerance", "2e-5", "--out", str(tmp_path / "fitted")]) == EXIT_OK
+    out = capsys.readouterr().out
+    surfaces = json.loads((tmp_path / "fitted" / "fit" / "fit.json").read_text())["surfaces"]
+    stopped = 0
+    for name, surface in surfaces.items():
+        line = next(line for line in out.splitlines() if line.startswith(f"  {name}: "))
+        assert f"kept (fair) fit: max deviation {surface['max_deviation']:.3g} b, RMS {surface['rms_deviation']:.3g} b" in line
+        if "more nodes stop helping" not in line:
+            continue
+        stopped += 1
+        kept = next(a for a in surface["attempts"] if a["kept"] and a["nodes"] == len(surface["nodes"]))
+        tried = surface["attempts"][-1]
+        assert tried["nodes"] == kept["nodes"] + 1 and not tried["kept"]
+        assert (f"node {tried['nodes']} took the least-squares fit's RMS deviation from {kept['rms_deviation']:.3g} "
+                f"({kept['nodes']} nodes) to {tried['rms_deviation']:.3g}") in line
+    assert stopped  # the noise stops at least one surface's refinement
