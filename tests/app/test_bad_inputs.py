@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -264,6 +265,31 @@ def test_a_scheduler_address_that_is_not_one_fails_at_once(tmp_path, capsys, swe
         if junk:
             junk.close()
     assert message in err
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_sweep_on_local_workers_ends_it_quietly(tmp_path, sweep_extras):
+    """Tracebacks: Ctrl-C of a `--workers 2` sweep (SIGINT to the terminal's whole process group,
+    the Dask workers included) printed each worker's KeyboardInterrupt traceback and the
+    cluster's teardown notes. Now one line, exit 130, and the points finished so far are kept."""
+    command = [sys.executable, "-c", "import sys; from bladegen.app.cli import main; sys.exit(main())", "sweep",
+               str(CASES / "A1"), "--vary", "flow.exit_mach=0.5:0.7:40", *PANEL, "--workers", "2",
+               "--out", str(tmp_path)]
+    run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        while (line := run.stdout.readline()) and "s per point per worker" not in line:
+            pass
+        assert line, "the sweep ended before its estimate"
+        os.killpg(run.pid, signal.SIGINT)  # as the terminal's Ctrl-C does
+        _, err = run.communicate(timeout=120)
+    finally:
+        if run.poll() is None:
+            os.killpg(run.pid, signal.SIGKILL)
+            run.wait()
+    assert run.returncode == 130, err
+    assert err == "bladegen: error: interrupted; earlier outputs are left as they were\n", err
+    assert len(list((tmp_path / "A1" / "sweep" / "points").glob("*/point.json"))) >= 4
 
 
 def test_more_local_workers_than_cores_can_serve_are_refused(tmp_path, capsys, sweep_extras):

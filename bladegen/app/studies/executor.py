@@ -14,8 +14,11 @@ Dask is an optional extra; without it :func:`require_extra` gives one message na
 from __future__ import annotations
 
 import importlib
+import logging
 import os
+import signal
 import socket
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from typing import Any
@@ -33,6 +36,8 @@ WORKERS_PER_CORE = 4
 """A local cluster has at most this many single-threaded worker processes per core: more only
 wait for a core (``--workers 1000`` on 2 cores started processes for minutes; issue 23)."""
 SCHEMES = ("tcp", "tls")
+QUIET_WORKER = "bladegen.app.studies.quiet_worker"
+"""The local workers' preload: they leave a Ctrl-C to this process (no tracebacks of theirs)."""
 
 
 def require_extra(command: str, *modules: str) -> None:
@@ -133,6 +138,43 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
     count = local_workers(workers)
     from distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None) as local, \
-            Client(local) as client:
-        yield Executor(client, count, "local cluster")
+    with _quiet_when_closing() as silence:
+        with LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
+                          preload=[QUIET_WORKER]) as local, Client(local) as client:
+            try:
+                yield Executor(client, count, "local cluster")
+            finally:
+                silence()
+
+
+@contextmanager
+def _quiet_when_closing() -> Iterator[Callable[[], None]]:
+    """Silence Dask's and Tornado's loggers from a Ctrl-C or SIGTERM on (and from the returned
+    function's call at the end of the batch), while the local cluster closes: workers killed after their grace time, results lost to the
+    interrupt, and a NameError that Dask's own ``sync`` logs when a KeyboardInterrupt reaches it
+    are notes about the teardown, not the user's. The signal's own handler runs after."""
+    loggers = [logging.getLogger(name) for name in ("distributed", "tornado")]
+    levels = [logger.level for logger in loggers]
+
+    def silence() -> None:
+        for logger in loggers:
+            logger.setLevel(logging.CRITICAL)
+
+    def chained(previous):
+        def handler(signum, frame):
+            silence()
+            if callable(previous):
+                previous(signum, frame)
+            raise KeyboardInterrupt
+        return handler
+
+    main = threading.current_thread() is threading.main_thread()
+    previous = {s: signal.signal(s, chained(signal.getsignal(s))) for s in (signal.SIGINT, signal.SIGTERM)} if main \
+        else {}
+    try:
+        yield silence  # for the normal end too: "worker process still alive after 4 s, killing" under load
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
