@@ -492,12 +492,26 @@ def test_a_flow_that_turns_as_the_case_says_is_not_warned_of(tmp_path, capsys):
 
 def test_an_automatic_closure_that_crosses_the_surfaces_is_not_solved(tmp_path, capsys):
     """Item 7: a file left open by 3 points was closed into crossing surfaces ("TE wedge -4.94 deg") and
-    solved; `check` now fails it (exit 4) and solve refuses it."""
+    solved; `check` now fails it (exit 4), solve refuses it naming the default closure as the cause,
+    and the way out it gives (the edge as given) solves."""
     case = write_coordinate_case(tmp_path / "open", a2_points()[:-3], A2_PITCH)
     capsys.readouterr()
     assert main(["check", str(case)]) == 4
     assert "FAIL  surfaces do not cross" in capsys.readouterr().out
-    assert "the blade's suction and pressure surfaces cross" in clear_error(capsys, "solve", case, *PANEL)
+    err = clear_error(capsys, "solve", case, *PANEL)
+    assert "the blade's suction and pressure surfaces cross (1 crossing, x = 0.997..0.997" in err
+    assert ("where bladegen's default closure of the blunt trailing edge (thickness 0.0030 b) folds back over "
+            "them") in err and "set [blade] trailing_edge_closure = false" in err
+    path = case / "case.toml"
+    path.write_text(path.read_text().replace('coordinates = "blade.dat"\n',
+                                             'coordinates = "blade.dat"\ntrailing_edge_closure = false\n'))
+    assert main(["--quiet", "solve", str(case), *PANEL]) == EXIT_OK
+
+
+def test_crossing_surfaces_of_a_closed_file_do_not_blame_the_closure(tmp_path, capsys):
+    """The closure's cause is named only where the default closure made the crossing."""
+    err = clear_error(capsys, "solve", BLADES["crossing surfaces"][0](tmp_path), *PANEL)
+    assert "the blade's suction and pressure surfaces cross" in err and "closure" not in err
 
 
 def test_a_node_far_off_the_blade_is_refused_by_its_key(tmp_path, capsys):

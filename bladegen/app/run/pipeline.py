@@ -48,6 +48,9 @@ SOLVE_PLOTS = ("mach_surface.png",)
 EXIT_ANGLE_LIMIT_DEG = 15.0
 """Largest difference of the solved exit flow angle from the section's before a warning [deg]."""
 AREA_FLOOR = 1e-9
+CLOSURE_REACH = 1.0
+"""Crossings this many trailing-edge thicknesses upstream of the closure's separation points still
+count as the closure's [-]."""
 """Smallest blade area that bounds a passage [axial chords^2]."""
 ROUNDED_TRAILING_EDGE_HINT = (
     "the blade's trailing edge is rounded: inviscid flow has no Kutta point there and may shed vortices "
@@ -71,6 +74,22 @@ def design_stage(case: Case, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[B
     return section, StageResult("design", key.digest, reason is None, time.perf_counter() - start, reason)
 
 
+def closure_cause(section: BladeSection, crossed: np.ndarray) -> str:
+    """Why surfaces cross when the default trailing-edge closure made the crossing (a file whose
+    outline stops short of its trailing edge, closed into a wedge that folds back over the
+    surfaces: "TE wedge -4.94 deg"; issue 23), else ""."""
+    closure = section.closure
+    if closure is None or not section.closure_automatic:
+        return ""
+    start = float(np.min(closure.separation[:, 0])) - CLOSURE_REACH * closure.thickness
+    if np.min(crossed[:, 0]) < start:
+        return ""
+    return (f", where bladegen's default closure of the {closure.kind} trailing edge (thickness "
+            f"{closure.thickness / section.axial_chord:.4f} b) folds back over them: the file's outline may stop "
+            f"short of its trailing edge; give the whole outline, or set [blade] trailing_edge_closure = false "
+            f"(the edge as given) or another wedge length")
+
+
 def require_passage(case: Case, section: BladeSection) -> None:
     """CaseError when the blade bounds no flow passage: its surfaces cross, it encloses no area (a
     flat plate), or it overlaps its neighbour one pitch above. A solver would still answer (the
@@ -86,8 +105,8 @@ def require_passage(case: Case, section: BladeSection) -> None:
     no_passage = f"there is no flow passage to mesh or solve; `bladegen check {case.directory}` lists the checks"
     crossed = crossings(section)
     if crossed.shape[0]:
-        raise CaseError(f"{case.source}: the blade's suction and pressure surfaces cross ({where(crossed)}): "
-                        f"{no_passage}")
+        raise CaseError(f"{case.source}: the blade's suction and pressure surfaces cross ({where(crossed)})"
+                        f"{closure_cause(section, crossed)}: {no_passage}")
     if enclosed_area(section) <= AREA_FLOOR * chord**2:
         raise CaseError(f"{case.source}: the blade encloses no area (a flat plate or a line): {no_passage}")
     overlap = neighbour_crossings(section)
