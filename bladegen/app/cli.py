@@ -103,8 +103,9 @@ def stage_note(stage) -> str:
 
 
 def cmd_design(args, console: Console) -> int:
-    from bladegen.analysis import analyse
+    from bladegen.geometry_report import GeometryReport
 
+    from bladegen.app.review.compare import read_json, typed
     from bladegen.app.run.pipeline import design_stage
 
     case = load_case(args.case)
@@ -112,7 +113,8 @@ def cmd_design(args, console: Console) -> int:
     section, stage = design_stage(case, out, plots=chosen_plots(args, ALL_PLOTS))
     console.info(f"{case.name}: geometry {'up to date' if stage.reused else 'written'} in {out}")
     console.detail(f"  design: {stage_note(stage)}")
-    console.info(format_checks(analyse(section)))
+    path = out / "geometry.json"  # the stage's own report, current (0.5 ms to read; analysing again: 43 ms)
+    console.info(format_checks(typed(path, read_json(path), GeometryReport.from_json)))
     return EXIT_OK
 
 
