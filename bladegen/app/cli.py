@@ -103,8 +103,9 @@ def stage_note(stage) -> str:
 
 
 def cmd_design(args, console: Console) -> int:
-    from bladegen.analysis import analyse
+    from bladegen.geometry_report import GeometryReport
 
+    from bladegen.app.review.compare import read_json, typed
     from bladegen.app.run.pipeline import design_stage
 
     case = load_case(args.case)
@@ -112,7 +113,8 @@ def cmd_design(args, console: Console) -> int:
     section, stage = design_stage(case, out, plots=chosen_plots(args, ALL_PLOTS))
     console.info(f"{case.name}: geometry {'up to date' if stage.reused else 'written'} in {out}")
     console.detail(f"  design: {stage_note(stage)}")
-    console.info(format_checks(analyse(section)))
+    path = out / "geometry.json"  # the stage's own report, current (0.5 ms to read; analysing again: 43 ms)
+    console.info(format_checks(typed(path, read_json(path), GeometryReport.from_json)))
     return EXIT_OK
 
 
@@ -363,6 +365,10 @@ def cmd_report(args, console: Console) -> int:
     if not (out / "geometry.json").exists():
         raise CaseError(f"{out}: no outputs yet; run `bladegen run {args.case}` (or design) first")
     console.info(f"{case.name}: report written to {write_report(case, out)}")
+    from bladegen.app.review.compare import stale_comparison
+
+    if stale := stale_comparison(out):
+        console.warn(f"{case.name}: the report leaves out compare.png: {stale}")
     return EXIT_OK
 
 
@@ -373,9 +379,11 @@ def cmd_fit(args, console: Console) -> int:
     source = Path(args.case).resolve()
     out = Path(args.out) if args.out else source.parent / f"{source.name}_fitted"
     outcome = fit_case(case, out, args.tolerance, args.nodes, solve=args.solve)
+    for note in outcome.notes:
+        console.warn(f"{case.name}: {note}")
     for surface in (outcome.result.suction, outcome.result.pressure):
         q = surface.quality
-        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, max deviation {q.max_deviation:.3g} b, RMS "
+        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, kept (fair) fit: max deviation {q.max_deviation:.3g} b, RMS "
                      f"{q.rms_deviation:.3g} b; tolerance {args.tolerance:g} {'met' if q.tolerance_met else 'NOT met: ' + q.reason}")
         signs = q.slope_sign_changes
         console.info(f"    slope-of-curvature sign changes after P1: points {signs['points']}, fit {signs['fit']} "
