@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, solve_passage
+from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
 from solver.euler.bcs import BCS, BoundaryData
 from solver.euler.discretisation import ResidualEvaluation
 from solver.euler.postprocess import mixed_out
@@ -42,7 +42,7 @@ def _settings(outlet, **changes):
 @pytest.mark.parametrize("outlet", OUTLETS)
 def test_uniform_transonic_flow_is_a_solution(outlet):
     mesh = plate_cascade(n_up=4, n_blade=4, n_down=4, ny=4, blade=False, wave=0.1, camber_deg=0.0)
-    r = solve_passage(mesh, FlowConditions(inlet_angle_deg=-55.0, exit_mach_is=1.2), _settings(outlet))
+    r = solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=-55.0, exit_mach_is=1.2), _settings(outlet))
     assert r.converged and r.residual_drop > 8.0, r.reason
     assert r.exit_mach == pytest.approx(1.2, abs=1e-8)
     assert r.mixed_out_mach == pytest.approx(1.2, abs=1e-8)
@@ -99,7 +99,7 @@ def test_mean_pressure_outlet_imposes_the_mass_averaged_pressure():
 
 def test_a_supersonic_axial_outflow_is_flagged():
     mesh = plate_cascade(n_up=4, n_blade=4, n_down=4, ny=4, blade=False, wave=0.1, camber_deg=0.0)
-    r = solve_passage(mesh, FlowConditions(inlet_angle_deg=0.0, exit_mach_is=1.2), _settings("subsonic_outlet"))
+    r = solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=1.2), _settings("subsonic_outlet"))
     assert not r.converged
     assert "axial Mach number is 1.2" in r.reason and "lower exit_mach" in r.reason
 
@@ -110,7 +110,7 @@ def test_plate_cascade_at_a_transonic_exit_converges_and_conserves_mass(outlet):
     edges): converged by default, mass conserved to 1e-6, the loss positive (shocks) and the
     mixed-out Mach number supersonic with a subsonic axial component."""
     mesh = plate_cascade(n_up=8, n_blade=24, n_down=16, ny=12, cell="triangle", camber_deg=-55.0)
-    r = solve_passage(mesh, FlowConditions(inlet_angle_deg=0.0, exit_mach_is=1.2), _settings(outlet))
+    r = solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=1.2), _settings(outlet))
     assert r.converged, r.reason
     assert abs(r.mass_flow_error) < 1e-6
     assert 0.0 < r.loss < 0.1
