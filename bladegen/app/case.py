@@ -39,6 +39,7 @@ from solver.boundary_layer import (
     ViscousConditions,
 )
 from solver.boundary_layer.registry import load_all as load_boundary_layer_methods
+from solver.gas import SUBSONIC_EXIT_MACH_MAX
 from solver.interface import FlowConditions, FlowInputError
 from solver.solvers import DEFAULT_SOLVER, SOLVERS
 
@@ -229,11 +230,16 @@ def _parse_solver(t: Table) -> SolverSpec:
     return SolverSpec(name=t.choice("name", names, DEFAULT_SOLVER), settings=MappingProxyType(settings))
 
 
+NEUTRAL_EXIT_MACH = 0.5
+"""The exit Mach number [viscous] is validated with when [flow] exit_mach is transonic [-]."""
+
+
 def _parse_viscous(t: Table, flow: FlowConditions) -> ViscousSpec:
     """[viscous]: the types here, the ranges by solver.boundary_layer's own validated inputs (the
     limits live there). The settings are built as they will be used; the conditions are tried
     with the case's keys and [flow], and neutral values of the fields the flow solution supplies
-    later (pitch, exit angle), which cannot fail."""
+    later (pitch, exit angle), which cannot fail. A transonic exit (beyond the layers' subsonic
+    range) is not an error here: the viscous stage runs on without layers and says why."""
     t.check_keys(VISCOUS_KEYS)
     load_boundary_layer_methods()
     defaults = BoundaryLayerSettings()
@@ -248,7 +254,8 @@ def _parse_viscous(t: Table, flow: FlowConditions) -> ViscousSpec:
         ("base_pressure_coefficient", ViscousSpec.base_pressure_coefficient))}
     try:
         settings = BoundaryLayerSettings(**methods, n_crit=n_crit)
-        ViscousConditions(**numbers, exit_mach=flow.exit_mach, pitch=1.0, exit_angle=0.0, gamma=flow.gamma,
+        exit_mach = flow.exit_mach if flow.exit_mach < SUBSONIC_EXIT_MACH_MAX else NEUTRAL_EXIT_MACH
+        ViscousConditions(**numbers, exit_mach=exit_mach, pitch=1.0, exit_angle=0.0, gamma=flow.gamma,
                           total_temperature=flow.total_temperature)
     except BoundaryLayerInputError as error:
         given = {**numbers, "n_crit": n_crit}

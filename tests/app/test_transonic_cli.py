@@ -4,6 +4,7 @@ message (exit 2) naming the Euler solver; A2 converges at exit Mach 1.1 and 1.2 
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -50,3 +51,24 @@ def test_a2_at_a_transonic_exit_converges_by_default(exit_mach):
     p2 = 1.0 / total_to_static_pressure_ratio(exit_mach)
     assert (1.0 - np.exp(-entropy)) / (1.0 - p2) == pytest.approx(r.loss, rel=0.1)
     assert r.loss > 0.02
+
+
+@pytest.mark.slow  # one Euler run of A2 on the coarse mesh at exit Mach 1.1
+def test_a_transonic_run_with_viscous_goes_on_without_layers_and_says_why(tmp_path, capsys):
+    """A2's own [viscous] table at exit Mach 1.1: the integral boundary layer is subsonic, so the
+    run solves the flow, writes no boundary layers, says why on the console and in summary.json,
+    and `bl` refuses with the same reason."""
+    case, out = tmp_path / "A2", tmp_path / "out"
+    case.mkdir()
+    text = (CASES / "A2" / "case.toml").read_text()
+    assert "[viscous]" in text
+    (case / "case.toml").write_text(text.replace("exit_mach = 0.8\n", "exit_mach = 1.1\n"))
+    argv = [str(case), "--solver", "euler", "--level", "coarse", "--no-plots", "--out", str(out)]
+    assert main(["run", *argv]) == 0
+    why = "needs an isentropic exit Mach number below 1 ([flow] exit_mach = 1.1)"
+    assert why in capsys.readouterr().err
+    summary = json.loads((out / "A2" / "summary.json").read_text())
+    assert why in summary["boundary_layer_skipped"] and "profile_loss" not in summary
+    assert not (out / "A2" / "boundary_layer.csv").exists()
+    assert main(["--quiet", "bl", str(case), "--out", str(out)]) == EXIT_INPUT
+    assert why in capsys.readouterr().err

@@ -34,6 +34,7 @@ import numpy as np
 
 from bladegen.errors import CaseError
 from bladegen.section import BladeSection
+from solver.gas import SUBSONIC_EXIT_MACH_MAX
 from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 
 from bladegen.app.run import reuse
@@ -152,6 +153,13 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
     else:
         surfaces, run = fresh
         flow, data = run.flow, run.to_json()
+    if case.flow.exit_mach >= SUBSONIC_EXIT_MACH_MAX:
+        why = (f"no boundary layers: the integral boundary layer needs an isentropic exit Mach number below "
+               f"{SUBSONIC_EXIT_MACH_MAX:g} ([flow] exit_mach = {case.flow.exit_mach:g})")
+        if strict:
+            raise CaseError(why)
+        return skip_boundary_layers(case, section, out_dir, data, why), StageResult(
+            STAGE, key.digest, False, time.perf_counter() - start, reason)
     try:
         result = boundary_layers(case, section, surfaces, flow)
     except EdgeVelocityUndefined as error:
