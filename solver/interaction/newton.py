@@ -41,8 +41,11 @@ MAX_CHANGE = 0.5
 """Largest relative change of theta, delta*, ue or S in one scaled step."""
 MAX_DN = 2.0
 """Largest change of the amplification factor N in one scaled step."""
-DETECT = 1e-2
-"""Transition is found again once a Newton step changes nothing by more than this."""
+DETECT = 0.1
+"""Transition is found again once a Newton step changes nothing by more than this. With the
+transition point continuous inside its interval (equations.transition_fraction), 0.1 needs 774
+Newton iterations over the 24 XFOIL cases of validation/coupled_xfoil.py against 907 with 0.01,
+with the same CD and transition points to the digits printed; all converge with either."""
 STAGNATION_TOLERANCE = 1e-4
 """The stagnation point has settled when it moves less than this fraction of the span between
 the first stations."""
