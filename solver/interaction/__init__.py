@@ -12,7 +12,8 @@ are solved together with that relation by Newton's method (equations, newton).
 
 Modules: influence (panel method with sources, the wake line), layout (stations, D), stations
 (closures of arrays of stations), equations (the residual), newton (the iteration), results,
-settings, solve (the public entry), adapter (either turning direction).
+settings, solve (the public entry), adapter (either turning direction), isolated (the inlet angle
+at which a widely spaced cascade is the isolated airfoil at incidence alpha).
 """
 
 from .adapter import solve_cascade_coupled
