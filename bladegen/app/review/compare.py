@@ -2,12 +2,15 @@
 
 Reads each case's outputs (surface.csv, blade.csv, summary.json, geometry.json) and writes
 compare.png, compare.csv (the plotted data side by side, one column block per case and surface)
-and compare.json (the key-figure table, also printed).
+and compare.json (the key-figure table, also printed, and the sources: each case's output folder
+and the digest of its stage record, so a report knows when a compared case was run again).
 Key figures: peak suction-surface isentropic Mach number and its x; diffusion from the peak to
 the trailing edge (M_peak - M_TE, the last finite value); exit flow angle; loss; throat; CL (the
 tangential lift coefficient on the axial chord, which is Zweifel's coefficient); and for cases
 with [viscous] the profile loss, theta_te and the transition x of each surface (None, printed
-"-", otherwise).
+"-", otherwise), the method that gave them (coupled or the one-way march) and whether it converged;
+the printed table ends with each case's profile loss against the first case's (the difference and
+its per cent), a flagged (not converged) one marked.
 """
 
 from __future__ import annotations
@@ -22,10 +25,10 @@ import numpy as np
 from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 
-from .run_summary import RunSummary
-from .stages import require_current
-from .staging import staged_outputs
-from .writers import write_csv, write_json
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.run.reuse import load_record, require_current
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import write_csv, write_json
 
 
 def _damaged(path: Path, what: str) -> CaseError:
@@ -112,6 +115,10 @@ class KeyFigures:
     transition_x_suction: float | None
     """Axial position of transition [b], None where the layer stays laminar or has none."""
     transition_x_pressure: float | None
+    viscous_method: str | None = None
+    """"coupled (panel)" or "one-way march" (summary.json boundary_layer.interaction_method)."""
+    viscous_converged: bool | None = None
+    """False when the boundary layers or their coupling did not converge (their figures are flagged)."""
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -128,21 +135,25 @@ def key_figures(name: str, out_dir: Path) -> KeyFigures:
     flow, layers = summary.flow, summary.viscous
 
     def per_side(key: str, side: str) -> float | None:
-        return layers[key][side] if key in layers else None
+        return None if layers is None else getattr(layers, key)[side]
 
     return KeyFigures(
         case=name, solver=flow.solver, converged=flow.converged, within_range=flow.within_range,
         peak_suction_mach=float(mach[peak]), peak_suction_x=float(x[peak]),
         diffusion_peak_to_te=float(mach[peak] - mach[-1]), exit_flow_angle_deg=flow.exit_flow_angle_deg,
         loss=flow.loss, throat=geometry.throat.value, lift_coefficient=geometry.lift_coefficient,
-        profile_loss=layers.get("profile_loss"),
+        profile_loss=None if layers is None else layers.profile_loss,
         theta_te_suction=per_side("theta_te", "suction"), theta_te_pressure=per_side("theta_te", "pressure"),
         transition_x_suction=per_side("transition_x", "suction"),
-        transition_x_pressure=per_side("transition_x", "pressure"))
+        transition_x_pressure=per_side("transition_x", "pressure"),
+        viscous_method=None if layers is None else layers.method,
+        viscous_converged=None if layers is None else layers.converged)
 
 
 OUTSIDE_RANGE_MARK = "*"
 """Marks a figure of a solution partly outside its method's range (the panel method at high Mach)."""
+FLAGGED_MARK = "!"
+"""Marks a profile loss whose boundary layers or coupling did not converge."""
 
 
 def _cell(value, width: int, spec: str) -> str:
@@ -160,14 +171,41 @@ def format_table(rows: list[KeyFigures]) -> str:
             f"{r.case:<16}{r.solver:<8}{peak:>8}{r.peak_suction_x:>8.3f}"
             f"{r.diffusion_peak_to_te:>9.3f}{r.exit_flow_angle_deg:>10.2f}{r.loss:>9.1e}"
             f"{_cell(r.throat, 9, '.4f')}{_cell(r.lift_coefficient, 7, '.3f')}"
-            f"{_cell(r.profile_loss, 8, '.4f')}{_cell(r.theta_te_suction, 9, '.5f')}"
+            f"{_loss_cell(r)}{_cell(r.theta_te_suction, 9, '.5f')}"
             f"{_cell(r.theta_te_pressure, 9, '.5f')}{_cell(r.transition_x_suction, 8, '.3f')}"
             f"{_cell(r.transition_x_pressure, 8, '.3f')}"
         )
     if any(not r.within_range for r in rows):
         lines.append(f"{OUTSIDE_RANGE_MARK} partly outside the method's range (the case's warnings say where): "
                      f"its Mach numbers there are not to be trusted")
+    if any(r.viscous_converged is False for r in rows):
+        lines.append(f"{FLAGGED_MARK} the boundary layers or their coupling did not converge: that profile loss is "
+                     f"flagged, not an answer")
+    lines += loss_differences(rows)
     return "\n".join(lines)
+
+
+def _loss_cell(r: KeyFigures) -> str:
+    """The profile loss's cell, marked when flagged."""
+    if r.profile_loss is None:
+        return _cell(None, 8, "")
+    return f"{format(r.profile_loss, '.4f') + (FLAGGED_MARK if r.viscous_converged is False else ''):>8}"
+
+
+def loss_differences(rows: list[KeyFigures]) -> list[str]:
+    """Lines of each case's profile loss Y against the first case with one: Y, its method, and
+    Y - Y_first with its per cent of Y_first; none with fewer than two such cases."""
+    with_loss = [r for r in rows if r.profile_loss is not None]
+    if len(with_loss) < 2:
+        return []
+    first = with_loss[0]
+    lines = [f"profile loss Y against {first.case}:"]
+    for r in with_loss:
+        flag = "" if r.viscous_converged is not False else ", NOT converged"
+        diff = "" if r is first else (f": {r.profile_loss - first.profile_loss:+.4f} "
+                                      f"({100 * (r.profile_loss / first.profile_loss - 1):+.1f} %)")
+        lines.append(f"  {r.case:<16}Y = {r.profile_loss:.4f} ({r.viscous_method}{flag}){diff}")
+    return lines
 
 
 def _write_side_by_side(blocks: dict[str, np.ndarray], path: Path) -> None:
@@ -175,6 +213,32 @@ def _write_side_by_side(blocks: dict[str, np.ndarray], path: Path) -> None:
     length = max(v.size for v in blocks.values())
     write_csv(path, names, ([f"{blocks[n][i]:.10g}" if i < blocks[n].size else "" for n in names]
                             for i in range(length)))
+
+
+def outputs_digest(out_dir: Path) -> str:
+    """What a case's outputs were made from: a digest of the stage keys of its stage record
+    (bladegen.app.run.reuse), which change with every input and code change of a stage."""
+    import hashlib
+
+    keys = {stage: entry["digest"] for stage, entry in load_record(out_dir).items()}
+    return hashlib.sha256(json.dumps(keys, sort_keys=True).encode()).hexdigest()
+
+
+def stale_comparison(target: Path) -> str | None:
+    """Why compare.png in ``target`` no longer shows the cases' current outputs (a compared case
+    edited and run again, its outputs gone, or a compare.json that does not say what it was made
+    from), or None when it does (or there is no comparison)."""
+    if not (target / "compare.png").exists():
+        return None
+    try:
+        sources = json.loads((target / "compare.json").read_text())["sources"]
+        changed = [s["name"] for s in sources if outputs_digest(Path(s["outputs"])) != s["stages"]]
+    except (OSError, ValueError, KeyError, TypeError):
+        return "compare.json is missing or damaged, so it cannot be told which outputs the comparison shows"
+    if not changed:
+        return None
+    return (f"{', '.join(changed)} {'was' if len(changed) == 1 else 'were'} run again since the comparison was made "
+            f"(its outputs changed); run `bladegen compare` on the cases again")
 
 
 def compare_cases(cases, out_dirs, target: Path) -> list[KeyFigures]:
@@ -225,6 +289,9 @@ def compare_cases(cases, out_dirs, target: Path) -> list[KeyFigures]:
     with staged_outputs(target) as stage:
         fig.savefig(stage / "compare.png", dpi=110)
         _write_side_by_side(blocks, stage / "compare.csv")
-        write_json({"cases": [r.to_json() for r in rows], "table": format_table(rows)}, stage / "compare.json")
+        sources = [{"name": label, "outputs": str(Path(out).resolve()), "stages": outputs_digest(Path(out))}
+                   for label, out in zip(labels, out_dirs)]
+        write_json({"cases": [r.to_json() for r in rows], "table": format_table(rows), "sources": sources},
+                   stage / "compare.json")
     plt.close(fig)
     return rows
