@@ -11,7 +11,10 @@ velocity, the trailing-edge thickness and base pressure for the loss).
 Edge velocity: the panel method's incompressible speed V/V2 goes through the Karman-Tsien
 correction about the exit state (solver.panel.compressible) to the edge velocity the closures
 see (XFOIL does the same about the free stream), ue_c = u(M_KT(V/V2))/u2; its derivative is a
-central difference. The mass defect is m = V delta* with the incompressible speed, as in XFOIL.
+central difference. Next to a stagnation point the correction puts the pressure above p0 (M = 0)
+below a speed ratio r_c (found by bisection); there ue_c is linear in V/V2 through
+ue_c(r_c), so that the first stations keep a positive speed (A2_redesigned at exit Mach 0.3: the
+equations were not finite at a first station with ue_c = 0). The mass defect is m = V delta* with the incompressible speed, as in XFOIL.
 
 Start (before Newton): Thwaites' laminar theta (solver.boundary_layer.laminar.thwaites: theta^2 =
 0.45/(Re ue^6) int ue^5 dxi, H of lambda), transition where the envelope e^N first reaches N_crit
@@ -62,13 +65,23 @@ def edge_speed_map(conditions: ViscousConditions, gas: EdgeGas):
     """ue_c(r) and d ue_c/dr for the incompressible speed ratio r = V/V2 (module docstring)."""
     m2, g = conditions.exit_mach, conditions.gamma
 
-    def value(r):
+    def corrected(r):
         mach, _ = surface_mach(np.asarray(r, dtype=float), m2, g)
+        return mach
+
+    lo, hi = 0.0, 1.0      # the smallest speed ratio whose corrected pressure is below p0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if corrected(mid) > 0.0 else (mid, hi)
+    slope = float(gas.velocity_from_mach(corrected(hi))) / hi
+
+    def value(r):
+        mach = corrected(r)
         if not np.all(np.isfinite(mach)):
             raise InteractionError(
                 f"exit_mach={m2!r}: the Karman-Tsien edge velocity is undefined at {int((~np.isfinite(mach)).sum())} "
                 f"station(s) (speed ratio V/V2 up to {float(np.max(r)):.3f}); lower the exit Mach number")
-        return gas.velocity_from_mach(mach)
+        return np.where(np.asarray(r) < hi, slope * np.asarray(r), gas.velocity_from_mach(mach))
 
     def apply(r):
         h = 1e-6 * np.maximum(np.abs(r), 1e-3)
