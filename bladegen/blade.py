@@ -4,6 +4,12 @@ Frame: axial chord b = 1, leading edge at the origin, pressure-side trailing edg
 P4p = (1, tan(stagger)), pitch S from the lift coefficient (eq. 2),
     S = CL / (2 cos^2(alpha2) (tan(alpha1) - tan(alpha2))),
 throat o = (o/S) S. The blade above is this one translated by (0, S).
+
+A rounded trailing edge ([trailing_edge], bladegen.trailing_edge) ends each spline at its join
+J on the arc, Pn = J, with the arc's curvature there as the spline's end curvature (G2), and adds
+the half arc to each surface. The throat is then the shortest distance o from the trailing-edge
+arc of the blade above: the suction throat node lies at Q + o n(Q), Q on that arc with outward
+normal n(Q), and the spline is perpendicular to n(Q) there (bladegen.throat.place_throat_node_on_arc).
 """
 
 from __future__ import annotations
@@ -23,7 +29,8 @@ from .quartic import SplineError, fit_quartic
 from .section import BladeSection, Throat
 from .spec import SplineBladeSpec, SurfaceSpec
 from .surface import Surface
-from .throat import ThroatError, place_throat_node
+from .throat import ThroatError, place_throat_node, place_throat_node_on_arc
+from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs
 
 
 @dataclass(frozen=True)
@@ -38,7 +45,8 @@ class SplineBlade(BladeSection):
     inlet_angle: float  # alpha1 [deg]
     exit_angle: float  # alpha2 [deg]
     stagger: float  # lambda [deg]
-    closure: None = None  # a designed trailing edge is a wedge: nothing to close
+    trailing_edge_ellipse: TrailingEdgeEllipse | None = None  # a rounded trailing edge; None: the wedge
+    closure: None = None  # a designed trailing edge is the blade as designed: nothing to close
     kind: str = "spline"
     curvature_checked: ClassVar[bool] = True  # quartic splines: the curvature is smooth by construction
     flow_width_samples: ClassVar[int] = 2000  # per part; a designed surface has 4 parts
@@ -62,19 +70,36 @@ def spline_nodes(spec: SurfaceSpec) -> np.ndarray:
     return np.vstack([np.asarray(spec.nodes, dtype=float), np.asarray(spec.trailing_edge, dtype=float)])
 
 
-def build_surface(name: str, nodes, coefficients, a_start, a_end, le_angle, le_side) -> Surface:
-    """A surface from its solved spline coefficients and its leading-edge inputs."""
+def build_surface(name: str, nodes, coefficients, a_start, a_end, le_angle, le_side,
+                  trailing_edge: TrailingEdgeArc | None = None) -> Surface:
+    """A surface from its solved spline coefficients, its leading-edge inputs and its trailing-edge arc."""
     side = 1.0 if name == "suction" else -1.0
     leading_edge = LeadingEdgeSide.build(
         le_angle, le_side.construction_point, le_side.root_thickness, side, coefficients[0], name
     )
-    return Surface(name, nodes, PiecewiseCurve(coefficients), leading_edge, float(a_start), float(a_end))
+    return Surface(name, nodes, PiecewiseCurve(coefficients), leading_edge, float(a_start), float(a_end),
+                   trailing_edge=trailing_edge)
 
 
-def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str):
+def trailing_edge_arcs(spec: SplineBladeSpec, source: str = "case.toml") -> dict[str, TrailingEdgeArc] | None:
+    """Both surfaces' halves of a rounded trailing edge, or None for the wedge."""
+    te = spec.trailing_edge
+    if not te.rounded:
+        return None
+    ellipse = TrailingEdgeEllipse.build(spec.suction.trailing_edge, te.thickness, te.ratio, spec.suction.end_angle,
+                                        spec.pressure.end_angle, source)
+    return arcs(ellipse, spec.suction.end_angle, spec.pressure.end_angle)
+
+
+def _end_curvature(arc: TrailingEdgeArc | None) -> float | None:
+    return None if arc is None else arc.join_curvature
+
+
+def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
     """The quartic spline of surface ``name``; a CaseError naming its keys when none exists."""
     try:
-        return fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle)
+        return fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
+                           end_curvature=_end_curvature(arc))
     except SplineError as error:
         raise CaseError(f"{source}: [{name}] start_angle = {spec.start_angle:g}, start_curvature = "
                         f"{spec.start_curvature:g}, end_angle = {spec.end_angle:g} with these nodes: {error}; "
@@ -97,11 +122,25 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
     centre = throat_centre(spec)
     radius = cascade.resolved_throat
     le = spec.leading_edge
+    te_arcs = trailing_edge_arcs(spec, source) or {}
+    s_arc, p_arc = te_arcs.get("suction"), te_arcs.get("pressure")
 
     s_spec = spec.suction
     s_nodes = spline_nodes(s_spec)
+    if s_arc is not None:
+        s_nodes[-1] = s_arc.join
+        _check_join(s_nodes, "suction", source)
     k = s_spec.throat_index
-    if k is not None:
+    if k is not None and s_arc is not None:
+        shift = np.array([0.0, cascade.resolved_pitch])
+        with np.errstate(all="ignore"):
+            placed, foot = place_throat_node_on_arc(
+                s_nodes, k, lambda phi: s_arc.ellipse.offset_frame(phi, shift), radius, s_spec.start_angle,
+                s_spec.start_curvature, s_spec.end_angle, s_arc.join_curvature)
+        _check_placed_node(placed.nodes, k)
+        throat = Throat(foot, radius, k, placed.nodes[k].copy(), s_nodes[k].copy())
+        s_nodes, s_coeff, s_a = placed.nodes, placed.coefficients, (placed.a_start, placed.a_end)
+    elif k is not None:
         with np.errstate(all="ignore"):
             placed = place_throat_node(
                 s_nodes, k, centre, radius, s_spec.start_angle, s_spec.start_curvature, s_spec.end_angle
@@ -110,16 +149,28 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
         throat = Throat(centre, radius, k, placed.nodes[k].copy(), s_nodes[k].copy())
         s_nodes, s_coeff, s_a = placed.nodes, placed.coefficients, (placed.a_start, placed.a_end)
     else:
-        fit = _fit("suction", s_spec, s_nodes, source)
+        fit = _fit("suction", s_spec, s_nodes, source, s_arc)
         throat = Throat(centre, radius)
         s_coeff, s_a = fit.coefficients, (fit.a_start, fit.a_end)
-    suction = build_surface("suction", s_nodes, s_coeff, *s_a, le.construction_angle, le.suction)
+    suction = build_surface("suction", s_nodes, s_coeff, *s_a, le.construction_angle, le.suction, s_arc)
 
     p_spec = spec.pressure
     p_nodes = spline_nodes(p_spec)
-    p_fit = _fit("pressure", p_spec, p_nodes, source)
+    if p_arc is not None:
+        p_nodes[-1] = p_arc.join
+        _check_join(p_nodes, "pressure", source)
+    p_fit = _fit("pressure", p_spec, p_nodes, source, p_arc)
     pressure = build_surface(
-        "pressure", p_nodes, p_fit.coefficients, p_fit.a_start, p_fit.a_end, le.construction_angle, le.pressure
+        "pressure", p_nodes, p_fit.coefficients, p_fit.a_start, p_fit.a_end, le.construction_angle, le.pressure,
+        p_arc
     )
     return SplineBlade(name, suction, pressure, cascade.resolved_pitch, throat, cascade.inlet_angle,
-                       cascade.exit_angle, cascade.stagger)
+                       cascade.exit_angle, cascade.stagger, None if s_arc is None else s_arc.ellipse)
+
+
+def _check_join(nodes: np.ndarray, name: str, source: str) -> None:
+    """The spline's end on a rounded trailing edge, the join Pn, must lie downstream of its last listed node."""
+    if not nodes[-1, 0] > nodes[-2, 0]:
+        raise CaseError(f"{source}: [trailing_edge]: the {name} surface joins the trailing-edge arc at x = "
+                        f"{nodes[-1, 0]:.6g}, not downstream of its last node x = {nodes[-2, 0]:.6g}; make the "
+                        f"trailing edge thinner or move the node upstream")

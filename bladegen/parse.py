@@ -20,6 +20,7 @@ import numpy as np
 
 from bladegen.coordinates import MAX_BASE_FRACTION
 from bladegen.errors import CaseError
+from bladegen.trailing_edge import SHAPES
 from bladegen.spec import (
     DEFAULT_KEEP,
     SURFACES,
@@ -32,10 +33,11 @@ from bladegen.spec import (
     SearchSpec,
     SplineBladeSpec,
     SurfaceSpec,
+    TrailingEdgeSpec,
 )
 from bladegen.tables import MISSING, POSITIVE, Interval, Table, field_names, readonly
 
-SPLINE_TABLES = ("cascade", "leading_edge", "suction", "pressure", "search")
+SPLINE_TABLES = ("cascade", "leading_edge", "suction", "pressure", "search", "trailing_edge")
 COORDINATE_TABLES = ("cascade", "blade")
 _CASCADE_SPLINE = ("inlet_angle", "exit_angle", "lift_coefficient", "pitch", "throat_ratio",
                    "throat", "stagger")
@@ -50,6 +52,10 @@ MAX_NODE_Y = 100.0
 """Largest |y| of a spline node [b]: a trailing edge at stagger 89 deg lies at y = 57."""
 MAX_SEARCH_SETS = 1_000_000
 """Largest search grid (product of the candidate counts): the A1 grids of 15,625 sets take 1-15 s."""
+TE_THICKNESS = Interval(0.0, 0.1, hi_closed=True)
+"""Allowed thicknesses of a rounded trailing edge [b]."""
+TE_RATIO = Interval(1.0, 5.0, lo_closed=True, hi_closed=True)
+"""Allowed ratios q (semi-major over semi-minor axis) of an elliptical trailing edge [-]."""
 START_CURVATURE = Interval(-1000.0, 1000.0)
 """Allowed curvature C(P1) [1/b]: a radius of curvature of at least 1e-3 axial chords (the paper's
 blades have |C(P1)| of 1 to 4 and a nose radius of 5e-3)."""
@@ -76,10 +82,34 @@ def parse_blade(top: Table, directory: Path) -> BladeSpec:
     suction = _parse_surface(top.table("suction"), cascade.trailing_edge, suction=True)
     pressure = _parse_surface(top.table("pressure"), cascade.trailing_edge, suction=False)
     _require_one_trailing_edge(suction, pressure, cascade, top.source)
+    trailing_edge = _parse_trailing_edge(top.table("trailing_edge", required=False), suction, pressure)
     return SplineBladeSpec(cascade=cascade, leading_edge=_parse_leading_edge(top.table("leading_edge")),
                            suction=suction, pressure=pressure,
                            search=_parse_search(top.table("search", required=False),
-                                                {"suction": suction, "pressure": pressure}))
+                                                {"suction": suction, "pressure": pressure}),
+                           trailing_edge=trailing_edge)
+
+
+def _parse_trailing_edge(t: Table, suction: SurfaceSpec, pressure: SurfaceSpec) -> TrailingEdgeSpec:
+    """[trailing_edge]: shape (wedge | circle | ellipse), thickness t [b] of a rounded edge, ratio q of an
+    ellipse; a rounded edge is laid at the surfaces' one trailing-edge point (bladegen.trailing_edge)."""
+    t.check_keys(field_names(TrailingEdgeSpec))
+    shape = t.choice("shape", SHAPES, "wedge" if "thickness" not in t.data else "circle")
+    if shape == "wedge":
+        for key in ("thickness", "ratio"):
+            if key in t.data:
+                t.fail(key, t.data[key], f"not allowed with shape = \"wedge\" (a sharp trailing edge); "
+                                         f"use shape = \"circle\" or \"ellipse\" for a rounded one")
+        return TrailingEdgeSpec()
+    thickness = t.number("thickness", TE_THICKNESS)
+    if shape == "circle" and "ratio" in t.data:
+        t.fail("ratio", t.data["ratio"], "allowed only with shape = \"ellipse\" (a circle's ratio is 1)")
+    ratio = t.number("ratio", TE_RATIO, default=2.0) if shape == "ellipse" else 1.0
+    if tuple(suction.trailing_edge) != tuple(pressure.trailing_edge):
+        t.fail("shape", shape, f"a rounded trailing edge needs both surfaces to end at one point (its tip), but "
+                               f"[suction] and [pressure] trailing_edge are {list(suction.trailing_edge)} and "
+                               f"{list(pressure.trailing_edge)}")
+    return TrailingEdgeSpec(shape=shape, thickness=thickness, ratio=ratio)
 
 
 def _require_one_trailing_edge(suction: SurfaceSpec, pressure: SurfaceSpec, cascade: Cascade, source: str) -> None:

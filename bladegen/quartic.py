@@ -13,6 +13,11 @@ The unknowns f_i, s_i solve the 2n x 2n system of eq. 11 (one matrix for x and y
                                   r'(Pn) = An (cos bn, sin bn),
 so the curve leaves P1 at angle b1 with curvature exactly C1 and reaches Pn at angle bn. A1 and An
 are the arc lengths of the first and last segments, found by fixed-point iteration.
+A rounded trailing edge (bladegen.trailing_edge) asks for the curvature Cn at Pn too. s_n is linear
+in An with r'(Pn) = An t_n, so s_n = s_n(An = 0) + An k t_n (k a number of the matrix) and the end
+curvature Cn = (t_n x s_n) / An^2 = (t_n x s_n(An = 0)) / An^2: An = sqrt((t_n x s_n(0)) / Cn)
+replaces the arc length in the fixed point (matched_end_scale), one closed form per pass; there is
+no such An when t_n x s_n(0) and Cn differ in sign.
 The matrix depends on n only, so its inverse is cached and a batch of splines is one matmul.
 """
 
@@ -121,6 +126,25 @@ def fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_
     return segment_coefficients(nodes, f, s)
 
 
+def matched_end_scale(nodes, start_angle, start_curvature, end_angle, a_start, end_curvature) -> np.ndarray:
+    """An with curvature Cn at Pn (module text): sqrt((t_n x s_n(An = 0)) / Cn), NaN where none exists."""
+    d1s, d2s, d1e = boundary_values(start_angle, start_curvature, end_angle, a_start, np.zeros_like(a_start))
+    _, s = node_derivatives(nodes, d1s, d2s, d1e)
+    t_n = unit(end_angle)
+    cross = t_n[..., 0] * s[..., -1, 1] - t_n[..., 1] * s[..., -1, 0]
+    with np.errstate(invalid="ignore"):
+        return np.sqrt(cross / np.asarray(end_curvature, dtype=float))
+
+
+def end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start, end_curvature):
+    """The next fixed-point pass's (A1, An): the end segments' arc lengths, An matched to the end
+    curvature when one is given (None: the paper's arc length)."""
+    new_start = segment_lengths(coefficients[..., 0, :, :])
+    if end_curvature is None:
+        return new_start, segment_lengths(coefficients[..., -1, :, :])
+    return new_start, matched_end_scale(nodes, start_angle, start_curvature, end_angle, new_start, end_curvature)
+
+
 def fit_quartic(
     nodes,
     start_angle,
@@ -129,12 +153,14 @@ def fit_quartic(
     tolerance: float = 1e-14,
     max_iterations: int = 200,
     raise_on_failure: bool = True,
+    end_curvature=None,
 ) -> QuarticFit:
     """Quartic spline through nodes (..., n, 2) with A = end-segment arc length at both ends.
 
     Fixed-point iteration A <- length(segment(A)) from the chord lengths, until the change of every
     spline of the batch is below tolerance (relative) or it has diverged (A not finite). Raises
     SplineError if any does not settle; with raise_on_failure=False those are flagged in `valid`.
+    With ``end_curvature`` Cn, An is matched to it instead (matched_end_scale).
     """
     nodes = np.asarray(nodes, dtype=float)
     a_start = np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1)
@@ -142,8 +168,8 @@ def fit_quartic(
     with np.errstate(all="ignore"):  # a diverging set runs to inf / nan and is flagged, not warned about
         for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
             coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
-            new_start = segment_lengths(coefficients[..., 0, :, :])
-            new_end = segment_lengths(coefficients[..., -1, :, :])
+            new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
+                                            end_curvature)
             change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)
             a_start, a_end = new_start, new_end
             settled = change < tolerance

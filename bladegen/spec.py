@@ -92,6 +92,27 @@ class LeadingEdge:
     """Pressure-side parabola and thickness."""
 
 
+@dataclass(frozen=True)
+class TrailingEdgeSpec:
+    """The designed trailing edge (bladegen.trailing_edge): the paper's wedge, or a rounded arc."""
+
+    shape: Literal["wedge", "circle", "ellipse"] = "wedge"
+    """"wedge" (sharp, t = 0), "circle" or "ellipse"."""
+    thickness: float = 0.0
+    """t [b]: the arc's width across the bisector of the end angles (a circle's diameter)."""
+    ratio: float = 1.0
+    """q: semi-major (along the bisector) over semi-minor axis of an ellipse [-]; 1 for a circle."""
+
+    @property
+    def rounded(self) -> bool:
+        """True for a circular or elliptical arc, False for the wedge."""
+        return self.shape != "wedge"
+
+
+WEDGE = TrailingEdgeSpec()
+"""The paper's sharp trailing edge, the default."""
+
+
 @dataclass(frozen=True, eq=False)
 class SurfaceSpec:
     """Quartic-spline inputs of one surface (paper eqs. 9-12)."""
@@ -160,6 +181,8 @@ class SplineBladeSpec:
     """Pressure-surface spline inputs."""
     search: Mapping[str, SearchSpec]
     """Search grids by surface name ("suction", "pressure"); empty when none is given."""
+    trailing_edge: TrailingEdgeSpec = WEDGE
+    """The trailing edge's shape and thickness ([trailing_edge]); the wedge by default."""
     kind: Literal["spline"] = "spline"
 
     def surface(self, name: str) -> SurfaceSpec:

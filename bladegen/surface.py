@@ -2,7 +2,9 @@
 
 A designed surface is the leading-edge curve (parameter u in [0, 1], origin to P1) followed by the
 quartic spline segments P1..Pn. Its global parameter tau runs over [0, 1 + m] for m segments:
-tau in [0, 1) is the leading edge, tau in [1 + j, 2 + j] spline segment j. Geometric quantities
+tau in [0, 1) is the leading edge, tau in [1 + j, 2 + j] spline segment j. A rounded trailing edge
+(bladegen.trailing_edge) adds one part, tau in (1 + m, 2 + m]: the surface's half of the arc, from
+the join Pn to the tip. Geometric quantities
 (curvature, slope of curvature) do not depend on the parametrisation.
 """
 
@@ -23,6 +25,7 @@ from .bspline import (
     hermite_fit,
 )
 from .leading_edge import LeadingEdgeSide
+from .trailing_edge import TrailingEdgeArc
 from .polycurve import PiecewiseCurve, curvature_terms, evaluate, gauss_legendre
 
 CUMULATIVE_POINTS = 4
@@ -152,11 +155,12 @@ class Surface(BladeSurface):
     a_end: float  # end-segment arc length A at Pn [b]
     checked_from: float = 1.0  # the paper's curvature checks run from P1
     nose_end: float = 1.0
+    trailing_edge: TrailingEdgeArc | None = None  # the half arc of a rounded trailing edge; None: a wedge
 
     @property
     def parts(self) -> int:
-        """Number of parameter units: the leading edge plus the spline segments."""
-        return 1 + self.spline.segments
+        """Number of parameter units: the leading edge, the spline segments and a rounded trailing edge's arc."""
+        return 1 + self.spline.segments + (self.trailing_edge is not None)
 
     @property
     def spline_nodes(self) -> np.ndarray:
@@ -167,21 +171,33 @@ class Surface(BladeSurface):
         see bladegen.bspline), then the quartic segments exactly: one degree-4 B-spline in tau in
         [1, parts] with simple knots at the nodes (the spline is C3)."""
         fit = hermite_fit(self.leading_edge.derivatives, np.linspace(0.0, 1.0, MIN_PIECES + 1), LEADING_EDGE_TOLERANCE)
-        spline, _ = from_pieces(np.arange(1.0, self.parts + 1.0), self.spline.a, 3)
-        return [ProfileCurve(f"{self.name}_leading_edge", fit.curve, False, fit.max_deviation),
-                ProfileCurve(self.name, spline, True)]
+        spline, _ = from_pieces(np.arange(1.0, self.spline.segments + 2.0), self.spline.a, 3)
+        curves = [ProfileCurve(f"{self.name}_leading_edge", fit.curve, False, fit.max_deviation),
+                  ProfileCurve(self.name, spline, True)]
+        if self.trailing_edge is not None:  # the arc, fitted like the leading edge (C3 Hermite pieces)
+            arc = hermite_fit(self.trailing_edge.derivatives, np.linspace(0.0, 1.0, MIN_PIECES + 1),
+                              LEADING_EDGE_TOLERANCE)
+            curves.append(ProfileCurve(f"{self.name}_trailing_edge", arc.curve, False, arc.max_deviation))
+        return curves
 
     def derivatives(self, tau, order: int = 3) -> list[np.ndarray]:
         """Position and tau-derivatives up to `order`, each (..., 2)."""
         tau = np.asarray(tau, dtype=float)
         on_le = tau < 1.0
+        spline_end = 1.0 + self.spline.segments
+        on_te = tau > spline_end if self.trailing_edge is not None else np.zeros(tau.shape, dtype=bool)
+        on_spline = ~on_le & ~on_te
         out = [np.zeros(tau.shape + (2,)) for _ in range(order + 1)]
         if np.any(on_le):
             le = self.leading_edge.derivatives(tau[on_le], order)
             for k in range(order + 1):
                 out[k][on_le] = le[k]
-        if np.any(~on_le):
-            j, u = self.spline.locate(tau[~on_le] - 1.0)
+        if np.any(on_spline):
+            j, u = self.spline.locate(tau[on_spline] - 1.0)
             for k in range(order + 1):
-                out[k][~on_le] = evaluate(self.spline.a[j], u, k)
+                out[k][on_spline] = evaluate(self.spline.a[j], u, k)
+        if np.any(on_te):
+            te = self.trailing_edge.derivatives(tau[on_te] - spline_end, order)
+            for k in range(order + 1):
+                out[k][on_te] = te[k]
         return out

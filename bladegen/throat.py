@@ -21,8 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ThroatError
-from .polycurve import segment_lengths
-from .quartic import boundary_values, fit_coefficients, system_matrices
+from .quartic import boundary_values, end_scales, fit_coefficients, system_matrices
 
 
 @dataclass(frozen=True)
@@ -68,11 +67,15 @@ def place_throat_node(
     tolerance: float = 1e-14,
     max_iterations: int = 200,
     raise_on_failure: bool = True,
+    end_curvature=None,
 ) -> ThroatPlacement:
     """Move node k (0-based, interior) of nodes (..., n, 2) onto the throat circle, perpendicular.
 
     The given node is the starting guess; the root nearest to it is returned. Batched over the
     leading axes; with raise_on_failure=False, sets without a solution are flagged in `valid`.
+    ``end_curvature``: the curvature at Pn of a rounded trailing edge (bladegen.quartic.fit_quartic).
+    A circular trailing edge of radius r on the blade above is a throat circle of radius o + r about
+    its centre: the shortest distance to the arc is then o along the radius.
     """
     nodes = np.array(nodes, dtype=float)
     n = nodes.shape[-2]
@@ -90,8 +93,8 @@ def place_throat_node(
         valid &= ok
         nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
         coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
-        new_start = segment_lengths(coefficients[..., 0, :, :])
-        new_end = segment_lengths(coefficients[..., -1, :, :])
+        new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
+                                        end_curvature)
         change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)
         a_start, a_end = new_start, new_end
         if np.all(change[valid] < tolerance) if np.any(valid) else True:
@@ -109,3 +112,72 @@ def place_throat_node(
     nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
     coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
     return ThroatPlacement(nodes, coefficients, angle, a_start, a_end, iteration, valid)
+
+
+def place_throat_node_on_arc(nodes, k: int, arc, throat: float, start_angle, start_curvature, end_angle,
+                             end_curvature, tolerance: float = 1e-14, max_iterations: int = 200,
+                             samples: int = 721) -> tuple[ThroatPlacement, np.ndarray]:
+    """Node k on the offset at distance o of the facing blade's trailing-edge arc (one blade, not batched).
+
+    ``arc(phi) -> (Q, n)`` gives the arc's points Q and unit outward normals n on phi in [-pi, pi]
+    (bladegen.trailing_edge.TrailingEdgeEllipse.offset_frame, shifted to the blade above). The
+    shortest distance from P_k to the arc is o along n(Q) when P_k = Q + o n and the spline is
+    perpendicular to n there: with f_k = r + kappa P_k for fixed A, the root in phi of
+        g(phi) = (r + kappa (Q(phi) + o n(phi))) . n(phi)
+    nearest the given node (sampled at ``samples`` angles, then brentq). Returns the placement and
+    the foot Q, where the throat is measured from."""
+    from scipy.optimize import brentq
+
+    nodes = np.array(nodes, dtype=float)
+    n = nodes.shape[-2]
+    if not 0 < k < n - 1:
+        raise ThroatError(f"throat node index {k + 1} must be an interior node (2..{n - 1})")
+    _, g_matrix, h_matrix = system_matrices(n)
+    row = 2 * k
+    kappa = g_matrix[row, k]
+    a_start = np.linalg.norm(nodes[1] - nodes[0])
+    a_end = np.linalg.norm(nodes[-1] - nodes[-2])
+    phi_grid = np.linspace(-np.pi, np.pi, samples)
+    q_grid, n_grid = arc(phi_grid)
+    phi = float(phi_grid[np.argmin(np.linalg.norm(q_grid + throat * n_grid - nodes[k], axis=-1))])
+
+    def solve_angle(bc, guess):
+        others = nodes.copy()
+        others[k] = 0.0
+        r = g_matrix[row] @ others + h_matrix[row] @ np.stack(bc)
+
+        def g(x):
+            q, normal = arc(np.array([x]))
+            return float((r + kappa * (q[0] + throat * normal[0])) @ normal[0])
+
+        values = np.sum((r + kappa * (q_grid + throat * n_grid)) * n_grid, axis=-1)
+        roots = [brentq(g, phi_grid[i], phi_grid[i + 1], xtol=1e-15)
+                 for i in np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)[0]]
+        if not roots:
+            raise ThroatError(f"no point at the throat o = {throat:.6g} from the trailing-edge arc of the blade above "
+                              f"makes the suction spline perpendicular to the throat line; change the throat, the "
+                              f"suction end angle or the other nodes")
+        return min(roots, key=lambda x: abs(np.angle(np.exp(1j * (x - guess)))))
+
+    change = np.inf
+    for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
+        bc = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+        phi = solve_angle(bc, phi)
+        q, normal = arc(np.array([phi]))
+        nodes[k] = q[0] + throat * normal[0]
+        coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+        new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
+                                        end_curvature)
+        change = max(abs(new_start - a_start) / new_start, abs(new_end - a_end) / new_end)
+        a_start, a_end = new_start, new_end
+        if change < tolerance:
+            break
+    if not change < tolerance:
+        raise ThroatError(f"the throat node on the trailing-edge arc's offset does not settle ({change:.2e} after "
+                          f"{iteration} passes); change the throat, the suction end angle or the other nodes")
+    bc = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+    phi = solve_angle(bc, phi)
+    q, normal = arc(np.array([phi]))
+    nodes[k] = q[0] + throat * normal[0]
+    coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end)
+    return ThroatPlacement(nodes, coefficients, np.array(phi), a_start, a_end, iteration, np.array(True)), q[0]

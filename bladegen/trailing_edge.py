@@ -1,0 +1,155 @@
+"""A designed trailing edge with thickness: a circular or elliptical arc joined G2 to both surfaces.
+
+Inputs (bladegen.spec.TrailingEdgeSpec): the thickness t [b], the shape ("circle" or "ellipse")
+and, for an ellipse, its ratio q = semi-major / semi-minor axis. The surfaces' trailing-edge point
+P (default (1, tan(stagger))) and their end angles beta_s, beta_p (unit directions d_s, d_p,
+travelling LE -> TE) stay the design inputs; "wedge" (t = 0) is the paper's sharp edge.
+
+Construction, in the frame of the bisector of the end directions
+    e = (d_s + d_p) / |d_s + d_p|,   e_n = (-e_y, e_x)   (e_n points to the suction side):
+- the ellipse has semi-minor axis r = t/2 across e and semi-major axis a = q r along e, and its
+  downstream tip is P: centre c = P - a e, points E(phi) = c + a cos(phi) e + r sin(phi) e_n
+  (a circle for q = 1: centre P - r e, radius r);
+- each surface ends where the ellipse's tangent is its end angle. With d = alpha_u e + alpha_v e_n
+  the suction surface joins at phi_s = atan2(alpha_u / a, -alpha_v / r) (in (0, pi), the arc then
+  runs clockwise, phi decreasing to the tip phi = 0) and the pressure surface at
+  phi_p = atan2(-alpha_u / a, alpha_v / r) (in (-pi, 0), phi increasing to 0);
+- the quartic spline of each surface ends at its join point J = E(phi_j) with the end angle beta
+  (unchanged) and with the ellipse's curvature there,
+      C_j = -+ a r / (a^2 sin^2 phi_j + r^2 cos^2 phi_j)^(3/2)   (- suction, + pressure side),
+  matched by the end condition (bladegen.quartic.matched_end_scale); so the join is G2: position,
+  tangent and curvature continuous (the slope of curvature jumps to the ellipse's);
+- each surface's last part is its half of the arc, phi from phi_j to 0, phi = phi_j (1 - u),
+  u in [0, 1]: both surfaces end at P, the tip, and the blade is one closed curve.
+The thickness t is the ellipse's width across e; for a circle it is its diameter, the distance
+between the two join points only when the wedge angle is zero.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import CaseError
+
+SHAPES = ("wedge", "circle", "ellipse")
+"""Trailing-edge shapes: the paper's sharp wedge, a circular or an elliptical arc."""
+
+
+def unit_deg(angle_deg: float) -> np.ndarray:
+    """(cos b, sin b) of an angle in degrees."""
+    b = math.radians(angle_deg)
+    return np.array([math.cos(b), math.sin(b)])
+
+
+@dataclass(frozen=True)
+class TrailingEdgeEllipse:
+    """The trailing-edge ellipse (a circle when a == r) in the bisector frame (module text)."""
+
+    tip: np.ndarray
+    """P, the trailing-edge point: the ellipse's downstream tip on e [b]."""
+    axis: np.ndarray
+    """e, unit bisector of the surfaces' end directions."""
+    semi_minor: float
+    """r = t / 2 [b], across e."""
+    semi_major: float
+    """a = q r [b], along e."""
+
+    @classmethod
+    def build(cls, tip, thickness: float, ratio: float, suction_angle: float, pressure_angle: float,
+              source: str = "case.toml") -> TrailingEdgeEllipse:
+        """The ellipse of thickness t and ratio q whose tip is P, on the bisector of the end angles."""
+        d_s, d_p = unit_deg(suction_angle), unit_deg(pressure_angle)
+        bisector = d_s + d_p
+        if np.linalg.norm(bisector) < 1e-9:
+            raise CaseError(f"{source}: [trailing_edge]: the end angles {suction_angle:g} and {pressure_angle:g} deg "
+                            f"point opposite ways; they have no bisector to lay a trailing edge on")
+        axis = bisector / np.linalg.norm(bisector)
+        ellipse = cls(np.asarray(tip, dtype=float), axis, 0.5 * thickness, 0.5 * thickness * ratio)
+        ellipse.join_angle("suction", suction_angle, source)
+        ellipse.join_angle("pressure", pressure_angle, source)
+        return ellipse
+
+    @property
+    def normal(self) -> np.ndarray:
+        """e_n: e turned by +90 deg (towards the suction side of a clockwise-turning blade)."""
+        return np.array([-self.axis[1], self.axis[0]])
+
+    @property
+    def centre(self) -> np.ndarray:
+        """c = P - a e [b]."""
+        return self.tip - self.semi_major * self.axis
+
+    def derivatives(self, phi, order: int = 3) -> list[np.ndarray]:
+        """E(phi) and its phi-derivatives up to ``order``, each (..., 2)."""
+        phi = np.asarray(phi, dtype=float)[..., None]
+        cos, sin = np.cos(phi), np.sin(phi)
+        a, r, e, n = self.semi_major, self.semi_minor, self.axis, self.normal
+        terms = [(cos, sin), (-sin, cos), (-cos, -sin), (sin, -cos)]
+        out = [self.centre + a * cos * e + r * sin * n]
+        out += [a * cu * e + r * cv * n for cu, cv in terms[1:order + 1]]
+        return out
+
+    def offset_frame(self, phi, shift=(0.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
+        """(Q, n): points of the ellipse moved by ``shift`` and their unit outward normals, each (..., 2);
+        the throat solver's target (bladegen.throat.place_throat_node_on_arc)."""
+        point, tangent = self.derivatives(phi, 1)
+        normal = np.stack([tangent[..., 1], -tangent[..., 0]], axis=-1)  # E' turned by -90 deg: outward
+        return point + np.asarray(shift, dtype=float), normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+
+    def curvature(self, phi, side: str) -> np.ndarray:
+        """Signed curvature C [1/b] on the arc travelled from ``side``'s join to the tip:
+        -a r / (a^2 sin^2 phi + r^2 cos^2 phi)^(3/2) on the suction side (clockwise), + on the pressure side."""
+        phi = np.asarray(phi, dtype=float)
+        a, r = self.semi_major, self.semi_minor
+        magnitude = a * r / (a**2 * np.sin(phi) ** 2 + r**2 * np.cos(phi) ** 2) ** 1.5
+        return -magnitude if side == "suction" else magnitude
+
+    def join_angle(self, side: str, end_angle: float, source: str = "case.toml") -> float:
+        """phi_j where the surface ``side`` with end angle beta joins the arc (module text)."""
+        d = unit_deg(end_angle)
+        alpha_u, alpha_v = float(d @ self.axis), float(d @ self.normal)
+        a, r = self.semi_major, self.semi_minor
+        phi = math.atan2(alpha_u / a, -alpha_v / r) if side == "suction" else math.atan2(-alpha_u / a, alpha_v / r)
+        converging = alpha_v < 0.0 if side == "suction" else alpha_v > 0.0
+        if not (alpha_u > 0.0 and converging):
+            raise CaseError(f"{source}: [{side}] end_angle = {end_angle:g}: a rounded trailing edge needs surfaces "
+                            f"that converge towards it (suction end angle below the pressure end angle for a "
+                            f"clockwise-turning blade); these end angles open the trailing edge instead")
+        return phi
+
+
+@dataclass(frozen=True)
+class TrailingEdgeArc:
+    """One surface's half of the trailing-edge arc: phi = phi_j (1 - u), u in [0, 1], join -> tip."""
+
+    ellipse: TrailingEdgeEllipse
+    side: str
+    """"suction" or "pressure"."""
+    join_phi: float
+    """phi_j [rad]."""
+
+    def derivatives(self, u, order: int = 3) -> list[np.ndarray]:
+        """Position and u-derivatives up to ``order``: d^k E / du^k = (-phi_j)^k E^(k)(phi)."""
+        u = np.asarray(u, dtype=float)
+        rate = -self.join_phi
+        d = self.ellipse.derivatives(self.join_phi * (1.0 - u), order)
+        return [d[k] * rate**k for k in range(order + 1)]
+
+    @property
+    def join(self) -> np.ndarray:
+        """J = E(phi_j), where the surface's spline ends [b]."""
+        return self.ellipse.derivatives(self.join_phi, 0)[0]
+
+    @property
+    def join_curvature(self) -> float:
+        """C_j: the arc's curvature at the join, the spline's end curvature [1/b]."""
+        return float(self.ellipse.curvature(self.join_phi, self.side))
+
+
+def arcs(ellipse: TrailingEdgeEllipse, suction_angle: float, pressure_angle: float) -> dict[str, TrailingEdgeArc]:
+    """Both surfaces' arcs {"suction": ..., "pressure": ...}."""
+    return {side: TrailingEdgeArc(ellipse, side, ellipse.join_angle(side, angle))
+            for side, angle in (("suction", suction_angle), ("pressure", pressure_angle))}
