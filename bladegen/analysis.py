@@ -61,9 +61,9 @@ def extreme(surface: BladeSurface, tau: np.ndarray, values: np.ndarray, largest:
 
 
 def surface_report(surface: BladeSurface, details: dict) -> SurfaceReport:
-    """Curvature figures over the checked range [checked_from, parts] of ``surface``."""
+    """Curvature figures over the checked range [checked_from, checked_to] of ``surface``."""
     tau = surface.sample_parameters(per_part(surface, SAMPLES_PER_SURFACE))
-    tau = tau[tau >= surface.checked_from]
+    tau = tau[(tau >= surface.checked_from) & (tau <= surface.checked_to)]
     curvature = surface.geometry(tau)["curvature"]
     return SurfaceReport(
         length=surface.length, trailing_edge_angle_deg=surface.end_angle_deg(),

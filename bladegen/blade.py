@@ -10,12 +10,17 @@ J on the arc, Pn = J, with the arc's curvature there as the spline's end curvatu
 the half arc to each surface. The throat is then the shortest distance o from the trailing-edge
 arc of the blade above: the suction throat node lies at Q + o n(Q), Q on that arc with outward
 normal n(Q), and the spline is perpendicular to n(Q) there (bladegen.throat.place_throat_node_on_arc).
+Inviscid flow has no Kutta point on an arc, so by default ([trailing_edge] closure = 2.5) the
+section's surfaces, which the mesh and the solvers see, leave the arc out and end in the wedge of
+bladegen.closure from the joins (where the flow separates from the rounding): the base region is
+part of the blade, its thickness d = |J_s - J_p| enters the loss. The arc stays the design: the
+CAD curves, the throat and the joins' continuity are the arc's.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
@@ -30,6 +35,7 @@ from .section import BladeSection, Throat
 from .spec import SplineBladeSpec, SurfaceSpec
 from .surface import Surface
 from .throat import ThroatError, place_throat_node, place_throat_node_on_arc
+from .closure import Closure, closure_wedge
 from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs
 
 
@@ -46,14 +52,34 @@ class SplineBlade(BladeSection):
     exit_angle: float  # alpha2 [deg]
     stagger: float  # lambda [deg]
     trailing_edge_ellipse: TrailingEdgeEllipse | None = None  # a rounded trailing edge; None: the wedge
-    closure: None = None  # a designed trailing edge is the blade as designed: nothing to close
+    closure: Closure | None = None  # the wedge modelling a rounded trailing edge's base region for the flow
+    designed: tuple[Surface, Surface] | None = None  # (suction, pressure) with their arcs, when closed
     kind: str = "spline"
     curvature_checked: ClassVar[bool] = True  # quartic splines: the curvature is smooth by construction
     flow_width_samples: ClassVar[int] = 2000  # per part; a designed surface has 4 parts
 
     def surface_details(self, surface: Surface) -> dict:
-        """Nodes, end segments, knot continuity and leading edge (bladegen.spline_figures)."""
-        return spline_figures.surface_details(surface)
+        """Nodes, end segments, knot continuity and leading edge (bladegen.spline_figures), the joins
+        with a rounded trailing edge those of the designed arc."""
+        return spline_figures.surface_details(self.designed_surface(surface.name))
+
+    def designed_surface(self, name: str) -> Surface:
+        """Surface ``name`` as designed: with its trailing-edge arc even where the flow sees a closure."""
+        if self.designed is None:
+            return self.suction if name == "suction" else self.pressure
+        return self.designed[0] if name == "suction" else self.designed[1]
+
+    def cad_curves(self):
+        """The designed profile (bladegen.section.BladeSection.cad_curves), a rounded trailing edge's arcs
+        included, never the flow's closure."""
+        if self.designed is None:
+            return super().cad_curves()
+        return self.designed[0].cad_curves() + self.designed[1].cad_curves()
+
+    @property
+    def rounded_trailing_edge(self) -> bool:
+        """True when the flow sees the arc of a rounded trailing edge (no closure): it has no Kutta point."""
+        return self.trailing_edge_ellipse is not None and self.closure is None
 
     def report_details(self, surfaces: Mapping) -> DesignFigures:
         """The leading-edge radii (bladegen.spline_figures)."""
@@ -164,8 +190,29 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
         "pressure", p_nodes, p_fit.coefficients, p_fit.a_start, p_fit.a_end, le.construction_angle, le.pressure,
         p_arc
     )
-    return SplineBlade(name, suction, pressure, cascade.resolved_pitch, throat, cascade.inlet_angle,
-                       cascade.exit_angle, cascade.stagger, None if s_arc is None else s_arc.ellipse)
+    if s_arc is None or spec.trailing_edge.closure is None:
+        return SplineBlade(name, suction, pressure, cascade.resolved_pitch, throat, cascade.inlet_angle,
+                           cascade.exit_angle, cascade.stagger, None if s_arc is None else s_arc.ellipse)
+    closure, closed = close_designed(suction, pressure, spec.trailing_edge.closure)
+    return SplineBlade(name, *closed, cascade.resolved_pitch, throat, cascade.inlet_angle, cascade.exit_angle,
+                       cascade.stagger, s_arc.ellipse, closure, (suction, pressure))
+
+
+def close_designed(suction: Surface, pressure: Surface, length_ratio: float) -> tuple[Closure, tuple[Surface, Surface]]:
+    """The closure of a rounded trailing edge from the joins J_s, J_p (bladegen.closure: tip on the
+    bisector of the end tangents, lambda d downstream of the joins' midpoint) and both surfaces with
+    it in place of their arcs. Designed blades turn clockwise: the suction surface is the upper one."""
+    ends = [s.derivatives(np.array([s.checked_to]), 1) for s in (suction, pressure)]
+    (j_s, d_s), (j_p, d_p) = [(e[0][0], e[1][0] / np.linalg.norm(e[1][0])) for e in ends]
+    wedge = closure_wedge(j_s, d_s, j_p, d_p, length_ratio)
+    closed = tuple(replace(s, trailing_edge=side) for s, side in ((suction, wedge.upper), (pressure, wedge.lower)))
+    u = np.linspace(0.0, 1.0, 61)
+    rounding = np.vstack([pressure.trailing_edge.derivatives(u, 0)[0], suction.trailing_edge.derivatives(u, 0)[0][::-1]])
+    tau = [s.sample_parameters(40) for s in closed]
+    points = np.vstack([closed[0].point(tau[0])[::-1], closed[1].point(tau[1])[1:]])
+    ellipse = suction.trailing_edge.ellipse
+    tip_curvature = ellipse.semi_major / ellipse.semi_minor**2
+    return wedge.closure(points, tip_curvature, ellipse.tip, rounding, "rounded"), closed
 
 
 def _check_join(nodes: np.ndarray, name: str, source: str) -> None:

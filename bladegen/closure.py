@@ -126,13 +126,78 @@ def _interval_at(t: np.ndarray, x: float) -> float:
     return float(t[i + 1] - t[i])
 
 
-def _bezier(start: np.ndarray, tangent: np.ndarray, tip: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
-    """(points, control): the quadratic Bezier from ``start`` (unit ``tangent``) to ``tip``, its
-    points spaced about ``spacing`` apart, start excluded, and its middle control point."""
-    length = np.linalg.norm(tip - start)
-    u = np.linspace(0.0, 1.0, max(2, int(np.ceil(length / spacing))) + 1)[1:, None]
-    control = start + 0.5 * length * tangent
-    return (1 - u) ** 2 * start + 2 * u * (1 - u) * control + u**2 * tip, control
+@dataclass(frozen=True)
+class ClosureSide:
+    """One side of the closure: B(u) = (1 - u)^2 S + 2 u (1 - u) K + u^2 Q, u in [0, 1], with the
+    control point K = S + L t / 2, L = |Q - S| (module text)."""
+
+    start: np.ndarray
+    """S, where the flow leaves the surface [b]."""
+    control: np.ndarray
+    """K [b]."""
+    tip: np.ndarray
+    """Q [b]."""
+
+    @classmethod
+    def build(cls, start: np.ndarray, tangent: np.ndarray, tip: np.ndarray) -> ClosureSide:
+        return cls(start, start + 0.5 * np.linalg.norm(tip - start) * tangent, tip)
+
+    def derivatives(self, u, order: int = 3) -> list[np.ndarray]:
+        """B and its u-derivatives up to ``order`` (<= 3): dB/du = 2 (1 - u)(K - S) + 2 u (Q - K),
+        d2B/du2 = 2 (Q - 2 K + S), d3B/du3 = 0; each (..., 2)."""
+        u = np.asarray(u, dtype=float)[..., None]
+        s, k, q = self.start, self.control, self.tip
+        out = [(1 - u) ** 2 * s + 2 * u * (1 - u) * k + u**2 * q, 2 * (1 - u) * (k - s) + 2 * u * (q - k),
+               2 * (q - 2 * k + s) + 0 * u, 0 * u * s]
+        return out[:order + 1]
+
+    def sample(self, spacing: float) -> np.ndarray:
+        """Points spaced about ``spacing`` apart from S (excluded) to Q [b]."""
+        count = max(2, int(np.ceil(np.linalg.norm(self.tip - self.start) / spacing)))
+        return self.derivatives(np.linspace(0.0, 1.0, count + 1)[1:], 0)[0]
+
+
+@dataclass(frozen=True)
+class ClosureWedge:
+    """The two closure sides from the separation points to the common tip (module text)."""
+
+    upper: ClosureSide
+    lower: ClosureSide
+    thickness: float
+    """d = |S_u - S_l| [b]."""
+    length_ratio: float
+    """lambda [-]."""
+    wake: np.ndarray
+    """e, the unit bisector of the tangents at the separation points."""
+
+    @property
+    def tip(self) -> np.ndarray:
+        return self.upper.tip
+
+    @property
+    def wedge_angle_deg(self) -> float:
+        """Angle between the two sides arriving at the tip [deg]."""
+        arrive = self.tip - self.upper.control, self.tip - self.lower.control
+        cosine = np.dot(*arrive) / (np.linalg.norm(arrive[0]) * np.linalg.norm(arrive[1]))
+        return float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))
+
+    def closure(self, points, curvature_at_te: float, middle, rounding, kind: str) -> Closure:
+        """The Closure record of this wedge: the closed loop's ``points`` and the replaced ``rounding``."""
+        return Closure(points=points, separation=np.array([self.upper.start, self.lower.start]),
+                       thickness=self.thickness, length_ratio=self.length_ratio, tip=self.tip,
+                       wake_angle_deg=float(np.degrees(np.arctan2(self.wake[1], self.wake[0]))),
+                       wedge_angle_deg=self.wedge_angle_deg, curvature_at_te=curvature_at_te,
+                       trailing_edge_point=np.asarray(middle, dtype=float), rounding=rounding, kind=kind)
+
+
+def closure_wedge(s_up, tangent_up, s_low, tangent_low, length_ratio: float) -> ClosureWedge:
+    """The wedge from the separation points S_u, S_l with unit downstream tangents t_u, t_l:
+    d = |S_u - S_l|, e = (t_u + t_l) / |t_u + t_l|, tip Q = (S_u + S_l) / 2 + lambda d e."""
+    thickness = float(np.linalg.norm(s_up - s_low))
+    wake = (tangent_up + tangent_low) / np.linalg.norm(tangent_up + tangent_low)
+    tip = 0.5 * (s_up + s_low) + length_ratio * thickness * wake
+    return ClosureWedge(ClosureSide.build(s_up, tangent_up, tip), ClosureSide.build(s_low, tangent_low, tip),
+                        thickness, float(length_ratio), wake)
 
 
 def _rounding(loop, t_up: float, t_low: float, samples: int = 60) -> np.ndarray:
@@ -164,21 +229,11 @@ def close_trailing_edge(loop, length_ratio: float, source) -> Closure:
     (s_up, s_low), (d_up, d_low) = loop.derivatives(np.array([t_up, t_low]), 1)[:2]
     tangent_up = -d_up / np.linalg.norm(d_up)  # the upper side runs TE -> LE in the loop
     tangent_low = d_low / np.linalg.norm(d_low)
-    thickness = float(np.linalg.norm(s_up - s_low))
-    wake = (tangent_up + tangent_low) / np.linalg.norm(tangent_up + tangent_low)
-    tip = 0.5 * (s_up + s_low) + length_ratio * thickness * wake
+    wedge = closure_wedge(s_up, tangent_up, s_low, tangent_low, length_ratio)
 
     h_up = _interval_at(loop.t, t_up)
     h_low = _interval_at(loop.t, t_low)
     kept_t = loop.t[(loop.t > t_up + 0.5 * h_up) & (loop.t < t_low - 0.5 * h_low)]
     body = loop.derivatives(np.concatenate([[t_up], kept_t, [t_low]]), 0)[0]
-    upper_closure, upper_control = _bezier(s_up, tangent_up, tip, h_up)
-    lower_closure, lower_control = _bezier(s_low, tangent_low, tip, h_low)
-    points = np.vstack([upper_closure[::-1], body, lower_closure])
-    arrive = tip - upper_control, tip - lower_control  # the sides' directions at the tip
-    cosine = np.dot(*arrive) / (np.linalg.norm(arrive[0]) * np.linalg.norm(arrive[1]))
-    return Closure(points=points, separation=np.array([s_up, s_low]), thickness=thickness,
-                   length_ratio=float(length_ratio), tip=tip,
-                   wake_angle_deg=float(np.degrees(np.arctan2(wake[1], wake[0]))),
-                   wedge_angle_deg=float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0)))),
-                   curvature_at_te=c_te, trailing_edge_point=middle, rounding=rounding, kind=kind)
+    points = np.vstack([wedge.upper.sample(h_up)[::-1], body, wedge.lower.sample(h_low)])
+    return wedge.closure(points, c_te, middle, rounding, kind)

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from bladegen.closure import DEFAULT_LENGTH
 from bladegen.coordinates import MAX_BASE_FRACTION
 from bladegen.errors import CaseError
 from bladegen.trailing_edge import SHAPES
@@ -96,10 +97,10 @@ def _parse_trailing_edge(t: Table, suction: SurfaceSpec, pressure: SurfaceSpec) 
     t.check_keys(field_names(TrailingEdgeSpec))
     shape = t.choice("shape", SHAPES, "wedge" if "thickness" not in t.data else "circle")
     if shape == "wedge":
-        for key in ("thickness", "ratio"):
+        for key in ("thickness", "ratio", "closure"):
             if key in t.data:
-                t.fail(key, t.data[key], f"not allowed with shape = \"wedge\" (a sharp trailing edge); "
-                                         f"use shape = \"circle\" or \"ellipse\" for a rounded one")
+                t.fail(key, t.data[key], "not allowed with shape = \"wedge\" (a sharp trailing edge); "
+                                         "use shape = \"circle\" or \"ellipse\" for a rounded one")
         return TrailingEdgeSpec()
     thickness = t.number("thickness", TE_THICKNESS)
     if shape == "circle" and "ratio" in t.data:
@@ -109,7 +110,11 @@ def _parse_trailing_edge(t: Table, suction: SurfaceSpec, pressure: SurfaceSpec) 
         t.fail("shape", shape, f"a rounded trailing edge needs both surfaces to end at one point (its tip), but "
                                f"[suction] and [pressure] trailing_edge are {list(suction.trailing_edge)} and "
                                f"{list(pressure.trailing_edge)}")
-    return TrailingEdgeSpec(shape=shape, thickness=thickness, ratio=ratio)
+    closure = t.data.get("closure", DEFAULT_LENGTH)
+    closure = None if closure is False else t.as_number(
+        "closure", closure, CLOSURE_LENGTHS, f"a number {CLOSURE_LENGTHS} (trailing-edge thicknesses: the wedge "
+                                             f"that models the base region for the flow) or false (the arc itself)")
+    return TrailingEdgeSpec(shape=shape, thickness=thickness, ratio=ratio, closure=closure)
 
 
 def _require_one_trailing_edge(suction: SurfaceSpec, pressure: SurfaceSpec, cascade: Cascade, source: str) -> None:

@@ -92,7 +92,7 @@ def plot_curvature(blade: BladeSection, path) -> None:
             ax.plot(x[nose], g[key][nose], color=colour, ls=":", label=f"{surface.name} leading edge")
             store.append(g[key][main])
             if nodes is not None:
-                ax.plot(nodes[:, 0], surface.geometry(np.arange(1.0, surface.parts + 1.0))[key], "o",
+                ax.plot(nodes[:, 0], surface.geometry(np.arange(1.0, nodes.shape[0] + 1.0))[key], "o",
                         color=colour, ms=4)
                 ax.axvline(nodes[0, 0], color=colour, lw=0.6, ls="--")
     top.set_ylim(*_robust_limits(np.concatenate(scale_c)))

@@ -102,6 +102,9 @@ class TrailingEdgeSpec:
     """t [b]: the arc's width across the bisector of the end angles (a circle's diameter)."""
     ratio: float = 1.0
     """q: semi-major (along the bisector) over semi-minor axis of an ellipse [-]; 1 for a circle."""
+    closure: float | None = None
+    """Length of the wedge that models the base region for the flow (bladegen.closure), in
+    trailing-edge thicknesses; None: the flow sees the arc itself. Parsed default: 2.5 for an arc."""
 
     @property
     def rounded(self) -> bool:

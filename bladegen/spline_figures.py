@@ -32,18 +32,28 @@ def knot_continuity(surface) -> dict:
         interior.append(row)
     le = surface.leading_edge.derivatives(np.array(1.0), 3)
     sp = [surface.spline.derivative(np.array(0.0), k) for k in range(4)]
-    c_le, dc_le, v_le = curvature_terms(le[1], le[2], le[3])
-    c_sp, dc_sp, v_sp = curvature_terms(sp[1], sp[2], sp[3])
+    found = {"interior_knots": interior, "p1": geometric_jumps(le, sp)}
+    if surface.trailing_edge is not None:  # the join Pn of the spline and the trailing-edge arc (G2)
+        end = [surface.spline.derivative(np.array(float(surface.spline.segments)), k) for k in range(4)]
+        found["trailing_edge_join"] = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
+    return found
+
+
+def geometric_jumps(before: list, after: list) -> dict:
+    """Jumps of position, tangent angle [deg], curvature [1/b] and slope of curvature [1/b^2] where the
+    curve ``before`` (position and three derivatives at its end) meets ``after`` (at its start); the
+    values are ``after``'s."""
+    c_a, dc_a, v_a = curvature_terms(before[1], before[2], before[3])
+    c_b, dc_b, v_b = curvature_terms(after[1], after[2], after[3])
     angle = lambda d: np.degrees(np.arctan2(d[1], d[0]))
-    at_p1 = {
-        "position": float(np.linalg.norm(le[0] - sp[0])),
-        "tangent_angle_deg": float(abs(angle(le[1]) - angle(sp[1]))),
-        "curvature": float(abs(c_le - c_sp)),
-        "dcurvature_ds": float(abs(dc_le / v_le - dc_sp / v_sp)),
-        "curvature_value": float(c_sp),
-        "dcurvature_ds_value": float(dc_sp / v_sp),
+    return {
+        "position": float(np.linalg.norm(before[0] - after[0])),
+        "tangent_angle_deg": float(abs(angle(before[1]) - angle(after[1]))),
+        "curvature": float(abs(c_a - c_b)),
+        "dcurvature_ds": float(abs(dc_a / v_a - dc_b / v_b)),
+        "curvature_value": float(c_b),
+        "dcurvature_ds_value": float(dc_b / v_b),
     }
-    return {"interior_knots": interior, "p1": at_p1}
 
 
 def surface_details(surface) -> dict:

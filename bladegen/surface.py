@@ -79,9 +79,15 @@ class BladeSurface:
     def point(self, tau) -> np.ndarray:
         return self.derivatives(tau, 0)[0]
 
+    @property
+    def checked_to(self) -> float:
+        """Where the paper's curvature checks end and the trailing-edge angle is taken: the trailing
+        edge, or the join with a designed rounded trailing edge (its arc is a given shape)."""
+        return float(self.parts)
+
     def end_angle_deg(self) -> float:
-        """Direction of the surface tangent at the trailing edge, travelling LE -> TE [deg]."""
-        return float(direction_deg(self.geometry(np.array([float(self.parts)]))["tangent"][0]))
+        """Direction of the surface tangent at the trailing edge (at ``checked_to``), travelling LE -> TE [deg]."""
+        return float(direction_deg(self.geometry(np.array([self.checked_to]))["tangent"][0]))
 
     def nearest_parameter(self, point, samples: int = 4000) -> float:
         """Parameter of the surface point nearest to ``point``: the best of ``samples`` uniform
@@ -165,6 +171,11 @@ class Surface(BladeSurface):
     @property
     def spline_nodes(self) -> np.ndarray:
         return self.nodes
+
+    @property
+    def checked_to(self) -> float:
+        """Pn, the spline's end: the trailing edge, or the join with a rounded trailing edge's arc."""
+        return 1.0 + self.spline.segments
 
     def cad_curves(self) -> list[ProfileCurve]:
         """The leading edge as a C3 degree-7 B-spline fit in u = tau in [0, 1] (it is not rational,

@@ -175,7 +175,7 @@ def surface_curvature(surface: BladeSurface) -> SurfaceCurvature:
     tau = surface.sample_parameters(per_part(surface, CURVATURE_SAMPLES))
     g = surface.geometry(tau)
     nodes = surface.spline_nodes
-    at_nodes = surface.geometry(np.arange(1.0, surface.parts + 1.0)) if nodes is not None else None
+    at_nodes = surface.geometry(np.arange(1.0, nodes.shape[0] + 1.0)) if nodes is not None else None
     empty = np.empty(0)
     return SurfaceCurvature(
         x=g["point"][:, 0], curvature=g["curvature"], dcurvature_dx=g["dcurvature_dx"], nose=tau < surface.nose_end,
