@@ -35,7 +35,9 @@ from .section import BladeSection, Throat
 from .spec import SplineBladeSpec, SurfaceSpec
 from .surface import Surface
 from .throat import ThroatError, place_throat_node, place_throat_node_on_arc
-from .closure import Closure, closure_wedge
+from scipy.optimize import brentq
+
+from .closure import SEPARATION_FRACTION, Closure, closure_wedge
 from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs
 
 
@@ -198,14 +200,45 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
                        cascade.stagger, s_arc.ellipse, closure, (suction, pressure))
 
 
+def separation_parameter(surface: Surface) -> float:
+    """u in the last spline segment where the flow leaves the rounding, as bladegen.closure defines it
+    for coordinate blades: the last point before the join where |C| = SEPARATION_FRACTION |C_j| (the
+    spline's curvature climbs to the arc's C_j just before the join, G2)."""
+    level = SEPARATION_FRACTION * abs(surface.trailing_edge.join_curvature)
+    m = surface.spline.segments
+    u = np.linspace(0.0, 1.0, 2001)
+    excess = np.abs(surface.geometry(m + u)["curvature"]) - level
+    below = np.nonzero(excess < 0.0)[0]
+    if below.size == 0:
+        raise CaseError(f"[trailing_edge]: the {surface.name} surface's last spline segment is curved more than "
+                        f"{SEPARATION_FRACTION:.0%} of the trailing-edge arc's curvature everywhere; move its last "
+                        f"node or make the trailing edge thinner")
+    i = below[-1]
+    return float(brentq(lambda x: abs(surface.geometry(np.array([m + x]))["curvature"][0]) - level, u[i], u[i + 1],
+                        xtol=1e-15))
+
+
+def _cut(surface: Surface, side) -> Surface:
+    """``surface`` ending at u_sep of its last segment (that segment re-expressed exactly on [0, 1]:
+    a_k -> a_k u_sep^k) and then the closure ``side``."""
+    u_sep = separation_parameter(surface)
+    a = surface.spline.a.copy()
+    a[-1] *= (u_sep ** np.arange(a.shape[1]))[:, None]
+    nodes = surface.nodes.copy()
+    nodes[-1] = a[-1].sum(axis=0)
+    return replace(surface, nodes=nodes, spline=PiecewiseCurve(a), trailing_edge=side)
+
+
 def close_designed(suction: Surface, pressure: Surface, length_ratio: float) -> tuple[Closure, tuple[Surface, Surface]]:
-    """The closure of a rounded trailing edge from the joins J_s, J_p (bladegen.closure: tip on the
-    bisector of the end tangents, lambda d downstream of the joins' midpoint) and both surfaces with
-    it in place of their arcs. Designed blades turn clockwise: the suction surface is the upper one."""
-    ends = [s.derivatives(np.array([s.checked_to]), 1) for s in (suction, pressure)]
+    """The closure of a rounded trailing edge (bladegen.closure: from the separation points, where
+    |C| has climbed to SEPARATION_FRACTION of the arc's join curvature, to the tip on the bisector
+    of the tangents there, lambda d downstream of their midpoint) and both surfaces with it in place
+    of the rest. Designed blades turn clockwise: the suction surface is the upper one."""
+    cut = [_cut(s, None) for s in (suction, pressure)]
+    ends = [s.derivatives(np.array([float(s.parts)]), 1) for s in cut]
     (j_s, d_s), (j_p, d_p) = [(e[0][0], e[1][0] / np.linalg.norm(e[1][0])) for e in ends]
     wedge = closure_wedge(j_s, d_s, j_p, d_p, length_ratio)
-    closed = tuple(replace(s, trailing_edge=side) for s, side in ((suction, wedge.upper), (pressure, wedge.lower)))
+    closed = tuple(replace(s, trailing_edge=side) for s, side in zip(cut, (wedge.upper, wedge.lower)))
     u = np.linspace(0.0, 1.0, 61)
     rounding = np.vstack([pressure.trailing_edge.derivatives(u, 0)[0], suction.trailing_edge.derivatives(u, 0)[0][::-1]])
     tau = [s.sample_parameters(40) for s in closed]
