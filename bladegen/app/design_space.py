@@ -34,7 +34,7 @@ from bladegen.tables import toml_repr
 from .case import parse_case
 from .key_paths import Key, format_key, parse_key
 
-SHAPE_TABLES = ("leading_edge", "suction", "pressure")
+SHAPE_TABLES = ("leading_edge", "suction", "pressure", "trailing_edge")
 """Tables whose numbers an optimisation may vary (the blade shape)."""
 FIXED_KEYS = {
     ("suction", "end_angle"): "the suction-side trailing-edge angle beta_sr (the trailing-edge wedge)",

@@ -35,6 +35,7 @@ from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
 from .strategy import fit_parameters
+from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
 from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
 
@@ -131,6 +132,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]
+    rounding, rounding_throat = kept_rounding(points, data)
     return FitResult(
         suction=surfaces["suction"], pressure=surfaces["pressure"],
         construction_angle=params.leading_edge.construction_angle, root_thickness=params.leading_edge.root_thickness,
@@ -138,4 +140,16 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         throat=throat.radius, throat_centre=(float(centre[0]), float(centre[1])),
         stagger=math.degrees(math.atan2(trailing_edge[1], trailing_edge[0])), tolerance=float(tolerance),
         surfaces=dict(solution.surfaces), points=data, feet=dict(solution.feet),
-        excluded={name: getattr(points, name)[data[name].shape[0]:] for name in SURFACES})
+        excluded={name: getattr(points, name)[data[name].shape[0]:] for name in SURFACES},
+        rounding=rounding, rounding_throat=rounding_throat)
+
+
+def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, float | None]:
+    """The circle of a rounded trailing edge (bladegen.fit.trailing_edge.fit_rounding) and the data's
+    throat from the blade above's circle, |c + (0, S) - suction| - r; (None, None) without a rounding."""
+    if points.trailing_edge_start is None or np.linalg.norm(points.suction[-1] - points.pressure[-1]) > 1e-12:
+        return None, None
+    regions = [getattr(points, name)[data[name].shape[0] - 1:] for name in SURFACES]
+    rounding = fit_rounding(*regions)
+    measured = measure_throat(data["suction"], rounding.centre + np.array([0.0, points.pitch]))
+    return rounding, measured.radius - rounding.radius

@@ -21,6 +21,7 @@ from bladegen.tables import toml_value
 from .fair import Fairing
 from .model import CONSTRUCTION_X, SURFACES
 from .refine import Attempt
+from .trailing_edge import RoundingFit
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,10 @@ class FitResult:
     """{name: bladegen.fit.projection.Feet} their feet on the fitted surfaces."""
     excluded: dict
     """{name: (K, 2)} the trailing-edge region points, not fitted."""
+    rounding: RoundingFit | None = None
+    """The circle fitted to a rounded trailing edge, kept as the case's [trailing_edge]; None: none."""
+    rounding_throat: float | None = None
+    """o/b [-] from the blade above's fitted rounding (the shortest distance to its circle) to the suction points."""
 
     def surface(self, name: str) -> FittedSurface:
         return self.suction if name == "suction" else self.pressure
@@ -165,10 +170,26 @@ class FitResult:
             table["start_curvature"] = surface.start_curvature
             if surface.throat_node is not None:
                 table["throat_node"] = int(surface.throat_node)
-            if self._trailing_edge_key(surface):
+            if self.rounding is not None:
+                table["trailing_edge"] = toml_value(self.rounding_tip.tolist()).comment(
+                    "the tip of the fitted rounding: [trailing_edge] lays the circle inside it")
+            elif self._trailing_edge_key(surface):
                 table["trailing_edge"] = toml_value(surface.trailing_edge)
             doc[surface.name] = table
+        if self.rounding is not None:  # the file's rounded trailing edge, kept (bladegen.fit.trailing_edge)
+            cascade["throat"] = toml_value(self.rounding_throat).comment(
+                "the data's, from the rounding of the blade above: the throat node lies at o from its arc")
+            te = tomlkit.table()
+            te.add(tomlkit.comment(f"the file's rounding: circle fitted to {self.rounding.points} points, RMS "
+                                   f"{self.rounding.rms:.3g} b, largest {self.rounding.max_deviation:.3g} b"))
+            te["shape"], te["thickness"] = "circle", self.rounding.thickness
+            doc["trailing_edge"] = te
         return doc
+
+    @property
+    def rounding_tip(self) -> np.ndarray:
+        """The fitted case's trailing-edge point P with a kept rounding (RoundingFit.tip)."""
+        return self.rounding.tip(self.suction.end_angle, self.pressure.end_angle)
 
     def case_toml(self, name: str, description: str = "") -> str:
         """The parametric case.toml text of the fitted blade (:meth:`case_document`)."""
@@ -212,6 +233,8 @@ class FitResult:
             "leading_edge": {"construction_angle": self.construction_angle, "root_thickness": self.root_thickness,
                              "construction_x": CONSTRUCTION_X},
             "surfaces": {name: surface_report(self.surface(name)) for name in SURFACES},
+            "trailing_edge": None if self.rounding is None else {
+                **self.rounding.report(), "tip": self.rounding_tip.tolist(), "throat": self.rounding_throat},
         }
 
     def to_json(self) -> str:

@@ -13,6 +13,8 @@ nearest to it is where the surface's trailing-edge region begins.
 from __future__ import annotations
 
 import numpy as np
+from dataclasses import dataclass
+
 from scipy.optimize import brentq
 
 from bladegen.closure import SEPARATION_FRACTION
@@ -53,3 +55,60 @@ def rounding_start(suction: np.ndarray, pressure: np.ndarray) -> tuple[int, int]
     s_index = suction.shape[0] - counts[0] + nearest[0]
     p_index = pressure.shape[0] - 1 - (nearest[1] - (counts[0] - 1))
     return s_index, p_index
+
+
+@dataclass(frozen=True)
+class RoundingFit:
+    """The circle fitted to a file's rounded trailing edge, as the fitted case's [trailing_edge]."""
+
+    centre: np.ndarray
+    """(2,) c [b]."""
+    radius: float
+    """r [b]; the case's thickness is t = 2 r."""
+    rms: float
+    """RMS distance of the rounding's points from the circle [b]."""
+    max_deviation: float
+    """Largest distance of a rounding point from the circle [b]."""
+    points: int
+    """Points of the rounding fitted (both surfaces' trailing-edge regions, the TE point once)."""
+
+    @property
+    def thickness(self) -> float:
+        return 2.0 * self.radius
+
+    def tip(self, suction_angle: float, pressure_angle: float) -> np.ndarray:
+        """P = c + r e, e the bisector of the end directions: the case's trailing-edge point, so that
+        bladegen.trailing_edge lays this circle (its centre P - r e) again."""
+        d = [np.array([np.cos(np.radians(a)), np.sin(np.radians(a))]) for a in (suction_angle, pressure_angle)]
+        e = (d[0] + d[1]) / np.linalg.norm(d[0] + d[1])
+        return self.centre + self.radius * e
+
+    def report(self) -> dict:
+        return {"shape": "circle", "thickness": self.thickness, "centre": self.centre.tolist(),
+                "rms_deviation": self.rms, "max_deviation": self.max_deviation, "points": self.points}
+
+
+def fit_rounding(suction_region: np.ndarray, pressure_region: np.ndarray) -> RoundingFit:
+    """Least-squares circle through the rounding's points: the algebraic (Kasa) circle,
+    x^2 + y^2 + D x + E y + F = 0 linear in (D, E, F), as the start of Gauss-Newton on the
+    geometric distances |p_i - c| - r. Each region runs from where the rounding begins to the
+    trailing-edge point (the last point, common to both)."""
+    points = np.vstack([suction_region, pressure_region[:-1]])
+    if points.shape[0] < 3:
+        raise CaseError(f"fit input: the rounded trailing edge has {points.shape[0]} points; a circle needs 3")
+    design = np.column_stack([points, np.ones(points.shape[0])])
+    d, e, f = np.linalg.lstsq(design, -np.sum(points**2, axis=1), rcond=None)[0]
+    centre = -0.5 * np.array([d, e])
+    radius = float(np.sqrt(max(centre @ centre - f, 0.0)))
+    for _ in range(50):
+        offset = points - centre
+        distance = np.linalg.norm(offset, axis=1)
+        residual = distance - radius
+        jacobian = np.column_stack([-offset / distance[:, None], -np.ones(points.shape[0])])
+        step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
+        centre, radius = centre + step[:2], radius + float(step[2])
+        if np.max(np.abs(step)) < 1e-15 * max(1.0, radius):
+            break
+    residual = np.linalg.norm(points - centre, axis=1) - radius
+    return RoundingFit(centre, radius, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
+                       points.shape[0])

@@ -19,7 +19,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from bladegen.parse import CLOSURE_LENGTHS, SMOOTHING, is_coordinate_case
+from bladegen.parse import CLOSURE_LENGTHS, SMOOTHING, TE_RATIO, TE_THICKNESS, is_coordinate_case
 from bladegen.spec import BladeSpec
 from bladegen.tables import AXIAL, POSITIVE, Interval
 from solver.gas import EXIT_MACH_MAX
@@ -51,6 +51,8 @@ SPANS = {
     "exit_mach": Span(0.2, 0.0, 0.01, Interval(0.0, EXIT_MACH_MAX)),
     "smoothing": Span(SMOOTHING.hi, 0.0, SMOOTHING.hi / 100, SMOOTHING),
     "closure": Span(CLOSURE_LENGTHS.hi, 0.0, 0.1, CLOSURE_LENGTHS),
+    "te_thickness": Span(0.01, 0.0, 0.0005, TE_THICKNESS),
+    "te_ratio": Span(1.0, 0.0, 0.05, TE_RATIO),
 }
 """Slider windows by kind of input (a UI choice; the limits themselves are the validation's)."""
 
@@ -64,6 +66,7 @@ _SPLINE_KEYS = {
                 "throat_node": "throat_node", "trailing_edge": "point"},
     "pressure": {"nodes": "nodes", "start_angle": "angle", "end_angle": "angle", "start_curvature": "curvature",
                  "trailing_edge": "point"},
+    "trailing_edge": {"thickness": "te_thickness", "ratio": "te_ratio", "closure": "closure"},
     "flow": {"exit_mach": "exit_mach"},
 }
 _COORDINATE_KEYS = {
