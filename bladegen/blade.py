@@ -129,6 +129,13 @@ def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: Trai
         return fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
                            end_curvature=_end_curvature(arc))
     except SplineError as error:
+        if arc is not None:
+            raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the spline "
+                            f"cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the join "
+                            f"({arc.join[0]:.6g}, {arc.join[1]:.6g}): its end curvature (t_n x s_n, bladegen.quartic) "
+                            f"has the other sign for every end-segment length, and the G2 join would need an "
+                            f"inflection in the last segment; change the last nodes or end_angle of [{name}] so the "
+                            f"surface already bends towards the arc there") from None
         raise CaseError(f"{source}: [{name}] start_angle = {spec.start_angle:g}, start_curvature = "
                         f"{spec.start_curvature:g}, end_angle = {spec.end_angle:g} with these nodes: {error}; "
                         f"change start_curvature (C(P1)), the end angles or the nodes") from None
