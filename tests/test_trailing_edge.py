@@ -15,7 +15,7 @@ from bladegen.blade import separation_parameter
 from bladegen.bspline import LEADING_EDGE_TOLERANCE
 from bladegen.closure import SEPARATION_FRACTION
 from bladegen.errors import CaseError
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from bladegen.spline_figures import geometric_jumps
 
 CASES = Path(__file__).resolve().parents[1] / "cases"

@@ -1,0 +1,136 @@
+"""Every command on a designed rounded trailing edge (cases/A2_round_te, issue 24): the CAD file holds
+the arcs, the mesh and the Euler solution of the closed section, the boundary layers' base region,
+optimisation variables, live controls and stacked sections."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from helpers import CASES
+
+from bladegen.app.case import load_case, read_case_file
+from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
+from bladegen.errors import CaseError
+from bladegen.section_builder import build_section
+from meshing.quality import MAX_ASPECT_FLOOR, MIN_ANGLE_FLOOR
+from meshing.session import gmsh_session
+
+ROUND = CASES / "A2_round_te"
+SAMPLES = 400
+
+
+def section():
+    case = load_case(ROUND)
+    return build_section(case.blade, case.name, case.source)
+
+
+def step_curves(path):
+    """(parameter range, points at SAMPLES parameters) of every curve of a STEP file, by gmsh (OCC)."""
+    with gmsh_session("read") as gmsh:
+        gmsh.option.setString("Geometry.OCCTargetUnit", "MM")
+        gmsh.model.occ.importShapes(str(path))
+        gmsh.model.occ.synchronize()
+        curves = []
+        for _, tag in gmsh.model.getEntities(1):
+            lo, hi = (float(b[0]) for b in gmsh.model.getParametrizationBounds(1, tag))
+            t = np.linspace(lo, hi, SAMPLES)
+            curves.append(((lo, hi), np.reshape(gmsh.model.getValue(1, tag, t), (-1, 3))[:, :2]))
+    return curves
+
+
+def test_step_holds_the_designed_arcs(tmp_path):
+    """blade.step: six curves (each surface's leading edge, spline and half arc), each trailing-edge arc
+    within 1e-9 b of bladegen's at the same parameter (the fit is within 1e-11, STEP keeps 12 digits)."""
+    assert main(["--quiet", "design", str(ROUND), "--out", str(tmp_path), "--no-plots"]) == EXIT_OK
+    blade = section()
+    curves = step_curves(tmp_path / "A2_round_te" / "blade.step")
+    assert len(curves) == 6
+    u = np.linspace(0.0, 1.0, SAMPLES)
+    for surface in blade.designed:
+        arc = surface.trailing_edge.derivatives(u, 0)[0]
+        errors = [np.max(np.linalg.norm(points - arc, axis=1)) for (lo, hi), points in curves if (lo, hi) == (0.0, 1.0)]
+        assert min(errors) < 1e-9
+    report = json.loads((tmp_path / "A2_round_te" / "geometry.json").read_text())
+    for name in ("suction", "pressure"):
+        join = report["surfaces"][name]["continuity"]["trailing_edge_join"]
+        assert join["position"] < 1e-14 and join["curvature"] < 1e-9 * abs(join["curvature_value"])
+
+
+@pytest.mark.slow
+def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path):
+    """The closed section meshes within the quality floors and the Euler solution converges by default
+    (coarse mesh), with the throat still the input."""
+    assert main(["--quiet", "run", str(ROUND), "--out", str(tmp_path), "--level", "coarse", "--no-plots"]) == EXIT_OK
+    out = tmp_path / "A2_round_te"
+    quality = json.loads((out / "mesh_quality.json").read_text())
+    assert quality["min_angle_deg"] > MIN_ANGLE_FLOOR and quality["max_aspect_ratio"] < MAX_ASPECT_FLOOR
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["converged"] is True
+    geometry = json.loads((out / "geometry.json").read_text())
+    assert abs(geometry["throat"]["value"] - geometry["throat"]["design"]) < 1e-12
+
+
+@pytest.mark.slow
+def test_boundary_layers_end_at_the_separation_points(tmp_path):
+    """With [viscous] the march ends where the closure starts, and the base region enters Denton's loss:
+    t = |S_s - S_p| (about the 0.02 b diameter) in a non-zero base term -Cpb t / w."""
+    case_dir = tmp_path / "case"
+    case_dir.mkdir()
+    text = (ROUND / "case.toml").read_text()
+    (case_dir / "case.toml").write_text(text + "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\n")
+    assert main(["--quiet", "run", str(case_dir), "--out", str(tmp_path / "out"), "--level", "coarse",
+                 "--no-plots"]) == EXIT_OK
+    summary = json.loads((tmp_path / "out" / "case" / "summary.json").read_text())
+    layer = summary["boundary_layer"]
+    assert summary["converged"] is True
+    assert 0.019 < layer["trailing_edge_thickness"] < 0.021
+    loss = layer["loss"]
+    cpb, t = layer["base_pressure_coefficient"], layer["trailing_edge_thickness"]
+    assert loss["base"] == pytest.approx(-cpb * t / loss["mixing_width"], rel=1e-12) and loss["base"] > 0.0
+    assert summary["profile_loss"] > 0.0
+
+
+def test_thickness_is_an_optimisation_variable():
+    from bladegen.app.studies.variables import design_space
+
+    data = read_case_file(ROUND / "case.toml")
+    space = design_space(data, {"trailing_edge.thickness": [0.01, 0.03]}, "case.toml", ROUND, shape_only=True)
+    assert [v.path for v in space.variables] == ["trailing_edge.thickness"]
+    with pytest.raises(CaseError, match=r"trailing_edge.thickness"):
+        design_space(data, {"trailing_edge.thickness": [0.01, 0.3]}, "case.toml", ROUND, shape_only=True)
+
+
+def test_live_has_the_trailing_edge_controls():
+    from bladegen.app.live.controls import controls
+
+    data = read_case_file(ROUND / "case.toml")
+    found = {c.key: c for c in controls(data, load_case(ROUND).blade)}
+    thickness = found["trailing_edge.thickness"]
+    assert thickness.value == 0.02 and thickness.start > 0.0 and thickness.end <= 0.1
+
+
+def test_bad_trailing_edge_exits_2(tmp_path, capsys):
+    case_dir = tmp_path / "bad"
+    case_dir.mkdir()
+    text = (ROUND / "case.toml").read_text().replace("thickness = 0.02", "thickness = 0.2")
+    (case_dir / "case.toml").write_text(text)
+    assert main(["check", str(case_dir)]) == EXIT_INPUT
+    assert "[trailing_edge] thickness = 0.2" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_stack_of_sections_with_trailing_edge_thickness(tmp_path):
+    """Two sections of A2_round_te with t = 0.03 and 0.01 (and one interpolated between) loft into a
+    closed solid, written as STEP and STL."""
+    stack = tmp_path / "S"
+    stack.mkdir()
+    (stack / "stack.toml").write_text(
+        f'name = "round_te_stack"\nbase = "{ROUND.as_posix()}"\nunit = "mm"\nstacking = "centroid"\n'
+        '[linear]\nspan = 60.0\n'
+        '[[section]]\nspan = 0.0\naxial_chord = 40.0\n[section.set]\n"trailing_edge.thickness" = 0.03\n'
+        '[[section]]\nspan = 1.0\naxial_chord = 40.0\n[section.set]\n"trailing_edge.thickness" = 0.01\n')
+    assert main(["--quiet", "stack", str(stack), "--out", str(tmp_path / "out"), "--sections", "1"]) == EXIT_OK
+    for name in ("blade3d.step", "blade3d.stl", "stack.json"):
+        assert (tmp_path / "out" / "S" / name).stat().st_size > 0
