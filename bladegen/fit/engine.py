@@ -24,7 +24,9 @@ import numpy as np
 
 from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
+from bladegen.quartic import fit_quartic
 from bladegen.spec import throat_node
+from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
 from .fair import fair_fit
 from .inputs import BladePoints
@@ -133,6 +135,11 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]
     rounding, rounding_throat = kept_rounding(points, data)
+    rounding_note = None
+    if rounding is not None:
+        rounding_note = rounding_refusal(rounding, surfaces)
+        if rounding_note is not None:
+            rounding, rounding_throat = None, None
     return FitResult(
         suction=surfaces["suction"], pressure=surfaces["pressure"],
         construction_angle=params.leading_edge.construction_angle, root_thickness=params.leading_edge.root_thickness,
@@ -141,7 +148,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         stagger=math.degrees(math.atan2(trailing_edge[1], trailing_edge[0])), tolerance=float(tolerance),
         surfaces=dict(solution.surfaces), points=data, feet=dict(solution.feet),
         excluded={name: getattr(points, name)[data[name].shape[0]:] for name in SURFACES},
-        rounding=rounding, rounding_throat=rounding_throat)
+        rounding=rounding, rounding_throat=rounding_throat, rounding_note=rounding_note)
 
 
 def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, float | None]:
@@ -153,3 +160,24 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
     rounding = fit_rounding(*regions)
     measured = measure_throat(data["suction"], rounding.centre + np.array([0.0, points.pitch]))
     return rounding, measured.radius - rounding.radius
+
+
+def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:
+    """Why the fitted circle cannot be the case's [trailing_edge] (bladegen.blade: a surface whose spline
+    cannot end G2 on it, see bladegen.quartic.matched_end_scale), or None when both surfaces can."""
+    angles = surfaces["suction"].end_angle, surfaces["pressure"].end_angle
+    try:
+        ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    except CaseError as error:
+        return str(error)
+    for name, arc in arcs(ellipse, *angles).items():
+        surface = surfaces[name]
+        nodes = surface.nodes.copy()
+        nodes[-1] = arc.join
+        fit = fit_quartic(nodes, surface.start_angle, surface.start_curvature, surface.end_angle,
+                          raise_on_failure=False, end_curvature=arc.join_curvature)
+        if not bool(fit.valid) or not nodes[-1, 0] > nodes[-2, 0]:
+            return (f"the {name} spline cannot end with the fitted circle's curvature {arc.join_curvature:.4g} 1/b "
+                    f"(it bends the other way there: a G2 join would need an inflection); the rounding is left "
+                    f"out and the surfaces end where it begins")
+    return None

@@ -116,6 +116,8 @@ class FitResult:
     """The circle fitted to a rounded trailing edge, kept as the case's [trailing_edge]; None: none."""
     rounding_throat: float | None = None
     """o/b [-] from the blade above's fitted rounding (the shortest distance to its circle) to the suction points."""
+    rounding_note: str | None = None
+    """Why a rounded trailing edge of the points is not kept (engine.rounding_refusal); None otherwise."""
 
     def surface(self, name: str) -> FittedSurface:
         return self.suction if name == "suction" else self.pressure
@@ -148,6 +150,8 @@ class FitResult:
             if q.excluded:
                 comments.append(f"    {q.excluded} points of the trailing-edge region not fitted; the surface ends "
                                 f"at ({surface.trailing_edge[0]:.6f}, {surface.trailing_edge[1]:.6f})")
+        if self.rounding_note is not None:
+            comments.append(f"rounded trailing edge not kept: {self.rounding_note}")
         comments.append(f"construction points at Xc = {CONSTRUCTION_X:g} (only the parabola's curvature is determined).")
         for comment in comments:
             doc.add(tomlkit.comment(comment))
@@ -233,8 +237,8 @@ class FitResult:
             "leading_edge": {"construction_angle": self.construction_angle, "root_thickness": self.root_thickness,
                              "construction_x": CONSTRUCTION_X},
             "surfaces": {name: surface_report(self.surface(name)) for name in SURFACES},
-            "trailing_edge": None if self.rounding is None else {
-                **self.rounding.report(), "tip": self.rounding_tip.tolist(), "throat": self.rounding_throat},
+            "trailing_edge": {"kept": False, "note": self.rounding_note} if self.rounding is None else {
+                "kept": True, **self.rounding.report(), "tip": self.rounding_tip.tolist(), "throat": self.rounding_throat},
         }
 
     def to_json(self) -> str:
