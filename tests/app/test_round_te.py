@@ -131,6 +131,6 @@ def test_stack_of_sections_with_trailing_edge_thickness(tmp_path):
         '[linear]\nspan = 60.0\n'
         '[[section]]\nspan = 0.0\naxial_chord = 40.0\n[section.set]\n"trailing_edge.thickness" = 0.03\n'
         '[[section]]\nspan = 1.0\naxial_chord = 40.0\n[section.set]\n"trailing_edge.thickness" = 0.01\n')
-    assert main(["--quiet", "stack", str(stack), "--out", str(tmp_path / "out"), "--sections", "1"]) == EXIT_OK
+    assert main(["--quiet", "stack", str(stack), "--out", str(tmp_path / "out"), "--sections", "3"]) == EXIT_OK
     for name in ("blade3d.step", "blade3d.stl", "stack.json"):
         assert (tmp_path / "out" / "S" / name).stat().st_size > 0
