@@ -23,6 +23,7 @@ from tqdm import tqdm
 
 from .blade import SplineBlade, spline_nodes, throat_centre
 from .checks import count_sign_changes, nearest_distance
+from .errors import CaseError
 from .polycurve import curvature_terms, evaluate, gauss_legendre
 from .quartic import fit_quartic
 from .spec import SearchSpec, SplineBladeSpec
@@ -181,7 +182,13 @@ def _built_only(coefficients: np.ndarray, built: np.ndarray) -> tuple[np.ndarray
 
 def search(blade_spec: SplineBladeSpec, surface: str, blade: SplineBlade | None = None,
            progress: bool = True) -> SearchResult:
-    """Run the grid search of `blade_spec.search[surface]` (the pressure side needs the built blade)."""
+    """Run the grid search of `blade_spec.search[surface]` (the pressure side needs the built blade).
+    A rounded trailing edge is refused: its join and end curvature follow each candidate's end angle,
+    which the vectorised search does not model (a CaseError naming the table)."""
+    if blade_spec.trailing_edge.rounded:
+        raise CaseError(f"[search.{surface}] with [trailing_edge] shape = \"{blade_spec.trailing_edge.shape}\": the "
+                        f"search routine handles the paper's wedge only; search with the wedge (leave [trailing_edge] "
+                        f"out), then add the rounded trailing edge")
     spec = blade_spec.search[surface]
     grid = candidate_grid(blade_spec, surface, spec)
     count = grid.values.shape[0]

@@ -202,3 +202,13 @@ def test_example_case_is_the_issue_s_blade():
     report = analyse(section)
     assert report.checks["surfaces_do_not_cross"].passed and report.checks["positive_thickness"].passed
     assert abs(report.throat.value - section.throat.radius) < 1e-12
+
+
+def test_search_refuses_a_rounded_trailing_edge():
+    from bladegen.search import search
+
+    data = rounded("circle")
+    data["search"] = {"suction": {"ranges": {"start_angle": [4.0, 5.0]}}}
+    case = parse_case(data, "case.toml", CASES / "A2")
+    with pytest.raises(CaseError, match=r"\[search.suction\].*wedge only"):
+        search(case.blade, "suction", progress=False)
