@@ -82,7 +82,7 @@ def flow_width(section: BladeSection, samples: int) -> dict:
     """
     origin = section.leading_edge
     suction = section.suction.point(np.linspace(0.0, section.suction.parts, samples * section.suction.parts))
-    tau = np.linspace(0.0, section.pressure.parts, samples)
+    tau = np.linspace(0.0, section.pressure.checked_to, samples)  # to the trailing edge, or a rounding's start
     facing = section.pressure.point(tau) + np.array([0.0, section.neighbour_shift])
     width = nearest_distance(facing - origin, suction - origin)
     increasing = np.nonzero(np.diff(width) > 1e-9)[0]
@@ -191,7 +191,7 @@ POINT_CHECKS = (_geometric_checks,)
 
 
 def _surface_reports(section: BladeSection) -> dict[str, SurfaceReport]:
-    return {s.name: surface_report(s, section.surface_details(s)) for s in section.surfaces()}
+    return {s.name: surface_report(s, section.surface_details(s)) for s in section.checked_surfaces()}
 
 
 def _checks(section: BladeSection, surfaces: dict[str, SurfaceReport]) -> dict[str, Check]:
@@ -212,7 +212,8 @@ def analyse(section: BladeSection) -> GeometryReport:
     surfaces = _surface_reports(section)
     details = section.report_details(surfaces)
     checks = _checks(section, surfaces)
-    wedge = section.pressure.end_angle_deg() - section.suction.end_angle_deg()
+    suction, pressure = section.checked_surfaces()
+    wedge = pressure.end_angle_deg() - suction.end_angle_deg()
     return GeometryReport(
         name=section.name, kind=section.kind, turning=section.turning, checks=checks, pitch=section.pitch,
         inlet_angle=section.inlet_angle, exit_angle=section.exit_angle,

@@ -71,6 +71,10 @@ class SplineBlade(BladeSection):
             return self.suction if name == "suction" else self.pressure
         return self.designed[0] if name == "suction" else self.designed[1]
 
+    def checked_surfaces(self) -> tuple[Surface, Surface]:
+        """The designed surfaces, with their arcs (the flow's closure is not the design)."""
+        return self.surfaces() if self.designed is None else self.designed
+
     def cad_curves(self):
         """The designed profile (bladegen.section.BladeSection.cad_curves), a rounded trailing edge's arcs
         included, never the flow's closure."""

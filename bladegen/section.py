@@ -98,6 +98,11 @@ class BladeSection:
     def surfaces(self) -> tuple[BladeSurface, BladeSurface]:
         return self.suction, self.pressure
 
+    def checked_surfaces(self) -> tuple[BladeSurface, BladeSurface]:
+        """(suction, pressure) as designed, which the paper's curvature checks and the trailing-edge
+        angles read: the surfaces themselves, unless the flow sees a closure of a designed trailing edge."""
+        return self.surfaces()
+
     def cad_curves(self) -> list[ProfileCurve]:
         """The closed profile as B-spline curves: the suction surface's (leading edge to trailing
         edge), the trailing edge as designed (a straight line where the two surfaces end apart,

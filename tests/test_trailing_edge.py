@@ -195,12 +195,15 @@ def test_thickness_defaults_to_a_circle():
 
 
 def test_example_case_is_the_issue_s_blade():
-    """cases/A2_round_te: A2 with a 2 % circle, passing the same checks as A2 except where the arc's
-    blend adds a slope-of-curvature change (reported, not hidden)."""
+    """cases/A2_round_te: A2 with a 2 % circle. The checks run from P1 to the joins on the designed
+    surfaces: A2's own failures, except that the suction surface, which turned slightly concave before
+    A2's wedge, is convex to its join; the wedge angle is the end angles' (8.4967 deg)."""
     section = blade(case_data("A2_round_te"), "A2_round_te")
     assert section.trailing_edge_ellipse.semi_minor == 0.01
-    report = analyse(section)
-    assert report.checks["surfaces_do_not_cross"].passed and report.checks["positive_thickness"].passed
+    report, wedge = analyse(section), analyse(blade(case_data("A2"), "A2"))
+    failed = {name for name, check in report.checks.items() if not check.passed}
+    assert failed == {name for name, check in wedge.checks.items() if not check.passed} - {"suction_convex"}
+    assert report.trailing_edge_wedge_deg == pytest.approx(-56.5033 + 65.0, abs=1e-9)
     assert abs(report.throat.value - section.throat.radius) < 1e-12
 
 
