@@ -156,7 +156,7 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
     throat from the blade above's circle, |c + (0, S) - suction| - r; (None, None) without a rounding."""
     if points.trailing_edge_start is None or np.linalg.norm(points.suction[-1] - points.pressure[-1]) > 1e-12:
         return None, None
-    regions = [getattr(points, name)[data[name].shape[0] - 1:] for name in SURFACES]
+    regions = [getattr(points, name)[data[name].shape[0]:] for name in SURFACES]  # after the last fitted point
     rounding = fit_rounding(*regions)
     measured = measure_throat(data["suction"], rounding.centre + np.array([0.0, points.pitch]))
     return rounding, measured.radius - rounding.radius

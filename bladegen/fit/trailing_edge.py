@@ -91,8 +91,10 @@ class RoundingFit:
 def fit_rounding(suction_region: np.ndarray, pressure_region: np.ndarray) -> RoundingFit:
     """Least-squares circle through the rounding's points: the algebraic (Kasa) circle,
     x^2 + y^2 + D x + E y + F = 0 linear in (D, E, F), as the start of Gauss-Newton on the
-    geometric distances |p_i - c| - r. Each region runs from where the rounding begins to the
-    trailing-edge point (the last point, common to both)."""
+    geometric distances |p_i - c| - r. Each region holds the points after the last fitted one (the
+    rounding's start, nearest to where |C| has fallen to 5 %, lies on the surface: with it the
+    circle of A2_real (tests/helpers/real_blade.py, r = 0.01) had an RMS of 6.1e-4 b and r = 0.0120,
+    without it 5.8e-5 b, the 0.01 mm rounding's) up to the trailing-edge point, common to both."""
     points = np.vstack([suction_region, pressure_region[:-1]])
     if points.shape[0] < 3:
         raise CaseError(f"fit input: the rounded trailing edge has {points.shape[0]} points; a circle needs 3")
