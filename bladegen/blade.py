@@ -66,7 +66,8 @@ def build_surface(name: str, nodes, coefficients, a_start, a_end, le_angle, le_s
     """A surface from its solved spline coefficients and its leading-edge inputs."""
     side = 1.0 if name == "suction" else -1.0
     leading_edge = LeadingEdgeSide.build(
-        le_angle, le_side.construction_point, le_side.root_thickness, side, coefficients[0], name
+        le_angle, le_side.construction_point, le_side.root_thickness, side, coefficients[0], name,
+        le_side.three_halves_thickness,
     )
     return Surface(name, nodes, PiecewiseCurve(coefficients), leading_edge, float(a_start), float(a_end))
 

@@ -12,9 +12,20 @@ w1, so the leading-edge curve and the spline touch to third order at P1: positio
 curvature and slope of curvature are continuous there. d(w) and its derivatives are computed
 exactly with jets (truncated Taylor series), not by finite differences.
 
+Round noses (the case key `three_halves_thickness` nu per side; default 0, the paper's T
+exactly): the thickness gets one more term,
+    T(w) = delta sqrt(w) + nu w^(3/2) + c1 w + c2 w^2 + c3 w^3 + c4 w^4,
+c1..c4 matched at P1 as before. A circle of radius R on a straight construction line has the
+thickness sqrt(2 R w - w^2) = delta sqrt(w) - w^(3/2) / (2 delta) + O(w^(5/2)), delta = sqrt(2 R);
+an ellipse of semi-axes a along the line and b across it b sqrt(2 w / a - w^2 / a^2) =
+delta sqrt(w) - delta w^(3/2) / (4 a) + O(w^(5/2)), delta = b sqrt(2 / a). The paper's T has no
+w^(3/2) term to match, so it leaves such a nose within a few nose radii; nu = -1 / (2 delta)
+(circle) or -delta / (4 a) (ellipse) follows it to O(w^(5/2)) instead.
+
 The curve is evaluated in u = sqrt(w / w1) in [0, 1], in which it is polynomial except for the
 smooth factor 1/sqrt(1 + p'^2), so it stays regular at the nose: r_u(0) = delta sqrt(w1) N(0).
-Nose curvature magnitude 2 / (delta^2 cos beta_c), radius delta^2 cos(beta_c) / 2.
+Nose curvature magnitude 2 / (delta^2 cos beta_c), radius delta^2 cos(beta_c) / 2, with any nu
+(nu w^(3/2) = nu w1^(3/2) u^3 enters r_uuu(0) only).
 """
 
 from __future__ import annotations
@@ -95,10 +106,13 @@ class LeadingEdgeSide:
     delta: float  # root-thickness coefficient delta of sqrt(w) [b^(1/2)]
     c: np.ndarray  # c1..c4 of T(w)
     w1: float  # construction-line parameter of the foot of P1 [b]
+    nu: float = 0.0  # coefficient nu of w^(3/2) in T(w) [b^(-1/2)]; 0 the paper's leading edge
 
     @classmethod
-    def build(cls, angle_deg: float, construction_point, delta: float, side: float, segment: np.ndarray, name: str):
-        """Construct the side from the first spline segment (coefficients (5, 2), starting at P1)."""
+    def build(cls, angle_deg: float, construction_point, delta: float, side: float, segment: np.ndarray, name: str,
+              nu: float = 0.0):
+        """Construct the side from the first spline segment (coefficients (5, 2), starting at P1);
+        nu: the coefficient of w^(3/2) in T(w) (0: the paper's T)."""
         parabola = ConstructionParabola.through(angle_deg, construction_point)
         w1 = parabola.foot(segment[0])
         d = spline_distance_jet(parabola, side, segment, w1).c  # d_m = d^(m)(w1) / m!
@@ -109,18 +123,19 @@ class LeadingEdgeSide:
             )
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)  # rows m, columns c_k
-        c = np.linalg.solve(basis, d - delta * w.sqrt().c)
-        return cls(parabola, side, float(delta), c, w1)
+        c = np.linalg.solve(basis, d - delta * w.sqrt().c - nu * (w.sqrt() * w).c)
+        return cls(parabola, side, float(delta), c, w1, float(nu))
 
     @classmethod
     def build_batch(cls, angles_deg: np.ndarray, construction_points: np.ndarray, deltas: np.ndarray, side: float,
-                    segments: np.ndarray) -> tuple[LeadingEdgeSide, np.ndarray]:
-        """M sides at once, as `build` makes them one by one (angles, deltas (M,), points (M, 2),
-        segments (M, 5, 2)): (a batched side whose `derivatives(u)` are (M, ...) and whose fields
+                    segments: np.ndarray, nus: np.ndarray | None = None) -> tuple[LeadingEdgeSide, np.ndarray]:
+        """M sides at once, as `build` makes them one by one (angles, deltas, nus (M,; None: all 0),
+        points (M, 2), segments (M, 5, 2)): (a batched side whose `derivatives(u)` are (M, ...) and whose fields
         have a trailing unit axis, boolean (M,) whether each has a solution). The jets broadcast
         over the batch, so M sides cost about as much as one; a side without a solution (no
         perpendicular foot, negative thickness) gets NaN coefficients and False."""
         angles, deltas = np.asarray(angles_deg, dtype=float), np.asarray(deltas, dtype=float)
+        nus = np.zeros(angles.size) if nus is None else np.asarray(nus, dtype=float)
         points = np.asarray(construction_points, dtype=float)
         e1 = np.tan(np.radians(angles))
         e2 = (points[:, 1] - e1 * points[:, 0]) / points[:, 0] ** 2
@@ -134,21 +149,21 @@ class LeadingEdgeSide:
         ok &= d[:, 0] > 0.0
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)
-        c = np.linalg.solve(basis, (d - deltas[:, None] * w.sqrt().c)[..., None])[..., 0]
+        c = np.linalg.solve(basis, (d - deltas[:, None] * w.sqrt().c - nus[:, None] * (w.sqrt() * w).c)[..., None])[..., 0]
         c[~ok] = np.nan
         column = (slice(None), None)
         return cls(ConstructionParabola(e1[column], e2[column]), side, deltas[column], c[:, None, :],
-                   w1[column]), ok
+                   w1[column], nus[column]), ok
 
     def thickness(self, w) -> np.ndarray:
         """T(w) [b]."""
         w = np.asarray(w, dtype=float)
-        return self.delta * np.sqrt(w) + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c))
+        return self.delta * np.sqrt(w) + self.nu * w**1.5 + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c))
 
     def derivatives(self, u, order: int = 3) -> list[np.ndarray]:
         """Position and u-derivatives up to `order` (<= 3), each (..., 2), in closed form.
 
-        With w = w1 u^2 the thickness T = delta sqrt(w1) u + sum_k c_k w1^k u^(2k), the base
+        With w = w1 u^2 the thickness T = delta sqrt(w1) u + nu w1^(3/2) u^3 + sum_k c_k w1^k u^(2k), the base
         point B = (w, e1 w + e2 w^2) and the slope q = p'(w) = e1 + 2 e2 w1 u^2 are polynomials
         in u; the normal is N = side (-q, 1) g with g = h^(-1/2), h = 1 + q^2, whose u-derivatives
         are g1 = -h1/2 h^(-3/2), g2 = 3/4 h1^2 h^(-5/2) - h2/2 h^(-3/2) and
@@ -163,6 +178,7 @@ class LeadingEdgeSide:
         thickness = [zero, self.delta * np.sqrt(w1)]
         for k in range(4):
             thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
+        thickness[3] = self.nu * w1**1.5 + zero
         t = _polynomial_derivatives([zero] + thickness[1:], u, order)
         bx = _polynomial_derivatives([zero, zero, w1], u, order)
         by = _polynomial_derivatives([zero, zero, e1 * w1, zero, e2 * w1**2], u, order)

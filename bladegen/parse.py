@@ -53,6 +53,9 @@ MAX_SEARCH_SETS = 1_000_000
 START_CURVATURE = Interval(-1000.0, 1000.0)
 """Allowed curvature C(P1) [1/b]: a radius of curvature of at least 1e-3 axial chords (the paper's
 blades have |C(P1)| of 1 to 4 and a nose radius of 5e-3)."""
+THREE_HALVES_RANGE = Interval(-100.0, 100.0, lo_closed=True, hi_closed=True)
+"""Allowed nu [b^(-1/2)] of a round nose (bladegen.leading_edge): a circle of radius R needs
+-1 / (2 sqrt(2 R)), -11 at R = 0.001 b."""
 
 
 def is_coordinate_case(data: Mapping[str, Any]) -> bool:
@@ -129,7 +132,8 @@ def _parse_cascade(t: Table) -> Cascade:
 def _parse_leading_edge_side(t: Table) -> LeadingEdgeSide:
     t.check_keys(field_names(LeadingEdgeSide))
     return LeadingEdgeSide(construction_point=t.point("construction_point", Interval(0.0, 1.0)),
-                           root_thickness=t.number("root_thickness", Interval(0.0, 0.5)))
+                           root_thickness=t.number("root_thickness", Interval(0.0, 0.5)),
+                           three_halves_thickness=t.number("three_halves_thickness", THREE_HALVES_RANGE, default=0.0))
 
 
 def _parse_leading_edge(t: Table) -> LeadingEdge:

@@ -78,6 +78,8 @@ class LeadingEdgeSide:
     """Point (Xc, Yc) [b] the construction parabola passes through; 0 < Xc < 1."""
     root_thickness: float
     """delta [-], coefficient of sqrt(w) in the thickness T(w)."""
+    three_halves_thickness: float = 0.0
+    """nu [b^(-1/2)], coefficient of w^(3/2) in T(w) (round noses, bladegen.leading_edge); 0 the paper's T."""
 
 
 @dataclass(frozen=True)

@@ -7,10 +7,14 @@
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
    the throat o.
-4. With `nodes` left out, more nodes per surface until the largest deviation is within the
+4. A round nose: when the fit is not within the tolerance on both surfaces, the fit again from it
+   with the leading-edge thickness term nu w^(3/2) free on both sides (bladegen.leading_edge),
+   kept when it lowers the Bayesian information criterion of the two surfaces (one more
+   parameter each; bladegen.fit.refine.bic); the fresh fits of step 5 then use it too.
+5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
    fit is well above the data's scatter (bladegen.fit.scatter).
-5. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
+6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
@@ -30,10 +34,11 @@ from .fair import fair_fit
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ThroatCircle
-from .refine import MAX_NODES, Attempt, Refinement, deviations, refine
+from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
+from .solve import Solution, solve
 from .strategy import fit_parameters
 from .throat import measure_throat
 from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
@@ -83,6 +88,19 @@ def _quality(solution, name: str, points: BladePoints, tolerance: float, attempt
                               "fit": paper_sign_changes(solution.surfaces[name])})
 
 
+def _with_round_nose(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution) -> Solution | None:
+    """The fit from `solution` with nu w^(3/2) free in both sides' thickness (from nu = 0), or
+    None when it does not lower sum BIC + ln N over the surfaces (nu one more parameter each) or
+    builds no blade."""
+    params = solution.parameters
+    try:
+        rounded = solve(data, throat, params.with_leading_edge(params.leading_edge.round_nose()))
+    except ValueError:
+        return None
+    gain = sum(bic(solution, name) - bic(rounded, name) - np.log(data[name].shape[0]) for name in SURFACES)
+    return rounded if gain > 0.0 else None
+
+
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
     """Fit the blade `points` (see the module text).
 
@@ -99,15 +117,23 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     measured = measure_throat(data["suction"], centre)
     throat = ThroatCircle(centre, measured.radius if points.throat is None else float(points.throat))
 
+    round_nose = False
+
     def fresh(counts: tuple[int, int]):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes."""
         start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
+        if round_nose:
+            start = start.with_leading_edge(start.leading_edge.round_nose())
         return fit_parameters(data, throat, start)
 
     try:
         solution = fresh(counts)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
+    if any(deviations(solution, name)[0] > tolerance for name in SURFACES):
+        rounded = _with_round_nose(data, throat, solution)
+        if rounded is not None:
+            solution, round_nose = rounded, True
     if nodes is None:
         refinement = refine(data, throat, solution, float(tolerance), fresh,
                             {name: scatter(data[name]) for name in SURFACES})
@@ -128,6 +154,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             start_curvature=spline.start_curvature, end_angle=spline.end_angle,
             throat_node=throat_node(spline.throat_index),
             construction_point=params.leading_edge.construction_point(SURFACES.index(name)),
+            three_halves_thickness=(None if params.leading_edge.three_halves is None
+                                    else params.leading_edge.nu(SURFACES.index(name))),
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]

@@ -9,15 +9,17 @@ P1..Pn (bladegen.surface.Surface). Its parameters:
 - leading edge, shared by both surfaces: the construction angle beta_c [deg] and the root
   thickness delta [b^(1/2)] (one beta_c for slope continuity at the origin, one delta for
   curvature continuity there: the nose curvature is 2 / (delta^2 cos beta_c) on either side,
-  method.md); per side the construction parabola y = e1 w + e2 w^2, e1 = tan(beta_c).
+  method.md); per side the construction parabola y = e1 w + e2 w^2, e1 = tan(beta_c) and, for
+  a round nose, the coefficient nu of w^(3/2) in the thickness (bladegen.leading_edge; absent:
+  the paper's thickness, nu = 0, not fitted).
 
 Only e2 of a construction point (Xc, Yc) is identifiable (any point of the parabola gives the
 same blade); the fit reports the point at Xc = CONSTRUCTION_X, Yc = e1 Xc + e2 Xc^2, the
 paper's Xc of all four Table-1 blades.
 
 The free parameters are packed into one vector for the least-squares solver:
-    [beta_c, delta, e2_s, e2_p, suction free nodes (x, y)..., beta_1s, C_1s, beta_rs,
-     pressure free nodes (x, y)..., beta_1p, C_1p, beta_rp].
+    [beta_c, delta, e2_s, e2_p, (nu_s, nu_p, with a round nose), suction free nodes (x, y)...,
+     beta_1s, C_1s, beta_rs, pressure free nodes (x, y)..., beta_1p, C_1p, beta_rp].
 """
 
 from __future__ import annotations
@@ -89,8 +91,31 @@ class LeadingEdgeParameters:
     """delta [b^(1/2)], the coefficient of sqrt(w) in T(w), both sides."""
     e2: tuple[float, float]
     """Curvature coefficient e2 [1/b] of the suction and the pressure construction parabola."""
+    three_halves: tuple[float, float] | None = None
+    """nu [b^(-1/2)] of w^(3/2) in T(w), suction and pressure, fitted (a round nose); None: the
+    paper's thickness (nu = 0), not fitted."""
 
-    SIZE = 4
+    @property
+    def size(self) -> int:
+        """Vector length: beta_c, delta, e2 of both sides and, with a round nose, nu of both."""
+        return 4 if self.three_halves is None else 6
+
+    def nu(self, side: int) -> float:
+        """nu of side 0 (suction) or 1 (pressure); 0 without a round nose."""
+        return 0.0 if self.three_halves is None else self.three_halves[side]
+
+    def round_nose(self) -> LeadingEdgeParameters:
+        """These parameters with nu fitted (from 0 on both sides when it was not)."""
+        return self if self.three_halves is not None else replace(self, three_halves=(0.0, 0.0))
+
+    def vector(self) -> list[float]:
+        """The leading-edge block of the parameter vector."""
+        return [self.construction_angle, self.root_thickness, *self.e2, *(self.three_halves or ())]
+
+    def with_vector(self, x: np.ndarray) -> LeadingEdgeParameters:
+        """These parameters with the values of the leading-edge block x (the layout of `vector`)."""
+        nu = None if self.three_halves is None else (float(x[4]), float(x[5]))
+        return LeadingEdgeParameters(float(x[0]), float(x[1]), (float(x[2]), float(x[3])), nu)
 
     def construction_point(self, side: int) -> tuple[float, float]:
         """(Xc, Yc) [b] at Xc = CONSTRUCTION_X of side 0 (suction) or 1 (pressure)."""
@@ -118,11 +143,10 @@ class BladeParameters:
     @property
     def sizes(self) -> tuple[int, int, int]:
         """Vector lengths of the leading edge, the suction and the pressure block."""
-        return LeadingEdgeParameters.SIZE, self.suction.size, self.pressure.size
+        return self.leading_edge.size, self.suction.size, self.pressure.size
 
     def vector(self) -> np.ndarray:
-        le = self.leading_edge
-        parts = [[le.construction_angle, le.root_thickness, *le.e2]]
+        parts = [self.leading_edge.vector()]
         for spline in (self.suction, self.pressure):
             parts.append(spline.nodes[spline.free_nodes].ravel())
             parts.append([spline.start_angle, spline.start_curvature, spline.end_angle])
@@ -141,7 +165,7 @@ class BladeParameters:
 
     def node_slots(self) -> list[tuple[int, str, int]]:
         """(vector index of x, surface, node index) of every free node; its y follows x."""
-        slots, offset = [], LeadingEdgeParameters.SIZE
+        slots, offset = [], self.leading_edge.size
         for name in SURFACES:
             spline = self.spline(name)
             slots += [(offset + 2 * k, name, int(node)) for k, node in enumerate(spline.free_nodes)]
@@ -151,7 +175,7 @@ class BladeParameters:
     def with_vector(self, x: np.ndarray) -> BladeParameters:
         """These parameters with the free ones taken from x (the layout of `vector`)."""
         n_le, n_s, _ = self.sizes
-        le = LeadingEdgeParameters(float(x[0]), float(x[1]), (float(x[2]), float(x[3])))
+        le = self.leading_edge.with_vector(x[:n_le])
         return BladeParameters(le, _spline_with(self.suction, x[n_le:n_le + n_s]),
                                _spline_with(self.pressure, x[n_le + n_s:]))
 
@@ -260,6 +284,7 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
     Raises bladegen.leading_edge.LeadingEdgeError when the construction has no solution."""
     side = SURFACES.index(name)
     curve = LeadingEdgeSide.build(leading_edge.construction_angle, leading_edge.construction_point(side),
-                                  leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name)
+                                  leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
+                                  leading_edge.nu(side))
     return Surface(name, spline.parameters.nodes, PiecewiseCurve(spline.coefficients), curve, spline.a_start,
                    spline.a_end)

@@ -71,6 +71,9 @@ class FittedSurface:
     construction_point: tuple[float, float]
     """(Xc, Yc) of the construction parabola at Xc = CONSTRUCTION_X [b]."""
     quality: SurfaceQuality
+    three_halves_thickness: float | None = None
+    """nu [b^(-1/2)] of w^(3/2) in the leading-edge thickness, fitted for a round nose; None: the
+    paper's thickness (nu = 0; the case then has no such key)."""
 
     @property
     def trailing_edge(self) -> tuple[float, float]:
@@ -155,8 +158,10 @@ class FitResult:
         leading_edge = tomlkit.table()
         leading_edge["construction_angle"] = self.construction_angle
         for surface in (self.suction, self.pressure):
-            leading_edge[surface.name] = {"construction_point": toml_value(surface.construction_point),
-                                          "root_thickness": self.root_thickness}
+            side = {"construction_point": toml_value(surface.construction_point), "root_thickness": self.root_thickness}
+            if surface.three_halves_thickness is not None:
+                side["three_halves_thickness"] = surface.three_halves_thickness
+            leading_edge[surface.name] = side
         doc["leading_edge"] = leading_edge
         for surface in (self.suction, self.pressure):
             table = tomlkit.table()
@@ -201,6 +206,7 @@ class FitResult:
                 "trailing_edge": list(surface.trailing_edge),
                 "throat_node": surface.throat_node,
                 "construction_point": list(surface.construction_point),
+                "three_halves_thickness": surface.three_halves_thickness,
             }
 
         return {

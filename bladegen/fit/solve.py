@@ -66,7 +66,6 @@ MAX_EVALUATIONS = 400  # residual evaluations per solve
 CHUNK = 25  # evaluations per Levenberg-Marquardt run; a solve runs until converged or stalled
 STALL = 1e-4  # a run that lowers the misfit by less than this fraction ends the solve
 TOLERANCES = dict(ftol=1e-8, xtol=1e-12, gtol=1e-12)
-LEADING_EDGE = 4  # the first parameters of the vector: beta_c, delta, e2_s, e2_p
 RECENT = 4  # evaluations kept (MINPACK asks for the Jacobian at an earlier point than its last trial)
 
 
@@ -110,8 +109,9 @@ class Problem:
         self.points, self.throat, self.template = points, throat, template
         self.base = template.vector()
         self.free = np.arange(self.base.size) if free is None else np.asarray(free, dtype=int)
-        _, n_s, n_p = template.sizes
-        moves = [SURFACES] * 2 + [("suction",), ("pressure",)] + [("suction",)] * n_s + [("pressure",)] * n_p
+        n_le, n_s, n_p = template.sizes
+        self.n_le = n_le  # the first parameters of the vector: beta_c, delta, e2 (and nu) of both sides
+        moves = [SURFACES] * 2 + [("suction",), ("pressure",)] * (n_le // 2 - 1) + [("suction",)] * n_s + [("pressure",)] * n_p
         self.moves = [tuple(name for name in moves[j] if name in self.names) for j in self.free]
         free = set(self.free.tolist())
         slots = [slot for slot in template.node_slots() if {slot[0], slot[0] + 1} & free]
@@ -224,7 +224,7 @@ class Problem:
                 np.array([le.construction_angle for le in leading_edges]),
                 np.array([le.construction_point(side) for le in leading_edges]),
                 np.array([le.root_thickness for le in leading_edges]), SIDE[name],
-                np.stack([segment for _, segment in variants]))
+                np.stack([segment for _, segment in variants]), np.array([le.nu(side) for le in leading_edges]))
             points = batch.derivatives(tau, 0)[0]
         return points, ok & np.all(np.isfinite(points), axis=(1, 2))
 
@@ -254,12 +254,12 @@ class Problem:
             body_t = f.tau[body] - (0.0 if self.splines_only else 1.0)  # spline parameter of the body feet
             columns = [j for j in range(x.size) if name in self.moves[j]]
             params = {j: self._params(x, j, steps[j]) for j in columns}
-            spline_columns = [j for j in columns if self.free[j] >= LEADING_EDGE]
+            spline_columns = [j for j in columns if self.free[j] >= self.n_le]
             try:  # one batch for all the columns that move the spline
                 batch = dict(zip(spline_columns, self._splines_of([params[j] for j in spline_columns], name)))
             except _Failed:
                 batch = {}
-            forward = [j for j in columns if self.free[j] < LEADING_EDGE
+            forward = [j for j in columns if self.free[j] < self.n_le
                        or (j in batch and np.all(np.isfinite(batch[j].coefficients)))]
             if nose.size and forward:  # the leading edges of all forward steps as one batch
                 segments = [(batch[j] if j in batch else splines[name]).coefficients[0] for j in forward]
@@ -272,7 +272,7 @@ class Problem:
                 shifted, step = f.point.copy(), steps[j]
                 spline = None
                 if j in noses:  # the forward step builds a blade
-                    if self.free[j] >= LEADING_EDGE:
+                    if self.free[j] >= self.n_le:
                         spline = batch[j]
                         shifted[body] = PiecewiseCurve(spline.coefficients).point(body_t)
                     if nose.size:
@@ -281,7 +281,7 @@ class Problem:
                     step = -steps[j]
                     try:
                         moved = self._params(x, j, step)
-                        if self.free[j] >= LEADING_EDGE:
+                        if self.free[j] >= self.n_le:
                             spline = self._splines_of([moved], name)[0]
                             if not np.all(np.isfinite(spline.coefficients)):
                                 continue

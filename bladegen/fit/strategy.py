@@ -9,7 +9,8 @@ third order at P1 whatever e2 is), so the misfit has several shallow minima alon
    end of the curve would sit on the tip of the distance cone, where it has no derivative),
    P1 held at its place along the surface (free to move off it): with no points upstream of
    it nothing else would hold it;
-2. each side's leading edge alone, on that surface's points: e2 by a scan over E2_STEPS values
+2. each side's leading edge alone, on that surface's points (with a round nose, its nu refined
+   with e2): e2 by a scan over E2_STEPS values
    (E2_STEP apart from the value that puts P1 on the parabola, away from it: beyond it P1 would
    lie on the wrong side); the wells are narrow and move with beta_c and delta, so each local
    minimum of the scan (up to E2_CANDIDATES, the lowest first) is refined together with beta_c,
@@ -21,7 +22,7 @@ third order at P1 whatever e2 is), so the misfit has several shallow minima alon
    smoother blade; then again with beta_c and delta fixed at the means of the two sides', so
    that both sides build with them (from the e2 found, scanning again only if that builds no
    blade);
-3. the leading-edge parameters together (beta_c, delta, e2 of both sides) on all points;
+3. the leading-edge parameters together (beta_c, delta, e2 and nu of both sides) on all points;
 4. everything together on all points.
 Each stage is bladegen.fit.solve.solve over a subset of the parameters.
 """
@@ -35,7 +36,6 @@ import numpy as np
 from .model import (
     SURFACES,
     BladeParameters,
-    LeadingEdgeParameters,
     ThroatCircle,
     slope_sign_changes,
 )
@@ -80,7 +80,8 @@ def side_leading_edge(points: np.ndarray, name: str, throat: ThroatCircle, param
     if `shared`, beta_c and delta: from each of the scan's wells (`shared`), else from the
     current e2 and only if that builds no blade from the wells; the best refinement is kept."""
     side = SURFACES.index(name)
-    free = np.concatenate([[0, 1] if shared else [], [2 + side], params.start_jet(name)]).astype(int)
+    nu = [4 + side] if params.leading_edge.three_halves is not None else []
+    free = np.concatenate([[0, 1] if shared else [], [2 + side], nu, params.start_jet(name)]).astype(int)
 
     def refine(candidates: list[float]) -> list[Solution]:
         refined = []
@@ -113,11 +114,11 @@ def _sides(points, throat, params: BladeParameters, shared: bool) -> BladeParame
     the mean of the two sides' beta_c and delta)."""
     sides = {name: side_leading_edge(points[name], name, throat, params, shared).parameters for name in SURFACES}
     s, p = sides["suction"].leading_edge, sides["pressure"].leading_edge
+    nu = None if s.three_halves is None else (s.nu(0), p.nu(1))
+    le = replace(params.leading_edge, e2=(s.e2[0], p.e2[1]), three_halves=nu)
     if shared:
-        le = LeadingEdgeParameters(0.5 * (s.construction_angle + p.construction_angle),
-                                   0.5 * (s.root_thickness + p.root_thickness), (s.e2[0], p.e2[1]))
-    else:
-        le = replace(params.leading_edge, e2=(s.e2[0], p.e2[1]))
+        le = replace(le, construction_angle=0.5 * (s.construction_angle + p.construction_angle),
+                     root_thickness=0.5 * (s.root_thickness + p.root_thickness))
     return BladeParameters(le, sides["suction"].suction, sides["pressure"].pressure)
 
 
@@ -127,5 +128,5 @@ def fit_parameters(points: dict[str, np.ndarray], throat: ThroatCircle, start: B
     for name in SURFACES:
         splines = fit_spline(points[name], name, throat, splines)
     leading_edge = _sides(points, throat, _sides(points, throat, splines, shared=True), shared=False)
-    together = solve(points, throat, leading_edge, np.arange(LeadingEdgeParameters.SIZE))
+    together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
     return solve(points, throat, together.parameters)

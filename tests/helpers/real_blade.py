@@ -2,9 +2,11 @@
 like a published coordinate file that bladegen did not write.
 
 What is done to the Table-1 blade (`real_blade_points`):
-1. optionally a circular nose of radius `le_radius` [b], grafted on as the trailing edge below
-   (the circle tangent to both surfaces near the leading edge, the nose between its tangent
-   points replaced by its front arc);
+1. optionally a circular nose of radius `le_radius` [b], or with `le_aspect` an elliptic one of
+   semi-minor axis `le_radius` and semi-major axis `le_aspect` times it along the blade's nose
+   direction (the inward normal at the leading edge), grafted on: the ellipse tangent to both
+   surfaces near the leading edge (found as a circle in the frame scaled by 1 / le_aspect along
+   that direction), the nose between its tangent points replaced by its front arc;
 2. a circular-arc rounded trailing edge of radius `te_radius` [b] is grafted on: the circle
    tangent to both surfaces inside the sharp wedge (its centre solved so that its distance to
    each surface is the radius), the surfaces cut at their tangent points and joined round the
@@ -30,26 +32,51 @@ ORIGIN_MM = np.array([12.5, -3.75])  # where the file's frame puts the leading e
 DENSE = 4000  # samples per surface part for the resampling
 
 
-def _inscribed_circle(suction, pressure, radius: float, nose: bool = False) -> tuple[np.ndarray, float, float]:
+def _inscribed_circle(suction, pressure, radius: float) -> tuple[np.ndarray, float, float]:
     """(centre, suction foot parameter, pressure foot parameter) of the circle of `radius`
-    tangent to both surfaces near their common trailing edge, or with `nose` near the leading
-    edge."""
-    if nose:
-        ts = suction.geometry(np.array([0.0]))["tangent"][0]
-        guess = radius * np.array([ts[1], -ts[0]])  # into the blade, to the right of the suction surface
-    else:
-        te = suction.point(np.array([float(suction.parts)]))[0]
-        ts = suction.geometry(np.array([float(suction.parts)]))["tangent"][0]
-        tp = pressure.geometry(np.array([float(pressure.parts)]))["tangent"][0]
-        inward = -(ts + tp) / np.linalg.norm(ts + tp)
-        half_wedge = 0.5 * np.arccos(np.clip(np.dot(ts, tp), -1.0, 1.0))
-        guess = te + inward * radius / np.sin(half_wedge)
+    tangent to both surfaces near their common trailing edge."""
+    te = suction.point(np.array([float(suction.parts)]))[0]
+    ts = suction.geometry(np.array([float(suction.parts)]))["tangent"][0]
+    tp = pressure.geometry(np.array([float(pressure.parts)]))["tangent"][0]
+    inward = -(ts + tp) / np.linalg.norm(ts + tp)
+    half_wedge = 0.5 * np.arccos(np.clip(np.dot(ts, tp), -1.0, 1.0))
+    guess = te + inward * radius / np.sin(half_wedge)
 
     def gap(centre):
         return [abs(project(s, centre[None, :]).distance[0]) - radius for s in (suction, pressure)]
 
     centre = fsolve(gap, guess, xtol=1e-12)
     return centre, *(float(project(s, centre[None, :]).tau[0]) for s in (suction, pressure))
+
+
+def _inscribed_nose(suction, pressure, radius: float, aspect: float) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """(ellipse points from the pressure foot round the front to the suction foot, the suction
+    and pressure foot parameters) of the ellipse of semi-axes `aspect` radius along the nose
+    direction and `radius` across it, tangent to both surfaces near the leading edge: a circle of
+    `radius` tangent to both surfaces in the frame (x . axis / aspect, x . across)."""
+    ts = suction.geometry(np.array([0.0]))["tangent"][0]
+    axis = np.array([ts[1], -ts[0]])  # into the blade
+    frame = np.array([axis / aspect, [-axis[1], axis[0]]])  # rows: scaled axis, across
+    tau = np.linspace(0.0, 2.0, 2 * DENSE + 1)
+    curves = [(s, s.point(tau) @ frame.T) for s in (suction, pressure)]
+
+    def nearest(curve, centre):
+        return int(np.argmin(np.linalg.norm(curve - centre, axis=1)))
+
+    def gap(centre):
+        out = []
+        for _, curve in curves:
+            i = min(max(nearest(curve, centre), 1), curve.shape[0] - 2)
+            a, b = curve[i - 1], curve[i + 1]  # the distance to the chord through the neighbours
+            t = np.clip(np.dot(centre - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            out.append(np.linalg.norm(centre - (a + t * (b - a))) - radius)
+        return out
+
+    centre = fsolve(gap, np.array([radius, 0.0]) + (suction.point(np.array([0.0]))[0] @ frame.T), xtol=1e-13)
+    feet = [float(tau[nearest(curve, centre)]) for _, curve in curves]
+    foot_points = [s.point(np.array([t]))[0] @ frame.T for (s, _), t in zip(curves, feet)]
+    arc = _arc(centre, radius, foot_points[1], foot_points[0], clockwise=True)
+    return arc @ np.linalg.inv(frame).T, *feet
 
 
 def _arc(centre: np.ndarray, radius: float, start: np.ndarray, end: np.ndarray, clockwise: bool) -> np.ndarray:
@@ -63,20 +90,19 @@ def _arc(centre: np.ndarray, radius: float, start: np.ndarray, end: np.ndarray, 
     return centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def _dense_loop(blade, te_radius: float, le_radius: float | None) -> np.ndarray:
+def _dense_loop(blade, te_radius: float, le_radius: float | None, le_aspect: float = 1.0) -> np.ndarray:
     """The closed loop with the rounded trailing edge (and, with `le_radius`, a circular nose
-    of that radius [b] instead of the blade's), densely sampled, Selig order from the middle of
+    of that radius [b], elliptic with `le_aspect`, instead of the blade's), densely sampled, Selig order from the middle of
     the rounding."""
     suction, pressure = blade.suction, blade.pressure
     centre, tau_s, tau_p = _inscribed_circle(suction, pressure, te_radius)
     start_s = start_p = 0.0
     if le_radius is not None:
-        nose_centre, start_s, start_p = _inscribed_circle(suction, pressure, le_radius, nose=True)
+        nose, start_s, start_p = _inscribed_nose(suction, pressure, le_radius, le_aspect)
     tau_u, tau_l = suction.sample_parameters(DENSE), pressure.sample_parameters(DENSE)
     upper = suction.point(np.concatenate([[start_s], tau_u[(tau_u > start_s) & (tau_u < tau_s)], [tau_s]]))
     lower = pressure.point(np.concatenate([[start_p], tau_l[(tau_l > start_p) & (tau_l < tau_p)], [tau_p]]))
     if le_radius is not None:  # the nose arc, from the pressure foot round the front to the suction foot
-        nose = _arc(nose_centre, le_radius, lower[0], upper[0], clockwise=True)
         upper = np.vstack([nose[nose.shape[0] // 2:-1], upper])
         lower = np.vstack([nose[:nose.shape[0] // 2 + 1][::-1], lower[1:]])
     a_s = np.arctan2(*(upper[-1] - centre)[::-1])
@@ -106,9 +132,9 @@ def _resample(loop: np.ndarray, count: int, keep_origin: bool) -> np.ndarray:
 
 
 def real_blade_points(blade, te_radius: float = 0.01, count: int = 404, axial_chord_mm: float = 50.0,
-                      decimals: int = 2, le_radius: float | None = None) -> np.ndarray:
+                      decimals: int = 2, le_radius: float | None = None, le_aspect: float = 1.0) -> np.ndarray:
     """The file's points [mm], Selig order, closed (first = last), rounded to `decimals`."""
-    loop = _resample(_dense_loop(blade, te_radius, le_radius), count, keep_origin=le_radius is None)
+    loop = _resample(_dense_loop(blade, te_radius, le_radius, le_aspect), count, keep_origin=le_radius is None)
     return np.round(loop * axial_chord_mm + ORIGIN_MM, decimals)
 
 
