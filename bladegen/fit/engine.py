@@ -7,10 +7,12 @@
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
    the throat o.
-4. A round nose: when the fit is not within the tolerance on both surfaces, the fit again from it
+4. A round nose: when the fit is not within the tolerance on both surfaces, steps 2-3 again
    with the leading-edge thickness term nu w^(3/2) free on both sides (bladegen.leading_edge),
-   kept when it lowers the Bayesian information criterion of the two surfaces (one more
-   parameter each; bladegen.fit.refine.bic); the fresh fits of step 5 then use it too.
+   kept when it lowers the Bayesian information criterion of the two surfaces (nu one more
+   parameter each; bladegen.fit.refine.bic); the fresh fits of step 5 then free nu too. (A
+   warm start from the paper's fit ends in a worse minimum: B2 with a circular nose of radius
+   0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
    fit is well above the data's scatter (bladegen.fit.scatter).
@@ -38,7 +40,7 @@ from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import Solution, solve
+from .solve import Solution
 from .strategy import fit_parameters
 from .throat import measure_throat
 from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
@@ -88,17 +90,10 @@ def _quality(solution, name: str, points: BladePoints, tolerance: float, attempt
                               "fit": paper_sign_changes(solution.surfaces[name])})
 
 
-def _with_round_nose(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution) -> Solution | None:
-    """The fit from `solution` with nu w^(3/2) free in both sides' thickness (from nu = 0), or
-    None when it does not lower sum BIC + ln N over the surfaces (nu one more parameter each) or
-    builds no blade."""
-    params = solution.parameters
-    try:
-        rounded = solve(data, throat, params.with_leading_edge(params.leading_edge.round_nose()))
-    except ValueError:
-        return None
-    gain = sum(bic(solution, name) - bic(rounded, name) - np.log(data[name].shape[0]) for name in SURFACES)
-    return rounded if gain > 0.0 else None
+def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.ndarray]) -> bool:
+    """The round-nose fit lowers sum over the surfaces of BIC (bladegen.fit.refine.bic) with
+    nu counted as one more parameter per surface (ln N each)."""
+    return sum(bic(plain, name) - bic(rounded, name) - np.log(data[name].shape[0]) for name in SURFACES) > 0.0
 
 
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
@@ -119,10 +114,11 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
 
     round_nose = False
 
-    def fresh(counts: tuple[int, int]):
-        """The staged fit from the starting parameters with `counts` (suction, pressure) nodes."""
+    def fresh(counts: tuple[int, int], rounded: bool | None = None):
+        """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
+        with nu free (`rounded`; default: as chosen)."""
         start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
-        if round_nose:
+        if round_nose if rounded is None else rounded:
             start = start.with_leading_edge(start.leading_edge.round_nose())
         return fit_parameters(data, throat, start)
 
@@ -131,8 +127,11 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     if any(deviations(solution, name)[0] > tolerance for name in SURFACES):
-        rounded = _with_round_nose(data, throat, solution)
-        if rounded is not None:
+        try:
+            rounded = fresh(counts, rounded=True)
+        except ValueError:  # no round-nose blade starts from these points: the paper's stays
+            rounded = None
+        if rounded is not None and _round_nose_helps(solution, rounded, data):
             solution, round_nose = rounded, True
     if nodes is None:
         refinement = refine(data, throat, solution, float(tolerance), fresh,

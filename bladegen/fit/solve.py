@@ -133,12 +133,38 @@ class Problem:
         vector = self.base.copy()
         vector[self.free] = x
         for index, nodes, curve in self.slots.values():
-            t = nodes + vector[index]
-            d1 = curve.derivative(t, 1)
-            normal = np.stack([-d1[:, 1], d1[:, 0]], axis=-1) / np.linalg.norm(d1, axis=-1, keepdims=True)
-            points = curve.point(t) + vector[index + 1][:, None] * normal
+            points = _off_curve(curve, nodes + vector[index], vector[index + 1])
             vector[index], vector[index + 1] = points[:, 0], points[:, 1]
         return vector
+
+    def _node_of(self, k: int) -> tuple | None:
+        """(vector index of its first coordinate, node parameter, r0) of the node whose
+        curvilinear coordinate is vector entry k, or None when k is no node coordinate."""
+        for index, nodes, curve in self.slots.values():
+            hit = np.nonzero((index == k) | (index + 1 == k))[0]
+            if hit.size:
+                return int(index[hit[0]]), float(nodes[hit[0]]), curve
+        return None
+
+    def _stepped_vectors(self, x: np.ndarray, columns: list[int], steps: np.ndarray) -> dict[int, np.ndarray]:
+        """{j: vector(x + steps[j] E_j)} for the free parameters j in `columns`: the vector at x
+        once, then per column only the entry, or the one node, that p_j moves."""
+        raw = self.base.copy()
+        raw[self.free] = x
+        at_x = self.vector(x)
+        out = {}
+        for j in columns:
+            k = int(self.free[j])
+            moved = at_x.copy()
+            node = self._node_of(k)
+            if node is None:
+                moved[k] = raw[k] + steps[j]
+            else:
+                first, t, curve = node
+                sigma, eta = raw[first] + steps[j] * (k == first), raw[first + 1] + steps[j] * (k != first)
+                moved[first:first + 2] = _off_curve(curve, np.array([t + sigma]), np.array([eta]))[0]
+            out[j] = moved
+        return out
 
     def _surface(self, name: str, leading_edge, spline: BuiltSpline, fair: bool = True):
         """The surface (or SplineCurve) on `spline`; raises _Failed when it cannot be built or,
@@ -253,7 +279,7 @@ class Problem:
             body = np.setdiff1d(np.arange(f.tau.size), nose)
             body_t = f.tau[body] - (0.0 if self.splines_only else 1.0)  # spline parameter of the body feet
             columns = [j for j in range(x.size) if name in self.moves[j]]
-            params = {j: self._params(x, j, steps[j]) for j in columns}
+            params = {j: self.template.with_vector(v) for j, v in self._stepped_vectors(x, columns, steps).items()}
             spline_columns = [j for j in columns if self.free[j] >= self.n_le]
             try:  # one batch for all the columns that move the spline
                 batch = dict(zip(spline_columns, self._splines_of([params[j] for j in spline_columns], name)))
@@ -295,6 +321,13 @@ class Problem:
                 if fair is not None and spline is not None:
                     jac[fair, j] = self.fairness[name] * (unfairness_rows(spline.coefficients) - base_rows) / step
         return jac
+
+
+def _off_curve(curve: PiecewiseCurve, t: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """r0(t) + eta n0(t) (n0 the unit normal of r0): nodes from their curvilinear coordinates."""
+    d1 = curve.derivative(t, 1)
+    normal = np.stack([-d1[:, 1], d1[:, 0]], axis=-1) / np.linalg.norm(d1, axis=-1, keepdims=True)
+    return curve.point(t) + eta[:, None] * normal
 
 
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,

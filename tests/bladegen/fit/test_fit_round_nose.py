@@ -1,0 +1,68 @@
+"""Real blades with round noses: B2 with a circular nose of radius 0.008 b and a 2:1 elliptic one
+(semi-axes 0.032 b along the nose direction, 0.016 b across it) grafted on
+(tests/helpers/real_blade.py), a rounded trailing edge of radius 0.01 b, 404 points in mm given
+to 1e-5 mm (2e-7 b: far below the tolerance, so the nose shape and not the rounding decides),
+fitted by `bladegen fit` to the default tolerance 1e-4 b with the node count left to the fit.
+
+The paper's leading edge misses both (measured: 2.5e-4 b at the circle's nose, above 1e-4 at the
+ellipse's; a slimmer 2:1 ellipse of semi-minor axis 0.012 b it meets, 9.3e-5); the fit must then
+free the thickness term nu w^(3/2) (bladegen.leading_edge) and meet the tolerance on both
+surfaces, and the case it writes must carry nu and build the fitted blade again.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from helpers.real_blade import write_real_case
+
+from bladegen.app.case import load_case
+from bladegen.app.cli import EXIT_OK, main
+from bladegen.app.fitting import blade_points
+from bladegen.app.pipeline import case_section
+from bladegen.fit.projection import project
+
+pytestmark = pytest.mark.slow  # two fits of 404 points: about 10-20 s each on an idle 2-core machine
+
+TOLERANCE = 1e-4  # [b] the fit's default
+NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
+
+
+@pytest.fixture(scope="module", params=sorted(NOSES))
+def fitted(request, paper_cases, paper_blades, tmp_path_factory):
+    root = tmp_path_factory.mktemp(request.param)
+    source = write_real_case(root / "B2_nose", paper_blades["B2"], paper_cases["B2"].blade.cascade, decimals=5,
+                             **NOSES[request.param])
+    out = root / "B2_fitted"
+    assert main(["--quiet", "fit", str(source), "--out", str(out)]) == EXIT_OK
+    return request.param, source, out, json.loads((out / "fit" / "fit.json").read_text())
+
+
+def test_round_nose_fitted_within_the_tolerance(fitted):
+    kind, _, _, report = fitted  # kind: "circle" or "ellipse"
+    for name in ("suction", "pressure"):
+        surface = report["surfaces"][name]
+        assert surface["tolerance_met"] and surface["max_deviation"] <= TOLERANCE, (kind, name, surface["max_deviation"])
+        assert surface["points_excluded_trailing_edge"] > 0  # the rounded trailing edge is left out
+    # the paper's thickness cannot follow these noses: nu is fitted
+    assert all(report["surfaces"][name]["three_halves_thickness"] is not None for name in ("suction", "pressure"))
+
+
+def test_written_case_is_the_fitted_blade(fitted):
+    """The case's own blade, built from its keys (three_halves_thickness among them when fitted),
+    lies within the tolerance of the file's points (the trailing-edge rounding left out)."""
+    _, source, out, report = fitted
+    case = load_case(out)
+    for name in ("suction", "pressure"):
+        side = getattr(case.blade.leading_edge, name)
+        nu = report["surfaces"][name]["three_halves_thickness"]
+        assert side.three_halves_thickness == (0.0 if nu is None else nu)
+    blade = case_section(case)
+    points = blade_points(load_case(source))
+    for name in ("suction", "pressure"):
+        fitted_points = points.fitted(name)
+        assert fitted_points.shape[0] == report["surfaces"][name]["points_fitted"]
+        distance = project(getattr(blade, name), fitted_points).distance
+        assert np.max(np.abs(distance)) <= TOLERANCE
