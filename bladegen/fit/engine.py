@@ -7,12 +7,13 @@
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
    the throat o.
-4. A round nose: when the fit is not within the tolerance on both surfaces, steps 2-3 again
-   with the leading-edge thickness term nu w^(3/2) free on both sides (bladegen.leading_edge),
-   kept when it lowers the Bayesian information criterion of the two surfaces (nu one more
-   parameter each; bladegen.fit.refine.bic); the fresh fits of step 5 then free nu too. (A
-   warm start from the paper's fit ends in a worse minimum: B2 with a circular nose of radius
-   0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
+4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
+   deviate by more than FRESH_ABOVE times the data's scatter (RMS; bladegen.fit.scatter),
+   steps 2-3 again with the leading-edge thickness term nu w^(3/2) free on both sides
+   (bladegen.leading_edge), kept when it lowers the Bayesian information criterion of the two
+   surfaces (nu one more parameter each; bladegen.fit.refine.bic); the fresh fits of step 5
+   then free nu too. (A warm start from the paper's fit ends in a worse minimum: B2 with a
+   circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
    fit is well above the data's scatter (bladegen.fit.scatter).
@@ -36,7 +37,7 @@ from .fair import fair_fit
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ThroatCircle
-from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
+from .refine import FRESH_ABOVE, MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -90,6 +91,13 @@ def _quality(solution, name: str, points: BladePoints, tolerance: float, attempt
                               "fit": paper_sign_changes(solution.surfaces[name])})
 
 
+def _nose_rms(solution: Solution, name: str) -> float:
+    """RMS distance [b] of the points of surface `name` whose feet lie on the leading-edge curve."""
+    feet = solution.feet[name]
+    nose = feet.distance[feet.tau < 1.0]
+    return float(np.sqrt(np.mean(nose**2))) if nose.size else 0.0
+
+
 def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.ndarray]) -> bool:
     """The round-nose fit lowers sum over the surfaces of BIC (bladegen.fit.refine.bic) with
     nu counted as one more parameter per surface (ln N each)."""
@@ -126,7 +134,9 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         solution = fresh(counts)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
-    if any(deviations(solution, name)[0] > tolerance for name in SURFACES):
+    floors = {name: scatter(data[name]) for name in SURFACES}
+    if any(deviations(solution, name)[0] > tolerance and _nose_rms(solution, name) > FRESH_ABOVE * floors[name]
+           for name in SURFACES):
         try:
             rounded = fresh(counts, rounded=True)
         except ValueError:  # no round-nose blade starts from these points: the paper's stays
@@ -134,8 +144,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         if rounded is not None and _round_nose_helps(solution, rounded, data):
             solution, round_nose = rounded, True
     if nodes is None:
-        refinement = refine(data, throat, solution, float(tolerance), fresh,
-                            {name: scatter(data[name]) for name in SURFACES})
+        refinement = refine(data, throat, solution, float(tolerance), fresh, floors)
     else:
         refinement = Refinement(solution, {name: (Attempt(counts[i], *deviations(solution, name), True),)
                                            for i, name in enumerate(SURFACES)},

@@ -103,6 +103,19 @@ def test_nu_changes_the_thickness_by_nu_w_to_the_three_halves_plus_the_matching_
                            rtol=0.0, atol=1e-14)
 
 
+def _curve_from_thickness(le):
+    """u -> P(u) = (w, p(w)) + T(w) N(w), w = w1 u^2, from le.thickness directly."""
+    e1, e2 = le.parabola.e1, le.parabola.e2
+
+    def curve(u):
+        w = le.w1 * u**2
+        slope = e1 + 2.0 * e2 * w
+        normal = le.side * np.stack([-slope, np.ones_like(w)], axis=-1) / np.sqrt(1.0 + slope**2)[..., None]
+        return np.stack([w, e1 * w + e2 * w**2], axis=-1) + le.thickness(w)[..., None] * normal
+
+    return curve
+
+
 def test_closed_form_derivatives_agree_with_the_curve(round_nose):
     """P(u) = (w, p(w)) + T(w) N(w), w = w1 u^2, evaluated from T(w) directly; its derivatives
     by fourth-order central differences (step h = 1e-3: truncation O(h^4), round-off about
@@ -111,14 +124,7 @@ def test_closed_form_derivatives_agree_with_the_curve(round_nose):
     h = 1e-3
     for surface in round_nose.surfaces():
         le = surface.leading_edge
-        e1, e2 = le.parabola.e1, le.parabola.e2
-
-        def curve(u):
-            w = le.w1 * u**2
-            slope = e1 + 2.0 * e2 * w
-            normal = le.side * np.stack([-slope, np.ones_like(w)], axis=-1) / np.sqrt(1.0 + slope**2)[..., None]
-            return np.stack([w, e1 * w + e2 * w**2], axis=-1) + le.thickness(w)[..., None] * normal
-
+        curve = _curve_from_thickness(le)
         closed = le.derivatives(u, 3)
         assert np.allclose(closed[0], curve(u), rtol=0.0, atol=1e-15)
         f = {k: curve(u + k * h) for k in range(-3, 4)}
