@@ -7,7 +7,9 @@ The blades:
   the fit stops at the noise floor after trying a fifth node per surface);
 - "real files" (tests/helpers/real_blade.py): B2 and A1 with a circular rounded trailing edge
   of radius 0.01 b grafted on, 404 points in millimetres (axial chord 50 mm) rounded to
-  0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points).
+  0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
+- B2 with a circular nose of radius 0.008 b grafted on as well, given to 1e-5 mm: the paper's
+  leading edge misses it, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
 Prints the median wall and CPU time of REPEATS runs and the fit figures, the slope-of-curvature
 sign changes after P1 of the points, of the least-squares fit and of the fair fit. Goal
 (issue 24): at most 10 s for a 400-point real blade on 2 cores.
@@ -71,7 +73,9 @@ def report(label: str, points: BladePoints, goal: bool) -> None:
         q = result.surface(name).quality
         print(f"  {name}: {q.points} points, {result.surface(name).nodes.shape[0]} nodes, max deviation "
               f"{q.max_deviation:.3g} at (x, y) = ({q.max_at[0]:.4f}, {q.max_at[1]:.4f}), RMS {q.rms_deviation:.3g}, "
-              f"tolerance {'met' if q.tolerance_met else 'not met: ' + q.reason.split(':')[0]}")
+              f"tolerance {'met' if q.tolerance_met else 'not met: ' + q.reason.split(':')[0]}"
+              + ("" if result.surface(name).three_halves_thickness is None
+                 else f", round nose nu = {result.surface(name).three_halves_thickness:.4g}"))
         signs = q.slope_sign_changes
         print(f"    slope-of-curvature sign changes after P1: points {signs['points']}, least squares "
               f"{signs['plain_fit']}, fair fit {signs['fit']}; fairing RMS {q.fairing.rms_before:.3g} -> "
@@ -95,6 +99,10 @@ def main() -> None:
             source = load_case(REPO / "cases" / name)
             real = load_case(write_real_case(Path(out) / name, case_section(source), source.blade.cascade))
             report(f"{name} real file (404 points, mm, 0.01 mm, rounded trailing edge)", blade_points(real), goal=True)
+        source = load_case(REPO / "cases" / "B2")
+        nose = load_case(write_real_case(Path(out) / "B2_nose", case_section(source), source.blade.cascade,
+                                         le_radius=0.008, decimals=5))
+        report("B2 with a circular nose of radius 0.008 (404 points, 1e-5 mm)", blade_points(nose), goal=True)
 
 
 if __name__ == "__main__":

@@ -86,12 +86,21 @@ class _Model:
             size = (problem.template.spline(name).nodes.shape[0] - 1) * FAIR_POINTS
             self.fair[name] = np.arange(offset, offset + size)
             offset += size
+        # Each block of rows (the distances; each surface's unfairness) reduced once, J_b = Q_b R_b:
+        # |J_b d + r_b|^2 = |R_b d + Q_b^T r_b|^2 + const, so the weighted step solves the small
+        # stacked system [R_b; sqrt(w) R_s; ...] d = -[Q_b^T r_b; ...] for any weights.
+        self.reduced = {}
+        for block, rows in (("distances", np.concatenate(list(self.rows.values()))), *self.fair.items()):
+            q, r = np.linalg.qr(self.jacobian[rows])
+            self.reduced[block] = (r, q.T @ self.residual[rows])
 
     def step(self, weights: dict[str, float]) -> np.ndarray:
-        root = np.ones(self.residual.size)
-        for name in self.problem.names:
-            root[self.fair[name]] = np.sqrt(weights[name])
-        return np.linalg.lstsq(self.jacobian * root[:, None], -self.residual * root, rcond=None)[0]
+        """The Gauss-Newton step (scaled parameters) minimising |r_d + J_d d|^2 + sum over the
+        surfaces of lambda |r_f + J_f d|^2: the least-squares solution of the reduced system."""
+        roots = {"distances": 1.0, **{name: np.sqrt(weights[name]) for name in self.problem.names}}
+        matrix = np.vstack([roots[block] * r for block, (r, _) in self.reduced.items()])
+        rhs = np.concatenate([-roots[block] * qtr for block, (_, qtr) in self.reduced.items()])
+        return np.linalg.lstsq(matrix, rhs, rcond=None)[0]
 
     def rss(self, weights: dict[str, float]) -> dict[str, float]:
         moved = self.residual + self.jacobian @ self.step(weights)
