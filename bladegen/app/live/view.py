@@ -27,7 +27,7 @@ import numpy as np
 
 from bladegen.analysis import analyse, geometric_checks, per_part
 from bladegen.geometry_report import Check
-from bladegen.plots import outline
+from bladegen.blade_pictures import outline
 from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
 from bladegen.surface import BladeSurface
@@ -35,7 +35,7 @@ from meshing.sizing import blade_points
 from solver.panel.compressible import surface_mach
 
 from ..case import Case
-from ..pipeline import solve
+from bladegen.app.run.pipeline import solve
 
 PREVIEW_SOLVER = "panel"
 CURVATURE_SAMPLES = 1600
@@ -137,7 +137,7 @@ class PointsCache:
         self._points: OrderedDict[str, SurfacePoints] = OrderedDict()
 
     def points(self, case: Case, section: BladeSection) -> dict[str, SurfacePoints]:
-        """The points of both surfaces at PREVIEW_LEVEL, as :func:`bladegen.app.pipeline.surface_points`
+        """The points of both surfaces at PREVIEW_LEVEL, as :func:`bladegen.app.run.pipeline.surface_points`
         makes them."""
         count = blade_points(PREVIEW_LEVEL, case.mesh.surface_points)
         return {s.name: self._surface_points(s, count) for s in section.surfaces()}

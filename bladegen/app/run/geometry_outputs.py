@@ -7,10 +7,10 @@ from pathlib import Path
 from bladegen.geometry_report import GeometryReport
 from bladegen.section import BladeSection
 
-from .case import CadSpec
-from .plotting import ALL_PLOTS, Plots
-from .staging import staged_outputs
-from .writers import export_points, write_blade_csv, write_json, write_selig
+from bladegen.app.case import CadSpec
+from bladegen.app.run.pictures import ALL_PLOTS, Plots
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import export_points, write_blade_csv, write_json, write_selig
 
 GEOMETRY_TABLES = ("blade.csv", "blade.dat", "geometry.json", "blade.step", "blade.iges")
 GEOMETRY_PLOTS = ("cascade.png", "curvature.png")
@@ -34,7 +34,7 @@ def write_geometry(section: BladeSection, report: GeometryReport, out_dir: Path,
     names = geometry_outputs(section, plots)
     drawers = {}
     if plots.select(GEOMETRY_PLOTS + SPLINE_PLOTS):  # matplotlib only when a picture is drawn
-        from bladegen.plots import plot_cascade, plot_cubic_vs_quartic, plot_curvature
+        from bladegen.blade_pictures import plot_cascade, plot_cubic_vs_quartic, plot_curvature
 
         drawers = {"cascade.png": plot_cascade, "curvature.png": plot_curvature,
                    "cubic_vs_quartic.png": plot_cubic_vs_quartic}

@@ -2,29 +2,34 @@
 
 The points are a full factorial of ``[lo, hi, n]`` per input (np.linspace(lo, hi, n)) or a
 seeded latin hypercube of ``samples`` points over ``[lo, hi]`` (scipy.stats.qmc). Each point is
-the case with the inputs set (:class:`bladegen.app.design_space.DesignSpace`), designed, checked,
+the case with the inputs set (:class:`bladegen.app.studies.variables.DesignSpace`), designed, checked,
 meshed (if the evaluator needs a mesh) and solved on the cluster
-(:func:`bladegen.app.designs.assess`, which reuses a worker's section and mesh when only
+(:func:`bladegen.app.studies.candidate.assess`, which reuses a worker's section and mesh when only
 downstream inputs change). A point that fails is recorded with its reason and the sweep goes on.
 
 Every finished point is written at once to ``sweep/points/NNNN/`` (geometry.json, surface.csv,
 summary.json, then point.json, atomically), so an interrupted sweep resumes where it stopped:
-a point whose point.json has the digest of its inputs is not solved again. The table
+a point whose point.json has the digest of its inputs is not solved again. One sweep at a time
+writes into a folder: a second is refused while the first holds ``sweep/.lock`` (an flock the
+system drops when its process ends, even by SIGKILL). The table
 (``sweep.csv`` and ``sweep.parquet``) has the inputs, the status and every key figure of
-:func:`bladegen.app.compare.key_figures` per point, plus the suction bump; ``sweep_<input>.png``
+:func:`bladegen.app.review.compare.key_figures` per point, plus the suction bump; ``sweep_<input>.png``
 plots the key figures against each varied input.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
+import fcntl
 import itertools
 import json
+import os
 import re
 import shutil
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,22 +40,24 @@ from bladegen.errors import CaseError
 from bladegen.geometry_report import GeometryReport
 from solver.interface import FlowSummary
 
-from . import stages
-from .case import CASE_FILE, Case, read_case_file
-from .compare import key_figures
-from .design_space import DesignSpace, design_space
-from .designs import Payload, assess, case_files, files_digest, payload
-from .distributed import Executor
-from .metrics import suction_bump
-from .run_summary import RunSummary
-from .staging import staged_outputs
-from .studies import MAX_SWEEP_POINTS, SweepRange, SweepSpec
-from .writers import write_json, write_surface_csv
+from bladegen.app.run import reuse
+from bladegen.app.case import CASE_FILE, Case, read_case_file
+from bladegen.app.review.compare import key_figures
+from bladegen.app.studies.variables import DesignSpace, design_space
+from bladegen.app.studies.candidate import Payload, assess, case_files, files_digest, payload
+from bladegen.app.studies.executor import Executor
+from bladegen.app.run.metrics import suction_bump
+from bladegen.app.run.summary import RunSummary
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.studies.spec import MAX_SWEEP_POINTS, SweepRange, SweepSpec
+from bladegen.app.run.writers import write_json, write_surface_csv
 
 FIGURES = ("peak_suction_mach", "peak_suction_x", "diffusion_peak_to_te", "suction_bump", "exit_flow_angle_deg",
            "loss", "throat", "lift_coefficient")
 """The plotted figures of a point (compare's key figures and the suction bump)."""
 POINT_RECORD = "point.json"
+LOCK = ".lock"
+"""The file a running sweep holds locked in its ``sweep`` folder; it says which process."""
 ESTIMATE_AFTER = 4
 """Points finished before the sweep estimates its remaining time."""
 
@@ -216,7 +223,7 @@ def tasks_for(case: Case, space: DesignSpace, spec: SweepSpec, points: np.ndarra
     tasks = []
     for index, x in enumerate(points):
         values, data = space.values(x), space.apply(x)
-        digest = stages.digest("sweep-point", data, files_digest(p0), spec.evaluator, spec.level)
+        digest = reuse.digest("sweep-point", data, files_digest(p0), spec.evaluator, spec.level)
         tasks.append(PointTask(index, values, payload(case, data, files), spec.evaluator, spec.level, digest))
     return tasks
 
@@ -226,6 +233,28 @@ def estimate(done: int, todo: int, seconds: float, workers: int) -> str:
     left = seconds / done * (todo - done)
     return (f"{seconds / done * max(workers, 1):.2g} s per point per worker: about "
             f"{left / 60:.1f} min for the {todo - done} points left")
+
+
+@contextlib.contextmanager
+def sweep_lock(root: Path) -> Iterator[None]:
+    """Hold ``root/.lock`` for one sweep; CaseError when another process holds it."""
+    root.mkdir(parents=True, exist_ok=True)
+    with open(root / LOCK, "a+") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            holder = lock.read().strip() or "another process"
+            raise CaseError(f"{root}: another sweep ({holder}) is writing into this folder; wait for it to end, "
+                            f"or give this one its own --out") from None
+        lock.seek(0)
+        lock.truncate()
+        lock.write(f"process {os.getpid()}, started {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+        lock.flush()
+        try:
+            yield
+        finally:
+            lock.truncate(0)
 
 
 def run_sweep(case: Case, out: Path, spec: SweepSpec, executor: Executor, plots: bool = True,
@@ -239,25 +268,26 @@ def run_sweep(case: Case, out: Path, spec: SweepSpec, executor: Executor, plots:
                                                                       spec.vary.items()},
                          case.source, case.directory, shape_only=False)
     tasks = tasks_for(case, space, spec, sample(space, spec))
-    remove_other_points(root, tasks)
-    rows = {t.index: row for t in tasks if (row := load_point(root, t)) is not None}
-    reused = len(rows)
-    todo = [t for t in tasks if t.index not in rows]
-    say(f"{case.name}: {len(tasks)} points ({reused} already solved), {spec.evaluator} {spec.level}, "
-        f"{executor.workers} worker(s) on {executor.address}")
-    running = time.perf_counter()
-    for done, outcome in enumerate(executor.as_completed(solve_point, todo), start=1):
-        row = record_point(root, outcome, case.name)
-        rows[row["index"]] = row
-        if done == min(ESTIMATE_AFTER, len(todo) - 1):
-            say(f"{case.name}: {estimate(done, len(todo), time.perf_counter() - running, executor.workers)}")
-        progress(f"point {row['index']}: {row['status']}{': ' + row['reason'] if row['reason'] else ''} "
-                 f"({len(rows)}/{len(tasks)})")
-    ordered = [rows[t.index] for t in tasks]
-    seconds = time.perf_counter() - start
-    write_table(ordered, space.names, root, plots, f"{case.name}: {spec.evaluator} {spec.level}")
-    solved = sum(r["status"] != "failed" for r in ordered)
-    return SweepResult(root, ordered, solved, len(ordered) - solved, reused, seconds, executor.workers)
+    with sweep_lock(root):
+        remove_other_points(root, tasks)
+        rows = {t.index: row for t in tasks if (row := load_point(root, t)) is not None}
+        reused = len(rows)
+        todo = [t for t in tasks if t.index not in rows]
+        say(f"{case.name}: {len(tasks)} points ({reused} already solved), {spec.evaluator} {spec.level}, "
+            f"{executor.workers} worker(s) on {executor.address}")
+        running = time.perf_counter()
+        for done, outcome in enumerate(executor.as_completed(solve_point, todo), start=1):
+            row = record_point(root, outcome, case.name)
+            rows[row["index"]] = row
+            if done == min(ESTIMATE_AFTER, len(todo) - 1):
+                say(f"{case.name}: {estimate(done, len(todo), time.perf_counter() - running, executor.workers)}")
+            progress(f"point {row['index']}: {row['status']}{': ' + row['reason'] if row['reason'] else ''} "
+                     f"({len(rows)}/{len(tasks)})")
+        ordered = [rows[t.index] for t in tasks]
+        seconds = time.perf_counter() - start
+        write_table(ordered, space.names, root, plots, f"{case.name}: {spec.evaluator} {spec.level}")
+        solved = sum(r["status"] != "failed" for r in ordered)
+        return SweepResult(root, ordered, solved, len(ordered) - solved, reused, seconds, executor.workers)
 
 
 def columns(rows: list[dict], inputs: tuple[str, ...]) -> list[str]:
