@@ -21,7 +21,7 @@ from helpers.real_blade import write_real_case
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_OK, main
 from bladegen.app.fitting import blade_points
-from bladegen.app.pipeline import case_section
+from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
 pytestmark = pytest.mark.slow  # two fits of 404 points: about 10-20 s each on an idle 2-core machine
