@@ -8,8 +8,8 @@
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
    the throat o.
 4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
-   deviate by more than FRESH_ABOVE times the data's scatter (RMS; bladegen.fit.scatter),
-   steps 2-3 again with the leading-edge thickness term nu w^(3/2) free on both sides
+   deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
+   the surface's other points (RMS distances), steps 2-3 again with the leading-edge thickness term nu w^(3/2) free on both sides
    (bladegen.leading_edge), kept when it lowers the Bayesian information criterion of the two
    surfaces (nu one more parameter each; bladegen.fit.refine.bic); the fresh fits of step 5
    then free nu too. (A warm start from the paper's fit ends in a worse minimum: B2 with a
@@ -37,7 +37,7 @@ from .fair import fair_fit
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ThroatCircle
-from .refine import FRESH_ABOVE, MAX_NODES, Attempt, Refinement, bic, deviations, refine
+from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -49,6 +49,12 @@ from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
 START_NODES = 4
 MIN_NODES = 3  # P1, the throat node and the trailing edge
 POINTS_PER_PARAMETER = 2  # a surface needs this many points per spline parameter
+NOSE_ABOVE = 2.0
+"""A round nose is tried where the leading-edge points' RMS distance exceeds this many times the
+rest's and the scatter's. Measured on the 4-node fits: B2 with a circular or a 2:1 elliptic nose
+3.8-5.7; the real A1 file (the paper's nose, rounded to 0.01 mm) 1.4 on the pressure side, where
+a round nose chosen at 4 nodes led the refinement to a worse fit (5 suction nodes, RMS 9.1e-5
+against 8 nodes, 6.2e-5)."""
 
 
 def _node_counts(nodes, points: dict[str, np.ndarray]) -> tuple[int, int]:
@@ -91,11 +97,17 @@ def _quality(solution, name: str, points: BladePoints, tolerance: float, attempt
                               "fit": paper_sign_changes(solution.surfaces[name])})
 
 
-def _nose_rms(solution: Solution, name: str) -> float:
-    """RMS distance [b] of the points of surface `name` whose feet lie on the leading-edge curve."""
+def _nose_misfit(solution: Solution, name: str, floor: float) -> bool:
+    """Whether the points of surface `name` whose feet lie on the leading-edge curve deviate by
+    more than NOSE_ABOVE times both the data's scatter `floor` and the surface's other points
+    (RMS distances): a nose the leading edge does not follow, not a fit that is poor everywhere
+    (too few nodes) or points at their scatter."""
     feet = solution.feet[name]
-    nose = feet.distance[feet.tau < 1.0]
-    return float(np.sqrt(np.mean(nose**2))) if nose.size else 0.0
+    on_nose = feet.tau < 1.0
+    if not np.any(on_nose) or np.all(on_nose):
+        return False
+    nose, body = (float(np.sqrt(np.mean(feet.distance[part] ** 2))) for part in (on_nose, ~on_nose))
+    return nose > NOSE_ABOVE * max(floor, body)
 
 
 def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.ndarray]) -> bool:
@@ -135,7 +147,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     floors = {name: scatter(data[name]) for name in SURFACES}
-    if any(deviations(solution, name)[0] > tolerance and _nose_rms(solution, name) > FRESH_ABOVE * floors[name]
+    if any(deviations(solution, name)[0] > tolerance and _nose_misfit(solution, name, floors[name])
            for name in SURFACES):
         try:
             rounded = fresh(counts, rounded=True)
