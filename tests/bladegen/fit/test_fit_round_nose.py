@@ -24,7 +24,7 @@ from bladegen.app.fitting import blade_points
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
-pytestmark = pytest.mark.slow  # two fits of 404 points: about 10-20 s each on an idle 2-core machine
+pytestmark = pytest.mark.slow  # two fits of 404 points: 10 and 14 s CPU measured under load
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
