@@ -19,7 +19,7 @@ than the fraction STALL (the RMS distance by STALL / 2, far below any tolerance)
     de_i/dp_j = -u_i . (r(tau_i; p + h_j E_j) - r(tau_i; p)) / h_j,   h_j = FD_STEP max(1, |p_j|),
 is taken by forward differences (E_j the j-th unit vector) at the fixed foot parameters tau_i
 (envelope theorem; u_i the direction of bladegen.fit.projection.Feet), rebuilding only the
-surface(s) that p_j moves: the shared beta_c and delta both, e2 and the spline parameters of a
+surface(s) that p_j moves: the shared beta_c and delta both, e2 (and nu, bladegen.fit.model) and the spline parameters of a
 surface that surface, the splines of all columns of a surface solved as one batch; a
 leading-edge parameter moves only the points whose foot lies on the leading-edge curve
 (tau < 1), and the spline it ends on is reused; a spline parameter moves those points through
