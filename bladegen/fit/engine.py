@@ -7,10 +7,17 @@
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
    the throat o.
-4. With `nodes` left out, more nodes per surface until the largest deviation is within the
+4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
+   deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
+   the surface's other points (RMS distances), steps 2-3 again with the leading-edge thickness term nu w^(3/2) free on both sides
+   (bladegen.leading_edge), kept when it lowers the Bayesian information criterion of the two
+   surfaces (nu one more parameter each; bladegen.fit.refine.bic); the fresh fits of step 5
+   then free nu too. (A warm start from the paper's fit ends in a worse minimum: B2 with a
+   circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
+5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
    fit is well above the data's scatter (bladegen.fit.scatter).
-5. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
+6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
@@ -32,10 +39,11 @@ from .fair import fair_fit
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ThroatCircle
-from .refine import MAX_NODES, Attempt, Refinement, deviations, refine
+from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
+from .solve import Solution
 from .strategy import fit_parameters
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -44,6 +52,12 @@ from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
 START_NODES = 4
 MIN_NODES = 3  # P1, the throat node and the trailing edge
 POINTS_PER_PARAMETER = 2  # a surface needs this many points per spline parameter
+NOSE_ABOVE = 2.0
+"""A round nose is tried where the leading-edge points' RMS distance exceeds this many times the
+rest's and the scatter's. Measured on the 4-node fits: B2 with a circular or a 2:1 elliptic nose
+3.8-5.7; the real A1 file (the paper's nose, rounded to 0.01 mm) 1.4 on the pressure side, where
+a round nose chosen at 4 nodes led the refinement to a worse fit (5 suction nodes, RMS 9.1e-5
+against 8 nodes, 6.2e-5)."""
 
 
 def _node_counts(nodes, points: dict[str, np.ndarray]) -> tuple[int, int]:
@@ -86,6 +100,25 @@ def _quality(solution, name: str, points: BladePoints, tolerance: float, attempt
                               "fit": paper_sign_changes(solution.surfaces[name])})
 
 
+def _nose_misfit(solution: Solution, name: str, floor: float) -> bool:
+    """Whether the points of surface `name` whose feet lie on the leading-edge curve deviate by
+    more than NOSE_ABOVE times both the data's scatter `floor` and the surface's other points
+    (RMS distances): a nose the leading edge does not follow, not a fit that is poor everywhere
+    (too few nodes) or points at their scatter."""
+    feet = solution.feet[name]
+    on_nose = feet.tau < 1.0
+    if not np.any(on_nose) or np.all(on_nose):
+        return False
+    nose, body = (float(np.sqrt(np.mean(feet.distance[part] ** 2))) for part in (on_nose, ~on_nose))
+    return nose > NOSE_ABOVE * max(floor, body)
+
+
+def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.ndarray]) -> bool:
+    """The round-nose fit lowers sum over the surfaces of BIC (bladegen.fit.refine.bic) with
+    nu counted as one more parameter per surface (ln N each)."""
+    return sum(bic(plain, name) - bic(rounded, name) - np.log(data[name].shape[0]) for name in SURFACES) > 0.0
+
+
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
     """Fit the blade `points` (see the module text).
 
@@ -102,18 +135,31 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     measured = measure_throat(data["suction"], centre)
     throat = ThroatCircle(centre, measured.radius if points.throat is None else float(points.throat))
 
-    def fresh(counts: tuple[int, int]):
-        """The staged fit from the starting parameters with `counts` (suction, pressure) nodes."""
+    round_nose = False
+
+    def fresh(counts: tuple[int, int], rounded: bool | None = None):
+        """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
+        with nu free (`rounded`; default: as chosen)."""
         start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
+        if round_nose if rounded is None else rounded:
+            start = start.with_leading_edge(start.leading_edge.round_nose())
         return fit_parameters(data, throat, start)
 
     try:
         solution = fresh(counts)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
+    floors = {name: scatter(data[name]) for name in SURFACES}
+    if any(deviations(solution, name)[0] > tolerance and _nose_misfit(solution, name, floors[name])
+           for name in SURFACES):
+        try:
+            rounded = fresh(counts, rounded=True)
+        except ValueError:  # no round-nose blade starts from these points: the paper's stays
+            rounded = None
+        if rounded is not None and _round_nose_helps(solution, rounded, data):
+            solution, round_nose = rounded, True
     if nodes is None:
-        refinement = refine(data, throat, solution, float(tolerance), fresh,
-                            {name: scatter(data[name]) for name in SURFACES})
+        refinement = refine(data, throat, solution, float(tolerance), fresh, floors)
     else:
         refinement = Refinement(solution, {name: (Attempt(counts[i], *deviations(solution, name), True),)
                                            for i, name in enumerate(SURFACES)},
@@ -131,6 +177,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             start_curvature=spline.start_curvature, end_angle=spline.end_angle,
             throat_node=throat_node(spline.throat_index),
             construction_point=params.leading_edge.construction_point(SURFACES.index(name)),
+            three_halves_thickness=(None if params.leading_edge.three_halves is None
+                                    else params.leading_edge.nu(SURFACES.index(name))),
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]

@@ -19,7 +19,7 @@ than the fraction STALL (the RMS distance by STALL / 2, far below any tolerance)
     de_i/dp_j = -u_i . (r(tau_i; p + h_j E_j) - r(tau_i; p)) / h_j,   h_j = FD_STEP max(1, |p_j|),
 is taken by forward differences (E_j the j-th unit vector) at the fixed foot parameters tau_i
 (envelope theorem; u_i the direction of bladegen.fit.projection.Feet), rebuilding only the
-surface(s) that p_j moves: the shared beta_c and delta both, e2 and the spline parameters of a
+surface(s) that p_j moves: the shared beta_c and delta both, e2 (and nu, bladegen.fit.model) and the spline parameters of a
 surface that surface, the splines of all columns of a surface solved as one batch; a
 leading-edge parameter moves only the points whose foot lies on the leading-edge curve
 (tau < 1), and the spline it ends on is reused; a spline parameter moves those points through
@@ -66,7 +66,6 @@ MAX_EVALUATIONS = 400  # residual evaluations per solve
 CHUNK = 25  # evaluations per Levenberg-Marquardt run; a solve runs until converged or stalled
 STALL = 1e-4  # a run that lowers the misfit by less than this fraction ends the solve
 TOLERANCES = dict(ftol=1e-8, xtol=1e-12, gtol=1e-12)
-LEADING_EDGE = 4  # the first parameters of the vector: beta_c, delta, e2_s, e2_p
 RECENT = 4  # evaluations kept (MINPACK asks for the Jacobian at an earlier point than its last trial)
 
 
@@ -110,8 +109,9 @@ class Problem:
         self.points, self.throat, self.template = points, throat, template
         self.base = template.vector()
         self.free = np.arange(self.base.size) if free is None else np.asarray(free, dtype=int)
-        _, n_s, n_p = template.sizes
-        moves = [SURFACES] * 2 + [("suction",), ("pressure",)] + [("suction",)] * n_s + [("pressure",)] * n_p
+        n_le, n_s, n_p = template.sizes
+        self.n_le = n_le  # the first parameters of the vector: beta_c, delta, e2 (and nu) of both sides
+        moves = [SURFACES] * 2 + [("suction",), ("pressure",)] * (n_le // 2 - 1) + [("suction",)] * n_s + [("pressure",)] * n_p
         self.moves = [tuple(name for name in moves[j] if name in self.names) for j in self.free]
         free = set(self.free.tolist())
         slots = [slot for slot in template.node_slots() if {slot[0], slot[0] + 1} & free]
@@ -133,12 +133,38 @@ class Problem:
         vector = self.base.copy()
         vector[self.free] = x
         for index, nodes, curve in self.slots.values():
-            t = nodes + vector[index]
-            d1 = curve.derivative(t, 1)
-            normal = np.stack([-d1[:, 1], d1[:, 0]], axis=-1) / np.linalg.norm(d1, axis=-1, keepdims=True)
-            points = curve.point(t) + vector[index + 1][:, None] * normal
+            points = _off_curve(curve, nodes + vector[index], vector[index + 1])
             vector[index], vector[index + 1] = points[:, 0], points[:, 1]
         return vector
+
+    def _node_of(self, k: int) -> tuple | None:
+        """(vector index of its first coordinate, node parameter, r0) of the node whose
+        curvilinear coordinate is vector entry k, or None when k is no node coordinate."""
+        for index, nodes, curve in self.slots.values():
+            hit = np.nonzero((index == k) | (index + 1 == k))[0]
+            if hit.size:
+                return int(index[hit[0]]), float(nodes[hit[0]]), curve
+        return None
+
+    def _stepped_vectors(self, x: np.ndarray, columns: list[int], steps: np.ndarray) -> dict[int, np.ndarray]:
+        """{j: vector(x + steps[j] E_j)} for the free parameters j in `columns`: the vector at x
+        once, then per column only the entry, or the one node, that p_j moves."""
+        raw = self.base.copy()
+        raw[self.free] = x
+        at_x = self.vector(x)
+        out = {}
+        for j in columns:
+            k = int(self.free[j])
+            moved = at_x.copy()
+            node = self._node_of(k)
+            if node is None:
+                moved[k] = raw[k] + steps[j]
+            else:
+                first, t, curve = node
+                sigma, eta = raw[first] + steps[j] * (k == first), raw[first + 1] + steps[j] * (k != first)
+                moved[first:first + 2] = _off_curve(curve, np.array([t + sigma]), np.array([eta]))[0]
+            out[j] = moved
+        return out
 
     def _surface(self, name: str, leading_edge, spline: BuiltSpline, fair: bool = True):
         """The surface (or SplineCurve) on `spline`; raises _Failed when it cannot be built or,
@@ -224,7 +250,7 @@ class Problem:
                 np.array([le.construction_angle for le in leading_edges]),
                 np.array([le.construction_point(side) for le in leading_edges]),
                 np.array([le.root_thickness for le in leading_edges]), SIDE[name],
-                np.stack([segment for _, segment in variants]))
+                np.stack([segment for _, segment in variants]), np.array([le.nu(side) for le in leading_edges]))
             points = batch.derivatives(tau, 0)[0]
         return points, ok & np.all(np.isfinite(points), axis=(1, 2))
 
@@ -253,13 +279,13 @@ class Problem:
             body = np.setdiff1d(np.arange(f.tau.size), nose)
             body_t = f.tau[body] - (0.0 if self.splines_only else 1.0)  # spline parameter of the body feet
             columns = [j for j in range(x.size) if name in self.moves[j]]
-            params = {j: self._params(x, j, steps[j]) for j in columns}
-            spline_columns = [j for j in columns if self.free[j] >= LEADING_EDGE]
+            params = {j: self.template.with_vector(v) for j, v in self._stepped_vectors(x, columns, steps).items()}
+            spline_columns = [j for j in columns if self.free[j] >= self.n_le]
             try:  # one batch for all the columns that move the spline
                 batch = dict(zip(spline_columns, self._splines_of([params[j] for j in spline_columns], name)))
             except _Failed:
                 batch = {}
-            forward = [j for j in columns if self.free[j] < LEADING_EDGE
+            forward = [j for j in columns if self.free[j] < self.n_le
                        or (j in batch and np.all(np.isfinite(batch[j].coefficients)))]
             if nose.size and forward:  # the leading edges of all forward steps as one batch
                 segments = [(batch[j] if j in batch else splines[name]).coefficients[0] for j in forward]
@@ -272,7 +298,7 @@ class Problem:
                 shifted, step = f.point.copy(), steps[j]
                 spline = None
                 if j in noses:  # the forward step builds a blade
-                    if self.free[j] >= LEADING_EDGE:
+                    if self.free[j] >= self.n_le:
                         spline = batch[j]
                         shifted[body] = PiecewiseCurve(spline.coefficients).point(body_t)
                     if nose.size:
@@ -281,7 +307,7 @@ class Problem:
                     step = -steps[j]
                     try:
                         moved = self._params(x, j, step)
-                        if self.free[j] >= LEADING_EDGE:
+                        if self.free[j] >= self.n_le:
                             spline = self._splines_of([moved], name)[0]
                             if not np.all(np.isfinite(spline.coefficients)):
                                 continue
@@ -295,6 +321,13 @@ class Problem:
                 if fair is not None and spline is not None:
                     jac[fair, j] = self.fairness[name] * (unfairness_rows(spline.coefficients) - base_rows) / step
         return jac
+
+
+def _off_curve(curve: PiecewiseCurve, t: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """r0(t) + eta n0(t) (n0 the unit normal of r0): nodes from their curvilinear coordinates."""
+    d1 = curve.derivative(t, 1)
+    normal = np.stack([-d1[:, 1], d1[:, 0]], axis=-1) / np.linalg.norm(d1, axis=-1, keepdims=True)
+    return curve.point(t) + eta[:, None] * normal
 
 
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
