@@ -50,19 +50,23 @@ def outlet_entropy(result):
     return float(weight @ result.entropy[near] / weight.sum() / result.conditions.gas_constant)
 
 
-def shock_positions(run):
-    """Per surface: x of the steepest fall of the isentropic Mach number (dM/dx most negative)
-    downstream of the surface's Mach peak, and the fall across the three points around it."""
+def shock_positions(run, fall=0.1, width=0.02):
+    """Per surface: its shocks as (x, M before, M after): where the isentropic Mach number falls
+    from above 1 by more than ``fall`` within ``width`` axial chords downstream (the same test on
+    every level, whatever its point spacing; neighbouring hits merged)."""
     found = {}
     for side, flow in run.solution.surfaces.items():
         order_x = flow.x.argsort()
         x, mach = flow.x[order_x], flow.mach_is[order_x]
-        peak = int(mach.argmax())
-        if peak >= len(x) - 3:
-            continue
-        slope = np.diff(mach[peak:]) / np.diff(x[peak:])
-        k = peak + int(slope.argmin())
-        found[side] = (float(x[k]), float(mach[max(k - 1, 0)] - mach[min(k + 2, len(x) - 1)]))
+        ahead = np.interp(x + width, x, mach)
+        steep = np.flatnonzero((mach > 1.0) & (mach - ahead > fall) & (x + width <= x[-1]))
+        shocks = []
+        for group in np.split(steep, np.flatnonzero(np.diff(x[steep]) > width) + 1) if len(steep) else []:
+            start, stop = x[group[0]], x[group[-1]] + width
+            inside = (x >= start) & (x <= stop)
+            k = np.flatnonzero(inside)[np.argmin(np.gradient(mach, x)[inside])]
+            shocks.append((float(x[k]), float(mach[inside].max()), float(mach[inside].min())))
+        found[side] = shocks
     return found
 
 
@@ -71,10 +75,10 @@ def report(label, run):
     print(f"{label}: cells={r.cells} converged={r.converged} ({r.reason}) it={r.iterations} "
           f"LU={r.factorisations} wall={r.wall_s:.1f} s mass_error={r.mass_flow_error:.1e} "
           f"exit M={r.exit_mach:.4f} angle={r.exit_flow_angle_deg:.3f} mixed-out M={r.mixed_out_mach:.4f} "
-          f"angle={r.mixed_out_angle_deg:.3f} loss Y={r.loss:.4f} outlet ds/R={outlet_entropy(r):.4f} "
+          f"angle={r.mixed_out_angle_deg:.3f} loss Y={r.loss:.5f} outlet ds/R={outlet_entropy(r):.4f} "
           f"max wall M={r.wall.mach_is.max():.3f}", flush=True)
-    for side, (x, fall) in shock_positions(run).items():
-        print(f"    {side}: steepest Mach fall at x = {x:.3f} (dM = {fall:.3f} over 3 points)")
+    for side, shocks in shock_positions(run).items():
+        print(f"    {side} shocks: " + (", ".join(f"x = {x:.3f} (M {a:.3f} -> {b:.3f})" for x, a, b in shocks) or "none"))
     return r
 
 
@@ -118,8 +122,8 @@ def main():
                             ("mixed-out angle [deg]", lambda r: r.mixed_out_angle_deg), ("loss Y", lambda r: r.loss)):
             values = [pick(r) for r in grid.values()]
             p, extrapolated = order(values, cells)
-            print(f"{label}: {', '.join(f'{v:.4f}' for v in values)}; observed order {p:.2f}, "
-                  f"Richardson {extrapolated:.4f}")
+            print(f"{label}: {', '.join(f'{v:.5f}' for v in values)}; observed order {p:.2f}, "
+                  f"Richardson {extrapolated:.5f}")
     failed = [m for m, r in runs.items() if not r.converged] + [k for k, r in grid.items() if not r.converged]
     assert not failed, f"not converged: {failed}"
     assert all(abs(r.mass_flow_error) < 1e-6 for r in [*runs.values(), *grid.values()]), "mass error above 1e-6"
