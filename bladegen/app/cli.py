@@ -103,8 +103,9 @@ def stage_note(stage) -> str:
 
 
 def cmd_design(args, console: Console) -> int:
-    from bladegen.analysis import analyse
+    from bladegen.geometry_report import GeometryReport
 
+    from bladegen.app.review.compare import read_json, typed
     from bladegen.app.run.pipeline import design_stage
 
     case = load_case(args.case)
@@ -112,13 +113,14 @@ def cmd_design(args, console: Console) -> int:
     section, stage = design_stage(case, out, plots=chosen_plots(args, ALL_PLOTS))
     console.info(f"{case.name}: geometry {'up to date' if stage.reused else 'written'} in {out}")
     console.detail(f"  design: {stage_note(stage)}")
-    console.info(format_checks(analyse(section)))
+    path = out / "geometry.json"  # the stage's own report, current (0.5 ms to read; analysing again: 43 ms)
+    console.info(format_checks(typed(path, read_json(path), GeometryReport.from_json)))
     return EXIT_OK
 
 
 def cmd_check(args, console: Console) -> int:
     from bladegen.analysis import analyse
-    from bladegen.sections import build_section
+    from bladegen.section_builder import build_section
 
     case = load_case(args.case)
     report = analyse(build_section(case.blade, case.name, case.source))
@@ -131,7 +133,7 @@ def cmd_search(args, console: Console) -> int:
     import time
 
     from bladegen.search import search
-    from bladegen.sections import build_section
+    from bladegen.section_builder import build_section
 
     from bladegen.app.run.atomic import staged_outputs
     from bladegen.app.run.writers import write_json
@@ -239,7 +241,7 @@ def not_converged_message(name: str, solver: str, summary: RunSummary) -> str:
 
 def coupling_failed(name: str, summary: RunSummary, console: Console) -> bool:
     """True (and an error line) when the coupled viscous-inviscid solution did not converge."""
-    coupled = summary.viscous.get("boundary_layer", {}).get("interaction")
+    coupled = None if summary.viscous is None else summary.viscous.interaction
     if coupled is None or coupled["converged"]:
         return False
     console.error(f"{name}: the coupled viscous-inviscid solution did not converge ({coupled['message']}); its "
@@ -294,7 +296,7 @@ def solve_cases(cases: list[tuple[Path, Case]], args, console: Console) -> int:
     from bladegen.app.viscous.stage import format_viscous
 
     for name, summary, _ in rows:
-        if "profile_loss" in summary.viscous:
+        if summary.viscous is not None:
             console.info(format_viscous(name, summary.viscous))
     if len(cases) > 1:
         from bladegen.app.review.compare import compare_cases, format_table
@@ -321,12 +323,27 @@ def cmd_bl(args, console: Console) -> int:
     solve = current_solve(case, out)
     from bladegen.app.run.summary import RunSummary
 
-    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS))
+    layers, stage = viscous_stage(case, case_section(case), solve, out, chosen_plots(args, ALL_PLOTS),
+                                  strict=True)
     summary = RunSummary.from_json(layers)
     print_warnings(case, summary, console)
     console.info(format_viscous(case.name, summary.viscous))
     console.info(f"{case.name}: boundary layers {'up to date' if stage.reused else 'written'} in {out}")
     return EXIT_NOT_CONVERGED if coupling_failed(case.name, summary, console) else EXIT_OK
+
+
+def cmd_bucket(args, console: Console) -> int:
+    from bladegen.app.viscous.bucket import at_exit_mach, format_bucket, parse_incidence, run_bucket
+
+    incidences = parse_incidence(args.incidence)
+    case = at_exit_mach(load_case(args.case), args.exit_mach)
+    points, root, seconds = run_bucket(case, output_dir(args.case, args.out), incidences, args.solver, args.level,
+                                       plots=not args.no_plots,
+                                       progress=lambda p: console.detail(f"  incidence {p.incidence:g}: {p.status}"))
+    console.info(format_bucket(points))
+    console.info(f"{case.name}: {len(points)} incidences in {seconds:.1f} s; written to {root}: bucket.csv, "
+                 f"bucket.json{'' if args.no_plots else ', bucket.png'}")
+    return EXIT_OK
 
 
 def cmd_compare(args, console: Console) -> int:
@@ -348,6 +365,10 @@ def cmd_report(args, console: Console) -> int:
     if not (out / "geometry.json").exists():
         raise CaseError(f"{out}: no outputs yet; run `bladegen run {args.case}` (or design) first")
     console.info(f"{case.name}: report written to {write_report(case, out)}")
+    from bladegen.app.review.compare import stale_comparison
+
+    if stale := stale_comparison(out):
+        console.warn(f"{case.name}: the report leaves out compare.png: {stale}")
     return EXIT_OK
 
 
@@ -358,9 +379,11 @@ def cmd_fit(args, console: Console) -> int:
     source = Path(args.case).resolve()
     out = Path(args.out) if args.out else source.parent / f"{source.name}_fitted"
     outcome = fit_case(case, out, args.tolerance, args.nodes, solve=args.solve)
+    for note in outcome.notes:
+        console.warn(f"{case.name}: {note}")
     for surface in (outcome.result.suction, outcome.result.pressure):
         q = surface.quality
-        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, max deviation {q.max_deviation:.3g} b, RMS "
+        console.info(f"  {surface.name}: {surface.nodes.shape[0]} nodes, kept (fair) fit: max deviation {q.max_deviation:.3g} b, RMS "
                      f"{q.rms_deviation:.3g} b; tolerance {args.tolerance:g} {'met' if q.tolerance_met else 'NOT met: ' + q.reason}")
         signs = q.slope_sign_changes
         console.info(f"    slope-of-curvature sign changes after P1: points {signs['points']}, fit {signs['fit']} "
@@ -489,6 +512,13 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--solver", choices=solvers, help="flow solver (default: each case's [solver] name)")
         p.add_argument("--level", choices=levels, help="mesh level (default: each case's [mesh] level)")
     command("bl", cmd_bl, "march the boundary layers ([viscous]) on the case's stored flow solution", plots="all")
+    p = command("bucket", cmd_bucket, "profile loss, exit angle and transition against incidence (the loss bucket), "
+                "the blade kept, its boundary layers coupled ([viscous])", plots="all")
+    p.add_argument("--incidence", required=True, metavar="LO:HI:N",
+                   help="incidences from LO to HI [deg], N of them (--incidence=-10:10:11 for a negative LO)")
+    p.add_argument("--solver", choices=solvers, help="flow solver (default: panel, the one the layers couple to)")
+    p.add_argument("--level", choices=levels, help="point / mesh level (default: the case's [mesh] level)")
+    p.add_argument("--exit-mach", type=float, metavar="M", help="isentropic exit Mach number (default: the case's)")
     p = command("compare", cmd_compare, "overlay surface Mach, curvature and shapes of solved cases; key figures",
                 cases="many", out=False)
     p.add_argument("--out", metavar="DIR", type=directory_argument, help="directory of the comparison (default: the last case's output)")

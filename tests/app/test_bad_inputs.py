@@ -10,7 +10,11 @@ refused trailing-edge speed under [viscous] in test_viscous.py and test_pipeline
 from __future__ import annotations
 
 import json
+import os
+import signal
 import socket
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -22,6 +26,7 @@ from helpers.blades import A2_PITCH, a2_points, write_coordinate_case
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 
+ROOT = Path(__file__).resolve().parents[2]
 PANEL = ("--solver", "panel", "--level", "coarse", "--no-plots")
 
 
@@ -180,6 +185,32 @@ def test_a_smaller_sweep_removes_the_points_of_the_larger_one(tmp_path, sweep_ex
     assert len(lines) == 3
 
 
+def test_a_second_sweep_into_the_same_folder_is_refused_while_the_first_runs(tmp_path, capsys, sweep_extras):
+    """Item 8: two concurrent sweeps in one folder removed and overwrote each other's points. A
+    first sweep (here a process holding its lock, as run_sweep does) keeps the folder; once it
+    ends, even killed, the next sweep runs."""
+    root = tmp_path / "A1" / "sweep"
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time\n"
+                               "from pathlib import Path\n"
+                               "from bladegen.app.studies.sweep import sweep_lock\n"
+                               f"with sweep_lock(Path({str(root)!r})):\n"
+                               "    print('held', flush=True)\n"
+                               "    time.sleep(120)\n"], stdout=subprocess.PIPE, text=True,
+                              env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        argv = ["sweep", CASES / "A1", "--vary", "flow.exit_mach=0.5:0.6:2", *PANEL, "--workers", "0",
+                "--out", tmp_path]
+        err = clear_error(capsys, *argv)
+        assert f"another sweep (process {holder.pid}, started " in err and "give this one its own --out" in err
+        assert not (root / "points").exists()
+    finally:
+        holder.kill()
+        holder.wait()
+    assert main(["--quiet", *map(str, argv)]) == EXIT_OK
+    assert sorted(p.name for p in (root / "points").iterdir()) == ["0000", "0001"]
+
+
 class JunkServer:
     """A loopback TCP server that answers every connection with HTTP, not Dask's protocol."""
 
@@ -234,6 +265,31 @@ def test_a_scheduler_address_that_is_not_one_fails_at_once(tmp_path, capsys, swe
         if junk:
             junk.close()
     assert message in err
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_sweep_on_local_workers_ends_it_quietly(tmp_path, sweep_extras):
+    """Tracebacks: Ctrl-C of a `--workers 2` sweep (SIGINT to the terminal's whole process group,
+    the Dask workers included) printed each worker's KeyboardInterrupt traceback and the
+    cluster's teardown notes. Now one line, exit 130, and the points finished so far are kept."""
+    command = [sys.executable, "-c", "import sys; from bladegen.app.cli import main; sys.exit(main())", "sweep",
+               str(CASES / "A1"), "--vary", "flow.exit_mach=0.5:0.7:40", *PANEL, "--workers", "2",
+               "--out", str(tmp_path)]
+    run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        while (line := run.stdout.readline()) and "s per point per worker" not in line:
+            pass
+        assert line, "the sweep ended before its estimate"
+        os.killpg(run.pid, signal.SIGINT)  # as the terminal's Ctrl-C does
+        _, err = run.communicate(timeout=120)
+    finally:
+        if run.poll() is None:
+            os.killpg(run.pid, signal.SIGKILL)
+            run.wait()
+    assert run.returncode == 130, err
+    assert err == "bladegen: error: interrupted; earlier outputs are left as they were\n", err
+    assert len(list((tmp_path / "A1" / "sweep" / "points").glob("*/point.json"))) >= 4
 
 
 def test_more_local_workers_than_cores_can_serve_are_refused(tmp_path, capsys, sweep_extras):
@@ -302,6 +358,32 @@ def test_a_report_does_not_outlive_a_new_solve(damaged):
     path.write_text(path.read_text().replace("exit_mach = 0.8", "exit_mach = 0.7", 1))
     assert main(["--quiet", "solve", str(case), *PANEL]) == EXIT_OK
     assert not (case / "output" / "report.html").exists()
+
+
+def test_a_report_leaves_out_a_comparison_with_a_case_run_again_since(tmp_path, capsys):
+    """Item 3: `report A2` embedded the comparison with an A1 that had since been edited and run
+    again. compare.json records what each compared case's outputs were made from; the report
+    leaves out a comparison that no longer shows them, and says why."""
+    a1, a2 = case_copy(tmp_path, "A1"), case_copy(tmp_path, "A2")
+    assert main(["--quiet", "run", str(a1), str(a2), *PANEL]) == EXIT_OK
+    capsys.readouterr()
+    assert main(["report", str(a2)]) == EXIT_OK
+    assert "compare.png" not in capsys.readouterr().err
+    page = (a2 / "output" / "report.html").read_text()
+    assert "<figcaption>Comparison</figcaption>" in page and "is left out" not in page
+    text = (a1 / "case.toml").read_text()
+    (a1 / "case.toml").write_text(text.replace("start_angle = 4.8 ", "start_angle = 5.3 ", 1))
+    assert main(["--quiet", "run", str(a1), *PANEL]) == EXIT_OK
+    capsys.readouterr()
+    assert main(["report", str(a2)]) == EXIT_OK
+    err = capsys.readouterr().err
+    assert "the report leaves out compare.png: A1 was run again since the comparison was made" in err
+    page = (a2 / "output" / "report.html").read_text()
+    assert "<figcaption>Comparison</figcaption>" not in page
+    assert "The comparison (compare.png) is left out: A1 was run again since the comparison was made" in page
+    assert main(["--quiet", "compare", str(a1), str(a2)]) == EXIT_OK  # compared again: current again
+    assert main(["--quiet", "report", str(a2)]) == EXIT_OK
+    assert "<figcaption>Comparison</figcaption>" in (a2 / "output" / "report.html").read_text()
 
 
 # --------------------------------------------------------------------------- flags kept downstream
@@ -410,12 +492,26 @@ def test_a_flow_that_turns_as_the_case_says_is_not_warned_of(tmp_path, capsys):
 
 def test_an_automatic_closure_that_crosses_the_surfaces_is_not_solved(tmp_path, capsys):
     """Item 7: a file left open by 3 points was closed into crossing surfaces ("TE wedge -4.94 deg") and
-    solved; `check` now fails it (exit 4) and solve refuses it."""
+    solved; `check` now fails it (exit 4), solve refuses it naming the default closure as the cause,
+    and the way out it gives (the edge as given) solves."""
     case = write_coordinate_case(tmp_path / "open", a2_points()[:-3], A2_PITCH)
     capsys.readouterr()
     assert main(["check", str(case)]) == 4
     assert "FAIL  surfaces do not cross" in capsys.readouterr().out
-    assert "the blade's suction and pressure surfaces cross" in clear_error(capsys, "solve", case, *PANEL)
+    err = clear_error(capsys, "solve", case, *PANEL)
+    assert "the blade's suction and pressure surfaces cross (1 crossing, x = 0.997..0.997" in err
+    assert ("where bladegen's default closure of the blunt trailing edge (thickness 0.0030 b) folds back over "
+            "them") in err and "set [blade] trailing_edge_closure = false" in err
+    path = case / "case.toml"
+    path.write_text(path.read_text().replace('coordinates = "blade.dat"\n',
+                                             'coordinates = "blade.dat"\ntrailing_edge_closure = false\n'))
+    assert main(["--quiet", "solve", str(case), *PANEL]) == EXIT_OK
+
+
+def test_crossing_surfaces_of_a_closed_file_do_not_blame_the_closure(tmp_path, capsys):
+    """The closure's cause is named only where the default closure made the crossing."""
+    err = clear_error(capsys, "solve", BLADES["crossing surfaces"][0](tmp_path), *PANEL)
+    assert "the blade's suction and pressure surfaces cross" in err and "closure" not in err
 
 
 def test_a_node_far_off_the_blade_is_refused_by_its_key(tmp_path, capsys):
@@ -496,3 +592,55 @@ def test_a_designed_blade_turning_against_its_angles_is_warned_of(tmp_path, caps
     assert main(["solve", str(case), *PANEL]) == EXIT_OK
     assert "from the section's exit angle 0 deg: the blade turns the flow the other way than the case says" in \
         capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_fit_says_that_it_keeps_the_points_throat_not_the_smoothed_blades(tmp_path, capsys):
+    """Item 9: with [blade] smoothing = 0.001 the fitted case's throat was the points' (the README
+    said the case's was kept). The fit takes the file's points (its fairing does the smoothing),
+    so it keeps their throat, and says that the case's smoothed blade has another."""
+    from bladegen.app.case import load_case
+    from bladegen.app.run.pipeline import case_section
+
+    case = write_coordinate_case(tmp_path / "smoothed", a2_points(), A2_PITCH, extra="smoothing = 0.001\n")
+    raw = write_coordinate_case(tmp_path / "raw", a2_points(), A2_PITCH)
+    smoothed_throat = case_section(load_case(case)).throat.radius
+    raw_throat = case_section(load_case(raw)).throat.radius
+    assert abs(smoothed_throat - raw_throat) > 1e-4  # the smoothing moves it: the note has something to say
+    capsys.readouterr()
+    assert main(["fit", str(case), "--out", str(tmp_path / "fitted")]) == EXIT_OK
+    err = capsys.readouterr().err
+    fitted = load_case(tmp_path / "fitted")
+    assert fitted.blade.cascade.throat == pytest.approx(raw_throat, abs=1e-9)
+    assert (f"smoothing = 0.001 is not carried over: the fit takes the file's points and keeps their throat "
+            f"o = {raw_throat:.6f}, where the case's smoothed blade has o = {smoothed_throat:.6f}") in err
+    notes = json.loads((tmp_path / "fitted" / "fit" / "fit.json").read_text())["notes"]
+    assert len(notes) == 1 and notes[0] in err
+
+
+@pytest.mark.slow
+def test_fit_s_refinement_sentence_quotes_the_fits_it_compares(tmp_path, capsys):
+    """Item 9: the console's "more nodes stop helping" sentence quoted RMS figures next to the kept
+    fit's without saying they are the least-squares fits' (the kept fit is the fair one). Noisy
+    points (sigma 2e-5, the tolerance) stop the refinement; the sentence's figures are the
+    least-squares attempts of fit.json, the line's own RMS is the kept fit's."""
+    points = a2_points()
+    points[1:-1] += 2e-5 * np.random.default_rng(3).standard_normal(points[1:-1].shape)
+    case = write_coordinate_case(tmp_path / "noisy", points, A2_PITCH)
+    capsys.readouterr()
+    assert main(["fit", str(case), "--tolerance", "2e-5", "--out", str(tmp_path / "fitted")]) == EXIT_OK
+    out = capsys.readouterr().out
+    surfaces = json.loads((tmp_path / "fitted" / "fit" / "fit.json").read_text())["surfaces"]
+    stopped = 0
+    for name, surface in surfaces.items():
+        line = next(line for line in out.splitlines() if line.startswith(f"  {name}: "))
+        assert f"kept (fair) fit: max deviation {surface['max_deviation']:.3g} b, RMS {surface['rms_deviation']:.3g} b" in line
+        if "more nodes stop helping" not in line:
+            continue
+        stopped += 1
+        kept = next(a for a in surface["attempts"] if a["kept"] and a["nodes"] == len(surface["nodes"]))
+        tried = surface["attempts"][-1]
+        assert tried["nodes"] == kept["nodes"] + 1 and not tried["kept"]
+        assert (f"node {tried['nodes']} took the least-squares fit's RMS deviation from {kept['rms_deviation']:.3g} "
+                f"({kept['nodes']} nodes) to {tried['rms_deviation']:.3g}") in line
+    assert stopped  # the noise stops at least one surface's refinement

@@ -23,7 +23,7 @@ from bladegen.analysis import analyse, crossings, enclosed_area, neighbour_cross
 from bladegen.errors import CaseError
 from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from meshing.passage import PassageSpec
 from meshing.sizing import TrailingEdgeRegion, blade_points
 from solver.interface import FlowInputError, FlowProblem, FlowSolution, Progress, SurfaceInput
@@ -36,7 +36,6 @@ from bladegen.app.run.pictures import ALL_PLOTS, Plots
 from bladegen.app.run.summary import ClosureNote, RunSummary
 from bladegen.app.run.reuse import StageResult
 from bladegen.app.run.atomic import staged_outputs
-from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage
 from bladegen.app.run.writers import write_json, write_surface_csv
 
 if TYPE_CHECKING:
@@ -49,6 +48,9 @@ SOLVE_PLOTS = ("mach_surface.png",)
 EXIT_ANGLE_LIMIT_DEG = 15.0
 """Largest difference of the solved exit flow angle from the section's before a warning [deg]."""
 AREA_FLOOR = 1e-9
+CLOSURE_REACH = 1.0
+"""Crossings this many trailing-edge thicknesses upstream of the closure's separation points still
+count as the closure's [-]."""
 """Smallest blade area that bounds a passage [axial chords^2]."""
 ROUNDED_TRAILING_EDGE_HINT = (
     "the blade's trailing edge is rounded: inviscid flow has no Kutta point there and may shed vortices "
@@ -72,6 +74,22 @@ def design_stage(case: Case, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[B
     return section, StageResult("design", key.digest, reason is None, time.perf_counter() - start, reason)
 
 
+def closure_cause(section: BladeSection, crossed: np.ndarray) -> str:
+    """Why surfaces cross when the default trailing-edge closure made the crossing (a file whose
+    outline stops short of its trailing edge, closed into a wedge that folds back over the
+    surfaces: "TE wedge -4.94 deg"; issue 23), else ""."""
+    closure = section.closure
+    if closure is None or not section.closure_automatic:
+        return ""
+    start = float(np.min(closure.separation[:, 0])) - CLOSURE_REACH * closure.thickness
+    if np.min(crossed[:, 0]) < start:
+        return ""
+    return (f", where bladegen's default closure of the {closure.kind} trailing edge (thickness "
+            f"{closure.thickness / section.axial_chord:.4f} b) folds back over them: the file's outline may stop "
+            f"short of its trailing edge; give the whole outline, or set [blade] trailing_edge_closure = false "
+            f"(the edge as given) or another wedge length")
+
+
 def require_passage(case: Case, section: BladeSection) -> None:
     """CaseError when the blade bounds no flow passage: its surfaces cross, it encloses no area (a
     flat plate), or it overlaps its neighbour one pitch above. A solver would still answer (the
@@ -87,8 +105,8 @@ def require_passage(case: Case, section: BladeSection) -> None:
     no_passage = f"there is no flow passage to mesh or solve; `bladegen check {case.directory}` lists the checks"
     crossed = crossings(section)
     if crossed.shape[0]:
-        raise CaseError(f"{case.source}: the blade's suction and pressure surfaces cross ({where(crossed)}): "
-                        f"{no_passage}")
+        raise CaseError(f"{case.source}: the blade's suction and pressure surfaces cross ({where(crossed)})"
+                        f"{closure_cause(section, crossed)}: {no_passage}")
     if enclosed_area(section) <= AREA_FLOOR * chord**2:
         raise CaseError(f"{case.source}: the blade encloses no area (a flat plate or a line): {no_passage}")
     overlap = neighbour_crossings(section)
@@ -162,7 +180,7 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
             write_mesh(mesh, stage / name)
         write_json({**quality.to_json(), "level": level, "elements": elements}, stage / "mesh_quality.json")
         if plots("mesh.png"):
-            from meshing.plot import plot_mesh
+            from meshing.mesh_picture import plot_mesh
 
             plot_mesh(mesh, stage / "mesh.png", title=f"{case.name}: {level} {elements} mesh, {quality.n_cells} cells")
         save_mesh(mesh, stage / "passage_mesh.npz")
@@ -220,9 +238,10 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult]:
+                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
-    different solver left in ``out_dir`` are removed (they would describe another answer)."""
+    different solver left in ``out_dir`` are removed (they would describe another answer).
+    Returns the summary, the stage result and the solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
@@ -233,18 +252,18 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     reason = reuse.rerun_reason(out_dir, stage_name, key, outputs)
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
-        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start)
+        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
     solution = solve(case, section, points, solver_name, mesh, progress)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
         write_surface_csv(solution.surfaces, stage / "surface.csv")
         write_json(summary.to_json(), stage / "summary.json")
         if plots("mach_surface.png"):
-            from solver.plots import plot_surface_mach
+            from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
+            from solver.flow_pictures import plot_surface_mach
 
-            data = {name: (f.x, f.mach_is, f.p_over_p01) for name, f in solution.surfaces.items()}
-            title = f"{case.name}: {solver_name}, isentropic exit Mach {case.flow.exit_mach:g}"
-            plot_surface_mach(data, stage / "mach_surface.png", title=title)
+            plot_surface_mach(mach_surface_curves(solution.surfaces, section.leading_edge, section.axial_chord),
+                              stage / "mach_surface.png", mach_surface_title(case.name, solver_name, case.flow.exit_mach))
         solver.write(solution, stage, plots)
     others = [name for name in SOLVERS.names() if name != solver_name]
     stale = {o for other in others for o in SOLVERS.get(other).outputs + SOLVERS.get(other).plot_outputs}
@@ -252,11 +271,11 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         (out_dir / name).unlink(missing_ok=True)
     reuse.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
                   upstream=upstream.name)
-    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason)
+    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason), solution
 
 
 @dataclass(frozen=True, eq=False)
-class Evaluation:
+class SolvedCase:
     """A case solved in memory (no files): each stage's object, for scripts, sweeps and tests."""
 
     case: Case
@@ -267,7 +286,7 @@ class Evaluation:
 
 
 def evaluate(case: Case, solver_name: str | None = None, level: str | None = None, elements: str | None = None,
-             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> Evaluation:
+             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> SolvedCase:
     """Design, mesh (if the solver needs one) and solve ``case`` without writing anything;
     ``section``: solve this blade instead of the case's (a variant, e.g. bladegen.cubic's);
     ``mesher(spec, level, elements) -> (mesh, quality)``: build_mesh, or one that reuses meshes."""
@@ -278,7 +297,7 @@ def evaluate(case: Case, solver_name: str | None = None, level: str | None = Non
     mesh = None
     if SOLVERS.get(solver_name).needs_mesh:
         mesh, _ = mesher(passage_spec(case, section, points), level, elements or case.mesh.elements)
-    return Evaluation(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
+    return SolvedCase(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
 
 
 def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: str | None = None,
@@ -302,14 +321,17 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         done.append(meshed)
         upstream = meshed
     announce(f"solve ({solver_name})")
-    summary, solved = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir, progress,
-                                  plots)
+    summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
+                                            progress, plots)
     done.append(solved)
+    from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
+
     if case.viscous is None:
-        clear_boundary_layer(out_dir)
+        clear_boundary_layer(case, section, out_dir)
     else:
         announce("boundary layer")
-        layers, layered = viscous_stage(case, section, solved, out_dir, plots)
+        fresh = None if solution is None else (solution.surfaces, summary)
+        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh)
         summary = RunSummary.from_json(layers)
         done.append(layered)
     return summary, done
