@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+import tomlkit
 from helpers import CASES
 
 from bladegen.app.case import load_case
@@ -19,9 +20,10 @@ from solver.gas import total_to_static_pressure_ratio
 def test_the_panel_method_refuses_a_transonic_exit_in_one_message(tmp_path, capsys):
     case = tmp_path / "A2"
     case.mkdir()
-    text = (CASES / "A2" / "case.toml").read_text()
-    assert "exit_mach = 0.8\n" in text
-    (case / "case.toml").write_text(text.replace("exit_mach = 0.8\n", "exit_mach = 1.1\n"))
+    document = tomlkit.parse((CASES / "A2" / "case.toml").read_text())
+    document["flow"]["exit_mach"] = 1.1
+    document.pop("viscous", None)  # the boundary layer refuses exit Mach >= 1 before the solver is asked
+    (case / "case.toml").write_text(tomlkit.dumps(document))
     assert main(["--quiet", "solve", str(case), "--solver", "panel", "--out", str(tmp_path / "out")]) == EXIT_INPUT
     err = capsys.readouterr().err
     assert "Traceback" not in err and err.count("\n") == 1
