@@ -37,8 +37,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from . import pardiso
+from . import ilu, pardiso
 from .errors import EulerInputError, LinearSolverError
+from .incomplete import IncompleteFactors
 from .ordering import nested_dissection
 from .registry import Registry
 
@@ -101,6 +102,16 @@ def pardiso_factors(precision: str = "single") -> pardiso.PardisoLU:
     if not pardiso.available():
         raise EulerInputError(f"linear_solver = 'pardiso': {MKL_MISSING}")
     return pardiso.PardisoLU(dtype)
+
+
+@LU_SOLVERS.register("ilu0")
+def incomplete_factors(precision: str = "single") -> IncompleteFactors:
+    """Block ILU(0)-GMRES solves (``incomplete.py``; the factors are single precision, the
+    ``precision`` setting does not apply); EulerInputError where MKL is not installed."""
+    _dtype(precision)
+    if not ilu.available():
+        raise EulerInputError(f"linear_solver = 'ilu0': {MKL_MISSING}")
+    return IncompleteFactors()
 
 
 class AutoFactors:

@@ -35,6 +35,7 @@ from functools import partial
 import numpy as np
 
 from .factors import lu_factors
+from .krylov import gmres, norm as two_norm
 from .registry import Registry
 from .state import sound_speed, to_primitive
 
@@ -49,13 +50,6 @@ KRYLOV_MAX = 30
 FD_STEP = 1e-7
 NEWTON_ORDERS = 2.75
 NEWTON_DISSIPATION = 0.75
-
-
-def _norm(x):
-    """2-norm of an array by einsum: np.linalg.norm's threaded BLAS dot took 4.8 ms on average
-    for 94,200 values on a busy 2-core machine (0.58 s of an 8.2 s solve), einsum ~0.03 ms."""
-    x = np.ravel(x)
-    return float(np.sqrt(np.einsum("i,i->", x, x)))
 
 
 def spectral_sum(disc, U):
@@ -104,45 +98,12 @@ class BackwardEuler:
         return self.factors.solve(b)
 
     def step(self, U, residual, cfl, residual_function):
-        norm = _norm(residual[:, 0] / self.disc.fm.areas)
+        norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self._stale(norm, cfl):
             self._factorise(U, cfl)
         self.last_norm = norm
         self.steps_on_factors += 1
         return self._solve(-residual.ravel()).reshape(U.shape)
-
-
-def gmres(matvec, precondition, rhs, rtol, max_iterations):
-    """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
-    Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
-    (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
-    LU solve saved per Newton step; the pages of unused rows are never touched). Orthogonalisation
-    by classical Gram-Schmidt applied twice (CGS2: as stable as modified Gram-Schmidt, but two
-    products with the whole basis instead of 2k vector operations). The products are einsums, not
-    BLAS calls: threaded BLAS on a busy 2-core machine took 9.7 ms for a 20-vector product that
-    einsum does in 1.7-5.6 ms (94,200 unknowns). Returns (x, iterations, relative residual)."""
-    beta = _norm(rhs)
-    basis = np.empty((max_iterations + 1, len(rhs)))
-    directions = np.empty((max_iterations, len(rhs)))
-    hessenberg = np.zeros((max_iterations + 1, max_iterations))
-    basis[0] = rhs / beta
-    e1 = np.zeros(max_iterations + 1)
-    e1[0] = beta
-    relative, k = 1.0, 0
-    for k in range(1, max_iterations + 1):
-        directions[k - 1] = precondition(basis[k - 1])
-        w = matvec(directions[k - 1])
-        for _ in range(2):
-            h = np.einsum("ij,j->i", basis[:k], w)
-            w -= np.einsum("i,ij->j", h, basis[:k])
-            hessenberg[:k, k - 1] += h
-        hessenberg[k, k - 1] = _norm(w)
-        y, *_ = np.linalg.lstsq(hessenberg[: k + 1, :k], e1[: k + 1], rcond=None)
-        relative = _norm(e1[: k + 1] - hessenberg[: k + 1, :k] @ y) / beta
-        if relative <= rtol or hessenberg[k, k - 1] <= 1e-14 * beta:
-            break
-        basis[k] = w / hessenberg[k, k - 1]
-    return np.einsum("i,ij->j", y, directions[:k]), k, relative
 
 
 class NewtonKrylov(BackwardEuler):
@@ -196,7 +157,7 @@ class NewtonKrylov(BackwardEuler):
         self.target = None  # density-residual norm at convergence, from the first step's
 
     def step(self, U, residual, cfl, residual_function):
-        norm = _norm(residual[:, 0] / self.disc.fm.areas)
+        norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self.first_norm is None:
             self.first_norm = norm
             self.target = self.tolerance * norm
@@ -204,7 +165,7 @@ class NewtonKrylov(BackwardEuler):
                 or norm > self.first_norm * 10.0 ** -NEWTON_ORDERS):
             self.last_full_norm = None
             return super().step(U, residual, cfl, residual_function)
-        full_norm = _norm(residual)
+        full_norm = two_norm(residual)
         entering = self.last_full_norm is None
         if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1):
             self._factorise(U, cfl, NEWTON_DISSIPATION)
@@ -215,10 +176,10 @@ class NewtonKrylov(BackwardEuler):
         self.last_norm, self.last_full_norm = norm, full_norm
         diagonal = np.repeat(spectral_sum(self.disc, U) / cfl, 4)
         u_flat, r_flat = U.ravel(), residual.ravel()
-        u_norm = _norm(u_flat)
+        u_norm = two_norm(u_flat)
 
         def product(v):
-            e = FD_STEP * (1.0 + u_norm) / _norm(v)
+            e = FD_STEP * (1.0 + u_norm) / two_norm(v)
             shifted = residual_function((u_flat + e * v).reshape(U.shape)).ravel()
             return diagonal * v + (shifted - r_flat) / e
 

@@ -1,0 +1,45 @@
+"""Krylov solver shared by the Newton steps and the incomplete factors: right-preconditioned GMRES."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def norm(x):
+    """2-norm of an array by einsum: np.linalg.norm's threaded BLAS dot took 4.8 ms on average
+    for 94,200 values on a busy 2-core machine (0.58 s of an 8.2 s solve), einsum ~0.03 ms."""
+    x = np.ravel(x)
+    return float(np.sqrt(np.einsum("i,i->", x, x)))
+
+
+def gmres(matvec, precondition, rhs, rtol, max_iterations):
+    """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
+    Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
+    (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
+    LU solve saved per Newton step; the pages of unused rows are never touched). Orthogonalisation
+    by classical Gram-Schmidt applied twice (CGS2: as stable as modified Gram-Schmidt, but two
+    products with the whole basis instead of 2k vector operations). The products are einsums, not
+    BLAS calls: threaded BLAS on a busy 2-core machine took 9.7 ms for a 20-vector product that
+    einsum does in 1.7-5.6 ms (94,200 unknowns). Returns (x, iterations, relative residual)."""
+    beta = norm(rhs)
+    basis = np.empty((max_iterations + 1, len(rhs)))
+    directions = np.empty((max_iterations, len(rhs)))
+    hessenberg = np.zeros((max_iterations + 1, max_iterations))
+    basis[0] = rhs / beta
+    e1 = np.zeros(max_iterations + 1)
+    e1[0] = beta
+    relative, k = 1.0, 0
+    for k in range(1, max_iterations + 1):
+        directions[k - 1] = precondition(basis[k - 1])
+        w = matvec(directions[k - 1])
+        for _ in range(2):
+            h = np.einsum("ij,j->i", basis[:k], w)
+            w -= np.einsum("i,ij->j", h, basis[:k])
+            hessenberg[:k, k - 1] += h
+        hessenberg[k, k - 1] = norm(w)
+        y, *_ = np.linalg.lstsq(hessenberg[: k + 1, :k], e1[: k + 1], rcond=None)
+        relative = norm(e1[: k + 1] - hessenberg[: k + 1, :k] @ y) / beta
+        if relative <= rtol or hessenberg[k, k - 1] <= 1e-14 * beta:
+            break
+        basis[k] = w / hessenberg[k, k - 1]
+    return np.einsum("i,ij->j", y, directions[:k]), k, relative

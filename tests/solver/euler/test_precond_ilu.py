@@ -1,0 +1,142 @@
+"""Block ILU(0) of the implicit matrix (``ilu.py``) against a reference scalar ILU(0) (Saad,
+Iterative Methods for Sparse Linear Systems, 2003, algorithm 10.4, dense and masked), exact
+where ILU(0) drops nothing, and the ILU(0)-GMRES linear solver (``incomplete.py``) meeting its
+tolerance and reaching the same flow as the LU factors."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from helpers.synthetic_passages import plate_cascade
+
+from solver.euler import EulerSettings, FlowConditions, ilu, incomplete, solve_passage
+from solver.euler.bcs import BoundaryData
+from solver.euler.discretisation import Discretisation
+from solver.euler.errors import LinearSolverError
+from solver.euler.factors import lu_factors
+from solver.euler.implicit import spectral_sum
+from solver.euler.jacobian import JacobianAssembler
+from solver.euler.mesh import build_face_mesh
+from solver.euler.state import to_conservative
+
+GAMMA = 1.4
+needs_mkl = pytest.mark.skipif(not ilu.available(), reason="MKL (the fast extra) is not installed")
+
+
+def _jacobian(cfl):
+    """V/dt + J1 (4x4 BSR) of a non-uniform flow on a small jittered triangle cascade."""
+    fm = build_face_mesh(plate_cascade(n_up=4, n_blade=6, n_down=4, ny=4, cell="triangle", jitter=0.2))
+    disc = Discretisation(fm, EulerSettings(), BoundaryData(GAMMA, np.array([1.0, 0.0]), 0.7))
+    c = fm.centres
+    q = np.stack([0.9 + 0.1 * np.sin(c[:, 0]), 0.5 + 0.05 * np.cos(c[:, 1]), 0.1 * np.cos(3 * c[:, 0]),
+                  0.75 + 0.02 * np.sin(2 * c[:, 1])], axis=1)
+    U = to_conservative(q, GAMMA)
+    return JacobianAssembler(disc).matrix(U, spectral_sum(disc, U) / cfl)
+
+
+def _reference_ilu0_solve(A, b):
+    """Scalar ILU(0) of the dense A on its non-zero pattern (IKJ), then L U x = b."""
+    a = np.array(A, dtype=np.float64)
+    mask = a != 0.0
+    n = len(a)
+    for i in range(1, n):
+        for k in np.flatnonzero(mask[i, :i]):
+            a[i, k] /= a[k, k]
+            a[i, k + 1:] -= a[i, k] * a[k, k + 1:] * mask[i, k + 1:]
+    lower, upper = np.tril(a, -1) + np.eye(n), np.triu(a)
+    return np.linalg.solve(upper, np.linalg.solve(lower, b))
+
+
+def test_block_lu_reproduces_the_blocks():
+    blocks = np.random.default_rng(1).normal(size=(20, 4, 4)) + 4 * np.eye(4)
+    unit_lower, upper = ilu.block_lu(blocks)
+    assert np.allclose(np.triu(unit_lower, 1), 0) and np.allclose(np.diagonal(unit_lower, axis1=1, axis2=2), 1)
+    assert np.allclose(np.tril(upper, -1), 0)
+    assert np.abs(unit_lower @ upper - blocks).max() < 1e-13
+    singular = blocks.copy()
+    singular[3, 0, 0] = 0.0
+    with pytest.raises(LinearSolverError, match="zero pivot"):
+        ilu.block_lu(singular)
+
+
+@needs_mkl
+@pytest.mark.parametrize("cfl", [10.0, 1e6])
+def test_block_ilu0_is_the_scalar_ilu0_of_the_permuted_matrix(cfl):
+    """M^-1 b of the block factors equals the reference scalar ILU(0) of the matrix permuted to
+    the factors' (reverse Cuthill-McKee) order, to the single precision of the stored factors."""
+    matrix = _jacobian(cfl)
+    factors = ilu.BlockILU0()
+    factors.factorise(matrix)
+    b = np.random.default_rng(0).normal(size=matrix.shape[0])
+    p = factors.order
+    expected = np.empty_like(b)
+    expected[p] = _reference_ilu0_solve(matrix.toarray()[np.ix_(p, p)], b[p])
+    x = factors.solve(b)
+    assert x.dtype == np.float64
+    assert np.abs(x - expected).max() < 1e-4 * np.abs(expected).max()
+    # ILU(0) is not the LU: the test would pass for an exact solve only by accident
+    assert np.abs(x - np.linalg.solve(matrix.toarray(), b)).max() > 1e-3 * np.abs(expected).max()
+
+
+@needs_mkl
+def test_block_ilu0_is_exact_without_fill():
+    """A block-tridiagonal matrix (a chain of cells) has no fill: ILU(0) is its LU."""
+    rng = np.random.default_rng(2)
+    n = 30
+    blocks = {(i, j): rng.normal(size=(4, 4)) + (8 * np.eye(4) if i == j else 0)
+              for i in range(n) for j in (i - 1, i, i + 1) if 0 <= j < n}
+    dense = np.zeros((4 * n, 4 * n))
+    for (i, j), block in blocks.items():
+        dense[4 * i:4 * i + 4, 4 * j:4 * j + 4] = block
+    matrix = sp.bsr_matrix(dense, blocksize=(4, 4))
+    factors = ilu.BlockILU0()
+    factors.factorise(matrix)
+    b = rng.normal(size=4 * n)
+    x = factors.solve(b)
+    assert np.linalg.norm(dense @ x - b) / np.linalg.norm(b) < 1e-5  # float32 factors
+
+
+@needs_mkl
+def test_refactorisation_and_a_changed_pattern():
+    """A second matrix on the analysed pattern is factorised anew (its own ILU(0)); a matrix on
+    another pattern is refused with a LinearSolverError naming the cause."""
+    low, high = _jacobian(10.0), _jacobian(1e6)
+    factors = ilu.BlockILU0()
+    factors.factorise(low)
+    factors.factorise(high)
+    b = np.random.default_rng(3).normal(size=high.shape[0])
+    p = factors.order
+    expected = np.empty_like(b)
+    expected[p] = _reference_ilu0_solve(high.toarray()[np.ix_(p, p)], b[p])
+    assert np.abs(factors.solve(b) - expected).max() < 1e-4 * np.abs(expected).max()
+    other = sp.bsr_matrix(sp.eye(8) * 2.0, blocksize=(4, 4))
+    with pytest.raises(LinearSolverError, match="pattern changed"):
+        factors.factorise(other)
+
+
+@needs_mkl
+def test_incomplete_factors_meet_their_tolerance():
+    """ILU(0)-GMRES through the registry: |b - A x| <= RTOL |b| at both CFL numbers."""
+    b = np.random.default_rng(4).normal(size=_jacobian(10.0).shape[0])
+    solver = lu_factors("ilu0", "single")
+    assert isinstance(solver, incomplete.IncompleteFactors)
+    for cfl in (10.0, 1e6):
+        matrix = _jacobian(cfl)
+        solver.factorise(matrix)
+        x = solver.solve(b)
+        assert np.linalg.norm(matrix @ x - b) <= incomplete.RTOL * np.linalg.norm(b)
+    assert solver.iterations > 2  # an incomplete factorisation: GMRES had work to do
+
+
+@needs_mkl
+def test_ilu0_reaches_the_flow_of_the_lu_factors():
+    """The linear solver sets the path, not the fixed point: converged to 10 orders with either,
+    exit angle and surface Mach numbers agree to 1e-6 (as PARDISO against SuperLU)."""
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
+    lu = solve_passage(mesh, conditions, EulerSettings(linear_solver="superlu", **common))
+    incomplete_run = solve_passage(mesh, conditions, EulerSettings(linear_solver="ilu0", **common))
+    assert lu.converged and incomplete_run.converged, incomplete_run.reason
+    assert incomplete_run.reason.startswith("residual dropped")
+    assert abs(incomplete_run.exit_flow_angle_deg - lu.exit_flow_angle_deg) < 1e-6
+    assert np.abs(incomplete_run.wall.mach_is - lu.wall.mach_is).max() < 1e-6
