@@ -11,6 +11,13 @@ numerical factorisation / one solve, single precision): medium 0.13 / 0.012 s wi
 (0.017-0.019 s a solve with PARDISO's numerical reproducibility, which is on: see ``pardiso.py``),
 0.43-0.50 / 0.025 s with SuperLU; finer (84,634 cells) 0.38 / 0.030 s and 1.6-2.2 / 0.08-0.10 s.
 
+A third, "ilu0", is not a factorisation: block ILU(0)-GMRES solves to a relative residual of
+1e-2 (``incomplete.py``, ``ilu.py``), whose cost per solve is linear in the cells. It reaches
+the same flow but is not the default: on A2 at exit Mach 0.8 its ramp solves hit their
+iteration cap (the residuals' smooth error is what ILU(0) removes slowly: 13 / 22 / 31 GMRES
+iterations to 1e-1 / 1e-2 / 1e-3 on a real right-hand side at CFL 67, medium), the CFL ramp
+takes more steps and the run is several times slower than with PARDISO (see ``incomplete.py``).
+
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;
 SuperLU's default partial pivoting destroys the ordering: 32x the fill-in and 150x the time,
 measured at 2k cells). Two savings, both measured on the A2 medium matrix (94,200 unknowns,

@@ -34,7 +34,6 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from . import pardiso
 from .errors import LinearSolverError
-from .ordering import cell_graph
 
 BLOCK = 4
 SPARSE_OPERATION_NON_TRANSPOSE = 10
@@ -148,17 +147,22 @@ class _Schedule:
 def _scalar_pattern(indptr, indices):
     """Scalar CSR of a 4x4-block CSR pattern: (index into the flattened (blocks, 4, 4) values of
     every scalar entry in CSR order, indptr, indices). Scalar row 4i + a holds row a of every
-    block of block row i, block after block (so its columns are sorted)."""
+    block of block row i, block after block (so its columns are sorted): value 16 p + 4 a + c of
+    block p = s_i + t (s_i the row's first block, r_i its blocks) goes to 16 s_i + 4 r_i a + 4 t + c."""
     n, blocks = len(indptr) - 1, len(indices)
-    a = np.arange(BLOCK)
-    block_row = np.repeat(np.repeat(np.arange(n), np.diff(indptr)), BLOCK * BLOCK)
-    row_in_block = np.tile(np.repeat(a, BLOCK), blocks)
-    position = np.repeat(np.arange(blocks), BLOCK * BLOCK)
-    col_in_block = np.tile(a, BLOCK * blocks)
-    entries = np.lexsort((col_in_block, position, row_in_block, block_row))
-    scalar_row = BLOCK * block_row[entries] + row_in_block[entries]
-    scalar_indptr = np.concatenate([[0], np.cumsum(np.bincount(scalar_row, minlength=BLOCK * n))]).astype(np.int32)
-    scalar_indices = (BLOCK * indices[position[entries]] + col_in_block[entries]).astype(np.int32)
+    position = np.arange(blocks)
+    first = indptr[np.repeat(np.arange(n), np.diff(indptr))]  # s_i of every block
+    count = np.diff(indptr)[np.repeat(np.arange(n), np.diff(indptr))]  # r_i of every block
+    entries = np.empty(BLOCK * BLOCK * blocks, np.int32)
+    scalar_indices = np.empty(BLOCK * BLOCK * blocks, np.int32)
+    for a in range(BLOCK):  # 16 passes over the blocks: no (16 x blocks) temporaries
+        for c in range(BLOCK):
+            target = BLOCK * BLOCK * first + BLOCK * count * a + BLOCK * (position - first) + c
+            entries[target] = BLOCK * BLOCK * position + BLOCK * a + c
+            scalar_indices[target] = BLOCK * indices + c
+    scalar_indptr = (BLOCK * BLOCK * np.repeat(indptr[:-1], BLOCK)
+                     + BLOCK * np.tile(np.arange(BLOCK), n) * np.repeat(np.diff(indptr), BLOCK))
+    scalar_indptr = np.append(scalar_indptr, BLOCK * BLOCK * blocks).astype(np.int32)
     return entries, scalar_indptr, scalar_indices
 
 
@@ -174,7 +178,9 @@ class BlockILU0:
     def _analyse(self, matrix):
         """Ordering, permuted block pattern, schedule and scalar CSR pattern (once per pattern)."""
         n = matrix.shape[0] // BLOCK
-        cells = reverse_cuthill_mckee(cell_graph(matrix), symmetric_mode=True).astype(np.int64)
+        blocks = sp.csr_matrix((np.ones(len(matrix.indices)), matrix.indices, matrix.indptr), shape=(n, n))
+        graph = (blocks + blocks.T).tocsr()  # the cell graph, from the block pattern (no scalar copy)
+        cells = reverse_cuthill_mckee(graph, symmetric_mode=True).astype(np.int64)
         self.order = (BLOCK * cells[:, None] + np.arange(BLOCK)[None, :]).ravel()
         rank = np.empty(n, np.int64)
         rank[cells] = np.arange(n)

@@ -7,7 +7,8 @@ gives the LU's precision (see ``factors.py``) and the convergence tolerance.
 Backward Euler in local pseudo-time, linearised with the first-order Jacobian J1:
   (V_i/dt_i I + J1) dU = -R(U),   dt_i = CFL V_i / sum_faces (|un| + a) |face|.
 As CFL -> infinity this becomes a defect-correction (approximate Newton) iteration; the residual
-R stays second order. Linear solves: sparse LU factors (MKL PARDISO or SuperLU, ``factors.py``).
+R stays second order. Linear solves: sparse LU factors (MKL PARDISO or SuperLU, ``factors.py``),
+or the inexact ILU(0)-GMRES solves of ``incomplete.py`` in their place (GMRES: ``krylov.py``).
 "direct" factorises every step. "backward_euler" lags the factorisation: the last LU factors
 of (V/dt + J1) are reused (each reuse costs one triangular solve, ~1/25 of a factorisation).
 While the factorised CFL number is below NEWTON_CFL (V/dt still matters) they are renewed when
