@@ -8,7 +8,7 @@ import pytest
 import scipy.sparse as sp
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerSettings, FlowConditions, ilu, incomplete, solve_passage
+from solver.euler import EulerInputError, EulerSettings, FlowConditions, ilu, incomplete, solve_passage
 from solver.euler.bcs import BoundaryData
 from solver.euler.discretisation import Discretisation
 from solver.euler.errors import LinearSolverError
@@ -140,3 +140,15 @@ def test_ilu0_reaches_the_flow_of_the_lu_factors():
     assert incomplete_run.reason.startswith("residual dropped")
     assert abs(incomplete_run.exit_flow_angle_deg - lu.exit_flow_angle_deg) < 1e-6
     assert np.abs(incomplete_run.wall.mach_is - lu.wall.mach_is).max() < 1e-6
+
+
+def test_ilu0_without_mkl_is_a_clear_error(monkeypatch):
+    """Where MKL is missing the solver is refused by name, with the extra to install."""
+    from solver.euler import pardiso
+
+    monkeypatch.setattr(pardiso, "MKL", None)
+    assert not ilu.available()
+    with pytest.raises(EulerInputError, match="linear_solver = 'ilu0': MKL is not installed"):
+        lu_factors("ilu0", "single")
+    with pytest.raises(LinearSolverError, match="install the 'fast' extra"):
+        ilu.BlockILU0()
