@@ -28,7 +28,8 @@ CFL 67, medium) 13 / 22 / 31: the smooth part of the error, which ILU(0) removes
 what the residual is made of. Whole solves: coarse 20 iterations, 6 factorisations, 3.9-4.9 s
 CPU with PARDISO against 21, 7 and 11.7-13.0 s with "ilu0" (inner solves ~25 iterations on
 average); medium 21 / 6 / 4.5-7.3 s against 33 / 13 / 19.8 s; fine 23 / 7 / 11.0 s against 60 / 27 /
-71.0 s: the gap grows with the mesh. Looser inner solves (1e-1 with
+71.0 s: the gap grows with the mesh (finer: PARDISO 23 / 8 / 30.9 s; "ilu0" had not converged
+after 900 s wall at load 8). Looser inner solves (1e-1 with
 at most 10 iterations) took 45 outer iterations on coarse; ILU(0) as the Newton steps'
 preconditioner without the inner GMRES, 34. What would make this the default is a coarse-level
 correction of the smooth error (agglomeration multigrid with ILU(0) as the smoother); a two-level
