@@ -23,7 +23,6 @@ def test_the_panel_method_refuses_a_transonic_exit_in_one_message(tmp_path, caps
     case.mkdir()
     document = tomlkit.parse((CASES / "A2" / "case.toml").read_text())
     document["flow"]["exit_mach"] = 1.1
-    document.pop("viscous", None)  # the boundary layer refuses exit Mach >= 1 before the solver is asked
     (case / "case.toml").write_text(tomlkit.dumps(document))
     assert main(["--quiet", "solve", str(case), "--solver", "panel", "--out", str(tmp_path / "out")]) == EXIT_INPUT
     err = capsys.readouterr().err

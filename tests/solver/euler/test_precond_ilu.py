@@ -8,7 +8,7 @@ import pytest
 import scipy.sparse as sp
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerInputError, EulerSettings, FlowConditions, ilu, incomplete, solve_passage
+from solver.euler import EulerInputError, EulerSettings, EulerFlowConditions, ilu, incomplete, solve_passage
 from solver.euler.bcs import BoundaryData
 from solver.euler.discretisation import Discretisation
 from solver.euler.errors import LinearSolverError
@@ -132,7 +132,7 @@ def test_ilu0_reaches_the_flow_of_the_lu_factors():
     """The linear solver sets the path, not the fixed point: converged to 10 orders with either,
     exit angle and surface Mach numbers agree to 1e-6 (as PARDISO against SuperLU)."""
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    conditions = FlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
     common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
     lu = solve_passage(mesh, conditions, EulerSettings(linear_solver="superlu", **common))
     incomplete_run = solve_passage(mesh, conditions, EulerSettings(linear_solver="ilu0", **common))
