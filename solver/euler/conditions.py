@@ -78,8 +78,10 @@ class EulerSettings:
     """Pseudo-time stepper: 'newton_krylov' (lagged LU, then Newton-GMRES), 'backward_euler'
     (lagged LU throughout) or 'backward_euler_direct' (see ``implicit.py``)."""
     linear_solver: str = "auto"
-    """Sparse LU library: 'auto' (MKL PARDISO where installed, else SuperLU), 'pardiso' or
-    'superlu' (see ``factors.py``); the converged solution is the same with either."""
+    """Linear solver of V/dt + J1: 'auto' (MKL PARDISO where installed, else SuperLU),
+    'pardiso' or 'superlu' (sparse LU, see ``factors.py``), or 'ilu0' (block ILU(0)-GMRES, MKL,
+    see ``incomplete.py``: linear in cells per operation, slower end to end on these meshes);
+    the converged solution is the same with any."""
     factorisation_precision: str = "single"
     """Precision of the sparse LU factors of V/dt + J1: 'single' or 'double' (see ``factors.py``;
     the residual, the updates and the converged solution are double precision either way)."""
@@ -119,7 +121,8 @@ class EulerSettings:
             _check("limiter_length", self.limiter_length, self.limiter_length > 0, "use L > 0 or None")
         _check("linear_solver", self.linear_solver, self.linear_solver in linear_solver_names(),
                f"use one of {linear_solver_names()}")
-        _check("linear_solver", self.linear_solver, self.linear_solver != "pardiso" or pardiso.available(), MKL_MISSING)
+        needs_mkl = self.linear_solver in ("pardiso", "ilu0")
+        _check("linear_solver", self.linear_solver, not needs_mkl or pardiso.available(), MKL_MISSING)
         _check("factorisation_precision", self.factorisation_precision,
                self.factorisation_precision in ("single", "double"), "use 'single' or 'double'")
         _check("boundary_conditions", self.boundary_conditions,

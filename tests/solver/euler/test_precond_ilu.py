@@ -152,3 +152,5 @@ def test_ilu0_without_mkl_is_a_clear_error(monkeypatch):
         lu_factors("ilu0", "single")
     with pytest.raises(LinearSolverError, match="install the 'fast' extra"):
         ilu.BlockILU0()
+    with pytest.raises(EulerInputError, match="linear_solver = 'ilu0' is not allowed; MKL is not installed"):
+        EulerSettings(linear_solver="ilu0")
