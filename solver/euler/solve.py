@@ -30,7 +30,7 @@ from .implicit import STEPPERS
 from .initial import initial_state, trailing_edge_angle_deg
 from .jacobian import JacobianAssembler
 from .mesh import build_face_mesh
-from .state import to_primitive
+from .state import to_conservative, to_primitive
 
 MAX_RELATIVE_CHANGE = 0.2  # largest change of rho or p per step (relaxes the update)
 CFL_FLOOR = 0.01  # the CFL number never falls below this fraction of cfl_start
@@ -95,9 +95,13 @@ def _relaxation(U, dU, gamma):
 
 
 def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = EulerSettings(),
-                  on_iteration: Callable[[int, int, float], None] | None = None) -> EulerResult:
+                  on_iteration: Callable[[int, int, float], None] | None = None, *,
+                  initial: np.ndarray | None = None, boundary_conditions: dict | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
-    ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation."""
+    ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
+    ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
+    result); ``boundary_conditions``: conditions by boundary name that replace the settings' ones
+    (callables as registered in ``bcs.BCS``, e.g. ``bcs.transpiration.TranspirationWall``)."""
     start = time.perf_counter()
     g = conditions.gamma
     fm = build_face_mesh(mesh)
@@ -105,6 +109,7 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
     p_exit = 1.0 / float(total_to_static_pressure_ratio(conditions.exit_mach_is, g))
     data = BoundaryData(gamma=g, inlet_direction=np.array([np.cos(alpha1), np.sin(alpha1)]), exit_pressure=p_exit)
     disc = Discretisation(fm, settings, data)
+    disc.bcs.update(boundary_conditions or {})
     stepper = STEPPERS.get(settings.stepper)(disc, JacobianAssembler(disc), settings)
     exit_guess = conditions.exit_angle_guess_deg
     if exit_guess is None:
@@ -112,6 +117,10 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
     if exit_guess is None:
         exit_guess = conditions.inlet_angle_deg
     U = initial_state(fm.centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, g)
+    if initial is not None:
+        if np.shape(initial) != U.shape:
+            raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {U.shape}")
+        U = np.array(initial, dtype=float)
 
     history, outputs, phi = [], [], None
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
@@ -161,6 +170,14 @@ def solve_passage(mesh, conditions: FlowConditions, settings: EulerSettings = Eu
     bar.close()
     return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
                    time.perf_counter() - start)
+
+
+def state_from_result(result: EulerResult) -> np.ndarray:
+    """The non-dimensional conservative state (C, 4) of a result (the inverse of ``_result``'s scaling)."""
+    c = result.conditions
+    rho01, speed_ref = c.p01 / (c.gas_constant * c.T01), np.sqrt(c.gas_constant * c.T01)
+    q = np.stack([result.rho / rho01, result.u / speed_ref, result.v / speed_ref, result.p / c.p01], axis=1)
+    return to_conservative(q, c.gamma)
 
 
 def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s):

@@ -1,0 +1,264 @@
+"""The Euler solver coupled with the integral boundary layers: transpiration on the blade,
+quasi-simultaneous iteration with the panel method's source influence as the interaction law.
+
+    from solver.interaction.euler_coupling import solve_euler_coupled
+    result = solve_euler_coupled(mesh, flow, conditions)
+    result.coupled.boundary_layers.profile_loss, result.converged, result.euler
+
+Method. The displacement of the layers enters the Euler flow as transpiration: through each blade
+wall face the mass flux rho_w v_n = d(rho_e ue delta*)/ds (solver.euler.bcs.transpiration; the
+faces of a side inject its trailing-edge rho_e ue delta*, solver.interaction.euler_transfer). The
+boundary layers, the wake and their transition are those of the coupled panel solution, imported
+from it (the station layout, the integral equations and Newton's method of solver.interaction),
+with the edge speed given by Veldman's quasi-simultaneous interaction law (Veldman 1981, "New,
+quasi-simultaneous method to calculate interacting boundary layers", AIAA J. 19(1); 2009,
+"A simple interaction law for viscous-inviscid interaction", J. Eng. Math. 65): at outer step k
+
+    ue = ue_E(m_k) + D (m - m_k),
+
+ue_E(m_k) the Euler edge speed with the transpiration of the mass defects m_k of the previous
+step and D the panel method's source influence (solver.interaction.layout), which Newton solves
+simultaneously with the integral equations, as in the panel coupling: a laminar bubble, where
+the layers' response to a prescribed ue is singular, does not blow up the iteration as it would
+the direct one (ue = ue_E(m_k)). D only steers the iteration: once m_{k+1} = m_k the edge speed
+is the Euler one. The wake's displacement is not blown into the Euler mesh (it has no wake
+boundary): its effect is the panel sources' of the wake, D_w m_w, on top of ue_E, the Euler
+speed sampled along the panel wake line (its direction, the mean of the trailing-edge bisector
+and the exit flow, is the panel coupling's). Each Euler solve after the first starts from the
+previous Euler solution (warm start, WARM_CFL from its first step: the change is small), each
+Newton solution from the previous layers when the stagnation point stays on its panel.
+
+Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
+D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
+interface residual), the last Newton solution and the last Euler solve converged. Otherwise flagged.
+Units: the layers' speeds and mass defects are in the panel method's units (V1 = 1, m = ue
+delta*); a speed ue/u2 of the Euler wall is V2 ue/u2 there, V2 = cos(alpha1)/cos(alpha2) of the
+panel solution (the edge map of the Newton iteration is then the identity, no Karman-Tsien).
+Not done: a cascade that turns the flow counter-clockwise (InteractionError), a blunt trailing
+edge.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from solver.boundary_layer.edge import EdgeGas
+from solver.boundary_layer.inputs import ViscousConditions
+from solver.boundary_layer.transition.en import critical_n
+from solver.euler.bcs.transpiration import TranspirationWall
+from solver.euler.conditions import EulerSettings, FlowConditions
+from solver.euler.mesh import build_face_mesh
+from solver.euler.solve import EulerResult, solve_passage, state_from_result
+from solver.panel.adapter import contour_turns_counter_clockwise
+from solver.panel.geometry import build_contour, check_flow
+
+from .errors import InteractionError
+from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_velocity, wall_places
+from .influence import source_panels
+from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
+from .layout import WAKE as WAKE_BRANCH
+from .newton import Coupling, iterate
+from .panelling import repanel
+from .results import CoupledSolution, collect
+from .settings import InteractionSettings
+from .solve import initial_iterate, single_threaded
+
+WARM_CFL = 1e4
+"""CFL number of the first pseudo-time step of a warm-started Euler solve."""
+WARM_ORDERS = 4.0
+"""Residual drop [orders] of a warm-started Euler solve, from its (small) first residual."""
+
+
+@dataclass(frozen=True)
+class EulerCouplingSettings:
+    """Settings of the outer iteration; ``interaction`` those of the layers' Newton solutions."""
+
+    interaction: InteractionSettings = InteractionSettings()
+    max_outer: int = 12
+    tolerance: float = 1e-3
+    """Interface residual [V2] (module docstring)."""
+
+    def __post_init__(self):
+        if not isinstance(self.max_outer, int) or not 1 <= self.max_outer <= 100:
+            raise InteractionError(f"max_outer={self.max_outer!r} must be an integer in [1, 100]")
+        if not (isinstance(self.tolerance, float) and 1e-6 <= self.tolerance <= 1e-1):
+            raise InteractionError(f"tolerance={self.tolerance!r} must be a number in [1e-6, 1e-1]")
+
+
+@dataclass(frozen=True)
+class OuterStep:
+    """One outer step: the Newton solution of the layers, then the Euler solve with their transpiration."""
+
+    newton_iterations: int
+    newton_converged: bool
+    euler_iterations: int
+    euler_converged: bool
+    interface_residual: float
+    """max |ue_E + D_w m_w - ue| over the stations after the Euler solve [V2] (module docstring)."""
+    injected: float
+    """Mass flow through the blade wall into the passage [non-dimensional, rho01 sqrt(R T01) b]."""
+
+
+@dataclass(frozen=True, eq=False)
+class EulerCoupledSolution:
+    """The coupled layers (converged, iterations = outer steps, residual = interface residual,
+    message: of the whole coupling), the Euler solution with their transpiration, the inviscid one."""
+
+    coupled: CoupledSolution
+    euler: EulerResult
+    inviscid: EulerResult
+    steps: tuple[OuterStep, ...]
+    mass_balance_error: float
+    """(outflow - inflow - injected) / inflow of the last Euler solution."""
+    injected_fraction: float
+    """Injected mass flow / inflow."""
+    wall_s: float
+
+    @property
+    def converged(self) -> bool:
+        return self.coupled.converged
+
+    def to_json(self) -> dict:
+        return {**self.coupled.to_json(), "method": "euler, transpiration, quasi-simultaneous (Veldman)",
+                "outer_steps": [dataclasses.asdict(s) for s in self.steps],
+                "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations),
+                "mass_balance_error": self.mass_balance_error, "injected_fraction": self.injected_fraction,
+                "inviscid_wall_s": self.inviscid.wall_s}
+
+
+def identity_edge(r):
+    """The Newton iteration's edge map (ue_c, d ue_c/dr) for Euler speeds: ue_c = ue/V2 (module docstring)."""
+    return r, np.ones_like(r)
+
+
+class EulerSampler:
+    """The Euler solution in the coupling's terms: gamma on the contour and the wake velocity."""
+
+    def __init__(self, mesh, contour, gas: EdgeGas, v2: float, flow: FlowConditions):
+        fm = build_face_mesh(mesh)
+        self.blade = fm.boundaries["blade"]
+        self.places = wall_places(mesh, self.blade, contour)
+        self.contour, self.gas, self.v2, self.pitch = contour, gas, v2, float(mesh.pitch)
+        self.u2 = gas.q2 * math.sqrt(flow.gamma * flow.gas_constant * flow.T01)
+        """Isentropic exit speed [m/s]: the Euler result's velocities over it are ue/u2."""
+
+    def gamma(self, result: EulerResult) -> np.ndarray:
+        return contour_gamma(self.places, result.wall.mach_is, result.u + 1j * result.v, self.contour, self.gas,
+                             self.v2)
+
+    def wake(self, result: EulerResult, points: np.ndarray) -> np.ndarray:
+        """u - i v at the wake points in panel units (the SourcePanels convention)."""
+        velocity = wake_velocity(points, result.cell_centres, result.u + 1j * result.v, self.pitch)
+        return np.conj(velocity) * self.v2 / self.u2
+
+    def panels(self, base, result: EulerResult, sigma: np.ndarray):
+        """The panel solution whose inviscid speeds are ue_E - D_b m_k (the blade sources sigma)."""
+        n = sigma.size
+        return dataclasses.replace(base, gamma=self.gamma(result) - base.gamma_sigma[:, :n] @ sigma,
+                                   wake_velocity=self.wake(result, base.wake[1:]) - base.wake_sigma[:, :n] @ sigma)
+
+    def euler_mass(self, ue_c: np.ndarray, dstar: np.ndarray) -> np.ndarray:
+        """rho_e ue delta* in Euler units (rho01, sqrt(R T01), b) from ue/u2 (isentropic edge)."""
+        q = ue_c * self.gas.q2
+        t_ratio = 1.0 - self.gas.gm1h * q * q
+        return t_ratio ** self.gas.inv_gm1 * q * math.sqrt(self.gas.gamma) * dstar
+
+
+def solve_euler_coupled(mesh, flow: FlowConditions, conditions: ViscousConditions,
+                        settings: EulerCouplingSettings | None = None,
+                        euler_settings: EulerSettings = EulerSettings(progress=False),
+                        inviscid: EulerResult | None = None) -> EulerCoupledSolution:
+    """The coupled solution (module docstring) on the passage ``mesh`` (axial chords, blade
+    ``surface_nodes``); ``inviscid``: the inviscid Euler solution of the same mesh and flow when it
+    is at hand. Raises InteractionError for input it cannot take; a coupling that does not converge
+    is returned flagged."""
+    start = time.perf_counter()
+    settings = settings or EulerCouplingSettings()
+    suction = mesh.points[np.asarray(mesh.surface_nodes["suction"])]
+    pressure = mesh.points[np.asarray(mesh.surface_nodes["pressure"])]
+    if contour_turns_counter_clockwise(suction, pressure):
+        raise InteractionError("the Euler coupling takes cascades that turn the flow clockwise (suction surface "
+                               "above); this one turns it counter-clockwise")
+    check_flow(flow.inlet_angle_deg, float(mesh.pitch), None, conditions.gamma)
+    contour = build_contour(*repanel(suction, pressure, settings.interaction.panel_points))
+    base = source_panels(contour, flow.inlet_angle_deg, float(mesh.pitch), settings.interaction.wake_points)
+    if inviscid is None:
+        inviscid = solve_passage(mesh, flow, euler_settings)
+    gas = EdgeGas(conditions)
+    v2 = float(np.cos(np.radians(flow.inlet_angle_deg)) / np.cos(np.radians(base.exit_angle_deg)))
+    sampler = EulerSampler(mesh, contour, gas, v2, flow)
+    n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
+              else critical_n(conditions.turbulence_intensity))
+    te_gap = float(abs(contour.nodes[contour.suction[-1]] - contour.nodes[contour.pressure[-1]]))
+    warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start),
+                               tolerance_orders=min(WARM_ORDERS, euler_settings.tolerance_orders))
+    euler, steps = inviscid, []
+    with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        panels = sampler.panels(base, euler, np.zeros(contour.nodes.size - 1))
+        try:
+            s0 = inviscid_stagnation(panels.gamma, contour)
+        except ValueError as error:
+            raise InteractionError(f"the Euler solution: {error}") from None
+        coupling = Coupling(panels, contour, build_layout(panels, contour, s0), gas, n_crit, te_gap, identity_edge, v2)
+        it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
+        for _ in range(settings.max_outer):
+            report, xi, solved, it = iterate(coupling, it, settings.interaction.max_iterations,
+                                             settings.interaction.tolerance)
+            layout = solved.layout
+            ue_c, dstar = it.ue / v2, it.mass / it.ue
+            flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
+            euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
+                                  boundary_conditions={"blade": TranspirationWall(flux)})
+            # the next step's interaction law about these layers; its speed residual at them is the
+            # interface residual (ue_E(m) + D_w m_w - ue, the first stations by Hiemenz's ue ~ xi)
+            panels = sampler.panels(base, euler, panel_sources(layout, contour, it.mass))
+            coupling = Coupling(panels, contour, build_layout(panels, contour, layout.s0), gas, n_crit, te_gap,
+                                identity_edge, v2)
+            coupling.xi(it)
+            mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
+            steps.append(OuterStep(report.iterations, report.converged, euler.iterations, euler.converged,
+                                   mismatch, float(flux @ sampler.places.length)))
+            if mismatch < settings.tolerance and report.converged and euler.converged:
+                break
+        coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
+    return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
+                   time.perf_counter() - start)
+
+
+def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s):
+    """The result: the layers' inviscid speed is the inviscid Euler one; the flags and message of the whole coupling."""
+    inviscid_panels = sampler.panels(base, inviscid, np.zeros(contour.nodes.size - 1))
+    ue_inv = build_layout(inviscid_panels, contour, layout.s0).ue_inviscid / sampler.v2
+    layers = coupled.boundary_layers
+    sides = {}
+    for name, b in (("suction", UPPER), ("pressure", LOWER)):
+        sides[name] = dataclasses.replace(getattr(layers, name), ue_inviscid_over_u2=ue_inv[layout.branch == b])
+    wake = dataclasses.replace(coupled.wake, ue_inviscid_over_u2=ue_inv[layout.branch == WAKE_BRANCH])
+    last = steps[-1]
+    converged = last.interface_residual < settings.tolerance and last.newton_converged and last.euler_converged
+    if converged:
+        message = (f"coupled with the Euler solver in {len(steps)} outer steps (interface residual "
+                   f"{last.interface_residual:.1e} V2)")
+    else:
+        why = [f"interface residual {last.interface_residual:.1e} V2 (tolerance {settings.tolerance:g})"]
+        if not last.newton_converged:
+            why.append(f"the layers' last Newton solution: {coupled.message}")
+        if not last.euler_converged:
+            why.append(f"the last Euler solve: {euler.reason}")
+        message = f"not converged in {len(steps)} outer steps: " + "; ".join(why)
+    methods = {**layers.methods, "interaction": "euler, transpiration, quasi-simultaneous (Veldman)"}
+    layers = dataclasses.replace(layers, suction=sides["suction"], pressure=sides["pressure"], methods=methods)
+    coupled = dataclasses.replace(coupled, boundary_layers=layers, wake=wake, converged=converged,
+                                  iterations=len(steps), residual=last.interface_residual, message=message,
+                                  wall_s=wall_s)
+    inflow = euler.mass_flow_in
+    rho01 = euler.conditions.p01 / (euler.conditions.gas_constant * euler.conditions.T01)
+    injected = last.injected * rho01 * math.sqrt(euler.conditions.gas_constant * euler.conditions.T01)
+    balance = (euler.mass_flow_out - inflow - injected) / inflow
+    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), float(balance), float(injected / inflow),
+                                wall_s)
