@@ -1,0 +1,132 @@
+"""The Euler solver coupled with the boundary layers (solver.interaction.euler_coupling):
+the transpiration wall, the transfer between the Euler wall and the coupled stations, and the
+coupled solution of A2 against the coupled panel method at a low exit Mach number."""
+
+import types
+
+import numpy as np
+import pytest
+
+from solver.euler.bcs.transpiration import TranspirationWall
+from solver.euler.bcs.wall import slip_wall
+from solver.euler.state import physical_flux
+from solver.interaction.euler_transfer import face_mass_flux, panel_sources, wall_places
+from solver.interaction.influence import source_panels
+from solver.interaction.layout import UPPER, WAKE, build_layout, inviscid_stagnation
+from solver.interaction.panelling import repanel
+from solver.panel.geometry import build_contour
+
+
+def test_transpiration_wall_carries_the_mass_flux_and_reduces_to_the_slip_wall():
+    rng = np.random.default_rng(3)
+    q = np.c_[rng.uniform(0.5, 1.0, 6), rng.normal(size=6), rng.normal(size=6), rng.uniform(0.5, 1.0, 6)]
+    angle = rng.uniform(0, 2 * np.pi, 6)
+    normal = np.c_[np.cos(angle), np.sin(angle)]
+    mdot = rng.uniform(-0.01, 0.01, 6)
+    flux = physical_flux(TranspirationWall(mdot)(q, normal, None), normal, 1.4)
+    np.testing.assert_allclose(flux[:, 0], -mdot, rtol=0, atol=1e-15)      # into the fluid: out of the domain < 0
+    np.testing.assert_allclose(TranspirationWall(np.zeros(6))(q, normal, None), slip_wall(q, normal, None), atol=1e-15)
+    tiled = TranspirationWall(mdot)(np.tile(q, (4, 1)), np.tile(normal, (4, 1)), None)   # the Jacobian's rows
+    np.testing.assert_allclose(physical_flux(tiled, np.tile(normal, (4, 1)), 1.4)[:, 0], -np.tile(mdot, 4), atol=1e-15)
+    with pytest.raises(ValueError, match="finite"):
+        TranspirationWall(np.array([np.nan]))
+
+
+def _section():
+    """A cambered section (suction above), LE at the origin, a point trailing edge at (1, -0.3)."""
+    t = 0.5 * (1 - np.cos(np.linspace(0, np.pi, 61)))
+    camber = -0.3 * t + 0.15 * t * (1 - t)
+    thick = 0.12 * (1.4845 * np.sqrt(t) - 0.63 * t - 1.758 * t**2 + 1.4215 * t**3 - 0.5075 * t**4)
+    thick[-1] = 0.0
+    return np.c_[t, camber + thick / 2], np.c_[t, camber - thick / 2]
+
+
+def test_face_fluxes_inject_each_sides_trailing_edge_mass_defect():
+    """The wall faces inject exactly the two trailing-edge m (a telescoping sum, to round-off), blow
+    where m grows, and the panel sources of the same m sum to the same total and are the layout's D."""
+    suction, pressure = _section()
+    contour = build_contour(*repanel(suction, pressure, 41))
+    panels = source_panels(contour, 0.0, 1.0, 10)
+    layout = build_layout(panels, contour, inviscid_stagnation(panels.gamma, contour))
+    mass = 1e-3 * (0.1 + layout.xi) ** 0.8                          # any positive m growing along xi
+    # a "mesh" whose blade wall is the section's own points, finer than the contour
+    points = np.vstack([suction, pressure[1:-1]])
+    n_s = suction.shape[0]
+    surface_nodes = {"suction": np.arange(n_s), "pressure": np.r_[0, np.arange(n_s, points.shape[0]), n_s - 1]}
+    nodes = np.vstack([np.c_[ids[:-1], ids[1:]] for ids in surface_nodes.values()])
+    length = np.hypot(*(points[nodes[:, 1]] - points[nodes[:, 0]]).T)
+    faces = types.SimpleNamespace(nodes=nodes, length=length, owner=np.zeros(len(nodes), dtype=int))
+    places = wall_places(types.SimpleNamespace(points=points, surface_nodes=surface_nodes), faces, contour)
+    flux = face_mass_flux(places, layout, contour, mass)
+    lower, upper = layout.trailing_edges
+    assert flux @ places.length == pytest.approx(mass[lower] + mass[upper], rel=1e-12)
+    assert np.all(flux >= 0.0)                 # m grows away from the stagnation point on both sides: blowing
+    sigma = panel_sources(layout, contour, mass)
+    assert sigma @ np.abs(np.diff(contour.nodes)) == pytest.approx(mass[lower] + mass[upper], rel=1e-12)
+    # the sources of the layout's D: its change of the upper stations' speed equals D m there
+    blade = layout.branch != WAKE
+    d_gamma = panels.gamma_sigma[:, :sigma.size] @ sigma
+    sign = np.where(layout.branch[blade] == UPPER, -1.0, 1.0)
+    away = np.ones(blade.sum(), dtype=bool)
+    away[list(layout.trailing_edges)] = False                          # extrapolated at a point TE
+    wake_part = layout.influence[:, ~blade] @ mass[~blade]
+    np.testing.assert_allclose((sign * d_gamma[layout.node[blade]])[away],
+                               (layout.influence[blade] @ mass - wake_part[blade])[away], rtol=1e-9, atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def a2_coarse_low_mach():
+    """A2 on the coarse mesh at exit Mach 0.3, Re 8e5, Tu 1 %: the coupled Euler and the coupled
+    panel solutions on the same surface points."""
+    from bladegen.app.case import load_case
+    from bladegen.app.pipeline import case_section, passage_spec
+    from bladegen.points import cluster
+    from meshing.passage_mesh import build_passage_mesh
+    from solver.boundary_layer import ViscousConditions
+    from solver.euler import EulerSettings, FlowConditions, solve_passage
+    from solver.interaction import solve_cascade_coupled
+    from solver.interaction.euler_coupling import solve_euler_coupled
+
+    from pathlib import Path
+
+    case = load_case(Path(__file__).resolve().parents[3] / "cases" / "A2")
+    section = case_section(case)
+    points = {s.name: cluster(s, 100) for s in section.surfaces()}
+    mesh = build_passage_mesh(passage_spec(case, section, points), "coarse")
+    flow = FlowConditions(section.inlet_angle, 0.3, exit_angle_guess_deg=section.exit_angle)
+    inviscid = solve_passage(mesh, flow, EulerSettings(progress=False))
+    conditions = ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=0.3, pitch=float(mesh.pitch),
+                                   exit_angle=inviscid.exit_flow_angle_deg)
+    euler = solve_euler_coupled(mesh, flow, conditions, inviscid=inviscid)
+    surface = {name: mesh.points[np.asarray(mesh.surface_nodes[name])] for name in ("suction", "pressure")}
+    panel = solve_cascade_coupled(surface["suction"], surface["pressure"], section.inlet_angle, float(mesh.pitch),
+                                  conditions)
+    return euler, panel
+
+
+@pytest.mark.slow
+def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
+    euler, _ = a2_coarse_low_mach
+    assert euler.converged, euler.coupled.message
+    assert euler.steps[-1].interface_residual < 1e-3
+    assert len(euler.steps) <= 12
+    assert euler.euler.converged
+    # the outflow is the inflow plus what the blade wall blew in, to the solver's convergence
+    assert abs(euler.mass_balance_error) < 1e-8
+    assert 0.005 < euler.injected_fraction < 0.05
+    assert euler.coupled.boundary_layers.methods["interaction"].startswith("euler")
+
+
+@pytest.mark.slow
+def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
+    """Measured on this case (coarse mesh): Y 0.0224 (Euler) against 0.0225 (panel) ... tolerances
+    below are those differences with a margin, not tuned to pass: both use the same layers, so
+    what differs is the inviscid speed (Euler on the coarse mesh, the panel method with Karman-Tsien)."""
+    euler, panel = a2_coarse_low_mach
+    assert panel.converged
+    ye, yp = euler.coupled.boundary_layers.profile_loss, panel.boundary_layers.profile_loss
+    assert ye.total_pressure_loss == pytest.approx(yp.total_pressure_loss, rel=0.05)
+    for side in ("suction", "pressure"):
+        xe = getattr(euler.coupled.boundary_layers, side).transition_x
+        xp = getattr(panel.boundary_layers, side).transition_x
+        assert xe == pytest.approx(xp, abs=0.03), side
