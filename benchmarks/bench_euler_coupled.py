@@ -1,0 +1,60 @@
+"""Coupled Euler + boundary-layer solution (solver.interaction.euler_coupling) of A2 on the medium
+mesh, against its inviscid Euler solve (goal: the coupled solution in at most 2x the inviscid
+solve, issue 21).
+
+    .venv/bin/python benchmarks/bench_euler_coupled.py [exit_mach] [level]
+
+A2 at exit Mach 0.3 (default) and Re 8e5, Tu 1 %, medium mesh (200 points a surface, as the
+pipeline builds it). Prints the inviscid solve (wall and CPU time, iterations), the coupling
+after it (wall and CPU time; per outer step the Newton iterations of the layers, the Euler
+iterations of the warm-started solve and the interface residual), the ratios to the inviscid
+solve, the mass balance and the profile loss. One run: time it on an idle machine.
+"""
+
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+
+def main(exit_mach: float = 0.3, level: str = "medium") -> None:
+    from bladegen.app.case import load_case
+    from bladegen.app.pipeline import case_section, passage_spec
+    from bladegen.points import cluster
+    from meshing.passage_mesh import build_passage_mesh
+    from solver.boundary_layer import ViscousConditions
+    from solver.euler import EulerSettings, FlowConditions, solve_passage
+    from solver.interaction.euler_coupling import solve_euler_coupled
+
+    case = load_case(REPO / "cases" / "A2")
+    section = case_section(case)
+    points = {s.name: cluster(s, {"coarse": 100, "medium": 200, "fine": 400}[level]) for s in section.surfaces()}
+    mesh = build_passage_mesh(passage_spec(case, section, points), level)
+    flow = FlowConditions(section.inlet_angle, exit_mach, exit_angle_guess_deg=section.exit_angle)
+    wall, cpu = time.perf_counter(), time.process_time()
+    inviscid = solve_passage(mesh, flow, EulerSettings(progress=False))
+    inv_wall, inv_cpu = time.perf_counter() - wall, time.process_time() - cpu
+    conditions = ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=exit_mach,
+                                   pitch=float(mesh.pitch), exit_angle=inviscid.exit_flow_angle_deg)
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = solve_euler_coupled(mesh, flow, conditions, inviscid=inviscid)
+    cou_wall, cou_cpu = time.perf_counter() - wall, time.process_time() - cpu
+    print(f"A2 {level}, {inviscid.cells} cells, exit Mach {exit_mach:g}, Re 8e5, Tu 1 %")
+    print(f"inviscid Euler: {inv_wall:.2f} s wall, {inv_cpu:.2f} s CPU, {inviscid.iterations} iterations")
+    for k, step in enumerate(result.steps, 1):
+        print(f"  outer step {k}: Newton {step.newton_iterations} iterations, Euler {step.euler_iterations} "
+              f"iterations, interface residual {step.interface_residual:.2e} V2")
+    euler_its = sum(s.euler_iterations for s in result.steps)
+    print(f"coupling after it: {cou_wall:.2f} s wall, {cou_cpu:.2f} s CPU, {euler_its} Euler iterations; "
+          f"converged {result.converged} ({result.coupled.message})")
+    print(f"coupled solution in all (inviscid + coupling): {(inv_wall + cou_wall) / inv_wall:.2f} x the inviscid "
+          f"solve's wall time, {(inv_cpu + cou_cpu) / inv_cpu:.2f} x its CPU time; the coupling alone "
+          f"{cou_wall / inv_wall:.2f} x (wall)")
+    print(f"mass balance (out - in - injected)/in {result.mass_balance_error:.1e}, injected/in "
+          f"{result.injected_fraction:.4f}; profile loss Y {result.coupled.boundary_layers.profile_loss.total_pressure_loss:.5f}")
+
+
+if __name__ == "__main__":
+    main(*(float(a) if i == 0 else a for i, a in enumerate(sys.argv[1:])))
