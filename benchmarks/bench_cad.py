@@ -16,7 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
-from bladegen.sections import build_section  # noqa: E402 - after sys.path.insert
+from bladegen.section_builder import build_section  # noqa: E402 - after sys.path.insert
 from meshing.cad import write_profile  # noqa: E402 - after sys.path.insert
 
 RUNS = 5
@@ -47,8 +47,8 @@ def bench_design(name: str) -> None:
 def bench_stack(name: str) -> None:
     """The three-section stack to blade3d.step and blade3d.stl (sections built, checked, placed,
     lofted and meshed; sections.csv and stack.json included, pictures not)."""
-    from bladegen.app.stack import run_stack
-    from bladegen.app.stack_case import load_stack
+    from bladegen.app.stack.command import run_stack
+    from bladegen.app.stack.case import load_stack
 
     spec = load_stack(REPO / "cases" / name)
     with tempfile.TemporaryDirectory() as tmp:

@@ -21,18 +21,18 @@ sys.path.insert(0, str(REPO))
 
 def main(exit_mach: float = 0.3, level: str = "medium") -> None:
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import case_section, passage_spec
+    from bladegen.app.run.pipeline import case_section, passage_spec
     from bladegen.points import cluster
     from meshing.passage_mesh import build_passage_mesh
     from solver.boundary_layer import ViscousConditions
-    from solver.euler import EulerSettings, FlowConditions, solve_passage
+    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
     from solver.interaction.euler_coupling import solve_euler_coupled
 
     case = load_case(REPO / "cases" / "A2")
     section = case_section(case)
     points = {s.name: cluster(s, {"coarse": 100, "medium": 200, "fine": 400}[level]) for s in section.surfaces()}
     mesh = build_passage_mesh(passage_spec(case, section, points), level)
-    flow = FlowConditions(section.inlet_angle, exit_mach, exit_angle_guess_deg=section.exit_angle)
+    flow = EulerFlowConditions(section.inlet_angle, exit_mach, exit_angle_guess_deg=section.exit_angle)
     wall, cpu = time.perf_counter(), time.process_time()
     inviscid = solve_passage(mesh, flow, EulerSettings(progress=False))
     inv_wall, inv_cpu = time.perf_counter() - wall, time.process_time() - cpu

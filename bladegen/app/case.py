@@ -42,7 +42,7 @@ from solver.boundary_layer.registry import load_all as load_boundary_layer_metho
 from solver.interface import FlowConditions, FlowInputError
 from solver.solvers import DEFAULT_SOLVER, SOLVERS
 
-from .studies import OptimiseSpec, SweepSpec, parse_optimise, parse_sweep
+from bladegen.app.studies.spec import OptimiseSpec, SweepSpec, parse_optimise, parse_sweep
 
 CASE_FILE = "case.toml"
 APPLICATION_TABLES = ("name", "description", "flow", "mesh", "solver", "viscous", "optimise", "sweep", "cad")
@@ -67,6 +67,9 @@ class MeshSpec:
     """Outlet distance downstream of the trailing edge [axial chords]."""
     surface_points: int = 200
     """Points per blade surface at the medium level; the others scale by their points factor."""
+    trailing_edge_refinement: float = 1.0
+    """Cells of the fixed region behind the trailing edge (meshing.sizing.TrailingEdgeRegion) no
+    larger than this fraction of the level's cap, 0 < f <= 1; 1: no region (transonic exits: 0.4)."""
 
 
 @dataclass(frozen=True)
@@ -149,9 +152,9 @@ class Case:
     viscous: ViscousSpec | None = None
     """The boundary-layer analysis; None without a [viscous] table."""
     optimise: OptimiseSpec | None = None
-    """The [optimise] table (bladegen.app.studies), if any."""
+    """The [optimise] table (bladegen.app.studies.spec), if any."""
     sweep: SweepSpec | None = None
-    """The [sweep] table (bladegen.app.studies), if any."""
+    """The [sweep] table (bladegen.app.studies.spec), if any."""
     cad: CadSpec = CadSpec()
     """Unit and size of the CAD files ([cad])."""
 
@@ -179,7 +182,9 @@ def _parse_mesh(t: Table) -> MeshSpec:
                     upstream=t.number("upstream", lengths, MeshSpec.upstream),
                     downstream=t.number("downstream", lengths, MeshSpec.downstream),
                     surface_points=t.integer("surface_points", MIN_SURFACE_POINTS, MAX_SURFACE_POINTS,
-                                             default=MeshSpec.surface_points))
+                                             default=MeshSpec.surface_points),
+                    trailing_edge_refinement=t.number("trailing_edge_refinement", Interval(0.0, 1.0, hi_closed=True),
+                                                      MeshSpec.trailing_edge_refinement))
 
 
 def _parse_cad(t: Table) -> CadSpec:
@@ -285,8 +290,8 @@ def parse_case(data: Mapping[str, Any], source: str, directory: Path) -> Case:
 def _check_key_paths(data: Mapping[str, Any], paths: list[str], source: str) -> None:
     """Every key path of [optimise.variables] and [sweep.vary] names a number of the case file, for
     every command (a typo was seen only by `bladegen optimise`); their bounds are tried by the
-    study itself (bladegen.app.design_space)."""
-    from .design_space import lookup, parse_key_path
+    study itself (bladegen.app.studies.variables)."""
+    from bladegen.app.studies.variables import lookup, parse_key_path
 
     for path in paths:
         lookup(data, parse_key_path(path, source), source, path)

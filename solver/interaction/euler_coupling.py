@@ -51,7 +51,7 @@ from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.inputs import ViscousConditions
 from solver.boundary_layer.transition.en import critical_n
 from solver.euler.bcs.transpiration import TranspirationWall
-from solver.euler.conditions import EulerSettings, FlowConditions
+from solver.euler.conditions import EulerSettings, EulerFlowConditions
 from solver.euler.mesh import build_face_mesh
 from solver.euler.solve import EulerResult, solve_passage, state_from_result
 from solver.panel.adapter import contour_turns_counter_clockwise
@@ -139,7 +139,7 @@ def identity_edge(r):
 class EulerSampler:
     """The Euler solution in the coupling's terms: gamma on the contour and the wake velocity."""
 
-    def __init__(self, mesh, contour, gas: EdgeGas, v2: float, flow: FlowConditions):
+    def __init__(self, mesh, contour, gas: EdgeGas, v2: float, flow: EulerFlowConditions):
         fm = build_face_mesh(mesh)
         self.blade = fm.boundaries["blade"]
         self.places = wall_places(mesh, self.blade, contour)
@@ -169,7 +169,7 @@ class EulerSampler:
         return t_ratio ** self.gas.inv_gm1 * q * math.sqrt(self.gas.gamma) * dstar
 
 
-def solve_euler_coupled(mesh, flow: FlowConditions, conditions: ViscousConditions,
+def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousConditions,
                         settings: EulerCouplingSettings | None = None,
                         euler_settings: EulerSettings = EulerSettings(progress=False),
                         inviscid: EulerResult | None = None) -> EulerCoupledSolution:

@@ -10,11 +10,11 @@ import pytest
 from helpers import CASES
 from helpers.extras import needs
 
-from bladegen.app import sweep as sweep_module
+from bladegen.app.studies import sweep as sweep_module
 from bladegen.app.case import load_case, read_case_file
 from bladegen.app.cli import EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, main
-from bladegen.app.design_space import design_space
-from bladegen.app.sweep import sample, sweep_spec
+from bladegen.app.studies.variables import design_space
+from bladegen.app.studies.sweep import sample, sweep_spec
 
 A1 = CASES / "A1"
 
@@ -95,5 +95,5 @@ def test_sweep_input_errors(tmp_path, capsys):
     assert "nothing to sweep" in capsys.readouterr().err
     assert main(base + ["--vary", "flow.exit_mash=0.6:0.8:2"]) == EXIT_INPUT
     assert 'did you mean "flow.exit_mach"' in capsys.readouterr().err
-    assert main(base + ["--vary", "flow.exit_mach=0.6:1.2:2"]) == EXIT_INPUT
-    assert "bound 1.2 is outside the key's own range" in capsys.readouterr().err
+    assert main(base + ["--vary", "flow.exit_mach=0.6:1.5:2"]) == EXIT_INPUT
+    assert "bound 1.5 is outside the key's own range" in capsys.readouterr().err

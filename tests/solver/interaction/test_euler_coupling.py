@@ -79,11 +79,11 @@ def a2_coarse_low_mach():
     """A2 on the coarse mesh at exit Mach 0.3, Re 8e5, Tu 1 %: the coupled Euler and the coupled
     panel solutions on the same surface points."""
     from bladegen.app.case import load_case
-    from bladegen.app.pipeline import case_section, passage_spec
+    from bladegen.app.run.pipeline import case_section, passage_spec
     from bladegen.points import cluster
     from meshing.passage_mesh import build_passage_mesh
     from solver.boundary_layer import ViscousConditions
-    from solver.euler import EulerSettings, FlowConditions, solve_passage
+    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
     from solver.interaction import solve_cascade_coupled
     from solver.interaction.euler_coupling import solve_euler_coupled
 
@@ -93,7 +93,7 @@ def a2_coarse_low_mach():
     section = case_section(case)
     points = {s.name: cluster(s, 100) for s in section.surfaces()}
     mesh = build_passage_mesh(passage_spec(case, section, points), "coarse")
-    flow = FlowConditions(section.inlet_angle, 0.3, exit_angle_guess_deg=section.exit_angle)
+    flow = EulerFlowConditions(section.inlet_angle, 0.3, exit_angle_guess_deg=section.exit_angle)
     inviscid = solve_passage(mesh, flow, EulerSettings(progress=False))
     conditions = ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=0.3, pitch=float(mesh.pitch),
                                    exit_angle=inviscid.exit_flow_angle_deg)

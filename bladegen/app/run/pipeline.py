@@ -1,8 +1,8 @@
 """The run pipeline: case -> blade section -> surface points -> passage mesh -> flow solution
--> boundary layers ([viscous], bladegen.app.viscous_stage) -> outputs.
+-> boundary layers ([viscous], bladegen.app.viscous.stage) -> outputs.
 
 Each arrow is one function here; each stage is reused when the hash of its inputs is unchanged
-(:mod:`bladegen.app.stages`) and writes its files through a staging directory, so a failure or
+(:mod:`bladegen.app.run.reuse`) and writes its files through a staging directory, so a failure or
 Ctrl-C leaves the previous outputs as they were. This module (with the command line) is the only
 place that knows the geometry library, the mesher and the flow solvers together; the solvers
 are reached by name through ``solver.solvers.SOLVERS`` and the interface of ``solver.interface``.
@@ -23,21 +23,20 @@ from bladegen.analysis import analyse, crossings, enclosed_area, neighbour_cross
 from bladegen.errors import CaseError
 from bladegen.points import SurfacePoints, cluster
 from bladegen.section import BladeSection
-from bladegen.sections import build_section
+from bladegen.section_builder import build_section
 from meshing.passage import PassageSpec
-from meshing.sizing import blade_points
-from solver.interface import FlowProblem, FlowSolution, Progress, SurfaceInput
+from meshing.sizing import TrailingEdgeRegion, blade_points
+from solver.interface import FlowInputError, FlowProblem, FlowSolution, Progress, SurfaceInput
 from solver.solvers import SOLVERS
 
-from . import stages
-from .case import Case
-from .outputs import geometry_outputs, write_geometry
-from .plotting import ALL_PLOTS, Plots
-from .run_summary import ClosureNote, RunSummary
-from .stages import StageResult
-from .staging import staged_outputs
-from .viscous_stage import clear_boundary_layer, viscous_stage
-from .writers import write_json, write_surface_csv
+from bladegen.app.run import reuse
+from bladegen.app.case import Case
+from bladegen.app.run.geometry_outputs import geometry_outputs, write_geometry
+from bladegen.app.run.pictures import ALL_PLOTS, Plots
+from bladegen.app.run.summary import ClosureNote, RunSummary
+from bladegen.app.run.reuse import StageResult
+from bladegen.app.run.atomic import staged_outputs
+from bladegen.app.run.writers import write_json, write_surface_csv
 
 if TYPE_CHECKING:
     from meshing.passage_mesh import PassageMesh
@@ -63,12 +62,12 @@ def case_section(case: Case) -> BladeSection:
 def design_stage(case: Case, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[BladeSection, StageResult]:
     """Build the blade section; write the geometry outputs unless they are current."""
     start = time.perf_counter()
-    key = stages.design_key(case)
+    key = reuse.design_key(case)
     section = case_section(case)
-    reason = stages.rerun_reason(out_dir, "design", key, geometry_outputs(section, plots))
+    reason = reuse.rerun_reason(out_dir, "design", key, geometry_outputs(section, plots))
     if reason is not None:
         written = write_geometry(section, analyse(section), out_dir, plots, case.cad)
-        stages.record(out_dir, "design", key, written)
+        reuse.record(out_dir, "design", key, written)
     return section, StageResult("design", key.digest, reason is None, time.perf_counter() - start, reason)
 
 
@@ -111,7 +110,9 @@ def passage_spec(case: Case, section: BladeSection, points: dict[str, SurfacePoi
     chord = section.axial_chord
     return PassageSpec(suction=points["suction"].xy, pressure=points["pressure"].xy, pitch=section.pitch,
                        inlet_angle=section.inlet_angle, exit_angle=section.exit_angle,
-                       upstream=case.mesh.upstream * chord, downstream=case.mesh.downstream * chord)
+                       upstream=case.mesh.upstream * chord, downstream=case.mesh.downstream * chord,
+                       trailing_edge=(None if case.mesh.trailing_edge_refinement == 1.0
+                                      else TrailingEdgeRegion(case.mesh.trailing_edge_refinement)))
 
 
 def save_mesh(mesh: PassageMesh, path: Path) -> None:
@@ -146,9 +147,9 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
                elements: str, out_dir: Path, plots: Plots = ALL_PLOTS) -> tuple[PassageMesh, StageResult]:
     """Mesh the passage; reuse the stored mesh when design and mesh settings are unchanged."""
     start = time.perf_counter()
-    key = stages.mesh_key(case, design.digest, level, elements)
+    key = reuse.mesh_key(case, design.digest, level, elements)
     outputs = MESH_TABLES + plots.select(MESH_PLOTS)
-    reason = stages.rerun_reason(out_dir, "mesh", key, outputs)
+    reason = reuse.rerun_reason(out_dir, "mesh", key, outputs)
     if reason is None:
         return load_mesh(out_dir / "passage_mesh.npz"), StageResult("mesh", key.digest, True,
                                                                      time.perf_counter() - start)
@@ -160,11 +161,11 @@ def mesh_stage(case: Case, points: dict[str, SurfacePoints], spec: PassageSpec, 
             write_mesh(mesh, stage / name)
         write_json({**quality.to_json(), "level": level, "elements": elements}, stage / "mesh_quality.json")
         if plots("mesh.png"):
-            from meshing.plot import plot_mesh
+            from meshing.mesh_picture import plot_mesh
 
             plot_mesh(mesh, stage / "mesh.png", title=f"{case.name}: {level} {elements} mesh, {quality.n_cells} cells")
         save_mesh(mesh, stage / "passage_mesh.npz")
-    stages.record(out_dir, "mesh", key, outputs, level=level, elements=elements)
+    reuse.record(out_dir, "mesh", key, outputs, level=level, elements=elements)
     return mesh, StageResult("mesh", key.digest, False, time.perf_counter() - start, reason)
 
 
@@ -177,9 +178,13 @@ def flow_problem(case: Case, section: BladeSection, points: dict[str, SurfacePoi
 def solve(case: Case, section: BladeSection, points: dict[str, SurfacePoints], solver_name: str,
           mesh: PassageMesh | None = None, progress: Progress = False) -> FlowSolution:
     """The flow solution of the named solver (with its settings from the case); ``progress``: a
-    progress bar (True) or a callable given each iteration's SolveProgress."""
+    progress bar (True) or a callable given each iteration's SolveProgress. A flow condition the
+    solver has no answer for (the panel method at a sonic exit) is a CaseError naming it."""
     solver = SOLVERS.get(solver_name)
-    return solver.solve(flow_problem(case, section, points), case.solver.settings_for(solver_name), mesh, progress)
+    try:
+        return solver.solve(flow_problem(case, section, points), case.solver.settings_for(solver_name), mesh, progress)
+    except FlowInputError as error:
+        raise CaseError(f"{case.source}: [flow] {error.field} = {error.value!r}: {error.allowed}") from None
 
 
 def turning_warning(section: BladeSection, exit_flow_angle: float) -> str | None:
@@ -214,43 +219,44 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult]:
+                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
-    different solver left in ``out_dir`` are removed (they would describe another answer)."""
+    different solver left in ``out_dir`` are removed (they would describe another answer).
+    Returns the summary, the stage result and the solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
-    key = stages.solve_key(case, upstream.name, upstream.digest, solver_name, level)
+    key = reuse.solve_key(case, upstream.name, upstream.digest, solver_name, level)
     stage_name = f"solve_{solver_name}"
     solver = SOLVERS.get(solver_name)
     outputs = SOLVE_TABLES + solver.outputs + plots.select(SOLVE_PLOTS + solver.plot_outputs)
-    reason = stages.rerun_reason(out_dir, stage_name, key, outputs)
+    reason = reuse.rerun_reason(out_dir, stage_name, key, outputs)
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
-        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start)
+        return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
     solution = solve(case, section, points, solver_name, mesh, progress)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
         write_surface_csv(solution.surfaces, stage / "surface.csv")
         write_json(summary.to_json(), stage / "summary.json")
         if plots("mach_surface.png"):
-            from solver.plots import plot_surface_mach
+            from bladegen.app.viscous.picture import mach_surface_curves, mach_surface_title
+            from solver.flow_pictures import plot_surface_mach
 
-            data = {name: (f.x, f.mach_is, f.p_over_p01) for name, f in solution.surfaces.items()}
-            title = f"{case.name}: {solver_name}, isentropic exit Mach {case.flow.exit_mach:g}"
-            plot_surface_mach(data, stage / "mach_surface.png", title=title)
+            plot_surface_mach(mach_surface_curves(solution.surfaces, section.leading_edge, section.axial_chord),
+                              stage / "mach_surface.png", mach_surface_title(case.name, solver_name, case.flow.exit_mach))
         solver.write(solution, stage, plots)
     others = [name for name in SOLVERS.names() if name != solver_name]
     stale = {o for other in others for o in SOLVERS.get(other).outputs + SOLVERS.get(other).plot_outputs}
     for name in stale - set(outputs):
         (out_dir / name).unlink(missing_ok=True)
-    stages.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
+    reuse.record(out_dir, stage_name, key, outputs, replaces=[f"solve_{name}" for name in others], level=level,
                   upstream=upstream.name)
-    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason)
+    return summary, StageResult(stage_name, key.digest, False, time.perf_counter() - start, reason), solution
 
 
 @dataclass(frozen=True, eq=False)
-class Evaluation:
+class SolvedCase:
     """A case solved in memory (no files): each stage's object, for scripts, sweeps and tests."""
 
     case: Case
@@ -261,7 +267,7 @@ class Evaluation:
 
 
 def evaluate(case: Case, solver_name: str | None = None, level: str | None = None, elements: str | None = None,
-             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> Evaluation:
+             progress: Progress = False, section: BladeSection | None = None, mesher=build_mesh) -> SolvedCase:
     """Design, mesh (if the solver needs one) and solve ``case`` without writing anything;
     ``section``: solve this blade instead of the case's (a variant, e.g. bladegen.cubic's);
     ``mesher(spec, level, elements) -> (mesh, quality)``: build_mesh, or one that reuses meshes."""
@@ -272,7 +278,7 @@ def evaluate(case: Case, solver_name: str | None = None, level: str | None = Non
     mesh = None
     if SOLVERS.get(solver_name).needs_mesh:
         mesh, _ = mesher(passage_spec(case, section, points), level, elements or case.mesh.elements)
-    return Evaluation(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
+    return SolvedCase(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
 
 
 def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: str | None = None,
@@ -296,14 +302,17 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         done.append(meshed)
         upstream = meshed
     announce(f"solve ({solver_name})")
-    summary, solved = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir, progress,
-                                  plots)
+    summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
+                                            progress, plots)
     done.append(solved)
+    from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
+
     if case.viscous is None:
-        clear_boundary_layer(out_dir)
+        clear_boundary_layer(case, section, out_dir)
     else:
         announce("boundary layer")
-        layers, layered = viscous_stage(case, section, solved, out_dir, plots)
+        fresh = None if solution is None else (solution.surfaces, summary)
+        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh)
         summary = RunSummary.from_json(layers)
         done.append(layered)
     return summary, done
