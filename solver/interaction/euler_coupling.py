@@ -26,7 +26,8 @@ boundary): its effect is the panel sources' of the wake, D_w m_w, on top of ue_E
 speed sampled along the panel wake line (its direction, the mean of the trailing-edge bisector
 and the exit flow, is the panel coupling's). Each Euler solve after the first starts from the
 previous Euler solution (warm start, WARM_CFL from its first step: the change is small), each
-Newton solution from the previous layers when the stagnation point stays on its panel.
+Newton solution from the previous layers (and, where that fails, once more from the start the
+panel coupling uses, solver.interaction.solve.initial_iterate).
 
 Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
 D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
@@ -62,7 +63,7 @@ from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_v
 from .influence import source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
 from .layout import WAKE as WAKE_BRANCH
-from .newton import Coupling, iterate
+from .newton import Coupling, Iterate, iterate
 from .panelling import repanel
 from .results import CoupledSolution, collect
 from .settings import InteractionSettings
@@ -129,6 +130,11 @@ class EulerCoupledSolution:
                 "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations),
                 "mass_balance_error": self.mass_balance_error, "injected_fraction": self.injected_fraction,
                 "inviscid_wall_s": self.inviscid.wall_s}
+
+
+def _copy(it: Iterate) -> Iterate:
+    """An iterate of its own (Newton changes its arrays in place)."""
+    return Iterate(c3=it.c3.copy(), theta=it.theta.copy(), mass=it.mass.copy(), ue=it.ue.copy(), kind=it.kind.copy())
 
 
 def identity_edge(r):
@@ -207,8 +213,13 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         coupling = Coupling(panels, contour, build_layout(panels, contour, s0), gas, n_crit, te_gap, identity_edge, v2)
         it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
         for _ in range(settings.max_outer):
-            report, xi, solved, it = iterate(coupling, it, settings.interaction.max_iterations,
-                                             settings.interaction.tolerance)
+            report, xi, solved, layers = iterate(coupling, _copy(it), settings.interaction.max_iterations,
+                                                 settings.interaction.tolerance)
+            if not report.converged:    # from the previous layers it failed: once more from the march's start
+                cold = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
+                report, xi, solved, layers = iterate(coupling, cold, settings.interaction.max_iterations,
+                                                     settings.interaction.tolerance)
+            it = layers
             layout = solved.layout
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))

@@ -119,9 +119,10 @@ def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
 
 @pytest.mark.slow
 def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
-    """Measured on this case (coarse mesh): Y 0.0224 (Euler) against 0.0225 (panel) ... tolerances
-    below are those differences with a margin, not tuned to pass: both use the same layers, so
-    what differs is the inviscid speed (Euler on the coarse mesh, the panel method with Karman-Tsien)."""
+    """Both use the same layers, so what differs is the inviscid speed (Euler on the coarse mesh,
+    the panel method with its Karman-Tsien correction). On the medium mesh (README, measured) Y
+    is 0.0222 against 0.0214 (3.8 %) and the suction transition 0.261 against 0.257: the
+    tolerances, 5 % in Y and 0.03 chord in transition (the issue's transition floor), hold that."""
     euler, panel = a2_coarse_low_mach
     assert panel.converged
     ye, yp = euler.coupled.boundary_layers.profile_loss, panel.boundary_layers.profile_loss
