@@ -31,7 +31,8 @@ panel coupling uses, solver.interaction.solve.initial_iterate).
 
 Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
 D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
-interface residual), the last Newton solution and the last Euler solve converged. Otherwise flagged.
+interface residual), the last Newton solution and the last Euler solve converged. Otherwise flagged;
+a Newton solution of the layers that does not converge ends the iteration at once.
 Units: the layers' speeds and mass defects are in the panel method's units (V1 = 1, m = ue
 delta*); a speed ue/u2 of the Euler wall is V2 ue/u2 there, V2 = cos(alpha1)/cos(alpha2) of the
 panel solution (the edge map of the Newton iteration is then the identity, no Karman-Tsien).
@@ -100,7 +101,9 @@ class OuterStep:
     euler_iterations: int
     euler_converged: bool
     interface_residual: float
-    """max |ue_E + D_w m_w - ue| over the stations after the Euler solve [V2] (module docstring)."""
+    """max |ue_E + D_w m_w - ue| over the stations after the Euler solve [V2] (module docstring);
+    after a Newton solution that failed (the coupling stops there, flagged, without an Euler
+    solve), the residual of its own interaction law."""
     injected: float
     """Mass flow through the blade wall into the passage [non-dimensional, rho01 sqrt(R T01) b]."""
 
@@ -220,6 +223,10 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                 report, xi, solved, layers = iterate(coupling, cold, settings.interaction.max_iterations,
                                                      settings.interaction.tolerance)
             it = layers
+            if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
+                mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
+                steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0))
+                break
             layout = solved.layout
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
@@ -269,7 +276,8 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
                                   wall_s=wall_s)
     inflow = euler.mass_flow_in
     rho01 = euler.conditions.p01 / (euler.conditions.gas_constant * euler.conditions.T01)
-    injected = last.injected * rho01 * math.sqrt(euler.conditions.gas_constant * euler.conditions.T01)
+    fed = next((step for step in reversed(steps) if step.euler_iterations), None)   # the step of the last Euler solve
+    injected = (fed.injected if fed else 0.0) * rho01 * math.sqrt(euler.conditions.gas_constant * euler.conditions.T01)
     balance = (euler.mass_flow_out - inflow - injected) / inflow
     return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), float(balance), float(injected / inflow),
                                 wall_s)
