@@ -215,6 +215,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             raise InteractionError(f"the Euler solution: {error}") from None
         coupling = Coupling(panels, contour, build_layout(panels, contour, s0), gas, n_crit, te_gap, identity_edge, v2)
         it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
+        layout = coupling.layout
         for _ in range(settings.max_outer):
             report, xi, solved, layers = iterate(coupling, _copy(it), settings.interaction.max_iterations,
                                                  settings.interaction.tolerance)
@@ -222,12 +223,11 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                 cold = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
                 report, xi, solved, layers = iterate(coupling, cold, settings.interaction.max_iterations,
                                                      settings.interaction.tolerance)
-            it = layers
+            it, layout = layers, solved.layout
             if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
                 mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
                 steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0))
                 break
-            layout = solved.layout
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
             euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
