@@ -8,13 +8,18 @@ convention, solver.panel.geometry); pitch None for an isolated airfoil. conditio
 boundary layer's ViscousConditions (Re on the exit state, Tu, exit Mach for the Karman-Tsien edge
 velocity, the trailing-edge thickness and base pressure for the loss).
 
-Edge velocity: the panel method's incompressible speed V/V2 goes through the Karman-Tsien
-correction about the exit state (solver.panel.compressible) to the edge velocity the closures
-see (XFOIL does the same about the free stream), ue_c = u(M_KT(V/V2))/u2; its derivative is a
-central difference. Next to a stagnation point the correction puts the pressure above p0 (M = 0)
-below a speed ratio r_c (found by bisection); there ue_c is linear in V/V2 through
-ue_c(r_c), so that the first stations keep a positive speed (A2_redesigned at exit Mach 0.3: the
-equations were not finite at a first station with ue_c = 0). The mass defect is m = V delta* with the incompressible speed, as in XFOIL.
+Edge velocity: the panel method's incompressible speed r = V/V2 goes through the Karman-Tsien
+correction about the exit state to the edge velocity the closures see, in XFOIL's velocity form
+(Drela 1989; XFOIL applies it about the free stream):
+    ue_c/u2 = r (1 - lam) / (1 - lam r^2),   lam = M2^2 / (1 + sqrt(1 - M2^2))^2,
+exactly 1 at r = 1 and linear, ue_c ~ (1 - lam) r, at the stagnation point. It agrees with the
+pressure form of solver.panel.compressible (isentropic Mach of the corrected Cp) to 0.1 % for
+r >= 0.6 at M2 = 0.3 (0.4 % at r = 2), but not at low speed: there the pressure form puts p above
+p0 and its speed is 0 below r_c = 0.027 and 18 % of the incompressible one at r = 0.03, so the
+first stations of A1 and A2_redesigned (r 0.02-0.04) saw an edge at rest, their similarity
+residual grew to 1e7 and Newton's steps, scaled down to move no delta* by more than MAX_CHANGE,
+stalled (issue 21). The range check stays the panel method's: where surface_mach is undefined the
+solution is refused. The mass defect is m = V delta* with the incompressible speed, as in XFOIL.
 
 Start (before Newton): Thwaites' laminar theta (solver.boundary_layer.laminar.thwaites: theta^2 =
 0.45/(Re ue^6) int ue^5 dxi, H of lambda), transition where the envelope e^N first reaches N_crit
@@ -61,31 +66,20 @@ def single_threaded():
     return threadpool_limits(1)
 
 
-def edge_speed_map(conditions: ViscousConditions, gas: EdgeGas):
+def edge_speed_map(conditions: ViscousConditions):
     """ue_c(r) and d ue_c/dr for the incompressible speed ratio r = V/V2 (module docstring)."""
     m2, g = conditions.exit_mach, conditions.gamma
+    lam = m2**2 / (1.0 + np.sqrt(1.0 - m2**2)) ** 2
 
-    def corrected(r):
-        mach, _ = surface_mach(np.asarray(r, dtype=float), m2, g)
-        return mach
-
-    lo, hi = 0.0, 1.0      # the smallest speed ratio whose corrected pressure is below p0
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if corrected(mid) > 0.0 else (mid, hi)
-    slope = float(gas.velocity_from_mach(corrected(hi))) / hi
-
-    def value(r):
-        mach = corrected(r)
+    def apply(r):
+        r = np.asarray(r, dtype=float)
+        mach, _ = surface_mach(r, m2, g)
         if not np.all(np.isfinite(mach)):
             raise InteractionError(
                 f"exit_mach={m2!r}: the Karman-Tsien edge velocity is undefined at {int((~np.isfinite(mach)).sum())} "
                 f"station(s) (speed ratio V/V2 up to {float(np.max(r)):.3f}); lower the exit Mach number")
-        return np.where(np.asarray(r) < hi, slope * np.asarray(r), gas.velocity_from_mach(mach))
-
-    def apply(r):
-        h = 1e-6 * np.maximum(np.abs(r), 1e-3)
-        return value(r), (value(r + h) - value(np.maximum(r - h, 0.0))) / (r + h - np.maximum(r - h, 0.0))
+        denominator = 1.0 - lam * r * r
+        return r * (1.0 - lam) / denominator, (1.0 - lam) * (1.0 + lam * r * r) / denominator**2
 
     return apply
 
@@ -155,7 +149,7 @@ def solve_coupled(suction, pressure, inlet_angle: float, pitch: float | None, co
     gas = EdgeGas(conditions)
     n_crit = settings.n_crit if settings.n_crit is not None else critical_n(conditions.turbulence_intensity)
     te_gap = float(abs(contour.nodes[contour.suction[-1]] - contour.nodes[contour.pressure[-1]]))
-    coupling = Coupling(panels, contour, layout, gas, n_crit, te_gap, edge_speed_map(conditions, gas), v2)
+    coupling = Coupling(panels, contour, layout, gas, n_crit, te_gap, edge_speed_map(conditions), v2)
     it = initial_iterate(coupling, coupling.set_xi(layout.xi.copy()), conditions.reynolds)
     # the closures evaluate both sides of each branch (closures/select.py): the unused side may be
     # inf or NaN, harmlessly
