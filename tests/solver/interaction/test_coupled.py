@@ -258,3 +258,40 @@ def test_complex_step_jacobian_matches_finite_differences():
                 scale = np.abs(fd).max() + 1e-12
                 worst = max(worst, float(np.abs(fd - derivative[i, :, q]).max() / scale))
     assert worst < 1e-5
+
+
+def test_edge_speed_is_karman_tsien_velocity_form_and_positive_at_the_stagnation_point():
+    """ue_c/u2 = r (1 - lam)/(1 - lam r^2) (XFOIL's form): exactly 1 at r = 1, (1 - lam) r at low
+    speed where the pressure form's speed is 0 (issue 21), the pressure form's (isentropic Mach of
+    the corrected Cp) to 0.1 % for 0.6 <= r <= 1.6 at exit Mach 0.3, and its derivative equal to a
+    central difference (1e-7 relative: the formula is exact, the difference's error is ~1e-9)."""
+    from solver.boundary_layer.edge import EdgeGas
+    from solver.interaction.solve import edge_speed_map
+    from solver.panel.compressible import surface_mach
+
+    c = ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=0.3, pitch=1.0, exit_angle=60.0)
+    apply = edge_speed_map(c)
+    lam = 0.09 / (1.0 + np.sqrt(0.91)) ** 2
+    low = np.array([1e-4, 0.01, 0.027])
+    assert np.allclose(apply(low)[0], (1.0 - lam) * low, rtol=1e-3)
+    assert apply(np.array([1.0]))[0][0] == pytest.approx(1.0, abs=1e-14)
+    r = np.linspace(0.6, 1.6, 11)
+    pressure_form = EdgeGas(c).velocity_from_mach(surface_mach(r, 0.3)[0])
+    assert np.allclose(apply(r)[0], pressure_form, rtol=1e-3)
+    h = 1e-6
+    central = (apply(r + h)[0] - apply(r - h)[0]) / (2 * h)
+    assert np.allclose(apply(r)[1], central, rtol=1e-7)
+
+
+def test_a2_redesigned_cascade_converges_coupled():
+    """A2_redesigned (quartic, medium points, exit Mach 0.3, Re 8e5, Tu 1 %), one of the paper's
+    cascades whose coupling ran to its iteration limit before the velocity-form edge speed (issue 21):
+    it converges now (30 Newton iterations measured) inside half the limit of 120, with a finite Y."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "validation"))
+    from boundary_layer_common import boundary_layer
+
+    result = boundary_layer("A2_redesigned", 8e5, 1.0, "panel", "medium", "quartic", exit_mach=0.3)
+    assert result.converged, result.coupled.message
+    assert result.coupled.iterations <= InteractionSettings().max_iterations // 2
+    assert 0.0 < result.profile_loss < 0.05
