@@ -15,9 +15,9 @@ correction about the exit state to the edge velocity the closures see, in XFOIL'
 exactly 1 at r = 1 and linear, ue_c ~ (1 - lam) r, at the stagnation point. It agrees with the
 pressure form of solver.panel.compressible (isentropic Mach of the corrected Cp) to 0.1 % for
 r >= 0.6 at M2 = 0.3 (0.4 % at r = 2), but not at low speed: there the pressure form puts p above
-p0 and its speed is 0 below r_c = 0.027 and 18 % of the incompressible one at r = 0.03, so the
-first stations of A1 and A2_redesigned (r 0.02-0.04) saw an edge at rest, their similarity
-residual grew to 1e7 and Newton's steps, scaled down to move no delta* by more than MAX_CHANGE,
+p0 and its speed is 0 below r_c = 0.0295 and 18 % of the incompressible one at r = 0.03, so the
+first stations of A1 and A2_redesigned (r 0.02-0.04 at the start, less as Newton thickened the
+layer there) saw an edge nearly or fully at rest, their similarity residual grew to 1e4-1e7 and Newton's steps, scaled down to move no delta* by more than MAX_CHANGE,
 stalled (issue 21). The range check stays the panel method's: where surface_mach is undefined the
 solution is refused. The mass defect is m = V delta* with the incompressible speed, as in XFOIL.
 
