@@ -231,7 +231,7 @@ def test_complex_step_jacobian_matches_finite_differences():
     panels = source_panels(contour, 2.0, PITCH, 12)
     layout = build_layout(panels, contour, inviscid_stagnation(panels.gamma, contour))
     gas = EdgeGas(c)
-    coupling = Coupling(panels, contour, layout, gas, critical_n(0.07), 0.0, edge_speed_map(c, gas), 1.0)
+    coupling = Coupling(panels, contour, layout, gas, critical_n(0.07), 0.0, edge_speed_map(c), 1.0)
     xi = coupling.set_xi(layout.xi.copy())
     it = initial_iterate(coupling, xi, c.reynolds)
     for _ in range(3):
