@@ -26,8 +26,9 @@ def test_the_loss_term_is_the_coupled_profile_loss_and_refuses_a_coupling_that_d
     result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary)
     assert result.coupled is not None and result.coupled.converged and result.method == "coupled (panel)"
     assert loss_of(run) == result.profile_loss and 0.015 < result.profile_loss < 0.03
-    # A2 at 10 deg incidence (the same blade): the coupling fails on the coarse points (test_bucket.py)
-    variant = dataclasses.replace(case_section(case), inlet_angle=10.0)
+    # A2 at -10 deg incidence (the same blade): the coupling does not converge on the coarse points
+    # (README, loss bucket; +10 deg converges since the Karman-Tsien velocity form of the edge speed)
+    variant = dataclasses.replace(case_section(case), inlet_angle=-10.0)
     flagged = evaluate(case, "panel", "coarse", section=variant)
     with pytest.raises(ValueError, match="loss: the coupled viscous-inviscid solution did not converge"):
         loss_of(flagged)
