@@ -6,12 +6,13 @@ loss presented as converged when it is not."""
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import pytest
 from helpers import fresh_case, without_viscous
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_OK, main
-from bladegen.app.viscous.inputs import SEPARATED_LIMIT
+from bladegen.app.viscous.inputs import SEPARATED_LIMIT, ViscousResult, separation_warnings
 
 
 def a2(tmp_path, exit_mach: float = 0.3, **viscous) -> object:
@@ -58,21 +59,26 @@ def test_a_solution_without_an_edge_velocity_gives_no_loss_and_says_why(tmp_path
     assert "Mach number is not defined" in capsys.readouterr().err
 
 
-@pytest.mark.slow
-def test_layers_separated_over_much_of_the_surface_are_flagged(tmp_path, capsys):
-    """A2 at Re 5e3: the suction layer separates at x = 0.30 and its reversed flow covers 20 % of
-    the surface (a long bubble, then a turbulent separation at 0.90): warned of, on the console and
-    in summary.json, with the separated part of each surface."""
-    case, out = a2(tmp_path, reynolds=5e3), tmp_path / "out"
-    status = run(case, out)
-    err = capsys.readouterr().err
-    summary = json.loads((out / "A2" / "summary.json").read_text())
-    fraction = summary["boundary_layer"]["separated_fraction"]
-    assert fraction["suction"] > 1.5 * SEPARATED_LIMIT and fraction["pressure"] < SEPARATED_LIMIT
-    assert "suction boundary layer: separated over" in err and "take Y as an estimate" in err
-    assert any("separated over" in w for w in summary["boundary_layer"]["warnings"])
-    # converged or not, the exit status says which (3: the coupling is flagged)
-    assert status == (EXIT_OK if summary["boundary_layer"]["converged"] else EXIT_NOT_CONVERGED)
+def test_layers_separated_over_much_of_the_surface_are_flagged():
+    """A surface whose wall shear is reversed at x = 0.3, 0.4 and 0.5 of stations 0.1 apart, its
+    trailing-edge region from 0.9: the separated intervals (either end reversed) cover
+    0.4 / 0.9 of the extent, above SEPARATED_LIMIT, and the warning names the surface, the part and
+    the first separation; the other surface, attached, gives none. (No paper blade separates so far
+    under the coupled solution: A2 at Re 5e3, the end-to-end example before the transition changes,
+    now separates over 5 % on Euler's one-way march and 0 % coupled, measured.)"""
+    x = [0.1 * i for i in range(11)]
+    reversed_cf = [-1e-3 if 0.25 < xi < 0.55 else 2e-3 for xi in x]
+    layer = SimpleNamespace(x=x, laminar_separation_x=0.3, turbulent_separation_x=None)
+    layers = SimpleNamespace(suction=SimpleNamespace(cf=reversed_cf, **vars(layer)),
+                             pressure=SimpleNamespace(cf=[2e-3] * len(x), x=x, laminar_separation_x=None,
+                                                      turbulent_separation_x=None))
+    result = ViscousResult(None, layers, {"suction": 0.9, "pressure": 0.9}, ())
+    assert result.separated_fraction("suction") == pytest.approx(0.4 / 0.9, rel=1e-12)
+    assert 0.4 / 0.9 > SEPARATED_LIMIT
+    assert result.separated_fraction("pressure") == 0.0
+    (warning,) = separation_warnings(result)
+    assert warning.startswith("suction boundary layer: separated over 44 % of the surface") and "x = 0.300" in warning
+    assert "take Y as an estimate" in warning
 
 
 @pytest.mark.slow
