@@ -55,6 +55,10 @@ MAX_ADVANCE = 2
 """Stations transition may move downstream per update (the extrapolated N is a guess)."""
 HYSTERESIS = 0.05
 """A turbulent station turns laminar only where N stays this far below N_crit (no flip-flop)."""
+HK_FLOOR = 1.06
+"""Smallest kinematic shape factor a Newton step leaves on the blade (above the closures' HK_MIN)."""
+HK_FLOOR_WAKE = 1.0001
+"""The same in the wake (above HK_MIN_WAKE)."""
 MAX_KIND_UPDATES = 12
 """After this many changes of transition the kinds are held (the message says so)."""
 
@@ -274,14 +278,26 @@ class Coupling:
         it.ue = it.ue + rlx * due
         it.c3[lam] = np.maximum(it.c3[lam], 0.0)
         it.c3[~lam] = np.maximum(it.c3[~lam], 1e-6)
-        ue_new, _, _, ds_new = self.state(it)
+        ue_new, ue_c, _, ds_new = self.state(it)
         if np.any(ue_new <= 0.0):
             raise FloatingPointError(f"the edge speed became negative at {int((ue_new <= 0).sum())} station(s)")
-        h_min = np.where(self.layout.branch == WAKE_BRANCH, 1.0001, 1.06)
+        h_min = self.shape_floor(ue_c)
         low = ds_new < h_min * it.theta
         it.mass[low] = h_min[low] * it.theta[low] * ue_new[low]
         scaled = max(rlx * big, rlx * dn / 100.0)
         return scaled, float(np.sqrt(np.mean(np.concatenate([r, r_ue]) ** 2))), xi
+
+    def shape_floor(self, ue_c):
+        """Smallest H of each station: the H whose kinematic shape factor is HK_FLOOR (wake:
+        HK_FLOOR_WAKE), H = Hk (1 + 0.113 Me^2) + 0.290 Me^2 (closures.compressible). Stated in Hk
+        because the closures clip Hk at HK_MIN (stations.py): a floor in H below that clip (H 1.06
+        is Hk 1.01 at Me 0.35) leaves a station whose delta* no longer moves its closures, and
+        Newton's step there (the H term of the momentum equation alone) asks for a negative
+        delta* every step (A2 at +5 deg incidence: one suction station held on the floor for all
+        120 iterations, measured)."""
+        msq = self.gas.state(ue_c)[0]
+        hk = np.where(self.layout.branch == WAKE_BRANCH, HK_FLOOR_WAKE, HK_FLOOR)
+        return hk * (1.0 + 0.113 * msq) + 0.290 * msq
 
     def update_kinds(self, it: Iterate, xi) -> bool:
         """Find transition again (transition()); True when a station changed kind."""
