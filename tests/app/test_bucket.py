@@ -39,8 +39,9 @@ def test_bad_exit_mach_and_out_of_range_inlet_angles_are_clean_errors(tmp_path, 
 
 @pytest.mark.slow
 def test_the_bucket_of_a2_flags_what_did_not_converge_and_matches_a_run_at_zero_incidence(tmp_path, capsys):
-    """A2 at exit Mach 0.3, coarse points, i = -10, -5, 0 deg: on the loaded 2-core machine -10
-    does not converge (a Newton step makes the layer equations non-finite), -5 and 0 do. The
+    """A2 at exit Mach 0.3, coarse points, i = -10, -5, 0 deg: all three converge. -10 did not
+    before the shape-factor floor was stated in Hk (newton.Coupling.shape_floor): a suction
+    station two behind transition sat on the floor H = 1.06 for all 120 Newton iterations. The
     design point's Y is that of the coupled boundary layers on the case's own blade (the same
     code path as `bladegen run`), to the csv's 10 digits."""
     assert main(["--quiet", "bucket", str(CASES / "A2"), "--incidence=-10:0:3", "--exit-mach", "0.3",
@@ -58,8 +59,7 @@ def test_the_bucket_of_a2_flags_what_did_not_converge_and_matches_a_run_at_zero_
             assert row["method"] == "coupled (panel)"
         else:  # a flagged point says why
             assert row["reason"]
-    assert rows[0]["status"] == "not converged" and "coupling did not converge" in rows[0]["reason"]
-    assert rows[2]["status"] == "converged"
+    assert [r["status"] for r in rows] == ["converged"] * 3, [r["reason"] for r in rows]
     case = at_exit_mach(load_case(CASES / "A2"), 0.3)
     run = evaluate(case, "panel", "coarse", section=case_section(case))
     expected = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary)

@@ -295,3 +295,34 @@ def test_a2_redesigned_cascade_converges_coupled():
     assert result.converged, result.coupled.message
     assert result.coupled.iterations <= InteractionSettings().max_iterations // 2
     assert 0.0 < result.profile_loss < 0.05
+
+
+def test_the_shape_floor_is_the_kinematic_floor_at_each_stations_mach_number():
+    """Coupling.shape_floor gives the H whose kinematic shape factor (closures.compressible) is
+    HK_FLOOR on the blade and HK_FLOOR_WAKE in the wake, at each station's edge Mach number; both
+    lie above the closures' clip (stations.HK_MIN, HK_MIN_WAKE), where delta* still moves the
+    closures. Exact to rounding (1e-12)."""
+    from solver.boundary_layer.closures.compressible import kinematic_from_shape
+    from solver.boundary_layer.edge import EdgeGas
+    from solver.boundary_layer.transition.en import critical_n
+    from solver.interaction.layout import WAKE, build_layout, inviscid_stagnation
+    from solver.interaction.newton import HK_FLOOR, HK_FLOOR_WAKE, Coupling
+    from solver.interaction.solve import edge_speed_map
+    from solver.interaction.stations import HK_MIN, HK_MIN_WAKE
+
+    upper, lower = naca("0012", 81)
+    c = ViscousConditions(reynolds=1e6, turbulence_intensity=0.07, exit_mach=0.5, pitch=PITCH, exit_angle=2.0)
+    contour = build_contour(*repanel(upper, lower, 41))
+    panels = source_panels(contour, 2.0, PITCH, 12)
+    layout = build_layout(panels, contour, inviscid_stagnation(panels.gamma, contour))
+    gas = EdgeGas(c)
+    coupling = Coupling(panels, contour, layout, gas, critical_n(0.07), 0.0, edge_speed_map(c), 1.0)
+    ue_c = np.linspace(0.2, 1.4, layout.xi.size)
+    msq = gas.state(ue_c)[0]
+    assert msq.max() > 0.2  # compressible enough that H and Hk differ
+    floor = coupling.shape_floor(ue_c)
+    wake = layout.branch == WAKE
+    expected = np.where(wake, HK_FLOOR_WAKE, HK_FLOOR)
+    assert np.allclose(kinematic_from_shape(floor, msq), expected, rtol=0.0, atol=1e-12)
+    assert HK_FLOOR > HK_MIN and HK_FLOOR_WAKE > HK_MIN_WAKE
+    assert np.all(floor[~wake] > HK_FLOOR)  # H above Hk wherever Me > 0
