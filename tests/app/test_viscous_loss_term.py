@@ -9,7 +9,7 @@ import pytest
 from helpers import CASES
 
 from bladegen.app.case import load_case
-from bladegen.app.run.pipeline import case_section, evaluate
+from bladegen.app.run.pipeline import evaluate
 from bladegen.app.studies.objectives import TERMS, TermInputs, suction_distribution
 from bladegen.app.viscous.bucket import at_exit_mach
 from bladegen.app.viscous.inputs import boundary_layers
@@ -26,9 +26,10 @@ def test_the_loss_term_is_the_coupled_profile_loss_and_refuses_a_coupling_that_d
     result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary)
     assert result.coupled is not None and result.coupled.converged and result.method == "coupled (panel)"
     assert loss_of(run) == result.profile_loss and 0.015 < result.profile_loss < 0.03
-    # A2 at -10 deg incidence (the same blade): the coupling does not converge on the coarse points
-    # (README, loss bucket; +10 deg converges since the Karman-Tsien velocity form of the edge speed)
-    variant = dataclasses.replace(case_section(case), inlet_angle=-10.0)
-    flagged = evaluate(case, "panel", "coarse", section=variant)
+    # A2 at Re 2e3 (the same blade): the coupling does not converge on the coarse points
+    # (test_viscous_bad_inputs; the -10 deg incidence used here before converges since the shape
+    # factor's floor is stated in Hk, README loss bucket)
+    low_re = dataclasses.replace(case, viscous=dataclasses.replace(case.viscous, reynolds=2e3))
+    flagged = evaluate(low_re, "panel", "coarse")
     with pytest.raises(ValueError, match="loss: the coupled viscous-inviscid solution did not converge"):
         loss_of(flagged)
