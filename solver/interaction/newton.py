@@ -291,7 +291,7 @@ class Coupling:
         """Smallest H of each station: the H whose kinematic shape factor is HK_FLOOR (wake:
         HK_FLOOR_WAKE), H = Hk (1 + 0.113 Me^2) + 0.290 Me^2 (closures.compressible). Stated in Hk
         because the closures clip Hk at HK_MIN (stations.py): a floor in H below that clip (H 1.06
-        is Hk 1.01 at Me 0.35) leaves a station whose delta* no longer moves its closures, and
+        is Hk 1.018 at Me 0.32) leaves a station whose delta* no longer moves its closures, and
         Newton's step there (the H term of the momentum equation alone) asks for a negative
         delta* every step (A2 at +5 deg incidence: one suction station held on the floor for all
         120 iterations, measured)."""
