@@ -27,7 +27,8 @@ speed sampled along the panel wake line (its direction, the mean of the trailing
 and the exit flow, is the panel coupling's). Each Euler solve after the first starts from the
 previous Euler solution (warm start, WARM_CFL from its first step: the change is small), each
 Newton solution from the previous layers (and, where that fails, once more from the start the
-panel coupling uses, solver.interaction.solve.initial_iterate).
+panel coupling uses, solver.interaction.solve.initial_iterate); the first from the layers of the
+coupled panel solution on the same contour (panel_start: from the march's start it stalled on A2).
 
 Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
 D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
@@ -68,7 +69,7 @@ from .newton import Coupling, Iterate, iterate
 from .panelling import repanel
 from .results import CoupledSolution, collect
 from .settings import InteractionSettings
-from .solve import initial_iterate, single_threaded
+from .solve import edge_speed_map, initial_iterate, single_threaded
 
 WARM_CFL = 1e4
 """CFL number of the first pseudo-time step of a warm-started Euler solve."""
@@ -178,6 +179,28 @@ class EulerSampler:
         return t_ratio ** self.gas.inv_gm1 * q * math.sqrt(self.gas.gamma) * dstar
 
 
+def panel_start(base, contour, gas: EdgeGas, n_crit: float, te_gap: float, v2: float,
+                conditions: ViscousConditions, settings: InteractionSettings) -> tuple[float, Iterate] | None:
+    """(stagnation arc, layers) of the coupled panel solution on the same contour (its Karman-Tsien
+    edge map), the start of the first Newton solution on the Euler speeds; None where it does not
+    converge or the Karman-Tsien map is undefined (then the march's start, initial_iterate).
+    Why: from the march's start, Newton on the Euler edge speed of A2 (exit Mach 0.3, coarse mesh)
+    drove the shape factor of one turbulent station behind the suction transition (xi 0.32) onto
+    its floor H = 1.06 by the 7th step; the floor then reset delta* there at every step, each
+    step wanted to change it by more than MAX_CHANGE, and the iteration stalled (120 steps, the
+    scaled change 0.5 throughout; measured). The panel speeds differ from the Euler ones by about
+    1 % there, and from the panel solution's layers Newton converged in 8 steps (measured)."""
+    try:
+        edge = edge_speed_map(conditions)
+        layout = build_layout(base, contour, inviscid_stagnation(base.gamma, contour))
+        coupling = Coupling(base, contour, layout, gas, n_crit, te_gap, edge, v2)
+        start = initial_iterate(coupling, coupling.set_xi(layout.xi.copy()), conditions.reynolds)
+        report, _, solved, layers = iterate(coupling, start, settings.max_iterations, settings.tolerance)
+    except (InteractionError, ValueError):
+        return None
+    return (float(solved.layout.s0), layers) if report.converged else None
+
+
 def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousConditions,
                         settings: EulerCouplingSettings | None = None,
                         euler_settings: EulerSettings = EulerSettings(progress=False),
@@ -213,8 +236,12 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             s0 = inviscid_stagnation(panels.gamma, contour)
         except ValueError as error:
             raise InteractionError(f"the Euler solution: {error}") from None
+        start_layers = panel_start(base, contour, gas, n_crit, te_gap, v2, conditions, settings.interaction)
+        if start_layers is not None:
+            s0 = start_layers[0]
         coupling = Coupling(panels, contour, build_layout(panels, contour, s0), gas, n_crit, te_gap, identity_edge, v2)
-        it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
+        it = (start_layers[1] if start_layers is not None
+              else initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds))
         layout = coupling.layout
         for _ in range(settings.max_outer):
             report, xi, solved, layers = iterate(coupling, _copy(it), settings.interaction.max_iterations,

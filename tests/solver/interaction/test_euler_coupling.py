@@ -74,12 +74,6 @@ def test_face_fluxes_inject_each_sides_trailing_edge_mass_defect():
                                (layout.influence[blade] @ mass - wake_part[blade])[away], rtol=1e-9, atol=1e-12)
 
 
-NOT_CONVERGING = pytest.mark.xfail(
-    reason="since main's transition changes to solver/interaction (merged into this branch at 22:41 UTC), the layers' first Newton "
-           "solution on the Euler edge speed of A2 does not converge (120 iterations); before them this "
-           "test passed, and the same coupling on A2 coarse converged in 5 outer steps (interface residual 8e-4 V2)", strict=True)
-
-
 @pytest.fixture(scope="module")
 def a2_coarse_low_mach():
     """A2 on the coarse mesh at exit Mach 0.3, Re 8e5, Tu 1 %: the coupled Euler and the coupled
@@ -111,7 +105,6 @@ def a2_coarse_low_mach():
 
 
 @pytest.mark.slow
-@NOT_CONVERGING
 def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
     euler, _ = a2_coarse_low_mach
     assert euler.converged, euler.coupled.message
@@ -125,7 +118,6 @@ def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
 
 
 @pytest.mark.slow
-@NOT_CONVERGING
 def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
     """Both use the same layers, so what differs is the inviscid speed (Euler on the coarse mesh,
     the panel method with its Karman-Tsien correction). On the medium mesh (README, measured) Y
