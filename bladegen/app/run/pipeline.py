@@ -331,7 +331,8 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
     else:
         announce("boundary layer")
         fresh = None if solution is None else (solution.surfaces, summary)
-        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh)
+        euler = None if mesh is None else (mesh, None if solution is None else solution.result)
+        layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh, euler=euler)
         summary = RunSummary.from_json(layers)
         done.append(layered)
     return summary, done

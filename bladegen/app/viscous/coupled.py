@@ -1,4 +1,4 @@
-"""The coupled viscous-inviscid solution of a panel-method case ([viscous] interaction = true).
+"""The coupled viscous-inviscid solution of a panel-method or Euler case ([viscous] interaction = true).
 
 The panel solution's surface points (surface.csv: the points the panel method solved on) are
 taken in axial chords from the leading edge, and solver.interaction solves the panel method and
@@ -7,11 +7,14 @@ The boundary layers come back in the form of the one-way march's, so the table, 
 summary read them as before; the coupling adds the wake, the drag coefficient, the bubbles and
 its convergence. A blade whose trailing edge is closed by bladegen.closure (a rounded or blunt
 coordinate file) is marched one way, as the coupled solver has no base-region model yet; the
-warnings say so.
+warnings say so. An Euler case couples when its mesh is at hand (`bladegen run`:
+solver.interaction.euler_coupling, transpiration on the mesh's blade wall, warm-started from
+the solve that just ran); `bladegen bl`, which reads only the stored solution, marches one way.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 import numpy as np
@@ -30,9 +33,12 @@ from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 from bladegen.app.case import Case
 
 
-def can_couple(section: BladeSection, summary: FlowSummary) -> str | None:
-    """None when the coupled solution applies, else why not."""
-    if summary.solver != "panel":
+def can_couple(section: BladeSection, summary: FlowSummary, euler: tuple | None = None) -> str | None:
+    """None when the coupled solution applies, else why not (``euler``: the Euler case's (mesh, result))."""
+    if summary.solver == "euler" and euler is None:
+        return ("the coupled Euler solution needs the case's mesh (`bladegen run`; `bladegen bl` reads the stored "
+                "solution only): the boundary layers are marched one way on it")
+    if summary.solver not in ("panel", "euler"):
         return (f"the coupled solution needs the panel method (this is the {summary.solver} solution); the boundary "
                 f"layers are marched one way on it")
     if section.closure is not None:
@@ -54,3 +60,23 @@ def coupled_solution(case: Case, section: BladeSection, surfaces: Mapping[str, S
                                      section.pitch / chord, conditions, settings)
     except (InteractionError, ValueError) as error:
         raise CaseError(f"{case.source}: [viscous]: the coupled solution cannot be made: {error}") from None
+
+
+def euler_coupled_solution(case: Case, section: BladeSection, euler: tuple, conditions: ViscousConditions,
+                           n_crit: float | None) -> CoupledSolution:
+    """The coupled Euler solution on ``euler`` = (mesh, the inviscid EulerResult or None), in the
+    case's flow and Euler settings; CaseError when it cannot be made."""
+    from solver.euler import EulerFlowConditions
+    from solver.interaction.euler_coupling import EulerCouplingSettings, solve_euler_coupled
+
+    mesh, inviscid = euler
+    f = case.flow
+    flow = EulerFlowConditions(inlet_angle_deg=section.inlet_angle, exit_mach_is=f.exit_mach, p01=f.total_pressure,
+                               T01=f.total_temperature, gamma=f.gamma, gas_constant=f.gas_constant,
+                               exit_angle_guess_deg=section.exit_angle)
+    settings = dataclasses.replace(case.solver.settings_for("euler"), progress=False)
+    try:
+        return solve_euler_coupled(mesh, flow, conditions, EulerCouplingSettings(InteractionSettings(n_crit=n_crit)),
+                                   settings, inviscid).coupled
+    except (InteractionError, ValueError) as error:
+        raise CaseError(f"{case.source}: [viscous]: the coupled Euler solution cannot be made: {error}") from None

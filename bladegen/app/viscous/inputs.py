@@ -49,7 +49,7 @@ from solver.interface import SURFACE_NAMES, FlowSummary, SurfaceFlow
 from solver.solvers import SOLVERS
 
 from bladegen.app.case import Case, ViscousSpec
-from bladegen.app.viscous.coupled import can_couple, coupled_solution
+from bladegen.app.viscous.coupled import can_couple, coupled_solution, euler_coupled_solution
 from bladegen.app.viscous.summary import SKIPPED_KEY
 
 TRAILING_EDGE_REGION = 0.02
@@ -89,8 +89,11 @@ class ViscousResult:
 
     @property
     def method(self) -> str:
-        """'coupled (panel)' or 'one-way march'."""
-        return "one-way march" if self.coupled is None else "coupled (panel)"
+        """'coupled (panel)', 'coupled (euler)' or 'one-way march'."""
+        if self.coupled is None:
+            return "one-way march"
+        return "coupled (euler)" if self.coupled.boundary_layers.methods["interaction"].startswith("euler") \
+            else "coupled (panel)"
 
     @property
     def converged(self) -> bool:
@@ -251,15 +254,16 @@ def distributions(case: Case, section: BladeSection, surfaces: Mapping[str, Surf
 
 
 def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, SurfaceFlow], summary: FlowSummary,
-                    spec: ViscousSpec | None = None) -> ViscousResult:
-    """March both surfaces of a flow solution (``spec``: the case's [viscous] unless given);
+                    spec: ViscousSpec | None = None, euler: tuple | None = None) -> ViscousResult:
+    """March both surfaces of a flow solution (``spec``: the case's [viscous] unless given), or
+    couple them (``euler``: an Euler case's (mesh, inviscid result or None), which it couples on);
     raises CaseError when the solution cannot carry a boundary layer."""
     spec = spec or case.viscous
     if spec is None:
         raise CaseError(f"{case.source}: no [viscous] table: add one with reynolds and turbulence_intensity "
                         f"to compute the boundary layers")
     chord = section.axial_chord
-    why_not = can_couple(section, summary) if spec.interaction else None
+    why_not = can_couple(section, summary, euler) if spec.interaction else None
     coupling = spec.interaction and why_not is None
     inputs = distributions(case, section, surfaces, summary, march=not coupling)
     conditions = ViscousConditions(
@@ -271,13 +275,14 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
     warnings = flagged(summary)
     coupled = None
     if coupling:
-        coupled = coupled_solution(case, section, surfaces, conditions, spec.settings.n_crit)
+        coupled = (euler_coupled_solution(case, section, euler, conditions, spec.settings.n_crit) if summary.solver == "euler"
+                   else coupled_solution(case, section, surfaces, conditions, spec.settings.n_crit))
         solution = coupled.boundary_layers
         if not coupled.converged:
             warnings.append(f"the coupled viscous-inviscid solution did not converge ({coupled.message}): its "
                             f"boundary layers and loss are flagged")
     else:
-        if why_not is not None and summary.solver == "panel":   # the Euler solver does not couple (yet)
+        if why_not is not None and summary.solver == "panel":
             warnings.append(why_not)
         try:
             solution = solve_boundary_layers(inputs, conditions, spec.settings)

@@ -131,12 +131,14 @@ def drew_mach_surface(out_dir: Path) -> bool:
 
 def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir: Path,
                   plots: Plots = ALL_PLOTS, strict: bool = False,
-                  fresh: tuple[Mapping[str, SurfaceFlow], RunSummary] | None = None) -> tuple[dict, StageResult]:
+                  fresh: tuple[Mapping[str, SurfaceFlow], RunSummary] | None = None,
+                  euler: tuple | None = None) -> tuple[dict, StageResult]:
     """The boundary layers of the flow solution; reused while the solve stage is reused and
     [viscous] is unchanged. A solution without an edge velocity where the layers need one
     (EdgeVelocityUndefined) gives no boundary layers: summary.json says why (SKIPPED_KEY, a
     warning), unless ``strict`` (`bladegen bl`), which raises. ``fresh``: the surfaces and summary
-    of the solve that just ran (else the stored solution is read).
+    of the solve that just ran (else the stored solution is read); ``euler``: an Euler case's (mesh,
+    inviscid result or None), for the coupled Euler solution.
     Returns summary.json's content (with the boundary-layer keys) and the stage result."""
     start = time.perf_counter()
     key = reuse.viscous_key(case, solve.digest)
@@ -161,7 +163,7 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
         return skip_boundary_layers(case, section, out_dir, data, why), StageResult(
             STAGE, key.digest, False, time.perf_counter() - start, reason)
     try:
-        result = boundary_layers(case, section, surfaces, flow)
+        result = boundary_layers(case, section, surfaces, flow, euler=euler)
     except EdgeVelocityUndefined as error:
         if strict:
             raise
