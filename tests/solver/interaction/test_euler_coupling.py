@@ -120,9 +120,9 @@ def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
 @pytest.mark.slow
 def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
     """Both use the same layers, so what differs is the inviscid speed (Euler on the coarse mesh,
-    the panel method with its Karman-Tsien correction). On the medium mesh (README, measured) Y
-    is 0.0222 against 0.0214 (3.8 %) and the suction transition 0.261 against 0.257: the
-    tolerances, 5 % in Y and 0.03 chord in transition (the issue's transition floor), hold that."""
+    the panel method with its Karman-Tsien correction). On the coarse and the medium mesh (README,
+    measured) Y is 0.0224 against 0.0214 (4.3 %) and the suction transition 0.258 against 0.257:
+    the tolerances, 5 % in Y and 0.03 chord in transition (the issue's transition floor), hold that."""
     euler, panel = a2_coarse_low_mach
     assert euler.converged, euler.coupled.message
     assert panel.converged
@@ -132,3 +132,32 @@ def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
         xe = getattr(euler.coupled.boundary_layers, side).transition_x
         xp = getattr(panel.boundary_layers, side).transition_x
         assert xe == pytest.approx(xp, abs=0.03), side
+
+
+@pytest.mark.slow
+def test_bladegen_run_couples_an_euler_case(a2_coarse_low_mach):
+    """The application's path (bladegen run: the viscous stage gets the mesh and the fresh Euler
+    solution) couples A2 at exit Mach 0.3 on the coarse mesh, converged, and its loss is the
+    library coupling's on the same mesh (the same surface points and flow: 1e-6, round-off of
+    the warm starts)."""
+    import tomllib
+    from pathlib import Path
+
+    from bladegen.app.case import parse_case
+    from bladegen.app.run.pipeline import evaluate
+    from bladegen.app.viscous.inputs import boundary_layers
+
+    euler, _ = a2_coarse_low_mach
+    folder = Path(__file__).resolve().parents[3] / "cases" / "A2"
+    with (folder / "case.toml").open("rb") as file:
+        data = tomllib.load(file)
+    data["flow"]["exit_mach"] = 0.3
+    data["viscous"] = {"reynolds": 8e5, "turbulence_intensity": 1.0, "interaction": True}
+    case = parse_case(data, "cases/A2/case.toml", folder)
+    run = evaluate(case, "euler", "coarse")
+    result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary,
+                             euler=(run.mesh, run.solution.result))
+    assert result.method == "coupled (euler)"
+    assert result.converged, result.coupled.message
+    y_app = result.solution.profile_loss.total_pressure_loss
+    assert y_app == pytest.approx(euler.coupled.boundary_layers.profile_loss.total_pressure_loss, rel=1e-6)
