@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 import json
 
+import pytest
+
 from helpers import fresh_case, without_viscous
 
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
@@ -97,3 +99,19 @@ def test_the_coupled_solution_takes_the_given_viscous_spec_on_a_case_without_one
     run = evaluate(case, "panel", "coarse")
     result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary, ViscousSpec(8e5, 1.0))
     assert result.method == "coupled (panel)" and 0.01 < result.profile_loss < 0.05
+
+
+@pytest.mark.slow  # one Euler solve of A2 on the coarse mesh and a coupling that runs out
+def test_a_coupled_euler_solution_that_does_not_converge_gives_way_to_the_march(tmp_path, capsys):
+    """A2 as the main job runs it (exit Mach 0.8, Euler): the coupled solution does not converge
+    there (the layers' first Newton solution runs out, measured), so the layers are marched one
+    way on the Euler solution; the run says so, the method in summary.json is the march's, and
+    the loss is not presented as coupled."""
+    case, out = fresh_case("A2", tmp_path / "cases" / "A2"), tmp_path / "out"
+    assert main(["run", str(case), "--solver", "euler", "--level", "coarse", "--no-plots", "--out", str(out)]) == EXIT_OK
+    captured = capsys.readouterr()
+    assert "the coupled Euler solution did not converge" in captured.err and "marched one way" in captured.err
+    assert "one-way march: profile loss Y = " in captured.out
+    layers = json.loads((out / "A2" / "summary.json").read_text())["boundary_layer"]
+    assert layers["interaction_method"] == "one-way march" and layers["converged"] is True
+    assert any("coupled Euler solution did not converge" in w for w in layers["warnings"])

@@ -257,7 +257,9 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
                     spec: ViscousSpec | None = None, euler: tuple | None = None) -> ViscousResult:
     """March both surfaces of a flow solution (``spec``: the case's [viscous] unless given), or
     couple them (``euler``: an Euler case's (mesh, inviscid result or None), which it couples on);
-    raises CaseError when the solution cannot carry a boundary layer."""
+    a coupled Euler solution that does not converge gives way to the one-way march on the Euler
+    solution, with a warning that says so (a coupled panel solution that does not converge stays,
+    flagged); raises CaseError when the solution cannot carry a boundary layer."""
     spec = spec or case.viscous
     if spec is None:
         raise CaseError(f"{case.source}: no [viscous] table: add one with reynolds and turbulence_intensity "
@@ -274,9 +276,16 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
         base_pressure_coefficient=spec.base_pressure_coefficient)
     warnings = flagged(summary)
     coupled = None
-    if coupling:
-        coupled = (euler_coupled_solution(case, section, euler, conditions, spec.settings.n_crit) if summary.solver == "euler"
-                   else coupled_solution(case, section, surfaces, conditions, spec.settings.n_crit))
+    if coupling and summary.solver == "euler":
+        coupled = euler_coupled_solution(case, section, euler, conditions, spec.settings.n_crit)
+        if not coupled.converged:  # the Euler solution stands: its layers are marched one way, and that is said
+            warnings.append(f"the coupled Euler solution did not converge ({coupled.message}): the boundary layers "
+                            f"are marched one way on the inviscid Euler solution instead (method: one-way march)")
+            coupled, coupling = None, False
+            inputs = distributions(case, section, surfaces, summary, march=True)
+    elif coupling:
+        coupled = coupled_solution(case, section, surfaces, conditions, spec.settings.n_crit)
+    if coupled is not None:
         solution = coupled.boundary_layers
         if not coupled.converged:
             warnings.append(f"the coupled viscous-inviscid solution did not converge ({coupled.message}): its "
