@@ -18,6 +18,12 @@ two): the RSS must fall by more than the factor N^(-2/N) that two more parameter
 fitting noise alone. When it does not, the surface keeps its nodes: the floor is the points'
 own scatter, a shape the parametrisation cannot follow, or a local optimum the three starts
 did not leave (the refinement is greedy, one node at a time).
+No node is tried on a surface whose RMS deviation is already at its floor,
+    RMS N^(-1/N) <= sigma,
+sigma the data's scatter (bladegen.fit.scatter): the BIC asks a node to bring the RMS below
+sigma, which it does only by following the points' scatter (measured on the real A1 and B2
+files, tests/helpers/real_blade.py: the node such a surface was given was rejected every time;
+skipping it halves their fit times with the same fitted case).
 """
 
 from __future__ import annotations
@@ -120,6 +126,13 @@ def _trial(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
     return solve(points, throat, follow.parameters)
 
 
+def at_floor(solution: Solution, name: str, floor: float) -> bool:
+    """Whether the RMS deviation of surface `name` times N^(-1/N) (the most the BIC lets two
+    more parameters fit by chance) is at or below the data's scatter `floor` [b]."""
+    count = solution.feet[name].distance.size
+    return deviations(solution, name)[1] * count ** (-1.0 / count) <= floor
+
+
 def _helps(trial: Solution, solution: Solution, name: str) -> bool:
     """The trial lowers the BIC of surface `name` and of the two surfaces together."""
     return bic(trial, name) < bic(solution, name) and sum(bic(trial, n) for n in SURFACES) < sum(
@@ -173,6 +186,11 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
         count = solution.parameters.spline(name).nodes.shape[0]
         if count >= MAX_NODES:
             reasons[name] = f"node limit: {MAX_NODES} nodes, the most the refinement uses"
+            continue
+        if at_floor(solution, name, floors[name]):
+            reasons[name] = (f"more nodes stop helping: the RMS deviation {deviations(solution, name)[1]:.3g} "
+                             f"({count} nodes) is at the points' own scatter {floors[name]:.3g}; a node would "
+                             f"have to fit below it to pass the Bayesian information criterion, so none is tried")
             continue
         trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name])
         if trial is None:
