@@ -14,7 +14,7 @@ Prints the median wall and CPU time of REPEATS runs and the fit figures, the slo
 sign changes after P1 of the points, of the least-squares fit and of the fair fit. Goal
 (issue 24): at most 10 s for a 400-point real blade on 2 cores.
 
-Run: .venv/bin/python benchmarks/bench_fit.py
+`--real` runs the real files only. Run: .venv/bin/python benchmarks/bench_fit.py [--real]
 """
 
 from __future__ import annotations
@@ -42,6 +42,11 @@ from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.in
 
 REPEATS = 3
 GOAL = 10.0  # [s]
+BEFORE = {  # one fit each before the refinement's noise-floor stop (commit 90ce887), measured 2026-12-20
+    # 23:11 UTC on 2 cores shared with other sessions (load average 1.4-2.3): (wall [s], CPU [s])
+    "A1 real file": (30.2, 20.0),
+    "B2 real file": (11.5, 8.3),
+}
 
 
 def exported_points(name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -69,6 +74,9 @@ def report(label: str, points: BladePoints, goal: bool) -> None:
     wall, cpu, result = timed(points)
     verdict = f", goal {GOAL:g} s: {'met' if wall <= GOAL else 'NOT met'}" if goal else ""
     print(f"{label}: {wall:.2f} s wall (median of {REPEATS}; {cpu:.2f} s CPU){verdict}")
+    before = next((times for key, times in BEFORE.items() if label.startswith(key)), None)
+    if before is not None:
+        print(f"  before the noise-floor stop (one fit, recorded in BEFORE): {before[0]:.1f} s wall, {before[1]:.1f} s CPU")
     for name in ("suction", "pressure"):
         q = result.surface(name).quality
         print(f"  {name}: {q.points} points, {result.surface(name).nodes.shape[0]} nodes, max deviation "
@@ -83,6 +91,23 @@ def report(label: str, points: BladePoints, goal: bool) -> None:
 
 
 def main() -> None:
+    if "--real" not in sys.argv[1:]:
+        designed()
+    with tempfile.TemporaryDirectory() as out:
+        for name in ("B2", "A1"):
+            source = load_case(REPO / "cases" / name)
+            real = load_case(write_real_case(Path(out) / name, case_section(source), source.blade.cascade))
+            report(f"{name} real file (404 points, mm, 0.01 mm, rounded trailing edge)", blade_points(real), goal=True)
+        if "--real" in sys.argv[1:]:
+            return
+        source = load_case(REPO / "cases" / "B2")
+        nose = load_case(write_real_case(Path(out) / "B2_nose", case_section(source), source.blade.cascade,
+                                         le_radius=0.008, decimals=5))
+        report("B2 with a circular nose of radius 0.008 (404 points, 1e-5 mm)", blade_points(nose), goal=True)
+
+
+def designed() -> None:
+    """A1 as `bladegen design` writes it, clean and with noise 1e-4."""
     case = load_case(REPO / "cases" / "A1")
     cascade = case.blade.cascade
     suction, pressure = exported_points("A1")
@@ -94,15 +119,6 @@ def main() -> None:
         p[1:-1] += 1e-4 * rng.standard_normal(p[1:-1].shape)
     report("A1 with noise 1e-4 (no fit meets 1e-4; it tries a fifth node per surface)",
            BladePoints(*noisy, *frame), goal=False)
-    with tempfile.TemporaryDirectory() as out:
-        for name in ("B2", "A1"):
-            source = load_case(REPO / "cases" / name)
-            real = load_case(write_real_case(Path(out) / name, case_section(source), source.blade.cascade))
-            report(f"{name} real file (404 points, mm, 0.01 mm, rounded trailing edge)", blade_points(real), goal=True)
-        source = load_case(REPO / "cases" / "B2")
-        nose = load_case(write_real_case(Path(out) / "B2_nose", case_section(source), source.blade.cascade,
-                                         le_radius=0.008, decimals=5))
-        report("B2 with a circular nose of radius 0.008 (404 points, 1e-5 mm)", blade_points(nose), goal=True)
 
 
 if __name__ == "__main__":
