@@ -69,3 +69,26 @@ def test_fair_and_within_the_scatter(b2_real):
     assert report["checks"]["suction_slope_of_curvature_at_most_one_sign_change"] == (
         report["surfaces"]["suction"]["slope_of_curvature_sign_changes"]["fit"] <= 1)
     assert (out / "fit" / "fit.png").stat().st_size > 20_000
+
+
+def test_noise_floor_stop_keeps_the_fit(paper_cases, paper_blades, tmp_path, monkeypatch):
+    """The refinement tries no node on a surface at the points' scatter (bladegen.fit.refine.at_floor):
+    on this file that skips the suction side's sixth node and the pressure side's fifth; the fit
+    is the one that trying every node gives (the skipped nodes were rejected there), to round-off
+    (same nodes, same deviations; measured identical)."""
+    import bladegen.fit.refine as refine
+    from bladegen.app.fitting import blade_points
+    from bladegen.fit import fit_blade
+
+    points = blade_points(load_case(write_real_case(tmp_path / "B2_real", paper_blades["B2"],
+                                                    paper_cases["B2"].blade.cascade)))
+    stopped = fit_blade(points)
+    monkeypatch.setattr(refine, "at_floor", lambda *args: False)
+    every = fit_blade(points)
+    for name in ("suction", "pressure"):
+        mine, theirs = stopped.surface(name), every.surface(name)
+        assert mine.nodes.shape == theirs.nodes.shape
+        assert np.max(np.abs(mine.nodes - theirs.nodes)) < 1e-12
+        assert abs(mine.quality.max_deviation - theirs.quality.max_deviation) < 1e-12
+        assert len(mine.quality.attempts) == len(theirs.quality.attempts) - 1  # the rejected node not tried
+        assert "points' own scatter" in mine.quality.reason
