@@ -43,9 +43,10 @@ from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.in
 REPEATS = 3
 GOAL = 10.0  # [s]
 BEFORE = {  # one fit each before the refinement's noise-floor stop (commit 90ce887), measured 2026-12-20
-    # 23:11 UTC on 2 cores shared with other sessions (load average 1.4-2.3): (wall [s], CPU [s])
-    "A1 real file": (30.2, 20.0),
-    "B2 real file": (11.5, 8.3),
+    # 23:27 UTC on 2 cores shared with other sessions (load average 2.4): (wall [s], CPU [s]); the
+    # branch right after it, same load: A1 13.8 s wall / 13.0 s CPU, B2 5.4 / 5.0
+    "A1 real file": (19.3, 18.8),
+    "B2 real file": (8.2, 8.0),
 }
 
 
