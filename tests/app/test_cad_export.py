@@ -21,13 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import CASES, fresh_case
+from helpers import CASES, cad_files, fresh_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.polycurve import curvature_terms
 from bladegen.section_builder import build_section
-from meshing.session import gmsh_session
 
 SAMPLES = 1000
 POSITION_TOLERANCE = 1e-9  # axial chords
@@ -57,20 +56,8 @@ def references(section):
 
 
 def read_curves(path, unit="MM"):
-    """Every curve of a CAD file: (tag, (lo, hi), parameters, points, curvature magnitude) at
-    SAMPLES parameters, evaluated by gmsh."""
-    with gmsh_session("read") as gmsh:
-        gmsh.option.setString("Geometry.OCCTargetUnit", unit)
-        gmsh.model.occ.importShapes(str(path))
-        gmsh.model.occ.synchronize()
-        curves = []
-        for _, tag in gmsh.model.getEntities(1):
-            lo, hi = (float(b[0]) for b in gmsh.model.getParametrizationBounds(1, tag))
-            t = np.linspace(lo, hi, SAMPLES)
-            points = np.reshape(gmsh.model.getValue(1, tag, t), (-1, 3))[:, :2]
-            curves.append((tag, (lo, hi), t, points, np.asarray(gmsh.model.getCurvature(1, tag, t))))
-        faces = len(gmsh.model.getEntities(2))
-    return curves, faces
+    """Every curve of a CAD file at SAMPLES parameters (helpers.cad_files.read_curves)."""
+    return cad_files.read_curves(path, SAMPLES, unit)
 
 
 def curvature_allowance(section, lo, hi, t):

@@ -8,14 +8,13 @@ import json
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import CASES, cad_files
 
 from bladegen.app.case import load_case, read_case_file
 from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
 from bladegen.errors import CaseError
 from bladegen.section_builder import build_section
 from meshing.quality import MAX_ASPECT_FLOOR, MIN_ANGLE_FLOOR
-from meshing.session import gmsh_session
 
 ROUND = CASES / "A2_round_te"
 SAMPLES = 400
@@ -28,16 +27,8 @@ def section():
 
 def step_curves(path):
     """(parameter range, points at SAMPLES parameters) of every curve of a STEP file, by gmsh (OCC)."""
-    with gmsh_session("read") as gmsh:
-        gmsh.option.setString("Geometry.OCCTargetUnit", "MM")
-        gmsh.model.occ.importShapes(str(path))
-        gmsh.model.occ.synchronize()
-        curves = []
-        for _, tag in gmsh.model.getEntities(1):
-            lo, hi = (float(b[0]) for b in gmsh.model.getParametrizationBounds(1, tag))
-            t = np.linspace(lo, hi, SAMPLES)
-            curves.append(((lo, hi), np.reshape(gmsh.model.getValue(1, tag, t), (-1, 3))[:, :2]))
-    return curves
+    curves, _ = cad_files.read_curves(path, SAMPLES)
+    return [(bounds, points) for _, bounds, _, points, _ in curves]
 
 
 def test_step_holds_the_designed_arcs(tmp_path):

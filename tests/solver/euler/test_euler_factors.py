@@ -6,31 +6,17 @@ PARDISO has failed."""
 
 import numpy as np
 import pytest
-from helpers.synthetic_passages import plate_cascade
+from helpers.implicit_matrices import implicit_matrices
 
 from solver.euler import EulerInputError, EulerSettings, factors, ordering, pardiso
-from solver.euler.bcs import BoundaryData
-from solver.euler.discretisation import Discretisation
 from solver.euler.errors import LinearSolverError
 from solver.euler.factors import AutoFactors, SuperLUFactors, lu_factors
-from solver.euler.implicit import spectral_sum
-from solver.euler.jacobian import JacobianAssembler
-from solver.euler.mesh import build_face_mesh
-from solver.euler.state import to_conservative
 
-GAMMA = 1.4
 
 
 def _matrices():
     """V/dt + J1 of a non-uniform flow on a small cascade at CFL 10 and 1e6 (same pattern)."""
-    fm = build_face_mesh(plate_cascade(n_up=4, n_blade=6, n_down=4, ny=4, cell="triangle", jitter=0.2))
-    disc = Discretisation(fm, EulerSettings(), BoundaryData(GAMMA, np.array([1.0, 0.0]), 0.7))
-    c = fm.centres
-    q = np.stack([0.9 + 0.1 * np.sin(c[:, 0]), 0.5 + 0.05 * np.cos(c[:, 1]), 0.1 * np.cos(3 * c[:, 0]),
-                  0.75 + 0.02 * np.sin(2 * c[:, 1])], axis=1)
-    U = to_conservative(q, GAMMA)
-    assembler = JacobianAssembler(disc)
-    return [assembler.matrix(U, spectral_sum(disc, U) / cfl) for cfl in (10.0, 1e6)]
+    return implicit_matrices(10.0, 1e6)
 
 
 @pytest.mark.parametrize("metis", [True, False], ids=["metis", "no-metis"])

@@ -6,31 +6,20 @@ tolerance and reaching the same flow as the LU factors."""
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from helpers.implicit_matrices import implicit_matrices
 from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerInputError, EulerSettings, EulerFlowConditions, ilu, incomplete, solve_passage
-from solver.euler.bcs import BoundaryData
-from solver.euler.discretisation import Discretisation
 from solver.euler.errors import LinearSolverError
 from solver.euler.factors import lu_factors
-from solver.euler.implicit import spectral_sum
-from solver.euler.jacobian import JacobianAssembler
-from solver.euler.mesh import build_face_mesh
-from solver.euler.state import to_conservative
 
-GAMMA = 1.4
 needs_mkl = pytest.mark.skipif(not ilu.available(), reason="MKL (the fast extra) is not installed")
 
 
 def _jacobian(cfl):
     """V/dt + J1 (4x4 BSR) of a non-uniform flow on a small jittered triangle cascade."""
-    fm = build_face_mesh(plate_cascade(n_up=4, n_blade=6, n_down=4, ny=4, cell="triangle", jitter=0.2))
-    disc = Discretisation(fm, EulerSettings(), BoundaryData(GAMMA, np.array([1.0, 0.0]), 0.7))
-    c = fm.centres
-    q = np.stack([0.9 + 0.1 * np.sin(c[:, 0]), 0.5 + 0.05 * np.cos(c[:, 1]), 0.1 * np.cos(3 * c[:, 0]),
-                  0.75 + 0.02 * np.sin(2 * c[:, 1])], axis=1)
-    U = to_conservative(q, GAMMA)
-    return JacobianAssembler(disc).matrix(U, spectral_sum(disc, U) / cfl)
+    (matrix,) = implicit_matrices(cfl)
+    return matrix
 
 
 def _reference_ilu0_solve(A, b):
