@@ -10,7 +10,7 @@ import pytest
 
 from helpers import fresh_case, without_viscous
 
-from bladegen.app.cli import EXIT_INPUT, EXIT_OK, main
+from bladegen.app.cli import EXIT_INPUT, EXIT_NOT_CONVERGED, EXIT_OK, main
 
 VISCOUS = "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\n"
 
@@ -101,17 +101,34 @@ def test_the_coupled_solution_takes_the_given_viscous_spec_on_a_case_without_one
     assert result.method == "coupled (panel)" and 0.01 < result.profile_loss < 0.05
 
 
-@pytest.mark.slow  # one Euler solve of A2 on the coarse mesh and a coupling that runs out
-def test_a_coupled_euler_solution_that_does_not_converge_gives_way_to_the_march(tmp_path, capsys):
-    """A2 as the main job runs it (exit Mach 0.8, Euler): the coupled solution does not converge
-    there (the layers' first Newton solution runs out, measured), so the layers are marched one
-    way on the Euler solution; the run says so, the method in summary.json is the march's, and
-    the loss is not presented as coupled."""
+@pytest.mark.slow  # one Euler solve of A2 on the coarse mesh
+def test_an_euler_solution_with_a_supersonic_edge_is_marched_one_way_and_says_why(tmp_path, capsys):
+    """A2 as the main job runs it (exit Mach 0.8, Euler): its suction surface reaches isentropic
+    Mach 1.037, beyond the coupled solution's subsonic range, so the layers are marched one way on
+    the Euler solution; the run says why, and the method in summary.json is the march's."""
     case, out = fresh_case("A2", tmp_path / "cases" / "A2"), tmp_path / "out"
     assert main(["run", str(case), "--solver", "euler", "--level", "coarse", "--no-plots", "--out", str(out)]) == EXIT_OK
     captured = capsys.readouterr()
-    assert "the coupled Euler solution did not converge" in captured.err and "marched one way" in captured.err
+    assert "the coupled Euler solution needs a subsonic edge, and the suction surface reaches isentropic Mach 1.0" \
+        in captured.err and "marched one way" in captured.err
     assert "one-way march: profile loss Y = " in captured.out
     layers = json.loads((out / "A2" / "summary.json").read_text())["boundary_layer"]
     assert layers["interaction_method"] == "one-way march" and layers["converged"] is True
+
+
+@pytest.mark.slow  # one Euler solve of A2 on the coarse mesh and a coupling that runs out
+def test_a_coupled_euler_solution_that_does_not_converge_gives_way_to_the_march(tmp_path, capsys):
+    """A2 at exit Mach 0.3 and Re 2e3 on Euler: the coupled solution does not converge (as the
+    coupled panel one does not there), so the layers are marched one way on the Euler solution;
+    the run says so and the loss is not presented as coupled."""
+    case, out = fresh_case("A2", tmp_path / "cases" / "A2"), tmp_path / "out"
+    path = case / "case.toml"
+    path.write_text(without_viscous(path.read_text()).replace("exit_mach = 0.8", "exit_mach = 0.3")
+                    + "\n[viscous]\nreynolds = 2e3\nturbulence_intensity = 1.0\n")
+    status = main(["run", str(case), "--solver", "euler", "--level", "coarse", "--no-plots", "--out", str(out)])
+    captured = capsys.readouterr()
+    assert "the coupled Euler solution did not converge" in captured.err and "marched one way" in captured.err
+    layers = json.loads((out / "A2" / "summary.json").read_text())["boundary_layer"]
+    assert layers["interaction_method"] == "one-way march"
     assert any("coupled Euler solution did not converge" in w for w in layers["warnings"])
+    assert status == (EXIT_OK if layers["converged"] else EXIT_NOT_CONVERGED)

@@ -265,7 +265,7 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
         raise CaseError(f"{case.source}: no [viscous] table: add one with reynolds and turbulence_intensity "
                         f"to compute the boundary layers")
     chord = section.axial_chord
-    why_not = can_couple(section, summary, euler) if spec.interaction else None
+    why_not = can_couple(section, summary, euler, surfaces) if spec.interaction else None
     coupling = spec.interaction and why_not is None
     inputs = distributions(case, section, surfaces, summary, march=not coupling)
     conditions = ViscousConditions(
@@ -291,7 +291,7 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
             warnings.append(f"the coupled viscous-inviscid solution did not converge ({coupled.message}): its "
                             f"boundary layers and loss are flagged")
     else:
-        if why_not is not None and summary.solver == "panel":
+        if why_not is not None and (summary.solver == "panel" or euler is not None):
             warnings.append(why_not)
         try:
             solution = solve_boundary_layers(inputs, conditions, spec.settings)
