@@ -23,6 +23,8 @@ from bladegen.app.cli import EXIT_OK, main
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.engine import paper_sign_changes
 
+pytestmark = pytest.mark.slow  # every test fits the whole 404-point B2 file (5-13 s on an idle 2-core machine)
+
 ROUNDING = 0.01 / 50.0 / np.sqrt(12.0)  # [b] RMS normal scatter of coordinates rounded to 0.01 mm
 CHECKS = {"suction_convex", "pressure_at_most_one_inflection", "suction_slope_of_curvature_at_most_one_sign_change",
           "pressure_slope_of_curvature_at_most_one_sign_change", "flow_width_monotonic_decreasing",
