@@ -194,7 +194,9 @@ def _loss_cell(r: KeyFigures) -> str:
 
 def loss_differences(rows: list[KeyFigures]) -> list[str]:
     """Lines of each case's profile loss Y against the first case with one: Y, its method, and
-    Y - Y_first with its per cent of Y_first; none with fewer than two such cases."""
+    Y - Y_first with its per cent of Y_first where both come from the same method (a coupled Y
+    and a one-way one differ by 19-31 % on the same blade, measured: their difference says nothing
+    of the blades); none with fewer than two such cases."""
     with_loss = [r for r in rows if r.profile_loss is not None]
     if len(with_loss) < 2:
         return []
@@ -202,8 +204,13 @@ def loss_differences(rows: list[KeyFigures]) -> list[str]:
     lines = [f"profile loss Y against {first.case}:"]
     for r in with_loss:
         flag = "" if r.viscous_converged is not False else ", NOT converged"
-        diff = "" if r is first else (f": {r.profile_loss - first.profile_loss:+.4f} "
-                                      f"({100 * (r.profile_loss / first.profile_loss - 1):+.1f} %)")
+        if r is first:
+            diff = ""
+        elif r.viscous_method != first.viscous_method:
+            diff = f": not compared, another method than {first.case}'s"
+        else:
+            diff = (f": {r.profile_loss - first.profile_loss:+.4f} "
+                    f"({100 * (r.profile_loss / first.profile_loss - 1):+.1f} %)")
         lines.append(f"  {r.case:<16}Y = {r.profile_loss:.4f} ({r.viscous_method}{flag}){diff}")
     return lines
 
