@@ -1,4 +1,5 @@
-"""Slope limiters, chosen by name: ``LIMITERS.get(name)(d1, d2, eps2) -> phi`` (elementwise).
+"""Slope limiters, chosen by name: ``LIMITERS.get(name)`` is the limiter's code for
+``limit(code, d1, d2, eps2) -> phi`` (one value, compiled; ``kernels.py`` calls it per cell face).
 
 d2 = grad q . (x_face - x_cell) is the unlimited change to a face; d1 = q_max - q if d2 > 0,
 else q_min - q (extremes over the cell's node-neighbour stencil); eps2 = (K h)^3 with
@@ -7,29 +8,38 @@ h = sqrt(cell area). The cell's limiter is the minimum of phi over its faces.
 
 from __future__ import annotations
 
-import numpy as np
+from numba import njit
 
 from .registry import Registry
 
 LIMITERS = Registry("limiter")
+VENKATAKRISHNAN, BARTH_JESPERSEN, UNLIMITED = 0, 1, 2
 
 
-@LIMITERS.register("venkatakrishnan")
+@njit(cache=True)
 def venkatakrishnan(d1, d2, eps2):
     """phi = min(1, (d1^2 + eps2 + 2 d1 d2) / (d1^2 + 2 d2^2 + d1 d2 + eps2)): ~1 where the changes
     are small against eps (smooth flow), ~d1/d2 at sharp extrema. The rational function exceeds 1
     for d1/d2 > 2 (up to ~1.08): the cap keeps the reconstruction within the neighbour range."""
-    return np.minimum(1.0, (d1 * d1 + eps2 + 2.0 * d1 * d2) / (d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2))
+    return min(1.0, (d1 * d1 + eps2 + 2.0 * d1 * d2) / (d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2))
 
 
-@LIMITERS.register("barth_jespersen")
-def barth_jespersen(d1, d2, eps2):
+@njit(cache=True)
+def barth_jespersen(d1, d2):
     """phi = min(1, d1/d2) (no new extrema; not differentiable, stalls convergence unfrozen)."""
-    safe = np.where(d2 == 0.0, 1.0, d2)
-    return np.where(d2 == 0.0, 1.0, np.minimum(1.0, d1 / safe))
+    return 1.0 if d2 == 0.0 else min(1.0, d1 / d2)
 
 
-@LIMITERS.register("none")
-def unlimited(d1, d2, eps2):
-    """phi = 1 (unlimited second order; smooth subsonic flows only)."""
-    return np.ones_like(d2)
+@njit(cache=True)
+def limit(code, d1, d2, eps2):
+    """The limiter ``code`` of one face change; UNLIMITED: phi = 1 (smooth subsonic flows only)."""
+    if code == VENKATAKRISHNAN:
+        return venkatakrishnan(d1, d2, eps2)
+    if code == BARTH_JESPERSEN:
+        return barth_jespersen(d1, d2)
+    return 1.0
+
+
+LIMITERS.register("venkatakrishnan")(VENKATAKRISHNAN)
+LIMITERS.register("barth_jespersen")(BARTH_JESPERSEN)
+LIMITERS.register("none")(UNLIMITED)

@@ -4,55 +4,52 @@ S_L = min(unL - aL, un~ - a~), S_R = max(unR + aR, un~ + a~) (Roe averages),
 S* = (pR - pL + rhoL unL (S_L - unL) - rhoR unR (S_R - unR)) / (rhoL (S_L - unL) - rhoR (S_R - unR)),
 U*_K = rho_K (S_K - un_K)/(S_K - S*) (1, u_K + (S* - un_K) n, E_K/rho_K + (S* - un_K)(S* + p_K/(rho_K (S_K - un_K)))),
 F = F_L, F_L + S_L (U*_L - U_L), F_R + S_R (U*_R - U_R) or F_R by the signs of S_L, S*, S_R.
+
+One face at a time, compiled (numba): the residual and Jacobian kernels call it per face.
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from ..state import physical_flux, sound_speed, to_conservative
-from . import FLUXES
+from numba import njit
+
+from ..state import normal_flux, total_energy
 
 
-def _star_state(q, U, un, S, S_star, normal):
-    rho, u, v, p = q.T
+@njit(cache=True)
+def _star_flux(rho, u, v, p, un, S, S_star, nx, ny, gamma):
+    """F_K + S_K (U*_K - U_K) of side K."""
+    energy = total_energy(rho, u, v, p, gamma)
+    f0, f1, f2, f3 = normal_flux(rho, u, v, p, nx, ny, gamma)
     factor = rho * (S - un) / (S - S_star)
     ds = S_star - un
-    return factor[:, None] * np.stack(
-        [
-            np.ones_like(rho),
-            u + ds * normal[:, 0],
-            v + ds * normal[:, 1],
-            U[:, 3] / rho + ds * (S_star + p / (rho * (S - un))),
-        ],
-        axis=1,
-    )
+    return (f0 + S * (factor - rho),
+            f1 + S * (factor * (u + ds * nx) - rho * u),
+            f2 + S * (factor * (v + ds * ny) - rho * v),
+            f3 + S * (factor * (energy / rho + ds * (S_star + p / (rho * (S - un)))) - energy))
 
 
-@FLUXES.register("hllc")
-def hllc_flux(qL: np.ndarray, qR: np.ndarray, normal: np.ndarray, gamma: float) -> np.ndarray:
-    nx, ny = normal[:, 0], normal[:, 1]
-    rL, uL, vL, pL = qL.T
-    rR, uR, vR, pR = qR.T
-    aL, aR = sound_speed(qL, gamma), sound_speed(qR, gamma)
+@njit(cache=True)
+def hllc(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
+    """HLLC flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
+    aL, aR = math.sqrt(gamma * pL / rL), math.sqrt(gamma * pR / rR)
     unL, unR = uL * nx + vL * ny, uR * nx + vR * ny
-    sL, sR = np.sqrt(rL), np.sqrt(rR)
+    sL, sR = math.sqrt(rL), math.sqrt(rR)
     w = sL / (sL + sR)
     HL = gamma / (gamma - 1.0) * pL / rL + 0.5 * (uL * uL + vL * vL)
     HR = gamma / (gamma - 1.0) * pR / rR + 0.5 * (uR * uR + vR * vR)
     u, v = w * uL + (1.0 - w) * uR, w * vL + (1.0 - w) * vR
-    a = np.sqrt((gamma - 1.0) * np.maximum(w * HL + (1.0 - w) * HR - 0.5 * (u * u + v * v), 1e-300))
+    a = ((gamma - 1.0) * max(w * HL + (1.0 - w) * HR - 0.5 * (u * u + v * v), 1e-300)) ** 0.5
     un = u * nx + v * ny
-    S_L = np.minimum(unL - aL, un - a)
-    S_R = np.maximum(unR + aR, un + a)
+    S_L = min(unL - aL, un - a)
+    S_R = max(unR + aR, un + a)
     mL, mR = rL * (S_L - unL), rR * (S_R - unR)
     S_star = (pR - pL + mL * unL - mR * unR) / (mL - mR)
-    UL, UR = to_conservative(qL, gamma), to_conservative(qR, gamma)
-    FL, FR = physical_flux(qL, normal, gamma), physical_flux(qR, normal, gamma)
-    F_starL = FL + S_L[:, None] * (_star_state(qL, UL, unL, S_L, S_star, normal) - UL)
-    F_starR = FR + S_R[:, None] * (_star_state(qR, UR, unR, S_R, S_star, normal) - UR)
-    return np.where(
-        (S_L >= 0.0)[:, None],
-        FL,
-        np.where((S_star >= 0.0)[:, None], F_starL, np.where((S_R > 0.0)[:, None], F_starR, FR)),
-    )
+    if S_L >= 0.0:
+        return normal_flux(rL, uL, vL, pL, nx, ny, gamma)
+    if S_star >= 0.0:
+        return _star_flux(rL, uL, vL, pL, unL, S_L, S_star, nx, ny, gamma)
+    if S_R > 0.0:
+        return _star_flux(rR, uR, vR, pR, unR, S_R, S_star, nx, ny, gamma)
+    return normal_flux(rR, uR, vR, pR, nx, ny, gamma)

@@ -7,30 +7,29 @@ delta = ENTROPY_FIX (|un~| + a~). On the acoustic waves the fix prevents expansi
 the entropy and shear waves (speed un) it keeps some dissipation where un -> 0: without it the
 density of the cells at a stagnation point is nearly decoupled and the implicit iteration
 oscillated there without converging (A2 leading edge, 23k cells).
+
+One face at a time, compiled (numba): the residual and Jacobian kernels call it per face.
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from . import FLUXES
+from numba import njit
 
 ENTROPY_FIX = 0.1
 
 
-def _harten(lam: np.ndarray, delta: np.ndarray) -> np.ndarray:
-    mag = np.abs(lam)
-    return np.where(mag < delta, (lam * lam + delta * delta) / (2.0 * delta), mag)
+@njit(cache=True)
+def _harten(lam, delta):
+    mag = abs(lam)
+    return (lam * lam + delta * delta) / (2.0 * delta) if mag < delta else mag
 
 
-@FLUXES.register("roe")
-def roe_flux(qL: np.ndarray, qR: np.ndarray, normal: np.ndarray, gamma: float) -> np.ndarray:
-    # columns copied to contiguous vectors once: the ~100 elementwise operations below then run
-    # on contiguous memory (30 % faster than on strided columns of the (n, 4) arrays)
-    rL, uL, vL, pL = np.ascontiguousarray(qL.T)
-    rR, uR, vR, pR = np.ascontiguousarray(qR.T)
-    nx, ny = np.ascontiguousarray(normal.T)
-    sL, sR = np.sqrt(rL), np.sqrt(rR)
+@njit(cache=True)
+def roe(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
+    """Roe flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
+    sL, sR = math.sqrt(rL), math.sqrt(rR)
     w = sL / (sL + sR)
     HL = gamma / (gamma - 1.0) * pL / rL + 0.5 * (uL * uL + vL * vL)
     HR = gamma / (gamma - 1.0) * pR / rR + 0.5 * (uR * uR + vR * vR)
@@ -39,14 +38,14 @@ def roe_flux(qL: np.ndarray, qR: np.ndarray, normal: np.ndarray, gamma: float) -
     v = w * vL + (1.0 - w) * vR
     H = w * HL + (1.0 - w) * HR
     q2 = u * u + v * v
-    a = np.sqrt((gamma - 1.0) * np.maximum(H - 0.5 * q2, 1e-300))
+    a = math.sqrt((gamma - 1.0) * max(H - 0.5 * q2, 1e-300))
     un = u * nx + v * ny
     ut = -u * ny + v * nx
     dp = pR - pL
     dr = rR - rL
     dun = (uR - uL) * nx + (vR - vL) * ny
     dut = -(uR - uL) * ny + (vR - vL) * nx
-    delta = ENTROPY_FIX * (np.abs(un) + a)
+    delta = ENTROPY_FIX * (abs(un) + a)
     lam1 = _harten(un - a, delta)
     lam4 = _harten(un + a, delta)
     lam2 = _harten(un, delta)
@@ -55,12 +54,10 @@ def roe_flux(qL: np.ndarray, qR: np.ndarray, normal: np.ndarray, gamma: float) -
     alpha3 = lam2 * rho * dut
     alpha4 = lam4 * (dp + rho * a * dun) / (2.0 * a * a)
     mL, mR = rL * (uL * nx + vL * ny), rR * (uR * nx + vR * ny)  # mass fluxes of both sides
-    flux = np.empty((len(rL), 4))
-    flux[:, 0] = 0.5 * (mL + mR - (alpha1 + alpha2 + alpha4))
-    flux[:, 1] = 0.5 * (mL * uL + mR * uR + (pL + pR) * nx
-                        - (alpha1 * (u - a * nx) + alpha2 * u - alpha3 * ny + alpha4 * (u + a * nx)))
-    flux[:, 2] = 0.5 * (mL * vL + mR * vR + (pL + pR) * ny
-                        - (alpha1 * (v - a * ny) + alpha2 * v + alpha3 * nx + alpha4 * (v + a * ny)))
-    flux[:, 3] = 0.5 * (mL * HL + mR * HR
-                        - (alpha1 * (H - a * un) + alpha2 * 0.5 * q2 + alpha3 * ut + alpha4 * (H + a * un)))
-    return flux
+    return (0.5 * (mL + mR - (alpha1 + alpha2 + alpha4)),
+            0.5 * (mL * uL + mR * uR + (pL + pR) * nx
+                   - (alpha1 * (u - a * nx) + alpha2 * u - alpha3 * ny + alpha4 * (u + a * nx))),
+            0.5 * (mL * vL + mR * vR + (pL + pR) * ny
+                   - (alpha1 * (v - a * ny) + alpha2 * v + alpha3 * nx + alpha4 * (v + a * ny))),
+            0.5 * (mL * HL + mR * HR
+                   - (alpha1 * (H - a * un) + alpha2 * 0.5 * q2 + alpha3 * ut + alpha4 * (H + a * un))))

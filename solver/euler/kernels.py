@@ -1,0 +1,181 @@
+"""Compiled (numba) loops of the residual and the first-order Jacobian: one pass over the faces
+each, scattering to the cells, without face-sized temporaries.
+
+The flux and the limiter are chosen by their registry codes (``fluxes.face_flux``,
+``limiters.limit``): a kernel that took a compiled function as argument would be compiled anew
+in every process (numba's cache keys such arguments by object). Every kernel is cached on disk
+(``cache=True``, ``__pycache__`` next to the sources): the first process compiles, later ones
+load. numba checks only the cached function's own source file: after editing a per-face function
+in ``state.py``, ``fluxes/`` or ``limiters.py`` delete ``solver/euler/__pycache__/kernels.*.nb*``
+(or touch this file) so that the kernels that inline it are compiled again.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .fluxes import face_flux
+from .limiters import limit
+from .state import normal_flux, primitive
+
+
+@njit(cache=True)
+def gradients(q, gx_indptr, gx_indices, gx_data, gy_indptr, gy_indices, gy_data, grad):
+    """grad (C, 2, 4) = (Gx q, Gy q) of the sparse (CSR) gradient operators, row by row."""
+    for i in range(q.shape[0]):
+        for v in range(4):
+            grad[i, 0, v] = 0.0
+            grad[i, 1, v] = 0.0
+        for k in range(gx_indptr[i], gx_indptr[i + 1]):
+            j, w = gx_indices[k], gx_data[k]
+            for v in range(4):
+                grad[i, 0, v] += w * q[j, v]
+        for k in range(gy_indptr[i], gy_indptr[i + 1]):
+            j, w = gy_indices[k], gy_data[k]
+            for v in range(4):
+                grad[i, 1, v] += w * q[j, v]
+
+
+@njit(cache=True)
+def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start, face_r, face_start, eps2, phi):
+    """phi (C, 4): per cell and variable the minimum over the cell's faces of ``limit(code, d1, d2,
+    eps2)``, d2 = grad q . r_face, d1 = q_max - q (d2 > 0) or q_min - q, the extremes over the cell
+    and its node neighbours (the maxima of each node group, then of the cell's node groups).
+    ``*_start``: offsets of the groups in the arrays before them, with the total appended."""
+    n_groups = node_start.shape[0] - 1
+    group_max = np.empty((n_groups, 4))
+    group_min = np.empty((n_groups, 4))
+    for g in range(n_groups):
+        for v in range(4):
+            group_max[g, v] = -np.inf
+            group_min[g, v] = np.inf
+        for k in range(node_start[g], node_start[g + 1]):
+            c = node_cells[k]
+            for v in range(4):
+                group_max[g, v] = max(group_max[g, v], q[c, v])
+                group_min[g, v] = min(group_min[g, v], q[c, v])
+    for i in range(q.shape[0]):
+        for v in range(4):
+            high, low = -np.inf, np.inf
+            for k in range(cell_start[i], cell_start[i + 1]):
+                high = max(high, group_max[cell_nodes[k], v])
+                low = min(low, group_min[cell_nodes[k], v])
+            to_max, to_min = high - q[i, v], low - q[i, v]
+            value = np.inf
+            for k in range(face_start[i], face_start[i + 1]):
+                d2 = face_r[k, 0] * grad[i, 0, v] + face_r[k, 1] * grad[i, 1, v]
+                value = min(value, limit(code, to_max if d2 > 0.0 else to_min, d2, eps2[i]))
+            phi[i, v] = value
+
+
+@njit(cache=True)
+def _face_state(q, slope, cell, rx, ry, out):
+    """q + r . slope of ``cell`` into out; False where its density or pressure is not positive."""
+    for v in range(4):
+        out[v] = q[cell, v] + (rx * slope[cell, 0, v] + ry * slope[cell, 1, v])
+    return not (out[0] <= 0.0 or out[3] <= 0.0)
+
+
+@njit(cache=True)
+def interior_residual(code, second_order, q, slope, owner, neighbour, r_owner, r_neighbour, normal, length,
+                      gamma, residual):
+    """residual += the interior faces' fluxes F(q_L, q_R) |f| out of the owners, into the
+    neighbours. Second order: q_L, q_R reconstructed with ``slope`` (C, 2, 4), both sides first
+    order where either reconstruction has a non-positive density or pressure."""
+    qL, qR = np.empty(4), np.empty(4)
+    for f in range(owner.shape[0]):
+        o, n = owner[f], neighbour[f]
+        if not (second_order
+                and _face_state(q, slope, o, r_owner[f, 0], r_owner[f, 1], qL)
+                and _face_state(q, slope, n, r_neighbour[f, 0], r_neighbour[f, 1], qR)):
+            for v in range(4):
+                qL[v], qR[v] = q[o, v], q[n, v]
+        flux = face_flux(code, qL[0], qL[1], qL[2], qL[3], qR[0], qR[1], qR[2], qR[3],
+                         normal[f, 0], normal[f, 1], gamma)
+        for v in range(4):
+            value = flux[v] * length[f]
+            residual[o, v] += value
+            residual[n, v] -= value
+
+
+@njit(cache=True)
+def boundary_states(second_order, q, slope, owner, r_boundary, q_in):
+    """q_in (B, 4): the states reconstructed to boundary faces (first order where not positive)."""
+    state = np.empty(4)
+    for b in range(owner.shape[0]):
+        c = owner[b]
+        good = second_order and _face_state(q, slope, c, r_boundary[b, 0], r_boundary[b, 1], state)
+        for v in range(4):
+            q_in[b, v] = state[v] if good else q[c, v]
+
+
+@njit(cache=True)
+def scatter_add(cells, values, out):
+    """out[cells[k]] += values[k] (repeated cells accumulate)."""
+    for k in range(cells.shape[0]):
+        for v in range(values.shape[1]):
+            out[cells[k], v] += values[k, v]
+
+
+@njit(cache=True)
+def _blended_flux(code, sigma, qa, qb, nx, ny, gamma, out):
+    """sigma F(qa, qb) + (1 - sigma) (F(qa) + F(qb))/2 (F the flux ``code``) into out."""
+    flux = face_flux(code, qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], nx, ny, gamma)
+    if sigma == 1.0:
+        for v in range(4):
+            out[v] = flux[v]
+        return
+    fa = normal_flux(qa[0], qa[1], qa[2], qa[3], nx, ny, gamma)
+    fb = normal_flux(qb[0], qb[1], qb[2], qb[3], nx, ny, gamma)
+    for v in range(4):
+        out[v] = sigma * flux[v] + (1.0 - sigma) * (0.5 * (fa[v] + fb[v]))
+
+
+@njit(cache=True)
+def _primitive_into(U, gamma, out):
+    out[0], out[1], out[2], out[3] = primitive(U[0], U[1], U[2], U[3], gamma)
+
+
+@njit(cache=True)
+def interior_jacobian(code, sigma, U, owner, neighbour, normal, length, gamma, step, blocks_of_face, data):
+    """data (blocks, 4, 4) += the interior faces' blocks: A_K = dF/dU_K |f| (K = L, R) by forward
+    differences, A_K[:, j] = (F(U_K + h_j e_j) - F(U)) / h_j, h_j = step (|U_K,j| + 1), F the
+    ``_blended_flux`` of q(U_L), q(U_R); at the blocks (o,o) += A_L, (o,n) += A_R, (n,o) -= A_L,
+    (n,n) -= A_R, whose indices are the rows of ``blocks_of_face`` (F, 4)."""
+    work = np.empty((7, 4))
+    UL, UR, qL, qR, shifted, base, moved = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
+    for f in range(owner.shape[0]):
+        o, n = owner[f], neighbour[f]
+        nx, ny, size = normal[f, 0], normal[f, 1], length[f]
+        for v in range(4):
+            UL[v], UR[v] = U[o, v], U[n, v]
+        _primitive_into(UL, gamma, qL)
+        _primitive_into(UR, gamma, qR)
+        _blended_flux(code, sigma, qL, qR, nx, ny, gamma, base)
+        for side in range(2):
+            Uk = UL if side == 0 else UR
+            plus, minus = blocks_of_face[f, side], blocks_of_face[f, 2 + side]
+            for j in range(4):
+                h = step * (abs(Uk[j]) + 1.0)
+                kept = Uk[j]
+                Uk[j] = kept + h
+                _primitive_into(Uk, gamma, shifted)
+                Uk[j] = kept
+                if side == 0:
+                    _blended_flux(code, sigma, shifted, qR, nx, ny, gamma, moved)
+                else:
+                    _blended_flux(code, sigma, qL, shifted, nx, ny, gamma, moved)
+                for a in range(4):
+                    value = (moved[a] - base[a]) / h * size
+                    data[plus, a, j] += value
+                    data[minus, a, j] -= value
+
+
+@njit(cache=True)
+def add_blocks(block_index, blocks, data):
+    """data[block_index[k]] += blocks[k] (4x4 each)."""
+    for k in range(block_index.shape[0]):
+        for a in range(4):
+            for b in range(4):
+                data[block_index[k], a, b] += blocks[k, a, b]
