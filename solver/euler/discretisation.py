@@ -15,6 +15,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from . import kernels
 from .bcs import BCS, BoundaryData
@@ -47,7 +48,11 @@ class Discretisation:
                             f"conditions {sorted(settings.boundary_conditions)}")
         self.bcs = {tag: BCS.get(name) for tag, name in settings.boundary_conditions.items()}
         self.limiter = LIMITERS.get(settings.limiter)
-        self.gx, self.gy = (g.tocsr() for g in GRADIENTS.get(settings.gradient)(fm))
+        gx, gy = GRADIENTS.get(settings.gradient)(fm)
+        pair = (sp.csr_matrix(gx, dtype=complex) + 1j * sp.csr_matrix(gy)).tocsr()  # Gx + i Gy: one pattern
+        pair.sort_indices()
+        self.gradient_pattern = (pair.indptr, pair.indices, np.ascontiguousarray(pair.data.real),
+                                 np.ascontiguousarray(pair.data.imag))
         length = np.sqrt(fm.areas)
         if settings.limiter_length is not None:
             length = np.full(fm.n_cells, settings.limiter_length)
@@ -80,8 +85,7 @@ class Discretisation:
     def gradients(self, q):
         """(C, 2, 4): d q / dx, d q / dy."""
         grad = np.empty((len(q), 2, 4))
-        kernels.gradients(q, self.gx.indptr, self.gx.indices, self.gx.data,
-                          self.gy.indptr, self.gy.indices, self.gy.data, grad)
+        kernels.gradients(q, *self.gradient_pattern, grad)
         return grad
 
     def limiter_values(self, q, grad):

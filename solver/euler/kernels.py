@@ -13,31 +13,28 @@ in ``state.py``, ``fluxes/`` or ``limiters.py`` delete ``solver/euler/__pycache_
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 from .fluxes import face_flux
 from .limiters import limit
 from .state import normal_flux, primitive
 
 
-@njit(cache=True)
-def gradients(q, gx_indptr, gx_indices, gx_data, gy_indptr, gy_indices, gy_data, grad):
-    """grad (C, 2, 4) = (Gx q, Gy q) of the sparse (CSR) gradient operators, row by row."""
+@compiled
+def gradients(q, indptr, indices, weight_x, weight_y, grad):
+    """grad (C, 2, 4) = (Gx q, Gy q), the gradient operators' rows on one CSR pattern (their union)."""
     for i in range(q.shape[0]):
         for v in range(4):
             grad[i, 0, v] = 0.0
             grad[i, 1, v] = 0.0
-        for k in range(gx_indptr[i], gx_indptr[i + 1]):
-            j, w = gx_indices[k], gx_data[k]
+        for k in range(indptr[i], indptr[i + 1]):
+            j, wx, wy = indices[k], weight_x[k], weight_y[k]
             for v in range(4):
-                grad[i, 0, v] += w * q[j, v]
-        for k in range(gy_indptr[i], gy_indptr[i + 1]):
-            j, w = gy_indices[k], gy_data[k]
-            for v in range(4):
-                grad[i, 1, v] += w * q[j, v]
+                grad[i, 0, v] += wx * q[j, v]
+                grad[i, 1, v] += wy * q[j, v]
 
 
-@njit(cache=True)
+@compiled
 def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start, face_r, face_start, eps2, phi):
     """phi (C, 4): per cell and variable the minimum over the cell's faces of ``limit(code, d1, d2,
     eps2)``, d2 = grad q . r_face, d1 = q_max - q (d2 > 0) or q_min - q, the extremes over the cell
@@ -69,7 +66,7 @@ def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start
             phi[i, v] = value
 
 
-@njit(cache=True)
+@compiled
 def _face_state(q, slope, cell, rx, ry, out):
     """q + r . slope of ``cell`` into out; False where its density or pressure is not positive."""
     for v in range(4):
@@ -77,7 +74,7 @@ def _face_state(q, slope, cell, rx, ry, out):
     return not (out[0] <= 0.0 or out[3] <= 0.0)
 
 
-@njit(cache=True)
+@compiled
 def interior_residual(code, second_order, q, slope, owner, neighbour, r_owner, r_neighbour, normal, length,
                       gamma, residual):
     """residual += the interior faces' fluxes F(q_L, q_R) |f| out of the owners, into the
@@ -99,7 +96,7 @@ def interior_residual(code, second_order, q, slope, owner, neighbour, r_owner, r
             residual[n, v] -= value
 
 
-@njit(cache=True)
+@compiled
 def boundary_states(second_order, q, slope, owner, r_boundary, q_in):
     """q_in (B, 4): the states reconstructed to boundary faces (first order where not positive)."""
     state = np.empty(4)
@@ -110,7 +107,7 @@ def boundary_states(second_order, q, slope, owner, r_boundary, q_in):
             q_in[b, v] = state[v] if good else q[c, v]
 
 
-@njit(cache=True)
+@compiled
 def scatter_add(cells, values, out):
     """out[cells[k]] += values[k] (repeated cells accumulate)."""
     for k in range(cells.shape[0]):
@@ -118,7 +115,7 @@ def scatter_add(cells, values, out):
             out[cells[k], v] += values[k, v]
 
 
-@njit(cache=True)
+@compiled
 def _blended_flux(code, sigma, qa, qb, nx, ny, gamma, out):
     """sigma F(qa, qb) + (1 - sigma) (F(qa) + F(qb))/2 (F the flux ``code``) into out."""
     flux = face_flux(code, qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], nx, ny, gamma)
@@ -132,12 +129,12 @@ def _blended_flux(code, sigma, qa, qb, nx, ny, gamma, out):
         out[v] = sigma * flux[v] + (1.0 - sigma) * (0.5 * (fa[v] + fb[v]))
 
 
-@njit(cache=True)
+@compiled
 def _primitive_into(U, gamma, out):
     out[0], out[1], out[2], out[3] = primitive(U[0], U[1], U[2], U[3], gamma)
 
 
-@njit(cache=True)
+@compiled
 def interior_jacobian(code, sigma, U, owner, neighbour, normal, length, gamma, step, blocks_of_face, data):
     """data (blocks, 4, 4) += the interior faces' blocks: A_K = dF/dU_K |f| (K = L, R) by forward
     differences, A_K[:, j] = (F(U_K + h_j e_j) - F(U)) / h_j, h_j = step (|U_K,j| + 1), F the
@@ -172,10 +169,36 @@ def interior_jacobian(code, sigma, U, owner, neighbour, normal, length, gamma, s
                     data[minus, a, j] -= value
 
 
-@njit(cache=True)
+@compiled
 def add_blocks(block_index, blocks, data):
     """data[block_index[k]] += blocks[k] (4x4 each)."""
     for k in range(block_index.shape[0]):
         for a in range(4):
             for b in range(4):
                 data[block_index[k], a, b] += blocks[k, a, b]
+
+
+def load():
+    """Call every kernel once on a one-cell, one-face problem of the solver's array types, so that
+    numba initialises itself and loads (or, with an empty cache, compiles) them when this module is
+    imported rather than in the first solve: A2 medium's solve timed without that fixed cost."""
+    from .state import physical_flux, to_conservative, to_primitive
+
+    one = np.ones((1, 4))
+    index, start, pattern = np.zeros(1, np.int64), np.array([0, 1], np.int64), np.array([0, 1], np.int32)
+    r, grad, out = np.zeros((1, 2)), np.zeros((1, 2, 4)), np.zeros((1, 4))
+    gradients(one, pattern, pattern[:1], np.zeros(1), np.zeros(1), grad)
+    limiter_values(0, one, grad, index, start, index, start, r, start, np.ones(1), out)
+    for second_order in (False, True):
+        interior_residual(0, second_order, one, grad, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
+        boundary_states(second_order, one, grad, index, r, out)
+    scatter_add(index, one, out)
+    blocks = np.zeros((1, 4, 4))
+    interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,
+                      np.zeros((1, 4), np.int64), blocks)
+    add_blocks(index, blocks, blocks)
+    to_primitive(one, 1.4)
+    physical_flux(one, np.ones((1, 2)), 1.4)
+
+
+load()

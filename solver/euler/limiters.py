@@ -8,7 +8,7 @@ h = sqrt(cell area). The cell's limiter is the minimum of phi over its faces.
 
 from __future__ import annotations
 
-from numba import njit
+from .compiled import compiled
 
 from .registry import Registry
 
@@ -16,7 +16,7 @@ LIMITERS = Registry("limiter")
 VENKATAKRISHNAN, BARTH_JESPERSEN, UNLIMITED = 0, 1, 2
 
 
-@njit(cache=True)
+@compiled
 def venkatakrishnan(d1, d2, eps2):
     """phi = min(1, (d1^2 + eps2 + 2 d1 d2) / (d1^2 + 2 d2^2 + d1 d2 + eps2)): ~1 where the changes
     are small against eps (smooth flow), ~d1/d2 at sharp extrema. The rational function exceeds 1
@@ -24,13 +24,13 @@ def venkatakrishnan(d1, d2, eps2):
     return min(1.0, (d1 * d1 + eps2 + 2.0 * d1 * d2) / (d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2))
 
 
-@njit(cache=True)
+@compiled
 def barth_jespersen(d1, d2):
     """phi = min(1, d1/d2) (no new extrema; not differentiable, stalls convergence unfrozen)."""
     return 1.0 if d2 == 0.0 else min(1.0, d1 / d2)
 
 
-@njit(cache=True)
+@compiled
 def limit(code, d1, d2, eps2):
     """The limiter ``code`` of one face change; UNLIMITED: phi = 1 (smooth subsonic flows only)."""
     if code == VENKATAKRISHNAN:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from ..compiled import compiled
 
 from ..registry import Registry
 from .hllc import hllc
@@ -22,7 +22,7 @@ FLUXES = Registry("flux")
 ROE, HLLC = 0, 1
 
 
-@njit(cache=True)
+@compiled
 def face_flux(code, rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """The flux ``code`` (ROE or HLLC) of one face."""
     if code == HLLC:
@@ -30,7 +30,7 @@ def face_flux(code, rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     return roe(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma)
 
 
-@njit(cache=True)
+@compiled
 def _flux_rows(code, qL, qR, normal, gamma, out):
     for f in range(qL.shape[0]):
         out[f, 0], out[f, 1], out[f, 2], out[f, 3] = face_flux(

@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..compiled import compiled
 
 from ..state import normal_flux, total_energy
 
 
-@njit(cache=True)
+@compiled
 def _star_flux(rho, u, v, p, un, S, S_star, nx, ny, gamma):
     """F_K + S_K (U*_K - U_K) of side K."""
     energy = total_energy(rho, u, v, p, gamma)
@@ -30,7 +30,7 @@ def _star_flux(rho, u, v, p, un, S, S_star, nx, ny, gamma):
             f3 + S * (factor * (energy / rho + ds * (S_star + p / (rho * (S - un)))) - energy))
 
 
-@njit(cache=True)
+@compiled
 def hllc(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """HLLC flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
     aL, aR = math.sqrt(gamma * pL / rL), math.sqrt(gamma * pR / rR)

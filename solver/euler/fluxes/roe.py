@@ -15,18 +15,18 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..compiled import compiled
 
 ENTROPY_FIX = 0.1
 
 
-@njit(cache=True)
+@compiled
 def _harten(lam, delta):
     mag = abs(lam)
     return (lam * lam + delta * delta) / (2.0 * delta) if mag < delta else mag
 
 
-@njit(cache=True)
+@compiled
 def roe(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """Roe flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
     sL, sR = math.sqrt(rL), math.sqrt(rR)
