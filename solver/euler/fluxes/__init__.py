@@ -15,8 +15,8 @@ import numpy as np
 from ..compiled import compiled
 
 from ..registry import Registry
-from .hllc import hllc
-from .roe import roe
+from .hllc import hllc_flux
+from .roe import roe_flux
 
 FLUXES = Registry("flux")
 ROE, HLLC = 0, 1
@@ -26,8 +26,8 @@ ROE, HLLC = 0, 1
 def face_flux(code, rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """The flux ``code`` (ROE or HLLC) of one face."""
     if code == HLLC:
-        return hllc(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma)
-    return roe(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma)
+        return hllc_flux(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma)
+    return roe_flux(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma)
 
 
 @compiled

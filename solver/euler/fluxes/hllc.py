@@ -31,7 +31,7 @@ def _star_flux(rho, u, v, p, un, S, S_star, nx, ny, gamma):
 
 
 @compiled
-def hllc(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
+def hllc_flux(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """HLLC flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
     aL, aR = math.sqrt(gamma * pL / rL), math.sqrt(gamma * pR / rR)
     unL, unR = uL * nx + vL * ny, uR * nx + vR * ny

@@ -27,7 +27,7 @@ def _harten(lam, delta):
 
 
 @compiled
-def roe(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
+def roe_flux(rL, uL, vL, pL, rR, uR, vR, pR, nx, ny, gamma):
     """Roe flux (4 components) per unit length from the primitive states L, R; n unit, L -> R."""
     sL, sR = math.sqrt(rL), math.sqrt(rR)
     w = sL / (sL + sR)
