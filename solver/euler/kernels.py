@@ -1,23 +1,24 @@
 """Compiled (numba) loops of the residual and the first-order Jacobian: one pass over the faces
 each, scattering to the cells, without face-sized temporaries.
 
-The flux and the limiter are chosen by their registry codes (``fluxes.face_flux``,
-``limiters.limit``): a kernel that took a compiled function as argument would be compiled anew
+The flux and the limiter are chosen by their registry codes (``fluxes.face.face_flux``,
+``limiter_functions.limit``): a kernel that took a compiled function as argument would be compiled anew
 in every process (numba's cache keys such arguments by object). Every kernel is cached on disk
 (``cache=True``, ``__pycache__`` next to the sources): the first process compiles, later ones
 load. numba checks only the cached function's own source file: after editing a per-face function
-in ``state.py``, ``fluxes/`` or ``limiters.py`` delete ``solver/euler/__pycache__/kernels.*.nb*``
+in ``state_functions.py``, ``fluxes/`` or ``limiter_functions.py`` delete ``solver/euler/__pycache__/kernels.*.nb*``
 (or touch this file) so that the kernels that inline it are compiled again.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
 from .compiled import compiled
 
-from .fluxes import face_flux
-from .limiters import limit
-from .state import normal_flux, primitive
+from .fluxes.face import face_flux
+from .limiter_functions import limit
+from .state_functions import normal_flux, primitive
 
 
 @compiled

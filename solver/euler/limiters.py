@@ -1,5 +1,6 @@
 """Slope limiters, chosen by name: ``LIMITERS.get(name)`` is the limiter's code for
-``limit(code, d1, d2, eps2) -> phi`` (one value, compiled; ``kernels.py`` calls it per cell face).
+``limiter_functions.limit(code, d1, d2, eps2) -> phi`` (one value, compiled; ``kernels.py`` calls
+it per cell face). This module imports no numba: a case's settings are checked without it.
 
 d2 = grad q . (x_face - x_cell) is the unlimited change to a face; d1 = q_max - q if d2 > 0,
 else q_min - q (extremes over the cell's node-neighbour stencil); eps2 = (K h)^3 with
@@ -8,37 +9,10 @@ h = sqrt(cell area). The cell's limiter is the minimum of phi over its faces.
 
 from __future__ import annotations
 
-from .compiled import compiled
-
 from .registry import Registry
 
 LIMITERS = Registry("limiter")
 VENKATAKRISHNAN, BARTH_JESPERSEN, UNLIMITED = 0, 1, 2
-
-
-@compiled
-def venkatakrishnan(d1, d2, eps2):
-    """phi = min(1, (d1^2 + eps2 + 2 d1 d2) / (d1^2 + 2 d2^2 + d1 d2 + eps2)): ~1 where the changes
-    are small against eps (smooth flow), ~d1/d2 at sharp extrema. The rational function exceeds 1
-    for d1/d2 > 2 (up to ~1.08): the cap keeps the reconstruction within the neighbour range."""
-    return min(1.0, (d1 * d1 + eps2 + 2.0 * d1 * d2) / (d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + eps2))
-
-
-@compiled
-def barth_jespersen(d1, d2):
-    """phi = min(1, d1/d2) (no new extrema; not differentiable, stalls convergence unfrozen)."""
-    return 1.0 if d2 == 0.0 else min(1.0, d1 / d2)
-
-
-@compiled
-def limit(code, d1, d2, eps2):
-    """The limiter ``code`` of one face change; UNLIMITED: phi = 1 (smooth subsonic flows only)."""
-    if code == VENKATAKRISHNAN:
-        return venkatakrishnan(d1, d2, eps2)
-    if code == BARTH_JESPERSEN:
-        return barth_jespersen(d1, d2)
-    return 1.0
-
 
 LIMITERS.register("venkatakrishnan")(VENKATAKRISHNAN)
 LIMITERS.register("barth_jespersen")(BARTH_JESPERSEN)

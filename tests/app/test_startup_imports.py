@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-HEAVY = ("gmsh", "meshio", "matplotlib", "mkl")
-"""Top-level modules a case check must not import (MKL: the library or its Python package)."""
+HEAVY = ("gmsh", "meshio", "matplotlib", "mkl", "numba")
+"""Top-level modules a case check must not import (MKL: the library or its Python package; numba:
+the Euler solver's kernels, loaded when a solve imports them)."""
 
 
 def imported_after(code: str) -> dict:

@@ -14,7 +14,7 @@ import math
 
 from ..compiled import compiled
 
-from ..state import normal_flux, total_energy
+from ..state_functions import normal_flux, total_energy
 
 
 @compiled
