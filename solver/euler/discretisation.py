@@ -104,21 +104,21 @@ class Discretisation:
         machine: see README "Benchmarks" (the numpy code before: 16 ms with the limiter)."""
         fm, g = self.fm, self.gamma
         q = to_primitive(U, g)
-        slope = np.empty((1, 2, 4))  # unused at first order
+        grad, limited = np.empty((1, 2, 4)), np.empty((1, 4))  # unused at first order
         if second_order:
             grad = self.gradients(q)
             if phi is None:
                 phi = self.limiter_values(q, grad)
-            slope = grad * phi[:, None, :]
+            limited = np.ascontiguousarray(phi, dtype=np.float64)
         else:
             phi = None
         residual = np.zeros((fm.n_cells, 4))
-        kernels.interior_residual(self.flux.code, second_order, q, slope, fm.face_owner, fm.face_neighbour,
+        kernels.interior_residual(self.flux.code, second_order, q, grad, limited, fm.face_owner, fm.face_neighbour,
                                   self.r_owner, self.r_neighbour, fm.face_normal, fm.face_length, g, residual)
         boundary = {}
         for tag, faces in fm.boundaries.items():
             q_in = np.empty((len(faces.owner), 4))
-            kernels.boundary_states(second_order, q, slope, faces.owner, self.r_boundary[tag], q_in)
+            kernels.boundary_states(second_order, q, grad, limited, faces.owner, self.r_boundary[tag], q_in)
             q_b = self.bcs[tag](q_in, faces.normal, self.boundary_data(tag, q_in))
             b_flux = physical_flux(q_b, faces.normal, g) * faces.length[:, None]
             kernels.scatter_add(faces.owner, b_flux, residual)

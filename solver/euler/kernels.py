@@ -53,40 +53,48 @@ def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start
             for v in range(4):
                 group_max[g, v] = max(group_max[g, v], q[c, v])
                 group_min[g, v] = min(group_min[g, v], q[c, v])
+    bounds = np.empty((3, 4))  # to q_max, to q_min, phi of one cell
+    to_max, to_min, value = bounds[0], bounds[1], bounds[2]
     for i in range(q.shape[0]):
         for v in range(4):
-            high, low = -np.inf, np.inf
-            for k in range(cell_start[i], cell_start[i + 1]):
-                high = max(high, group_max[cell_nodes[k], v])
-                low = min(low, group_min[cell_nodes[k], v])
-            to_max, to_min = high - q[i, v], low - q[i, v]
-            value = np.inf
-            for k in range(face_start[i], face_start[i + 1]):
-                d2 = face_r[k, 0] * grad[i, 0, v] + face_r[k, 1] * grad[i, 1, v]
-                value = min(value, limit(code, to_max if d2 > 0.0 else to_min, d2, eps2[i]))
-            phi[i, v] = value
+            to_max[v], to_min[v], value[v] = -np.inf, np.inf, np.inf
+        for k in range(cell_start[i], cell_start[i + 1]):
+            g = cell_nodes[k]
+            for v in range(4):
+                to_max[v] = max(to_max[v], group_max[g, v])
+                to_min[v] = min(to_min[v], group_min[g, v])
+        for v in range(4):
+            to_max[v] -= q[i, v]
+            to_min[v] -= q[i, v]
+        for k in range(face_start[i], face_start[i + 1]):
+            rx, ry = face_r[k, 0], face_r[k, 1]
+            for v in range(4):
+                d2 = rx * grad[i, 0, v] + ry * grad[i, 1, v]
+                value[v] = min(value[v], limit(code, to_max[v] if d2 > 0.0 else to_min[v], d2, eps2[i]))
+        for v in range(4):
+            phi[i, v] = value[v]
 
 
 @compiled
-def _face_state(q, slope, cell, rx, ry, out):
-    """q + r . slope of ``cell`` into out; False where its density or pressure is not positive."""
+def _face_state(q, grad, phi, cell, rx, ry, out):
+    """q + r . (phi grad q) of ``cell`` into out; False where its density or pressure is not positive."""
     for v in range(4):
-        out[v] = q[cell, v] + (rx * slope[cell, 0, v] + ry * slope[cell, 1, v])
+        out[v] = q[cell, v] + (rx * (grad[cell, 0, v] * phi[cell, v]) + ry * (grad[cell, 1, v] * phi[cell, v]))
     return not (out[0] <= 0.0 or out[3] <= 0.0)
 
 
 @compiled
-def interior_residual(code, second_order, q, slope, owner, neighbour, r_owner, r_neighbour, normal, length,
+def interior_residual(code, second_order, q, grad, phi, owner, neighbour, r_owner, r_neighbour, normal, length,
                       gamma, residual):
     """residual += the interior faces' fluxes F(q_L, q_R) |f| out of the owners, into the
-    neighbours. Second order: q_L, q_R reconstructed with ``slope`` (C, 2, 4), both sides first
+    neighbours. Second order: q_L, q_R reconstructed with the limited slopes phi grad q, both sides first
     order where either reconstruction has a non-positive density or pressure."""
     qL, qR = np.empty(4), np.empty(4)
     for f in range(owner.shape[0]):
         o, n = owner[f], neighbour[f]
         if not (second_order
-                and _face_state(q, slope, o, r_owner[f, 0], r_owner[f, 1], qL)
-                and _face_state(q, slope, n, r_neighbour[f, 0], r_neighbour[f, 1], qR)):
+                and _face_state(q, grad, phi, o, r_owner[f, 0], r_owner[f, 1], qL)
+                and _face_state(q, grad, phi, n, r_neighbour[f, 0], r_neighbour[f, 1], qR)):
             for v in range(4):
                 qL[v], qR[v] = q[o, v], q[n, v]
         flux = face_flux(code, qL[0], qL[1], qL[2], qL[3], qR[0], qR[1], qR[2], qR[3],
@@ -98,12 +106,12 @@ def interior_residual(code, second_order, q, slope, owner, neighbour, r_owner, r
 
 
 @compiled
-def boundary_states(second_order, q, slope, owner, r_boundary, q_in):
+def boundary_states(second_order, q, grad, phi, owner, r_boundary, q_in):
     """q_in (B, 4): the states reconstructed to boundary faces (first order where not positive)."""
     state = np.empty(4)
     for b in range(owner.shape[0]):
         c = owner[b]
-        good = second_order and _face_state(q, slope, c, r_boundary[b, 0], r_boundary[b, 1], state)
+        good = second_order and _face_state(q, grad, phi, c, r_boundary[b, 0], r_boundary[b, 1], state)
         for v in range(4):
             q_in[b, v] = state[v] if good else q[c, v]
 
@@ -191,8 +199,8 @@ def load():
     gradients(one, pattern, pattern[:1], np.zeros(1), np.zeros(1), grad)
     limiter_values(0, one, grad, index, start, index, start, r, start, np.ones(1), out)
     for second_order in (False, True):
-        interior_residual(0, second_order, one, grad, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
-        boundary_states(second_order, one, grad, index, r, out)
+        interior_residual(0, second_order, one, grad, one, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
+        boundary_states(second_order, one, grad, one, index, r, out)
     scatter_add(index, one, out)
     blocks = np.zeros((1, 4, 4))
     interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,
