@@ -1,12 +1,42 @@
 """The decorator of the Euler solver's compiled functions: numba's ``njit`` cached on disk, with
 numpy's floating-point semantics (a division by zero gives inf or nan, as the array code did,
 instead of raising ZeroDivisionError; no checks in the loops). No fastmath: the operations are
-done in the order written, so the results are those of the same formulas in numpy."""
+done in the order written, so the results are those of the same formulas in numpy.
+
+numba's cache checks only the source file of the function it compiled, yet a kernel inlines the
+per-face functions of other files (and the registries' integer codes). So on import the cached
+code of all of them is dropped when any of their sources changed (one digest over ``SOURCES``,
+kept next to the cache): an edited flux never runs from a stale kernel.
+"""
 
 from __future__ import annotations
 
+import hashlib
 from functools import partial
+from pathlib import Path
 
 from numba import njit
 
+HERE = Path(__file__).resolve().parent
+SOURCES = ("compiled.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
+           "fluxes/__init__.py", "fluxes/face.py", "fluxes/roe.py", "fluxes/hllc.py")
+CACHES = (HERE / "__pycache__", HERE / "fluxes" / "__pycache__")
+
+
+def _drop_stale_caches():
+    digest = hashlib.sha256(b"".join((HERE / name).read_bytes() for name in SOURCES)).hexdigest()
+    stamp = CACHES[0] / "compiled-sources.sha256"
+    try:
+        if stamp.is_file() and stamp.read_text() == digest:
+            return
+        for folder in CACHES:
+            for cached in folder.glob("*.nb[ic]"):
+                cached.unlink(missing_ok=True)
+        stamp.parent.mkdir(exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # a read-only installation: numba caches elsewhere, nothing of ours to drop
+        pass
+
+
+_drop_stale_caches()
 compiled = partial(njit, cache=True, error_model="numpy")

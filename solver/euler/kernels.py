@@ -4,10 +4,8 @@ each, scattering to the cells, without face-sized temporaries.
 The flux and the limiter are chosen by their registry codes (``fluxes.face.face_flux``,
 ``limiter_functions.limit``): a kernel that took a compiled function as argument would be compiled anew
 in every process (numba's cache keys such arguments by object). Every kernel is cached on disk
-(``cache=True``, ``__pycache__`` next to the sources): the first process compiles, later ones
-load. numba checks only the cached function's own source file: after editing a per-face function
-in ``state_functions.py``, ``fluxes/`` or ``limiter_functions.py`` delete ``solver/euler/__pycache__/kernels.*.nb*``
-(or touch this file) so that the kernels that inline it are compiled again.
+(``cache=True``, ``__pycache__`` next to the sources; ``compiled.py`` drops the cache when any of
+the compiled sources changed): the first process compiles, later ones load.
 """
 
 from __future__ import annotations
