@@ -105,3 +105,14 @@ def test_array_functions_take_any_layout():
     normal = np.column_stack([np.cos(q[:, 1]), np.sin(q[:, 1])])
     flux = physical_flux(strided, np.asfortranarray(normal), GAMMA)
     assert np.abs(flux[:, 0] - q[:, 0] * (q[:, 1] * normal[:, 0] + q[:, 2] * normal[:, 1])).max() < 1e-15
+
+
+def test_every_compiled_source_is_in_the_cache_digest():
+    """compiled.py drops numba's cache when one of SOURCES changes: every file with a compiled
+    function (or whose codes a kernel inlines: the registries) must be among them."""
+    from solver.euler import compiled
+
+    with_compiled = {str(path.relative_to(compiled.HERE)) for path in compiled.HERE.rglob("*.py")
+                     if "@compiled" in path.read_text() or "import compiled" in path.read_text()}
+    assert with_compiled <= set(compiled.SOURCES), with_compiled - set(compiled.SOURCES)
+    assert {"limiters.py", "fluxes/__init__.py"} <= set(compiled.SOURCES)
