@@ -100,8 +100,9 @@ class Discretisation:
     def evaluate(self, U, second_order=True, phi=None) -> ResidualEvaluation:
         """Residual of the conservative state U (C, 4); ``phi`` given: frozen limiter.
 
-        A2 medium (23,548 cells, 35,097 interior faces), CPU per evaluation on a loaded 2-core
-        machine: see README "Benchmarks" (the numpy code before: 16 ms with the limiter)."""
+        A2 medium (23,548 cells, 35,094 interior faces), CPU per evaluation on the 2-core machine at
+        load 13: 7.6-9.5 ms with the limiter, 4.9-7.3 ms with it frozen (a Jacobian-vector product),
+        against 21-26 and 13-14 ms for the numpy code before, in the same minutes."""
         fm, g = self.fm, self.gamma
         q = to_primitive(U, g)
         grad, limited = np.empty((1, 2, 4)), np.empty((1, 4))  # unused at first order
