@@ -184,3 +184,57 @@ def fit_quartic(
             f"through these nodes has these end angles and curvature at P1"
         )
     return QuarticFit(coefficients, a_start, a_end, iteration, settled if np.ndim(settled) else bool(settled))
+
+
+BLEND_FRACTION = 0.02
+"""Where the blend node of fit_quartic_blend sits: this fraction of |Pn - P(n-1)| before Pn along -t_n."""
+
+
+def fit_quartic_blend(nodes, start_angle, start_curvature, end_angle, end_curvature,
+                      fraction: float = BLEND_FRACTION, tolerance: float = 1e-14) -> tuple[np.ndarray, QuarticFit]:
+    """A spline with end curvature Cn at Pn when matched_end_scale has none (t_n x s_n(0) and Cn differ
+    in sign: the surface bends away from the arc before Pn): one added node M, the free end-curvature
+    condition's unknown, between P(n-1) and Pn (one blade, not batched).
+
+    M = Pn - L t_n + delta n_n, L = fraction |Pn - P(n-1)|, n_n = t_n turned by +90 deg. s_n is linear
+    in the nodes, s_n = s_n(delta = 0) + delta g n_n with g = G[s_n, M] (eq. 11), so for fixed A1, An
+    the end curvature (t_n x s_n) / An^2 = Cn gives delta = (Cn An^2 - t_n x s_n(delta = 0)) / g in
+    closed form. A1 is the paper's first-segment arc length (the root of length(segment 1)/A1 = 1,
+    scipy's hybr), An = L (the paper's An, the last arc length, has no root with this node). The spline stays C3 through M;
+    its curvature changes sign once in the last two segments, the inflection the join needs. Returns (nodes with M, fit); raises SplineError."""
+    from scipy import optimize
+
+    nodes = np.asarray(nodes, dtype=float)
+    t_n = unit(end_angle)
+    n_n = np.array([-t_n[1], t_n[0]])
+    reach = fraction * np.linalg.norm(nodes[-1] - nodes[-2])
+    base = nodes[-1] - reach * t_n
+    blended = np.vstack([nodes[:-1], base, nodes[-1:]])
+    m = blended.shape[0]
+    _, g_matrix, _ = system_matrices(m)
+    gain = g_matrix[2 * m - 1, m - 2]  # d s_n / d(M), the same for x and y
+
+    def solve(scales):
+        """(nodes with M, coefficients) for end-segment lengths (A1, An), delta in closed form."""
+        a_start, a_end = scales
+        placed = blended.copy()
+        placed[-2] = base
+        d1s, d2s, d1e = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end)
+        _, s = node_derivatives(placed, d1s, d2s, d1e)
+        cross = t_n[0] * s[-1, 1] - t_n[1] * s[-1, 0]
+        placed[-2] = base + (end_curvature * a_end**2 - cross) / gain * n_n
+        return placed, fit_coefficients(placed, start_angle, start_curvature, end_angle, a_start, a_end)
+
+    def residual(scales):
+        coefficients = solve(scales)[1]
+        return np.array([segment_lengths(coefficients[0]) / scales[0] - 1.0, scales[1] / reach - 1.0])
+
+    guess = np.array([np.linalg.norm(blended[1] - blended[0]), reach])
+    with np.errstate(all="ignore"):
+        root = optimize.root(residual, guess, method="hybr", tol=tolerance)
+    change = float(np.max(np.abs(residual(root.x)))) if np.all(np.isfinite(root.x)) else np.inf
+    if not (np.all(root.x > 0.0) and change < 1e-12):
+        raise SplineError(f"the blend node's first-segment arc length does not settle ({change:.2e} relative): no "
+                          f"spline with an added node ends with curvature {end_curvature:.4g}")
+    placed, coefficients = solve(root.x)
+    return placed, QuarticFit(coefficients, np.float64(root.x[0]), np.float64(root.x[1]), int(root.nfev), True)
