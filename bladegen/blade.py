@@ -30,7 +30,7 @@ from .errors import CaseError
 from .geometry_report import DesignFigures
 from .leading_edge import LeadingEdgeSide
 from .polycurve import PiecewiseCurve
-from .quartic import SplineError, fit_quartic, fit_quartic_blend
+from .quartic import SplineError, fit_quartic
 from .section import BladeSection, Throat
 from .spec import SplineBladeSpec, SurfaceSpec
 from .surface import Surface
@@ -129,19 +129,12 @@ def _end_curvature(arc: TrailingEdgeArc | None) -> float | None:
 
 
 def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
-    """(nodes, quartic spline) of surface ``name``; a CaseError naming its keys when none exists. A surface
-    that bends away from its trailing-edge arc before the join gets the blend node of
-    bladegen.quartic.fit_quartic_blend (nodes then hold it, before the join)."""
+    """The quartic spline of surface ``name``; a CaseError naming its keys when none exists."""
     try:
-        return nodes, fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
-                                  end_curvature=_end_curvature(arc))
+        return fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
+                           end_curvature=_end_curvature(arc))
     except SplineError as error:
         if arc is not None:
-            try:
-                return fit_quartic_blend(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
-                                         arc.join_curvature)
-            except SplineError:
-                pass
             raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the spline "
                             f"cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the join "
                             f"({arc.join[0]:.6g}, {arc.join[1]:.6g}): its end curvature (t_n x s_n, bladegen.quartic) "
@@ -196,7 +189,7 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
         throat = Throat(centre, radius, k, placed.nodes[k].copy(), s_nodes[k].copy())
         s_nodes, s_coeff, s_a = placed.nodes, placed.coefficients, (placed.a_start, placed.a_end)
     else:
-        s_nodes, fit = _fit("suction", s_spec, s_nodes, source, s_arc)
+        fit = _fit("suction", s_spec, s_nodes, source, s_arc)
         throat = Throat(centre, radius)
         s_coeff, s_a = fit.coefficients, (fit.a_start, fit.a_end)
     suction = build_surface("suction", s_nodes, s_coeff, *s_a, le.construction_angle, le.suction, s_arc)
@@ -206,7 +199,7 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
     if p_arc is not None:
         p_nodes[-1] = p_arc.join
         _check_join(p_nodes, "pressure", source)
-    p_nodes, p_fit = _fit("pressure", p_spec, p_nodes, source, p_arc)
+    p_fit = _fit("pressure", p_spec, p_nodes, source, p_arc)
     pressure = build_surface(
         "pressure", p_nodes, p_fit.coefficients, p_fit.a_start, p_fit.a_end, le.construction_angle, le.pressure,
         p_arc

@@ -215,32 +215,3 @@ def test_search_refuses_a_rounded_trailing_edge():
     case = parse_case(data, "case.toml", CASES / "A2")
     with pytest.raises(CaseError, match=r"\[search.suction\].*wedge only"):
         search(case.blade, "suction", progress=False)
-
-
-@pytest.mark.parametrize("name", ["B1", "B2"])
-def test_b_blades_take_a_circle_with_the_blend_node(name):
-    """B1's and B2's pressure surfaces bend away from a convex arc before the join (no matched end
-    scale exists): bladegen.quartic.fit_quartic_blend adds one node M before the join and solves its
-    normal offset for the arc's curvature. Measured: G2 at both joins, the throat still o to 1e-12, M
-    within 2 % of the last node interval of the join, and the pressure curvature changes sign once
-    (the inflection the concave-to-convex join needs)."""
-    section = blade(rounded("circle", closure=False) | {k: v for k, v in case_data(name).items()
-                                                        if k != "trailing_edge"}, name)
-    for side in ("suction", "pressure"):
-        surface = section.designed_surface(side)
-        m = surface.spline.segments
-        end = [surface.spline.derivative(np.array(float(m)), k) for k in range(4)]
-        jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
-        assert jumps["position"] < 1e-14
-        assert jumps["tangent_angle_deg"] < 1e-10
-        assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
-        assert abs(jumps["curvature_value"]) == pytest.approx(100.0, rel=1e-12)
-    pressure = section.designed_surface("pressure")
-    given = len(case_data(name)["pressure"]["nodes"]) + 1
-    assert len(pressure.nodes) == given + 1  # the blend node
-    assert np.linalg.norm(pressure.nodes[-2] - pressure.nodes[-1]) < 0.05 * np.linalg.norm(
-        pressure.nodes[-3] - pressure.nodes[-1])
-    c = pressure.spline.geometry(np.linspace(0.0, pressure.spline.segments, 20001))["curvature"]
-    assert int(np.sum(np.diff(np.sign(c)) != 0)) == 1
-    report = throat_report(section)
-    assert abs(report.value - section.throat.radius) < 1e-12
