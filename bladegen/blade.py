@@ -38,7 +38,7 @@ from .throat import ThroatError, place_throat_node, place_throat_node_on_arc
 from scipy.optimize import brentq
 
 from .closure import SEPARATION_FRACTION, Closure, closure_wedge
-from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs
+from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs, fairest_transition
 
 
 @dataclass(frozen=True)
@@ -129,12 +129,28 @@ def _end_curvature(arc: TrailingEdgeArc | None) -> float | None:
 
 
 def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
-    """The quartic spline of surface ``name``; a CaseError naming its keys when none exists."""
+    """(nodes, coefficients, A1, An) of surface ``name``'s spline; a CaseError naming its keys when none
+    exists. A surface that bends away from its trailing-edge arc before the join (no matched end scale)
+    is the wedge design's spline (ending at the tip P) up to B, then bladegen.trailing_edge's G2 quintic
+    transition to the join J (B a node before J)."""
     try:
-        return fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
-                           end_curvature=_end_curvature(arc))
+        fit = fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
+                          end_curvature=_end_curvature(arc))
+        return nodes, fit.coefficients, fit.a_start, fit.a_end
     except SplineError as error:
         if arc is not None:
+            wedge = nodes.copy()
+            wedge[-1] = arc.ellipse.tip
+            try:
+                fit = fit_quartic(wedge, spec.start_angle, spec.start_curvature, spec.end_angle)
+                pieces = fairest_transition(fit.coefficients[-1], arc, spec.end_angle)
+            except (SplineError, ValueError):
+                fit = None
+            if fit is not None:
+                padded = np.concatenate([fit.coefficients[:-1], np.zeros(fit.coefficients[:-1].shape[:-2] + (1, 2))],
+                                        axis=-2)
+                blended = np.vstack([nodes[:-1], pieces[1, 0][None], nodes[-1:]])
+                return blended, np.concatenate([padded, pieces]), fit.a_start, fit.a_end
             raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the spline "
                             f"cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the join "
                             f"({arc.join[0]:.6g}, {arc.join[1]:.6g}): its end curvature (t_n x s_n, bladegen.quartic) "
@@ -189,9 +205,8 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
         throat = Throat(centre, radius, k, placed.nodes[k].copy(), s_nodes[k].copy())
         s_nodes, s_coeff, s_a = placed.nodes, placed.coefficients, (placed.a_start, placed.a_end)
     else:
-        fit = _fit("suction", s_spec, s_nodes, source, s_arc)
+        s_nodes, s_coeff, *s_a = _fit("suction", s_spec, s_nodes, source, s_arc)
         throat = Throat(centre, radius)
-        s_coeff, s_a = fit.coefficients, (fit.a_start, fit.a_end)
     suction = build_surface("suction", s_nodes, s_coeff, *s_a, le.construction_angle, le.suction, s_arc)
 
     p_spec = spec.pressure
@@ -199,10 +214,9 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
     if p_arc is not None:
         p_nodes[-1] = p_arc.join
         _check_join(p_nodes, "pressure", source)
-    p_fit = _fit("pressure", p_spec, p_nodes, source, p_arc)
+    p_nodes, p_coeff, p_a_start, p_a_end = _fit("pressure", p_spec, p_nodes, source, p_arc)
     pressure = build_surface(
-        "pressure", p_nodes, p_fit.coefficients, p_fit.a_start, p_fit.a_end, le.construction_angle, le.pressure,
-        p_arc
+        "pressure", p_nodes, p_coeff, p_a_start, p_a_end, le.construction_angle, le.pressure, p_arc
     )
     if s_arc is None or spec.trailing_edge.closure is None:
         return SplineBlade(name, suction, pressure, cascade.resolved_pitch, throat, cascade.inlet_angle,

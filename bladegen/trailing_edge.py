@@ -153,3 +153,75 @@ def arcs(ellipse: TrailingEdgeEllipse, suction_angle: float, pressure_angle: flo
     """Both surfaces' arcs {"suction": ..., "pressure": ...}."""
     return {side: TrailingEdgeArc(ellipse, side, ellipse.join_angle(side, angle))
             for side, angle in (("suction", suction_angle), ("pressure", pressure_angle))}
+
+
+TRANSITION_STARTS = np.linspace(0.5, 0.95, 10)
+"""Candidate u_b: where the transition leaves the wedge spline's last segment."""
+TRANSITION_SPEEDS = np.array([0.5, 0.75, 1.0, 1.25, 1.5])
+"""Candidate lambda / |J - B|: the transition's end speed over its chord."""
+
+
+def transition(last_segment: np.ndarray, arc: TrailingEdgeArc, end_angle: float, start: float,
+               speed: float) -> np.ndarray:
+    """A G2 quintic transition from a surface's spline to its arc, for a surface that bends away from
+    the arc before the join (no matched end scale, bladegen.quartic.matched_end_scale).
+
+    The spline is the wedge design's (ending at the tip P with the end angle). Its last segment
+    a[k, d] is cut at u_b: the head a_k u_b^k on [0, 1], then the quintic X(v), v in [0, 1], with
+        X(0), X'(0), X''(0) = the segment's r, h r', h^2 r'' at u_b (h = 1 - u_b: C2 in the segment's
+                                  own parameter, G2 with the head, which runs at speed u_b),
+        X(1) = J,  X'(1) = lambda t_n,  X''(1) = lambda^2 C_j n_n   (G2 with the arc),
+    lambda = speed |J - B|, t_n = (cos beta, sin beta), n_n = t_n turned by +90 deg; a3..a5 from the
+    three end conditions (one 3 x 3 solve). Returns the two pieces, each (6, 2), the head padded
+    with a zero a5."""
+    u_b, h = start, 1.0 - start
+    powers = np.arange(last_segment.shape[0])
+    point = (u_b ** powers) @ last_segment
+    d1 = h * (powers[1:] * u_b ** (powers[1:] - 1)) @ last_segment[1:]
+    d2 = h * h * (powers[2:] * (powers[2:] - 1) * u_b ** (powers[2:] - 2)) @ last_segment[2:]
+    t_n = unit_deg(end_angle)
+    n_n = np.array([-t_n[1], t_n[0]])
+    scale = speed * float(np.linalg.norm(arc.join - point))
+    rhs = np.stack([arc.join - point - d1 - 0.5 * d2,
+                    scale * t_n - d1 - d2,
+                    scale**2 * arc.join_curvature * n_n - d2])
+    upper = np.linalg.solve(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]), rhs)
+    blend = np.vstack([point, d1, 0.5 * d2, upper])
+    head = np.vstack([last_segment * (u_b ** powers)[:, None], np.zeros((6 - powers.size, 2))])
+    return np.stack([head, blend])
+
+
+def _sign_changes(values: np.ndarray) -> int:
+    return int(np.sum(np.diff(np.sign(values[values != 0.0])) != 0))
+
+
+def fairest_transition(last_segment: np.ndarray, arc: TrailingEdgeArc, end_angle: float,
+                       samples: int = 2001) -> np.ndarray:
+    """The transition (u_b, lambda from TRANSITION_STARTS x TRANSITION_SPEEDS) that moves forward along
+    t_n throughout (X' . t_n > 0) and has the fewest curvature sign changes, then the fewest
+    slope-of-curvature sign changes, then the least integral of (dC/ds)^2 ds over head and transition
+    (sampled at ``samples`` points each). Raises ValueError when no candidate moves forward."""
+    from .polycurve import PiecewiseCurve
+
+    t_n = unit_deg(end_angle)
+    u = np.linspace(0.0, 1.0, samples)
+    best, best_key = None, None
+    for start in TRANSITION_STARTS:
+        for speed in TRANSITION_SPEEDS:
+            pieces = transition(last_segment, arc, end_angle, float(start), float(speed))
+            curve = PiecewiseCurve(pieces)
+            tau = np.concatenate([u, 1.0 + u])
+            geometry = curve.geometry(tau)
+            forward = curve.derivative(tau, 1) @ t_n
+            if not np.all(forward > 0.0):
+                continue
+            c, dc_ds = geometry["curvature"], geometry["dcurvature_ds"]
+            s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(geometry["point"], axis=0), axis=-1))])
+            roughness = float(np.sum(0.5 * (dc_ds[1:] ** 2 + dc_ds[:-1] ** 2) * np.diff(s)))
+            key = (_sign_changes(c), _sign_changes(dc_ds), roughness)
+            if best_key is None or key < best_key:
+                best, best_key = pieces, key
+    if best is None:
+        raise ValueError("no G2 transition from the spline to the trailing-edge arc moves forward along the end "
+                         "direction")
+    return best

@@ -215,3 +215,60 @@ def test_search_refuses_a_rounded_trailing_edge():
     case = parse_case(data, "case.toml", CASES / "A2")
     with pytest.raises(CaseError, match=r"\[search.suction\].*wedge only"):
         search(case.blade, "suction", progress=False)
+
+
+def sign_changes(values: np.ndarray) -> int:
+    values = values[values != 0.0]
+    return int(np.sum(np.diff(np.sign(values)) != 0))
+
+
+@pytest.mark.parametrize("name", ["B1", "B2"])
+@pytest.mark.parametrize("thickness", [0.01, 0.02, 0.03])
+def test_b_blades_take_a_circle_through_a_transition(name, thickness):
+    """B1's and B2's pressure surfaces are concave up to the wedge (no matched end scale exists): the
+    wedge design's spline runs to B, then a G2 quintic transition (bladegen.trailing_edge) to the join.
+    Measured: G2 at both joins (the same bounds as A2), the throat still o to 1e-12, the pressure
+    surface moves forward throughout, its curvature changes sign once (the inflection the concave
+    surface needs to meet the convex arc) and its slope of curvature once more than the wedge's (the
+    transition's curvature minimum before it turns)."""
+    data = copy.deepcopy(case_data(name))
+    data["trailing_edge"] = {"shape": "circle", "thickness": thickness, "closure": False}
+    section = blade(data, name)
+    for side in ("suction", "pressure"):
+        surface = section.designed_surface(side)
+        m = surface.spline.segments
+        end = [surface.spline.derivative(np.array(float(m)), k) for k in range(4)]
+        jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
+        assert jumps["position"] < 1e-14
+        assert jumps["tangent_angle_deg"] < 1e-10
+        assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
+        assert abs(jumps["curvature_value"]) == pytest.approx(2.0 / thickness, rel=1e-12)
+    report = throat_report(section)
+    assert abs(report.value - section.throat.radius) < 1e-12
+    wedge = blade(case_data(name), name).designed_surface("pressure")
+    pressure = section.designed_surface("pressure")
+    assert len(pressure.nodes) == len(wedge.nodes) + 1  # B, where the transition starts
+    tau = np.linspace(0.0, pressure.spline.segments, 40001)
+    geometry, reference = pressure.spline.geometry(tau), wedge.spline.geometry(
+        np.linspace(0.0, wedge.spline.segments, 40001))
+    assert np.all(np.diff(geometry["point"][:, 0]) > 0.0)
+    assert sign_changes(reference["curvature"]) == 0 and sign_changes(geometry["curvature"]) == 1
+    assert sign_changes(geometry["dcurvature_ds"]) == sign_changes(reference["dcurvature_ds"]) + 1
+    # up to B the pressure surface is the wedge design's spline
+    head = np.linspace(0.0, wedge.spline.segments - 1.0, 300)
+    assert np.max(np.abs(pressure.spline.point(head) - wedge.spline.point(head))) == 0.0
+
+
+@pytest.mark.parametrize("name", ["B1", "B2"])
+def test_b_blades_closure_and_cad(name):
+    """The default flow closure cuts the transition where |C| reaches 5 % of the arc's, and the CAD
+    curve of the surface (degree 5, knots of multiplicity 5) holds the transition exactly."""
+    data = copy.deepcopy(case_data(name))
+    data["trailing_edge"] = {"shape": "circle", "thickness": 0.02}
+    section = blade(data, name)
+    assert 0.019 < section.closure.thickness < 0.022
+    designed = section.designed_surface("pressure")
+    curve = next(c for c in section.cad_curves() if c.name == "pressure")
+    tau = np.linspace(1.0, 1.0 + designed.spline.segments, 400)
+    points = curve.curve.derivatives(tau, 0)[0]
+    assert np.max(np.abs(points - designed.point(tau))) < 1e-13
