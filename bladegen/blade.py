@@ -19,6 +19,7 @@ CAD curves, the throat and the joins' continuity are the arc's.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import ClassVar
@@ -38,7 +39,7 @@ from .throat import ThroatError, place_throat_node, place_throat_node_on_arc
 from .roots import bracketed_root
 
 from .closure import SEPARATION_FRACTION, Closure, closure_wedge
-from .trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse, arcs, fairest_transition
+from .trailing_edge import RAMP_LENGTH, TrailingEdgeArc, TrailingEdgeEllipse, arcs, curvature_ramp
 
 
 @dataclass(frozen=True)
@@ -128,35 +129,54 @@ def _end_curvature(arc: TrailingEdgeArc | None) -> float | None:
     return None if arc is None else arc.join_curvature
 
 
+RAMP_PASSES = 6
+"""Fixed-point passes for the curvature at B of a CurvatureRamp (the spline's own end curvature there)."""
+
+
+def ramped_spline(spec: SurfaceSpec, nodes: np.ndarray, arc: TrailingEdgeArc):
+    """(nodes P1..Pn-1, B, J; coefficients; A1; An) of a surface that bends away from its arc before the join
+    J = nodes[-1] (bladegen.trailing_edge.CurvatureRamp): the quartic spline through the nodes ends at B
+    with the ramp's angle and curvature there, then the ramp runs to J. The ramp's y''(B) is the
+    spline's own end curvature (a fixed point of RAMP_PASSES passes from the spline ending at J), so its
+    end scale An is its arc length to a few digits. Raises SplineError when no spline exists."""
+    length = RAMP_LENGTH / abs(arc.join_curvature)
+    head = nodes.copy()
+    fit = fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle)
+    slope = 0.0  # y'(-L) of the last pass's ramp
+    for _ in range(RAMP_PASSES):
+        end = PiecewiseCurve(fit.coefficients[-1:]).geometry(np.array([1.0]))["curvature"][0]
+        ramp = curvature_ramp(arc, spec.end_angle, end * (1.0 + slope**2) ** 1.5, length)
+        slope = math.tan(math.radians(ramp.start_angle - spec.end_angle))
+        head[-1] = ramp.start
+        fit = fit_quartic(head, spec.start_angle, spec.start_curvature, ramp.start_angle)
+    if not head[-1, 0] > head[-2, 0]:
+        raise SplineError(f"the curvature ramp to the trailing-edge arc starts at x = {head[-1, 0]:.6g}, not "
+                          f"downstream of the last node x = {head[-2, 0]:.6g}")
+    fit = fit_quartic(head, spec.start_angle, spec.start_curvature, ramp.start_angle,
+                      end_curvature=ramp.start_curvature)
+    padded = np.concatenate([fit.coefficients, np.zeros(fit.coefficients.shape[:-2] + (1, 2))], axis=-2)
+    return (np.vstack([head, nodes[-1:]]), np.concatenate([padded, ramp.coefficients[None]]),
+            fit.a_start, fit.a_end)
+
+
 def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
     """(nodes, coefficients, A1, An) of surface ``name``'s spline; a CaseError naming its keys when none
     exists. A surface that bends away from its trailing-edge arc before the join (no matched end scale)
-    is the wedge design's spline (ending at the tip P) up to B, then bladegen.trailing_edge's G2 quintic
-    transition to the join J (B a node before J)."""
+    ends in a curvature ramp (ramped_spline)."""
     try:
         fit = fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
                           end_curvature=_end_curvature(arc))
         return nodes, fit.coefficients, fit.a_start, fit.a_end
     except SplineError as error:
         if arc is not None:
-            wedge = nodes.copy()
-            wedge[-1] = arc.ellipse.tip
             try:
-                fit = fit_quartic(wedge, spec.start_angle, spec.start_curvature, spec.end_angle)
-                pieces = fairest_transition(fit.coefficients[-1], arc, spec.end_angle)
-            except (SplineError, ValueError):
-                fit = None
-            if fit is not None:
-                padded = np.concatenate([fit.coefficients[:-1], np.zeros(fit.coefficients[:-1].shape[:-2] + (1, 2))],
-                                        axis=-2)
-                blended = np.vstack([nodes[:-1], pieces[1, 0][None], nodes[-1:]])
-                return blended, np.concatenate([padded, pieces]), fit.a_start, fit.a_end
-            raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the spline "
-                            f"cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the join "
-                            f"({arc.join[0]:.6g}, {arc.join[1]:.6g}): its end curvature (t_n x s_n, bladegen.quartic) "
-                            f"has the other sign for every end-segment length, and the G2 join would need an "
-                            f"inflection in the last segment; change the last nodes or end_angle of [{name}] so the "
-                            f"surface already bends towards the arc there") from None
+                return ramped_spline(spec, nodes, arc)
+            except SplineError as ramp_error:
+                raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the "
+                                f"spline cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the "
+                                f"join ({arc.join[0]:.6g}, {arc.join[1]:.6g}), and no curvature ramp to it exists "
+                                f"({ramp_error}); change the last nodes or end_angle of [{name}] or the "
+                                f"trailing-edge thickness") from None
         raise CaseError(f"{source}: [{name}] start_angle = {spec.start_angle:g}, start_curvature = "
                         f"{spec.start_curvature:g}, end_angle = {spec.end_angle:g} with these nodes: {error}; "
                         f"change start_curvature (C(P1)), the end angles or the nodes") from None

@@ -180,12 +180,12 @@ class Surface(BladeSurface):
     def cad_curves(self) -> list[ProfileCurve]:
         """The leading edge as a C3 degree-7 B-spline fit in u = tau in [0, 1] (it is not rational,
         see bladegen.bspline), then the quartic segments exactly: one degree-4 B-spline in tau in
-        [1, parts] with simple knots at the nodes (the spline is C3); with a trailing-edge transition
-        (bladegen.trailing_edge.transition, G2 but not C1 in tau at its start) one degree-5 B-spline with
+        [1, parts] with simple knots at the nodes (the spline is C3); with a curvature ramp to the arc
+        (bladegen.trailing_edge.CurvatureRamp, G2 but not C1 in tau at its start) one degree-5 B-spline with
         knots of multiplicity 5, every piece exact."""
         fit = hermite_fit(self.leading_edge.derivatives, np.linspace(0.0, 1.0, MIN_PIECES + 1), LEADING_EDGE_TOLERANCE)
         spline, _ = from_pieces(np.arange(1.0, self.spline.segments + 2.0), self.spline.a,
-                                3 if self.spline.a.shape[1] == 5 else 0)  # degree 5: a G2 transition
+                                3 if self.spline.a.shape[1] == 5 else 0)  # degree 5: a curvature ramp
         curves = [ProfileCurve(f"{self.name}_leading_edge", fit.curve, False, fit.max_deviation),
                   ProfileCurve(self.name, spline, True)]
         if self.trailing_edge is not None:  # the arc, fitted like the leading edge (C3 Hermite pieces)

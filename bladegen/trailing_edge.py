@@ -155,73 +155,66 @@ def arcs(ellipse: TrailingEdgeEllipse, suction_angle: float, pressure_angle: flo
             for side, angle in (("suction", suction_angle), ("pressure", pressure_angle))}
 
 
-TRANSITION_STARTS = np.linspace(0.5, 0.95, 10)
-"""Candidate u_b: where the transition leaves the wedge spline's last segment."""
-TRANSITION_SPEEDS = np.array([0.5, 0.75, 1.0, 1.25, 1.5])
-"""Candidate lambda / |J - B|: the transition's end speed over its chord."""
+
+RAMP_LENGTH = 0.2
+"""L |C_j|: the length of a curvature ramp (below) in units of the arc's radius of curvature at the
+join [-]; the ramp turns the surface by about half of it [rad] (5.7 deg)."""
 
 
-def transition(last_segment: np.ndarray, arc: TrailingEdgeArc, end_angle: float, start: float,
-               speed: float) -> np.ndarray:
-    """A G2 quintic transition from a surface's spline to its arc, for a surface that bends away from
-    the arc before the join (no matched end scale, bladegen.quartic.matched_end_scale).
+@dataclass(frozen=True)
+class CurvatureRamp:
+    """The end of a surface that bends away from its arc before the join (no matched end scale,
+    bladegen.quartic.matched_end_scale): a quintic X(xi), xi in [0, 1], from B to the join J, whose
+    curvature climbs from the spline's at B to the arc's at J.
 
-    The spline is the wedge design's (ending at the tip P with the end angle). Its last segment
-    a[k, d] is cut at u_b: the head a_k u_b^k on [0, 1], then the quintic X(v), v in [0, 1], with
-        X(0), X'(0), X''(0) = the segment's r, h r', h^2 r'' at u_b (h = 1 - u_b: C2 in the segment's
-                                  own parameter, G2 with the head, which runs at speed u_b),
-        X(1) = J,  X'(1) = lambda t_n,  X''(1) = lambda^2 C_j n_n   (G2 with the arc),
-    lambda = speed |J - B|, t_n = (cos beta, sin beta), n_n = t_n turned by +90 deg; a3..a5 from the
-    three end conditions (one 3 x 3 solve). Returns the two pieces, each (6, 2), the head padded
-    with a zero a5."""
-    u_b, h = start, 1.0 - start
-    powers = np.arange(last_segment.shape[0])
-    point = (u_b ** powers) @ last_segment
-    d1 = h * (powers[1:] * u_b ** (powers[1:] - 1)) @ last_segment[1:]
-    d2 = h * h * (powers[2:] * (powers[2:] - 1) * u_b ** (powers[2:] - 2)) @ last_segment[2:]
+    In the frame of the join (t_n = (cos beta, sin beta), n_n = t_n turned by +90 deg, origin J) it is
+    the graph y(x), x = L (xi - 1) in [-L, 0], with
+        d2y/dx2 = c + (C_j - c) (3 xi^2 - 2 xi^3),   y(0) = dy/dx(0) = 0,
+    so J, the end angle and C_j are met exactly (G2 with the arc; the smoothstep's slope is zero at J,
+    so with a circle even dC/ds is continuous there) and y'' rises monotonically from c. X(xi) =
+    J + x t_n + y n_n is a polynomial of degree 5 in xi. At B the curve has the angle beta +
+    atan(y'(-L)) and the curvature c / (1 + y'(-L)^2)^(3/2), where the surface's spline ends (G2: its
+    end angle and, by the matched end scale, its end curvature there). The ramp turns the surface by
+    int y'' dx = L (c + C_j) / 2: the spline ends turned the other way by that much, so the inflection
+    the concave surface needs to meet the convex arc is inside the ramp and the spline itself only
+    bends by a few degrees more over its last segment (no S-bend carrying the surface outwards)."""
+
+    coefficients: np.ndarray
+    """(6, 2) a_k of X(xi) = sum_k a_k xi^k [b]."""
+    length: float
+    """L [b]: the ramp's extent along t_n."""
+
+    @property
+    def start(self) -> np.ndarray:
+        """B = X(0), where the spline ends [b]."""
+        return self.coefficients[0]
+
+    @property
+    def start_angle(self) -> float:
+        """The direction of X'(0) [deg]."""
+        d = self.coefficients[1]
+        return math.degrees(math.atan2(d[1], d[0]))
+
+    @property
+    def start_curvature(self) -> float:
+        """C at B: (X' x X'') / |X'|^3 at xi = 0 [1/b]."""
+        d1, d2 = self.coefficients[1], 2.0 * self.coefficients[2]
+        return float((d1[0] * d2[1] - d1[1] * d2[0]) / np.linalg.norm(d1) ** 3)
+
+
+def curvature_ramp(arc: TrailingEdgeArc, end_angle: float, start_second_derivative: float,
+                   length: float) -> CurvatureRamp:
+    """The CurvatureRamp to ``arc``'s join with end angle beta, y''(-L) = c (``start_second_derivative``,
+    [1/b]) and extent L = ``length`` [b] (class text)."""
+    from numpy.polynomial import Polynomial
+
+    c, c_j = float(start_second_derivative), arc.join_curvature
+    second = Polynomial([c, 0.0, 3.0 * (c_j - c), -2.0 * (c_j - c)])  # d2y/dxi2 / L^2 in xi
+    p = second.integ(2)
+    p = p - p(1.0) - p.deriv()(1.0) * Polynomial([-1.0, 1.0])  # P(1) = P'(1) = 0
     t_n = unit_deg(end_angle)
     n_n = np.array([-t_n[1], t_n[0]])
-    scale = speed * float(np.linalg.norm(arc.join - point))
-    rhs = np.stack([arc.join - point - d1 - 0.5 * d2,
-                    scale * t_n - d1 - d2,
-                    scale**2 * arc.join_curvature * n_n - d2])
-    upper = np.linalg.solve(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]), rhs)
-    blend = np.vstack([point, d1, 0.5 * d2, upper])
-    head = np.vstack([last_segment * (u_b ** powers)[:, None], np.zeros((6 - powers.size, 2))])
-    return np.stack([head, blend])
-
-
-def _sign_changes(values: np.ndarray) -> int:
-    return int(np.sum(np.diff(np.sign(values[values != 0.0])) != 0))
-
-
-def fairest_transition(last_segment: np.ndarray, arc: TrailingEdgeArc, end_angle: float,
-                       samples: int = 2001) -> np.ndarray:
-    """The transition (u_b, lambda from TRANSITION_STARTS x TRANSITION_SPEEDS) that moves forward along
-    t_n throughout (X' . t_n > 0) and has the fewest curvature sign changes, then the fewest
-    slope-of-curvature sign changes, then the least integral of (dC/ds)^2 ds over head and transition
-    (sampled at ``samples`` points each). Raises ValueError when no candidate moves forward."""
-    from .polycurve import PiecewiseCurve
-
-    t_n = unit_deg(end_angle)
-    u = np.linspace(0.0, 1.0, samples)
-    best, best_key = None, None
-    for start in TRANSITION_STARTS:
-        for speed in TRANSITION_SPEEDS:
-            pieces = transition(last_segment, arc, end_angle, float(start), float(speed))
-            curve = PiecewiseCurve(pieces)
-            tau = np.concatenate([u, 1.0 + u])
-            geometry = curve.geometry(tau)
-            forward = curve.derivative(tau, 1) @ t_n
-            if not np.all(forward > 0.0):
-                continue
-            c, dc_ds = geometry["curvature"], geometry["dcurvature_ds"]
-            s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(geometry["point"], axis=0), axis=-1))])
-            roughness = float(np.sum(0.5 * (dc_ds[1:] ** 2 + dc_ds[:-1] ** 2) * np.diff(s)))
-            key = (_sign_changes(c), _sign_changes(dc_ds), roughness)
-            if best_key is None or key < best_key:
-                best, best_key = pieces, key
-    if best is None:
-        raise ValueError("no G2 transition from the spline to the trailing-edge arc moves forward along the end "
-                         "direction")
-    return best
+    a = np.outer(length**2 * np.pad(p.coef, (0, 6 - p.coef.size)), n_n)
+    a[0] += arc.join - length * t_n
+    a[1] += length * t_n
+    return CurvatureRamp(a, float(length))

@@ -15,8 +15,10 @@ from bladegen.blade import separation_parameter
 from bladegen.bspline import LEADING_EDGE_TOLERANCE
 from bladegen.closure import SEPARATION_FRACTION
 from bladegen.errors import CaseError
+from bladegen.polycurve import PiecewiseCurve
 from bladegen.section_builder import build_section
 from bladegen.spline_figures import geometric_jumps
+from bladegen.trailing_edge import RAMP_LENGTH
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
@@ -224,13 +226,15 @@ def sign_changes(values: np.ndarray) -> int:
 
 @pytest.mark.parametrize("name", ["B1", "B2"])
 @pytest.mark.parametrize("thickness", [0.01, 0.02, 0.03])
-def test_b_blades_take_a_circle_through_a_transition(name, thickness):
+def test_b_blades_take_a_circle_through_a_curvature_ramp(name, thickness):
     """B1's and B2's pressure surfaces are concave up to the wedge (no matched end scale exists): the
-    wedge design's spline runs to B, then a G2 quintic transition (bladegen.trailing_edge) to the join.
-    Measured: G2 at both joins (the same bounds as A2), the throat still o to 1e-12, the pressure
-    surface moves forward throughout, its curvature changes sign once (the inflection the concave
-    surface needs to meet the convex arc) and its slope of curvature once more than the wedge's (the
-    transition's curvature minimum before it turns)."""
+    spline ends at B with the ramp's angle and curvature, then the ramp (bladegen.trailing_edge.
+    CurvatureRamp) runs to the join. Measured: G2 at both joins (the same bounds as A2) and, the arc
+    being a circle and the smoothstep's slope zero at J, dC/ds continuous there too; G2 at B; the throat
+    still o to 1e-12; the pressure surface moves downstream throughout, its curvature changes sign once
+    (the inflection a concave surface needs to meet a convex arc), its slope of curvature once more than
+    the wedge's (at B: the spline grows more concave to its end, the ramp climbs); the ramp turns the
+    surface by at most 6 deg (L |C_j| / 2 = 0.1 rad, and the spline's end curvature)."""
     data = copy.deepcopy(case_data(name))
     data["trailing_edge"] = {"shape": "circle", "thickness": thickness, "closure": False}
     section = blade(data, name)
@@ -247,16 +251,25 @@ def test_b_blades_take_a_circle_through_a_transition(name, thickness):
     assert abs(report.value - section.throat.radius) < 1e-12
     wedge = blade(case_data(name), name).designed_surface("pressure")
     pressure = section.designed_surface("pressure")
-    assert len(pressure.nodes) == len(wedge.nodes) + 1  # B, where the transition starts
-    tau = np.linspace(0.0, pressure.spline.segments, 40001)
+    assert len(pressure.nodes) == len(wedge.nodes) + 1  # B, where the ramp starts
+    m = pressure.spline.segments
+    length = RAMP_LENGTH / abs(pressure.trailing_edge.join_curvature)
+    scale = abs(pressure.trailing_edge.join_curvature) / length  # of dC/ds on the ramp [1/b^2]
+    assert jumps["dcurvature_ds"] < 1e-9 * scale  # the pressure join's (the loop's last side)
+    head = [PiecewiseCurve(pressure.spline.a[:-1]).derivative(np.array(m - 1.0), k) for k in range(4)]
+    ramp = [PiecewiseCurve(pressure.spline.a[-1:]).derivative(np.array(0.0), k) for k in range(4)]
+    at_b = geometric_jumps(head, ramp)
+    assert at_b["position"] < 1e-15 and at_b["tangent_angle_deg"] < 1e-10
+    assert at_b["curvature"] < 1e-9 * abs(at_b["curvature_value"])
+    tau = np.linspace(0.0, m, 40001)[:-1]  # dC/ds at J is 0 to round-off, whose sign is noise
     geometry, reference = pressure.spline.geometry(tau), wedge.spline.geometry(
         np.linspace(0.0, wedge.spline.segments, 40001))
     assert np.all(np.diff(geometry["point"][:, 0]) > 0.0)
     assert sign_changes(reference["curvature"]) == 0 and sign_changes(geometry["curvature"]) == 1
     assert sign_changes(geometry["dcurvature_ds"]) == sign_changes(reference["dcurvature_ds"]) + 1
-    # up to B the pressure surface is the wedge design's spline
-    head = np.linspace(0.0, wedge.spline.segments - 1.0, 300)
-    assert np.max(np.abs(pressure.spline.point(head) - wedge.spline.point(head))) == 0.0
+    on_ramp = tau >= m - 1.0
+    angle = np.degrees(np.arctan2(geometry["tangent"][on_ramp, 1], geometry["tangent"][on_ramp, 0]))
+    assert 0.0 < data["pressure"]["end_angle"] - angle.min() < 6.0
 
 
 @pytest.mark.parametrize("name", ["B1", "B2"])
