@@ -17,11 +17,14 @@ from bladegen.section_builder import build_section
 from meshing.quality import MAX_ASPECT_FLOOR, MIN_ANGLE_FLOOR
 
 ROUND = CASES / "A2_round_te"
+ROUNDED = ["A2_round_te", "B1_round_te", "B2_round_te"]
+"""A2's surfaces end G2 on the arc by the matched end scale; B1's and B2's pressure surfaces, concave to
+their ends, through a curvature ramp (bladegen.trailing_edge.CurvatureRamp)."""
 SAMPLES = 400
 
 
-def section():
-    case = load_case(ROUND)
+def section(name: str = "A2_round_te"):
+    case = load_case(CASES / name)
     return build_section(case.blade, case.name, case.source)
 
 
@@ -31,30 +34,34 @@ def step_curves(path):
     return [(bounds, points) for _, bounds, _, points, _ in curves]
 
 
-def test_step_holds_the_designed_arcs(tmp_path):
+@pytest.mark.parametrize("name", ROUNDED)
+def test_step_holds_the_designed_arcs(tmp_path, name):
     """blade.step: six curves (each surface's leading edge, spline and half arc), each trailing-edge arc
     within 1e-9 b of bladegen's at the same parameter (the fit is within 1e-11, STEP keeps 12 digits)."""
-    assert main(["--quiet", "design", str(ROUND), "--out", str(tmp_path), "--no-plots"]) == EXIT_OK
-    blade = section()
-    curves = step_curves(tmp_path / "A2_round_te" / "blade.step")
+    assert main(["--quiet", "design", str(CASES / name), "--out", str(tmp_path), "--no-plots"]) == EXIT_OK
+    blade = section(name)
+    curves = step_curves(tmp_path / name / "blade.step")
     assert len(curves) == 6
     u = np.linspace(0.0, 1.0, SAMPLES)
     for surface in blade.designed:
         arc = surface.trailing_edge.derivatives(u, 0)[0]
         errors = [np.max(np.linalg.norm(points - arc, axis=1)) for (lo, hi), points in curves if (lo, hi) == (0.0, 1.0)]
         assert min(errors) < 1e-9
-    report = json.loads((tmp_path / "A2_round_te" / "geometry.json").read_text())
+    report = json.loads((tmp_path / name / "geometry.json").read_text())
     for name in ("suction", "pressure"):
         join = report["surfaces"][name]["continuity"]["trailing_edge_join"]
         assert join["position"] < 1e-14 and join["curvature"] < 1e-9 * abs(join["curvature_value"])
 
 
 @pytest.mark.slow
-def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path):
+@pytest.mark.parametrize("name", ROUNDED)
+def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path, name):
     """The closed section meshes within the quality floors and the Euler solution converges by default
-    (coarse mesh), with the throat still the input."""
-    assert main(["--quiet", "run", str(ROUND), "--out", str(tmp_path), "--level", "coarse", "--no-plots"]) == EXIT_OK
-    out = tmp_path / "A2_round_te"
+    (coarse mesh), with the throat still the input (measured on 2 shared cores: A2_round_te 21 iterations,
+    B1_round_te 28, B2_round_te 25; te-g2's S-bend on B1 had 2.2 orders in 200)."""
+    assert main(["--quiet", "run", str(CASES / name), "--out", str(tmp_path), "--level", "coarse",
+                 "--no-plots"]) == EXIT_OK
+    out = tmp_path / name
     quality = json.loads((out / "mesh_quality.json").read_text())
     assert quality["min_angle_deg"] > MIN_ANGLE_FLOOR and quality["max_aspect_ratio"] < MAX_ASPECT_FLOOR
     summary = json.loads((out / "summary.json").read_text())
@@ -64,18 +71,22 @@ def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path):
 
 
 @pytest.mark.slow
-def test_boundary_layers_end_at_the_separation_points(tmp_path):
-    """With [viscous] the march ends where the closure starts, and the base region enters Denton's loss:
-    t = |S_s - S_p| (about the 0.02 b diameter) in a non-zero base term -Cpb t / w."""
+@pytest.mark.parametrize("name", ROUNDED)
+def test_boundary_layers_end_at_the_separation_points(tmp_path, name):
+    """With [viscous] the layers, coupled to the Euler solution, end where the closure starts, and the
+    base region enters Denton's loss: t = |S_s - S_p| (about the 0.02 b diameter) in a non-zero base term
+    -Cpb t / w. (B1_round_te's suction closure reaches Mach 1.25 beyond the separation point, where the
+    layers do not run: coupled in 4 outer steps.)"""
     case_dir = tmp_path / "case"
     case_dir.mkdir()
-    text = (ROUND / "case.toml").read_text()
+    text = (CASES / name / "case.toml").read_text()
     (case_dir / "case.toml").write_text(text + "\n[viscous]\nreynolds = 8e5\nturbulence_intensity = 1.0\n")
     assert main(["--quiet", "run", str(case_dir), "--out", str(tmp_path / "out"), "--level", "coarse",
                  "--no-plots"]) == EXIT_OK
     summary = json.loads((tmp_path / "out" / "case" / "summary.json").read_text())
     layer = summary["boundary_layer"]
     assert summary["converged"] is True
+    assert layer["interaction_method"] == "coupled (euler)" and layer["interaction"]["converged"] is True
     assert 0.019 < layer["trailing_edge_thickness"] < 0.021
     loss = layer["loss"]
     cpb, t = layer["base_pressure_coefficient"], layer["trailing_edge_thickness"]
