@@ -125,10 +125,6 @@ def trailing_edge_arcs(spec: SplineBladeSpec, source: str = "case.toml") -> dict
     return arcs(ellipse, spec.suction.end_angle, spec.pressure.end_angle)
 
 
-def _end_curvature(arc: TrailingEdgeArc | None) -> float | None:
-    return None if arc is None else arc.join_curvature
-
-
 RAMP_PASSES = 6
 """Fixed-point passes for the curvature at B of a CurvatureRamp (the spline's own end curvature there)."""
 
@@ -159,24 +155,33 @@ def ramped_spline(spec: SurfaceSpec, nodes: np.ndarray, arc: TrailingEdgeArc):
             fit.a_start, fit.a_end)
 
 
-def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
-    """(nodes, coefficients, A1, An) of surface ``name``'s spline; a CaseError naming its keys when none
-    exists. A surface that bends away from its trailing-edge arc before the join (no matched end scale)
-    ends in a curvature ramp (ramped_spline)."""
+def spline_to_arc(spec: SurfaceSpec, nodes: np.ndarray, arc: TrailingEdgeArc):
+    """(nodes, coefficients, A1, An) of a surface ending G2 on ``arc`` at J = nodes[-1]: the matched end
+    scale, or where none exists (the surface bends away from the arc there) a curvature ramp
+    (ramped_spline). ``spec`` needs start_angle, start_curvature and end_angle. SplineError when neither
+    exists."""
     try:
         fit = fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle,
-                          end_curvature=_end_curvature(arc))
+                          end_curvature=arc.join_curvature)
+    except SplineError:
+        return ramped_spline(spec, nodes, arc)
+    return nodes, fit.coefficients, fit.a_start, fit.a_end
+
+
+def _fit(name: str, spec: SurfaceSpec, nodes: np.ndarray, source: str, arc: TrailingEdgeArc | None = None):
+    """(nodes, coefficients, A1, An) of surface ``name``'s spline, ending G2 on ``arc`` when given
+    (spline_to_arc); a CaseError naming its keys when none exists."""
+    try:
+        if arc is not None:
+            return spline_to_arc(spec, nodes, arc)
+        fit = fit_quartic(nodes, spec.start_angle, spec.start_curvature, spec.end_angle)
         return nodes, fit.coefficients, fit.a_start, fit.a_end
     except SplineError as error:
         if arc is not None:
-            try:
-                return ramped_spline(spec, nodes, arc)
-            except SplineError as ramp_error:
-                raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the "
-                                f"spline cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the "
-                                f"join ({arc.join[0]:.6g}, {arc.join[1]:.6g}), and no curvature ramp to it exists "
-                                f"({ramp_error}); change the last nodes or end_angle of [{name}] or the "
-                                f"trailing-edge thickness") from None
+            raise CaseError(f"{source}: [{name}] with [trailing_edge] {arc.ellipse.semi_minor * 2:g} b: the spline "
+                            f"cannot end with the arc's curvature {arc.join_curvature:.4g} 1/b at the join "
+                            f"({arc.join[0]:.6g}, {arc.join[1]:.6g}), and no curvature ramp to it exists ({error}); "
+                            f"change the last nodes or end_angle of [{name}] or the trailing-edge thickness") from None
         raise CaseError(f"{source}: [{name}] start_angle = {spec.start_angle:g}, start_curvature = "
                         f"{spec.start_curvature:g}, end_angle = {spec.end_angle:g} with these nodes: {error}; "
                         f"change start_curvature (C(P1)), the end angles or the nodes") from None

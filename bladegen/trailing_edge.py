@@ -156,9 +156,13 @@ def arcs(ellipse: TrailingEdgeEllipse, suction_angle: float, pressure_angle: flo
 
 
 
-RAMP_LENGTH = 0.2
+RAMP_LENGTH = 0.035
 """L |C_j|: the length of a curvature ramp (below) in units of the arc's radius of curvature at the
-join [-]; the ramp turns the surface by about half of it [rad] (5.7 deg)."""
+join [-]; the ramp turns the surface by about half of it [rad] (1.0 deg), and the flow's closure
+(bladegen.blade.close_designed), which starts where |C| has climbed to 5 % of |C_j|, early in the
+ramp, leaves the surface at about that angle to the end angle. Measured (Euler coarse, exit Mach
+0.8): 0.2 (5.7 deg) turned the fitted real A2 file's closure 2.2 deg and its exit angle 0.51 deg
+from the file's; 0.035: 0.01 deg. B1_round_te converged in 28 iterations with 0.2, 21 with 0.035."""
 
 
 @dataclass(frozen=True)

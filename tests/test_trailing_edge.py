@@ -234,7 +234,7 @@ def test_b_blades_take_a_circle_through_a_curvature_ramp(name, thickness):
     still o to 1e-12; the pressure surface moves downstream throughout, its curvature changes sign once
     (the inflection a concave surface needs to meet a convex arc), its slope of curvature once more than
     the wedge's (at B: the spline grows more concave to its end, the ramp climbs); the ramp turns the
-    surface by at most 6 deg (L |C_j| / 2 = 0.1 rad, and the spline's end curvature)."""
+    surface by at most 1.1 deg (L |C_j| / 2 = 0.0175 rad, and the spline's end curvature)."""
     data = copy.deepcopy(case_data(name))
     data["trailing_edge"] = {"shape": "circle", "thickness": thickness, "closure": False}
     section = blade(data, name)
@@ -269,7 +269,7 @@ def test_b_blades_take_a_circle_through_a_curvature_ramp(name, thickness):
     assert sign_changes(geometry["dcurvature_ds"]) == sign_changes(reference["dcurvature_ds"]) + 1
     on_ramp = tau >= m - 1.0
     angle = np.degrees(np.arctan2(geometry["tangent"][on_ramp, 1], geometry["tangent"][on_ramp, 0]))
-    assert 0.0 < data["pressure"]["end_angle"] - angle.min() < 6.0
+    assert 0.0 < data["pressure"]["end_angle"] - angle.min() < 1.1
 
 
 @pytest.mark.parametrize("name", ["B1", "B2"])

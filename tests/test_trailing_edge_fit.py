@@ -13,7 +13,7 @@ from bladegen.app.case import load_case
 from bladegen.blade import spline_nodes
 from bladegen.fit.engine import rounding_refusal
 from bladegen.fit.trailing_edge import RoundingFit, fit_rounding
-from bladegen.trailing_edge import TrailingEdgeEllipse
+from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
@@ -55,16 +55,25 @@ def _surfaces(name: str) -> dict:
             for n in ("suction", "pressure")}, spec
 
 
-@pytest.mark.parametrize(("name", "refused"), [("A1", None), ("B2", "pressure")])
-def test_a_rounding_no_surface_can_join_is_left_out(name, refused):
-    """A 2 % circle at the paper's trailing edge: A1's surfaces both end G2 on it; B2's pressure surface,
-    concave to its end, cannot (bladegen.quartic.matched_end_scale), so the fit says so and keeps the
-    surfaces ending where the rounding begins."""
+@pytest.mark.parametrize("name", ["A1", "B2"])
+def test_a_rounding_both_surfaces_join_is_kept(name):
+    """A 2 % circle at the paper's trailing edge: A1's surfaces both end G2 on it by the matched end scale;
+    B2's pressure surface, concave to its end, through a curvature ramp (bladegen.blade.spline_to_arc):
+    the fit keeps the rounding (no refusal)."""
     surfaces, spec = _surfaces(name)
     ellipse = TrailingEdgeEllipse.build(spec.suction.trailing_edge, 0.02, 1.0, spec.suction.end_angle,
                                         spec.pressure.end_angle)
+    assert rounding_refusal(RoundingFit(ellipse.centre, 0.01, 0.0, 0.0, 10), surfaces) is None
+
+
+def test_a_rounding_the_surface_cannot_reach_is_left_out():
+    """B2's last pressure node moved 1e-3 b downstream of the circle's pressure join: no spline ends on the
+    arc there, so the fit says why and keeps the surfaces ending where the rounding begins."""
+    surfaces, spec = _surfaces("B2")
+    ellipse = TrailingEdgeEllipse.build(spec.suction.trailing_edge, 0.02, 1.0, spec.suction.end_angle,
+                                        spec.pressure.end_angle)
+    join = arcs(ellipse, spec.suction.end_angle, spec.pressure.end_angle)["pressure"].join
+    surfaces["pressure"].nodes[-2] = join + np.array([1e-3, 0.0])
     note = rounding_refusal(RoundingFit(ellipse.centre, 0.01, 0.0, 0.0, 10), surfaces)
-    if refused is None:
-        assert note is None
-    else:
-        assert note is not None and note.startswith(f"the {refused} spline") and "inflection" in note
+    assert note is not None and note.startswith("the pressure spline cannot end G2")
+    assert "not downstream of the last node" in note and "left out" in note

@@ -30,7 +30,8 @@ import math
 import numpy as np
 
 from bladegen.errors import CaseError
-from bladegen.quartic import fit_quartic
+from bladegen.blade import spline_to_arc
+from bladegen.quartic import SplineError
 from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
@@ -205,8 +206,8 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
 
 
 def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:
-    """Why the fitted circle cannot be the case's [trailing_edge] (bladegen.blade: a surface whose spline
-    cannot end G2 on it, see bladegen.quartic.matched_end_scale), or None when both surfaces can."""
+    """Why the fitted circle cannot be the case's [trailing_edge] (a surface that cannot end G2 on it, by
+    the matched end scale or a curvature ramp: bladegen.blade.spline_to_arc), or None when both can."""
     angles = surfaces["suction"].end_angle, surfaces["pressure"].end_angle
     try:
         ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
@@ -216,10 +217,13 @@ def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:
         surface = surfaces[name]
         nodes = surface.nodes.copy()
         nodes[-1] = arc.join
-        fit = fit_quartic(nodes, surface.start_angle, surface.start_curvature, surface.end_angle,
-                          raise_on_failure=False, end_curvature=arc.join_curvature)
-        if not bool(fit.valid) or not nodes[-1, 0] > nodes[-2, 0]:
-            return (f"the {name} spline cannot end with the fitted circle's curvature {arc.join_curvature:.4g} 1/b "
-                    f"(it bends the other way there: a G2 join would need an inflection); the rounding is left "
-                    f"out and the surfaces end where it begins")
+        why = None if nodes[-1, 0] > nodes[-2, 0] else f"the join x = {nodes[-1, 0]:.6g} is not downstream of the last node"
+        if why is None:
+            try:
+                spline_to_arc(surface, nodes, arc)
+            except SplineError as error:
+                why = str(error)
+        if why is not None:
+            return (f"the {name} spline cannot end G2 on the fitted circle of curvature {arc.join_curvature:.4g} 1/b "
+                    f"({why}); the rounding is left out and the surfaces end where it begins")
     return None
