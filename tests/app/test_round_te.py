@@ -58,7 +58,7 @@ def test_step_holds_the_designed_arcs(tmp_path, name):
 def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path, name):
     """The closed section meshes within the quality floors and the Euler solution converges by default
     (coarse mesh), with the throat still the input (measured on 2 shared cores: A2_round_te 21 iterations,
-    B1_round_te 28, B2_round_te 25; te-g2's S-bend on B1 had 2.2 orders in 200)."""
+    B1_round_te 21, B2_round_te 20; te-g2's S-bend on B1 had 2.2 orders in 200)."""
     assert main(["--quiet", "run", str(CASES / name), "--out", str(tmp_path), "--level", "coarse",
                  "--no-plots"]) == EXIT_OK
     out = tmp_path / name
@@ -75,8 +75,7 @@ def test_mesh_and_euler_on_the_round_trailing_edge(tmp_path, name):
 def test_boundary_layers_end_at_the_separation_points(tmp_path, name):
     """With [viscous] the layers, coupled to the Euler solution, end where the closure starts, and the
     base region enters Denton's loss: t = |S_s - S_p| (about the 0.02 b diameter) in a non-zero base term
-    -Cpb t / w. (B1_round_te's suction closure reaches Mach 1.25 beyond the separation point, where the
-    layers do not run: coupled in 4 outer steps.)"""
+    -Cpb t / w."""
     case_dir = tmp_path / "case"
     case_dir.mkdir()
     text = (CASES / name / "case.toml").read_text()

@@ -54,21 +54,14 @@ says why."""
 
 
 def can_couple(section: BladeSection, summary: FlowSummary, euler: tuple | None = None,
-               surfaces: Mapping[str, SurfaceFlow] | None = None,
-               ends: Mapping[str, float | None] | None = None) -> str | None:
+               surfaces: Mapping[str, SurfaceFlow] | None = None) -> str | None:
     """None when the coupled solution applies, else why not (``euler``: the Euler case's (mesh,
-    result); ``surfaces``: its surface flow, whose peak Mach number where the layers run must stay
-    below SONIC_EDGE_MACH; ``ends``: inputs.march_ends, the arc lengths where a closed trailing edge's
-    layers end: its closure carries none, and B1_round_te's suction closure, at Mach 1.25 on the coarse
-    mesh against 1.0 at the separation point, couples in 4 outer steps)."""
+    result); ``surfaces``: its surface flow, whose peak Mach number must stay below SONIC_EDGE_MACH)."""
     if summary.solver == "euler" and euler is None:
         return ("the coupled Euler solution needs the case's mesh (`bladegen run`; `bladegen bl` reads the stored "
                 "solution only): the boundary layers are marched one way on it")
     if summary.solver == "euler" and surfaces is not None:
-        ends = ends or dict.fromkeys(SURFACE_NAMES)
-        layered = {n: surfaces[n].mach_is if ends[n] is None else surfaces[n].mach_is[surfaces[n].s <= ends[n]]
-                   for n in SURFACE_NAMES}
-        name, peak = max(((n, float(np.max(layered[n]))) for n in SURFACE_NAMES), key=lambda p: p[1])
+        name, peak = max(((n, float(np.max(surfaces[n].mach_is))) for n in SURFACE_NAMES), key=lambda p: p[1])
         if peak >= SONIC_EDGE_MACH:
             return (f"the coupled Euler solution is measured to converge up to an isentropic edge Mach number of "
                     f"{SONIC_EDGE_MACH:g}, and the {name} surface reaches {peak:.3f}: the boundary layers are marched "

@@ -272,7 +272,7 @@ def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, Su
         raise CaseError(f"{case.source}: no [viscous] table: add one with reynolds and turbulence_intensity "
                         f"to compute the boundary layers")
     chord = section.axial_chord
-    why_not = can_couple(section, summary, euler, surfaces, march_ends(section)) if spec.interaction else None
+    why_not = can_couple(section, summary, euler, surfaces) if spec.interaction else None
     coupling = spec.interaction and why_not is None
     inputs = distributions(case, section, surfaces, summary, march=not coupling)
     own = coupling_closure(section) if coupling and summary.solver == "panel" else None
