@@ -139,6 +139,46 @@ def architecture(path: Path) -> None:
     plt.close(fig)
 
 
+def curvature_ramp(path: Path) -> None:
+    """B1_round_te's trailing edge: the designed surfaces with B (where the pressure side's curvature ramp
+    starts, bladegen.trailing_edge.CurvatureRamp) and the joins, the arc, the flow's closure, and the
+    curvature through the ramp and the joins against the arc length from each join."""
+    blade = case_section(load_case(REPO / "cases" / "B1_round_te"))
+    fig, (shape, curvature) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1, 1.6]})
+    for surface, colour in zip(blade.designed, ("tab:red", "tab:blue")):
+        m = surface.spline.segments
+        tau = np.concatenate([np.linspace(m - 2.0, m - 1.0, 4000, endpoint=False), np.linspace(m - 1.0, m, 4000)])
+        shape.plot(*surface.spline.point(np.linspace(m - 2.0, m, 800)).T, color=colour, lw=1.5,
+                   label=f"{surface.name} spline")
+        shape.plot(*surface.trailing_edge.derivatives(np.linspace(0.0, 1.0, 80), 0)[0].T, color=colour, lw=3,
+                   alpha=0.4, label=f"{surface.name} half arc")
+        shape.plot(*surface.nodes[-1], "o", color=colour, ms=5)
+        if surface.nodes.shape[0] > blade.suction.nodes.shape[0]:  # a curvature ramp: B is a node
+            shape.plot(*surface.nodes[-2], "s", color=colour, ms=6, mfc="none", label=f"{surface.name}: B")
+        points = surface.spline.point(tau)
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+        s -= s[-1]  # arc length from the join
+        curvature.plot(s, surface.spline.geometry(tau)["curvature"], color=colour, label=f"{surface.name}: C, designed")
+        curvature.plot([0.0, 0.004], [surface.trailing_edge.join_curvature] * 2, color=colour, lw=3, alpha=0.4)
+    closure = blade.closure
+    shape.plot(*closure.separation.T, "kx", ms=8, label="closure starts (|C| = 5 % of the arc's)")
+    for side in (blade.suction, blade.pressure):
+        shape.plot(*side.trailing_edge.derivatives(np.linspace(0.0, 1.0, 60), 0)[0].T, "k--", lw=1)
+    shape.plot([], [], "k--", lw=1, label="flow's closure wedge (2.5 t)")
+    shape.set(xlim=(0.95, 1.03), ylim=(-0.62, -0.53), aspect="equal", xlabel="x / b", ylabel="y / b",
+              title="B1_round_te: trailing edge, t = 0.02 b")
+    shape.legend(fontsize=7, loc="upper right")
+    curvature.axvline(0.0, color="grey", lw=0.8)
+    curvature.set(xlim=(-0.0025, 0.001), xlabel="s - s(join) [b]", ylabel="curvature C [1/b]",
+                  title="curvature through the pressure side's ramp (from B, 0.00035 b before J) and the joins")
+    curvature.title.set_fontsize(10)
+    curvature.grid(alpha=0.3)
+    curvature.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     out = REPO / "docs"
     architecture(out / "architecture.png")
@@ -146,6 +186,7 @@ def main() -> None:
     blade = case_section(load_case(REPO / "cases" / "A2"))
     plot_cascade(blade, out / "cascade_A2.png")
     plot_curvature(blade, out / "curvature_A2.png")
+    curvature_ramp(out / "trailing_edge_B1_round_te.png")
 
 
 if __name__ == "__main__":
