@@ -109,6 +109,38 @@ def blade_points(case: Case) -> BladePoints:
                        section.exit_angle, trailing_edge_start=start)
 
 
+def rounding_that_keeps_the_fit(result: FitResult, case: Case) -> FitResult:
+    """``result``, or with the file's rounding left out (its note saying why) when the case written with
+    the rounding kept leaves the fitted points by more than the fit itself does: ending each spline on
+    the circle (bladegen.blade.spline_to_arc, the throat node placed from its arc) reshapes the last
+    segment, and the written blade must stay the fitted one. The bound per surface is the larger of the
+    tolerance and the fit's own largest deviation; measured on the real A2 file (tests/helpers/
+    real_blade.py): 3.2e-3 b on the suction side (the matched end scale, x = 0.91) and 1.1e-3 b on the
+    pressure side (the curvature ramp's 1 deg turn spread over the last segment), against 3.2e-4."""
+    import dataclasses
+    import tomllib
+
+    from bladegen.fit.projection import project
+
+    from .case import parse_case
+
+    if result.rounding is None:
+        return result
+    kept = case_section(parse_case(tomllib.loads(result.case_toml(case.name)), "fitted case", case.directory))
+    for name in ("suction", "pressure"):
+        points = result.points[name]
+        distance = np.abs(project(kept.designed_surface(name), points).distance)
+        bound = max(result.tolerance, getattr(result, name).quality.max_deviation)
+        worst = int(np.argmax(distance))
+        if distance[worst] > bound:
+            note = (f"keeping it moves the {name} surface up to {distance[worst]:.2g} b from the fitted points "
+                    f"(at x = {points[worst, 0]:.3f}; the fit itself is within {bound:.2g} b): the spline's end "
+                    f"on the circle reshapes its last segment; the rounding is left out and the surfaces end "
+                    f"where it begins")
+            return dataclasses.replace(result, rounding=None, rounding_throat=None, rounding_note=note)
+    return result
+
+
 def fitted_case_text(result: FitResult, case: Case) -> str:
     """The fitted case.toml: the fitted blade (FitResult.case_document) and the original's flow,
     mesh, solver and viscous tables, with their comments, written by tomlkit."""
@@ -167,7 +199,7 @@ def fit_case(case: Case, new_dir: Path, tolerance: float, nodes: int | None, sol
     if new_dir.exists() and (not new_dir.is_dir() or any(new_dir.iterdir())):
         raise CaseError(f"{new_dir}: exists and is not an empty directory; choose a new directory for the fitted "
                         f"case (--out)")
-    result = fit_blade(blade_points(case), tolerance, nodes)
+    result = rounding_that_keeps_the_fit(fit_blade(blade_points(case), tolerance, nodes), case)
     text = fitted_case_text(result, case)
     comparison = None
     with staged_outputs(new_dir) as stage:

@@ -21,7 +21,6 @@ from helpers.real_blade import write_real_case
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_OK, main
 from bladegen.app.run.pipeline import case_section
-from bladegen.blade import spline_nodes
 from bladegen.fit.engine import paper_sign_changes
 
 pytestmark = pytest.mark.slow  # every test fits the whole 404-point B2 file (5-13 s on an idle 2-core machine)
@@ -59,18 +58,16 @@ def test_fit_reaches_the_rounding_floor(b2_real):
 
 def test_fair_and_within_the_scatter(b2_real):
     _, out, report = b2_real
-    case = load_case(out)
-    fitted = case_section(case)
-    assert report["trailing_edge"]["kept"] is True  # the file's rounding, through a ramp on the pressure side
+    fitted = case_section(load_case(out))
+    # both surfaces could end G2 on the fitted circle (the pressure side through a curvature ramp), but that
+    # would move the written suction surface 2.1e-3 b from the points (bladegen.app.fitting.
+    # rounding_that_keeps_the_fit): the rounding is left out, and the note says so
+    assert report["trailing_edge"]["kept"] is False and "from the fitted points" in report["trailing_edge"]["note"]
     for name in ("suction", "pressure"):
         surface = report["surfaces"][name]
         signs, fairing = surface["slope_of_curvature_sign_changes"], surface["fairing"]
         assert signs["fit"] <= signs["plain_fit"] and signs["points"] > 50  # the points' curvature is the rounding's
-        # the written case is the fair blade, and a surface that ends in a curvature ramp to the kept rounding
-        # (bladegen.trailing_edge.CurvatureRamp: one node more, B) has one sign change more, at B
-        ramp = len(fitted.designed_surface(name).nodes) - len(spline_nodes(case.blade.surface(name)))
-        assert ramp == (1 if name == "pressure" else 0)
-        assert signs["fit"] + ramp == paper_sign_changes(getattr(fitted, name))
+        assert signs["fit"] == paper_sign_changes(getattr(fitted, name))  # the written case is the fair blade
         assert signs["paper_check_at_most_one"] == (signs["fit"] <= 1)
         assert fairing["weight"] > 0.0 and fairing["rms_after"] <= fairing["rms_bound"]
         assert fairing["unfairness_after"] < fairing["unfairness_before"]
