@@ -59,7 +59,8 @@ def _surfaces(name: str) -> dict:
 def test_a_rounding_both_surfaces_join_is_kept(name):
     """A 2 % circle at the paper's trailing edge: A1's surfaces both end G2 on it by the matched end scale;
     B2's pressure surface, concave to its end, through a curvature ramp (bladegen.blade.spline_to_arc):
-    the fit keeps the rounding (no refusal)."""
+    no refusal for want of a join (whether the written blade then still follows the points is
+    bladegen.app.fitting.rounding_that_keeps_the_fit's check, test_fit_real_file)."""
     surfaces, spec = _surfaces(name)
     ellipse = TrailingEdgeEllipse.build(spec.suction.trailing_edge, 0.02, 1.0, spec.suction.end_angle,
                                         spec.pressure.end_angle)
