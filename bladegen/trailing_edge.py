@@ -153,3 +153,72 @@ def arcs(ellipse: TrailingEdgeEllipse, suction_angle: float, pressure_angle: flo
     """Both surfaces' arcs {"suction": ..., "pressure": ...}."""
     return {side: TrailingEdgeArc(ellipse, side, ellipse.join_angle(side, angle))
             for side, angle in (("suction", suction_angle), ("pressure", pressure_angle))}
+
+
+
+RAMP_LENGTH = 0.035
+"""L |C_j|: the length of a curvature ramp (below) in units of the arc's radius of curvature at the
+join [-]; the ramp turns the surface by about half of it [rad] (1.0 deg), and the flow's closure
+(bladegen.blade.close_designed), which starts where |C| has climbed to 5 % of |C_j|, early in the
+ramp, leaves the surface at about that angle to the end angle. Measured (Euler coarse, exit Mach
+0.8): 0.2 (5.7 deg) turned the fitted real A2 file's closure 2.2 deg and its exit angle 0.51 deg
+from the file's; 0.035: 0.01 deg. B1_round_te converged in 28 iterations with 0.2, 21 with 0.035."""
+
+
+@dataclass(frozen=True)
+class CurvatureRamp:
+    """The end of a surface that bends away from its arc before the join (no matched end scale,
+    bladegen.quartic.matched_end_scale): a quintic X(xi), xi in [0, 1], from B to the join J, whose
+    curvature climbs from the spline's at B to the arc's at J.
+
+    In the frame of the join (t_n = (cos beta, sin beta), n_n = t_n turned by +90 deg, origin J) it is
+    the graph y(x), x = L (xi - 1) in [-L, 0], with
+        d2y/dx2 = c + (C_j - c) (3 xi^2 - 2 xi^3),   y(0) = dy/dx(0) = 0,
+    so J, the end angle and C_j are met exactly (G2 with the arc; the smoothstep's slope is zero at J,
+    so with a circle even dC/ds is continuous there) and y'' rises monotonically from c. X(xi) =
+    J + x t_n + y n_n is a polynomial of degree 5 in xi. At B the curve has the angle beta +
+    atan(y'(-L)) and the curvature c / (1 + y'(-L)^2)^(3/2), where the surface's spline ends (G2: its
+    end angle and, by the matched end scale, its end curvature there). The ramp turns the surface by
+    int y'' dx = L (c + C_j) / 2: the spline ends turned the other way by that much, so the inflection
+    the concave surface needs to meet the convex arc is inside the ramp and the spline itself only
+    bends by a few degrees more over its last segment (no S-bend carrying the surface outwards)."""
+
+    coefficients: np.ndarray
+    """(6, 2) a_k of X(xi) = sum_k a_k xi^k [b]."""
+    length: float
+    """L [b]: the ramp's extent along t_n."""
+
+    @property
+    def start(self) -> np.ndarray:
+        """B = X(0), where the spline ends [b]."""
+        return self.coefficients[0]
+
+    @property
+    def start_angle(self) -> float:
+        """The direction of X'(0) [deg]."""
+        d = self.coefficients[1]
+        return math.degrees(math.atan2(d[1], d[0]))
+
+    @property
+    def start_curvature(self) -> float:
+        """C at B: (X' x X'') / |X'|^3 at xi = 0 [1/b]."""
+        d1, d2 = self.coefficients[1], 2.0 * self.coefficients[2]
+        return float((d1[0] * d2[1] - d1[1] * d2[0]) / np.linalg.norm(d1) ** 3)
+
+
+def curvature_ramp(arc: TrailingEdgeArc, end_angle: float, start_second_derivative: float,
+                   length: float) -> CurvatureRamp:
+    """The CurvatureRamp to ``arc``'s join with end angle beta, y''(-L) = c (``start_second_derivative``,
+    [1/b]) and extent L = ``length`` [b] (class text)."""
+    from numpy.polynomial import Polynomial
+
+    c, c_j = float(start_second_derivative), arc.join_curvature
+    second = Polynomial([c, 0.0, 3.0 * (c_j - c), -2.0 * (c_j - c)])  # d2y/dxi2 / L^2 in xi
+    p = second.integ(2)
+    p = p - p(1.0) - p.deriv()(1.0) * Polynomial([-1.0, 1.0])  # P(1) = P'(1) = 0
+    t_n = unit_deg(end_angle)
+    n_n = np.array([-t_n[1], t_n[0]])
+    a = np.outer(length**2 * np.pad(p.coef, (0, 6 - p.coef.size)), n_n)
+    a[0] += arc.join - length * t_n
+    a[1] += length * t_n
+    return CurvatureRamp(a, float(length))

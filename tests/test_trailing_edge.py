@@ -15,8 +15,10 @@ from bladegen.blade import separation_parameter
 from bladegen.bspline import LEADING_EDGE_TOLERANCE
 from bladegen.closure import SEPARATION_FRACTION
 from bladegen.errors import CaseError
+from bladegen.polycurve import PiecewiseCurve
 from bladegen.section_builder import build_section
 from bladegen.spline_figures import geometric_jumps
+from bladegen.trailing_edge import RAMP_LENGTH
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
@@ -215,3 +217,71 @@ def test_search_refuses_a_rounded_trailing_edge():
     case = parse_case(data, "case.toml", CASES / "A2")
     with pytest.raises(CaseError, match=r"\[search.suction\].*wedge only"):
         search(case.blade, "suction", progress=False)
+
+
+def sign_changes(values: np.ndarray) -> int:
+    values = values[values != 0.0]
+    return int(np.sum(np.diff(np.sign(values)) != 0))
+
+
+@pytest.mark.parametrize("name", ["B1", "B2"])
+@pytest.mark.parametrize("thickness", [0.01, 0.02, 0.03])
+def test_b_blades_take_a_circle_through_a_curvature_ramp(name, thickness):
+    """B1's and B2's pressure surfaces are concave up to the wedge (no matched end scale exists): the
+    spline ends at B with the ramp's angle and curvature, then the ramp (bladegen.trailing_edge.
+    CurvatureRamp) runs to the join. Measured: G2 at both joins (the same bounds as A2) and, the arc
+    being a circle and the smoothstep's slope zero at J, dC/ds continuous there too; G2 at B; the throat
+    still o to 1e-12; the pressure surface moves downstream throughout, its curvature changes sign once
+    (the inflection a concave surface needs to meet a convex arc), its slope of curvature once more than
+    the wedge's (at B: the spline grows more concave to its end, the ramp climbs); the ramp turns the
+    surface by at most 1.1 deg (L |C_j| / 2 = 0.0175 rad, and the spline's end curvature)."""
+    data = copy.deepcopy(case_data(name))
+    data["trailing_edge"] = {"shape": "circle", "thickness": thickness, "closure": False}
+    section = blade(data, name)
+    for side in ("suction", "pressure"):
+        surface = section.designed_surface(side)
+        m = surface.spline.segments
+        end = [surface.spline.derivative(np.array(float(m)), k) for k in range(4)]
+        jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
+        assert jumps["position"] < 1e-14
+        assert jumps["tangent_angle_deg"] < 1e-10
+        assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
+        assert abs(jumps["curvature_value"]) == pytest.approx(2.0 / thickness, rel=1e-12)
+    report = throat_report(section)
+    assert abs(report.value - section.throat.radius) < 1e-12
+    wedge = blade(case_data(name), name).designed_surface("pressure")
+    pressure = section.designed_surface("pressure")
+    assert len(pressure.nodes) == len(wedge.nodes) + 1  # B, where the ramp starts
+    m = pressure.spline.segments
+    length = RAMP_LENGTH / abs(pressure.trailing_edge.join_curvature)
+    scale = abs(pressure.trailing_edge.join_curvature) / length  # of dC/ds on the ramp [1/b^2]
+    assert jumps["dcurvature_ds"] < 1e-9 * scale  # the pressure join's (the loop's last side)
+    head = [PiecewiseCurve(pressure.spline.a[:-1]).derivative(np.array(m - 1.0), k) for k in range(4)]
+    ramp = [PiecewiseCurve(pressure.spline.a[-1:]).derivative(np.array(0.0), k) for k in range(4)]
+    at_b = geometric_jumps(head, ramp)
+    assert at_b["position"] < 1e-15 and at_b["tangent_angle_deg"] < 1e-10
+    assert at_b["curvature"] < 1e-9 * abs(at_b["curvature_value"])
+    tau = np.linspace(0.0, m, 40001)[:-1]  # dC/ds at J is 0 to round-off, whose sign is noise
+    geometry, reference = pressure.spline.geometry(tau), wedge.spline.geometry(
+        np.linspace(0.0, wedge.spline.segments, 40001))
+    assert np.all(np.diff(geometry["point"][:, 0]) > 0.0)
+    assert sign_changes(reference["curvature"]) == 0 and sign_changes(geometry["curvature"]) == 1
+    assert sign_changes(geometry["dcurvature_ds"]) == sign_changes(reference["dcurvature_ds"]) + 1
+    on_ramp = tau >= m - 1.0
+    angle = np.degrees(np.arctan2(geometry["tangent"][on_ramp, 1], geometry["tangent"][on_ramp, 0]))
+    assert 0.0 < data["pressure"]["end_angle"] - angle.min() < 1.1
+
+
+@pytest.mark.parametrize("name", ["B1", "B2"])
+def test_b_blades_closure_and_cad(name):
+    """The default flow closure cuts the transition where |C| reaches 5 % of the arc's, and the CAD
+    curve of the surface (degree 5, knots of multiplicity 5) holds the transition exactly."""
+    data = copy.deepcopy(case_data(name))
+    data["trailing_edge"] = {"shape": "circle", "thickness": 0.02}
+    section = blade(data, name)
+    assert 0.019 < section.closure.thickness < 0.022
+    designed = section.designed_surface("pressure")
+    curve = next(c for c in section.cad_curves() if c.name == "pressure")
+    tau = np.linspace(1.0, 1.0 + designed.spline.segments, 400)
+    points = curve.curve.derivatives(tau, 0)[0]
+    assert np.max(np.abs(points - designed.point(tau))) < 1e-13

@@ -59,6 +59,10 @@ def test_fit_reaches_the_rounding_floor(b2_real):
 def test_fair_and_within_the_scatter(b2_real):
     _, out, report = b2_real
     fitted = case_section(load_case(out))
+    # both surfaces could end G2 on the fitted circle (the pressure side through a curvature ramp), but that
+    # would move the written suction surface 2.1e-3 b from the points (bladegen.app.fitting.
+    # rounding_that_keeps_the_fit): the rounding is left out, and the note says so
+    assert report["trailing_edge"]["kept"] is False and "from the fitted points" in report["trailing_edge"]["note"]
     for name in ("suction", "pressure"):
         surface = report["surfaces"][name]
         signs, fairing = surface["slope_of_curvature_sign_changes"], surface["fairing"]
