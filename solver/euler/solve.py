@@ -5,7 +5,8 @@ evolution relaxation: CFL_n = CFL_{n-1} cfl_growth min(1, r_{n-1}/r_n) omega_{n-
 [CFL_FLOOR cfl_start, cfl_max]), r the L2 norm of the density residual R_rho/V and omega the
 relaxation of the last update (it keeps rho and p changes below a cap, see MAX_RELATIVE_CHANGE): the CFL
 number grows geometrically while the residual falls and is cut when it rises or steps are
-relaxed. Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
+relaxed; a relaxed step on lagged LU factors is taken again on fresh ones (see
+``_retake_on_fresh_factors``). Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
 angle and surface Mach numbers all change by less than ``output_tolerance`` for
 ``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason;
 so has a solution whose mass-averaged axial Mach number at the outlet is not below
@@ -53,6 +54,22 @@ as now: 21 and 6 as before, 1.9e-7)."""
 START_ORDERS = 1.0
 RELAXATION_HALVINGS = 10  # of a linearised scale that still leaves a cell non-positive
 CFL_FLOOR = 0.01  # the CFL number never falls below this fraction of cfl_start
+
+
+def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
+    """Whether to take the step again on renewed factors: once the residual has fallen
+    START_ORDERS, a backward-Euler step on lagged factors whose update had to be relaxed (it would
+    change rho or p somewhere by more than the cap) is taken again on factors made at its state and
+    CFL number (``stepper.renew()``; the iteration counts once, both factorisations and solves
+    count). Why: on A2's finer level at exit Mach 0.8 (84,624 cells) the step at CFL 8,970 on
+    factors made three steps earlier at CFL 1,120 changed cells 0.01 chord ahead of the leading
+    edge by 51 %; the residual rose 2.8-fold and the disturbance there grew (changes of 90-2,800 %
+    a step, Mach 1.6 in one cell at iteration 22) while the relaxed steps (0.04-0.55) held the CFL
+    number at 2,000-9,000 for ten steps: 45 iterations, 19 factorisations; with the step retaken,
+    22 and 7. Fresh factors whose step still needs relaxing are kept (nothing better is at hand);
+    A2 at 0.8 on the coarse, medium and fine levels never relaxes a lagged step after the first
+    order and keeps its path to the bit."""
+    return relax < 1.0 and drop >= START_ORDERS and stepper.lagged_step
 
 
 @dataclass(frozen=True)
@@ -229,9 +246,14 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
         if iteration:
             trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
             cfl = float(np.clip(cfl * trend, CFL_FLOOR * settings.cfl_start, settings.cfl_max))
-        dU = stepper.step(U, evaluation.residual, cfl,
-                          lambda V, phi=evaluation.phi: disc.evaluate(V, settings.second_order, phi).residual)
-        relax = _relaxation(U, dU, g, START_RELATIVE_CHANGE if drop < START_ORDERS else MAX_RELATIVE_CHANGE)
+        residual_function = lambda V, phi=evaluation.phi: disc.evaluate(V, settings.second_order, phi).residual
+        dU = stepper.step(U, evaluation.residual, cfl, residual_function)
+        cap = START_RELATIVE_CHANGE if drop < START_ORDERS else MAX_RELATIVE_CHANGE
+        relax = _relaxation(U, dU, g, cap)
+        if _retake_on_fresh_factors(relax, drop, stepper):
+            stepper.renew()
+            dU = stepper.step(U, evaluation.residual, cfl, residual_function)
+            relax = _relaxation(U, dU, g, cap)
         if relax == 0.0:  # update rejected: unchanged outputs must not count as stationary
             outputs.clear()
         U = U + relax * dU

@@ -148,3 +148,54 @@ def test_relaxation_caps_the_change_and_keeps_cells_positive():
         assert scale == pytest.approx(cap / 2.0, rel=1e-12)
     dU[3, 1] = np.nan
     assert _relaxation(U, dU, 1.4, 0.5) == 0.0
+
+
+def test_a_relaxed_step_on_lagged_factors_is_taken_again_on_fresh_ones(monkeypatch):
+    """solve._retake_on_fresh_factors, watched on the plates with the cap after the first order
+    lowered to 1e-5 (their steps there change cells by less than 0.1 %) so that the steps there
+    are relaxed: every lagged backward-Euler step relaxed
+    after the residual fell START_ORDERS is followed by renew() and a step that factorises and is
+    not lagged, on the same state; no other step is retaken; and some were."""
+    import solver.euler.solve as solve_module
+    from solver.euler.implicit import BackwardEuler
+
+    monkeypatch.setattr(solve_module, "MAX_RELATIVE_CHANGE", 1e-5)
+    events, drops = [], []
+    step, renew, relaxation = BackwardEuler.step, BackwardEuler.renew, solve_module._relaxation
+
+    def watched_step(self, U, residual, cfl, residual_function):
+        before = self.factorisations
+        dU = step(self, U, residual, cfl, residual_function)
+        events.append(("step", U, self.lagged_step, self.factorisations > before, drops[-1]))
+        return dU
+
+    def watched_renew(self):
+        events.append(("renew",))
+        renew(self)
+
+    def watched_relaxation(U, dU, gamma, cap):
+        scale = relaxation(U, dU, gamma, cap)
+        events.append(("relax", scale))
+        return scale
+
+    monkeypatch.setattr(BackwardEuler, "step", watched_step)
+    monkeypatch.setattr(BackwardEuler, "renew", watched_renew)
+    monkeypatch.setattr(solve_module, "_relaxation", watched_relaxation)
+    mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
+    solve_passage(mesh, CONDITIONS, EulerSettings(stepper="backward_euler", progress=False, max_iterations=15),
+                  on_iteration=lambda i, n, r: drops.append(-np.log10(r)))
+    retaken = 0
+    for k, event in enumerate(events[:-1]):
+        if event[0] != "step" or events[k + 1][0] != "relax":
+            continue
+        _, U, lagged, _, drop = event
+        due = lagged and events[k + 1][1] < 1.0 and drop >= solve_module.START_ORDERS
+        follows = events[k + 2:k + 4]
+        if due:
+            retaken += 1
+            assert follows[0] == ("renew",)
+            kind, U_again, lagged_again, factorised, _ = follows[1]
+            assert kind == "step" and factorised and not lagged_again and U_again is U
+        else:
+            assert not follows or follows[0] != ("renew",)
+    assert retaken >= 1
