@@ -19,9 +19,10 @@ iterations); above it (matrix ~ J1, whose mismatch with the second-order residua
 of ~0.5-0.7 that refactoring cannot improve) only when the residual rose. Always when the CFL
 number fell REFACTOR_CFL_GROWTH times below the factorised one (a lagged matrix must not take a
 much longer pseudo-time step than asked for). A lagged step is a backward-Euler step with a
-slightly older matrix: the fixed point R(U) = 0 is the same. ``lagged_step`` says whether the
-last step was one; ``renew()`` makes the next step factorise whatever the rules say (the solve
-retakes a lagged step whose update had to be relaxed, see ``solve._retake_on_fresh_factors``).
+slightly older matrix: the fixed point R(U) = 0 is the same. ``lag`` is the number of steps
+taken on the last backward-Euler step's factors before it (None after a Newton step); ``renew()``
+makes the next step factorise whatever the rules say (the solve retakes a step on old factors
+whose update had to be relaxed, see ``solve._retake_on_fresh_factors``).
 
 "newton_krylov" (the default) takes the lagged backward-Euler steps while the CFL number ramps
 up, and Newton steps once the factorised CFL number has reached NEWTON_CFL: the last LU factors
@@ -78,7 +79,7 @@ class BackwardEuler:
         self.cfl_factorised, self.last_norm = None, None
         self.factorisations = 0
         self.steps_on_factors = 0  # steps taken with the current factors
-        self.lagged_step = False  # the last step was a backward-Euler step on factors made before it
+        self.lag = None  # a backward-Euler step's: steps taken on its factors before it (0: made for it)
         self.solves = 0
 
     def restart(self):
@@ -115,7 +116,7 @@ class BackwardEuler:
             self._factorise(U, cfl)
         self.last_norm = norm
         self.steps_on_factors += 1
-        self.lagged_step = self.steps_on_factors > 1
+        self.lag = self.steps_on_factors - 1
         return self._solve(-residual.ravel()).reshape(U.shape)
 
     def renew(self):
@@ -187,7 +188,7 @@ class NewtonKrylov(BackwardEuler):
                 or norm > self.first_norm * 10.0 ** -NEWTON_ORDERS):
             self.last_full_norm = None
             return super().step(U, residual, cfl, residual_function)
-        self.lagged_step = False
+        self.lag = None  # a Newton step
         full_norm = two_norm(residual)
         entering = self.last_full_norm is None
         if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1):

@@ -52,24 +52,32 @@ factorisations against 22 and 6, the CFL ramp overshooting; A2 medium at 0.8 wit
 first step: 18 iterations, 7 factorisations, surface Mach 1.1e-6 RMS from before; with 0.2 first
 as now: 21 and 6 as before, 1.9e-7)."""
 START_ORDERS = 1.0
+RETAKE_LAG = 2
+"""A relaxed step is retaken on fresh factors when its own were made this many steps before it or
+more (see ``_retake_on_fresh_factors``). With 1 (every relaxed step on older factors) A2 medium at
+exit Mach 1.0 / 1.1 / 1.2 took 31 / 43 / 46 iterations instead of 39 / 49 / 48, but B2 medium at
+0.8 took 32 iterations and 16 factorisations instead of 29 and 12 and its surface Mach numbers
+moved 1.8e-6 RMS (the frozen limiter's path); with 2, 29 and 11, 8.9e-7 RMS. A2 at 0.8 on the
+coarse, medium and fine levels and B1 medium never relax a step on old factors after the first
+order (with 1 or 2) and keep their path to the bit."""
 RELAXATION_HALVINGS = 10  # of a linearised scale that still leaves a cell non-positive
 CFL_FLOOR = 0.01  # the CFL number never falls below this fraction of cfl_start
 
 
 def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
     """Whether to take the step again on renewed factors: once the residual has fallen
-    START_ORDERS, a backward-Euler step on lagged factors whose update had to be relaxed (it would
-    change rho or p somewhere by more than the cap) is taken again on factors made at its state and
-    CFL number (``stepper.renew()``; the iteration counts once, both factorisations and solves
-    count). Why: on A2's finer level at exit Mach 0.8 (84,624 cells) the step at CFL 8,970 on
-    factors made three steps earlier at CFL 1,120 changed cells 0.01 chord ahead of the leading
-    edge by 51 %; the residual rose 2.8-fold and the disturbance there grew (changes of 90-2,800 %
-    a step, Mach 1.6 in one cell at iteration 22) while the relaxed steps (0.04-0.55) held the CFL
-    number at 2,000-9,000 for ten steps: 45 iterations, 19 factorisations; with the step retaken,
-    22 and 7. Fresh factors whose step still needs relaxing are kept (nothing better is at hand);
-    A2 at 0.8 on the coarse, medium and fine levels never relaxes a lagged step after the first
-    order and keeps its path to the bit."""
-    return relax < 1.0 and drop >= START_ORDERS and stepper.lagged_step
+    START_ORDERS, a backward-Euler step on factors made RETAKE_LAG or more steps before it whose
+    update had to be relaxed (it would change rho or p somewhere by more than the cap) is taken
+    again on factors made at its state and CFL number (``stepper.renew()``; the iteration counts
+    once, both factorisations and solves count). Why: on A2's finer level at exit Mach 0.8 (84,624
+    cells) the step at CFL 8,970 on factors made three steps earlier at CFL 1,120 changed cells
+    0.01 chord ahead of the leading edge by 51 %; the residual rose 2.8-fold and the disturbance
+    there grew (changes of 90-2,800 % a step, Mach 1.6 in one cell at iteration 22) while the
+    relaxed steps (0.04-0.55) held the CFL number at 2,000-9,000 for ten steps: 45 iterations, 19
+    factorisations; with the step retaken, 22 and 7. Fresh factors whose step still needs relaxing
+    are kept (nothing better is at hand)."""
+    return relax < 1.0 and drop >= START_ORDERS and stepper.lag is not None and stepper.lag >= RETAKE_LAG
+
 
 
 @dataclass(frozen=True)

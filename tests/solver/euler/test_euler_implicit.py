@@ -81,11 +81,12 @@ def test_pardiso_and_superlu_reach_the_same_flow():
     assert np.abs(mkl.wall.mach_is - superlu.wall.mach_is).max() < 1e-6
 
 
-def test_renew_makes_the_next_step_factorise_and_lagged_step_says_which():
-    """lagged_step is False after a step on factors made for it and True after one on older factors
-    (here the first step of a restarted solve, which keeps the factors); after renew() the next step
-    factorises at its state and is not lagged, and in double precision it is the first step again
-    (same state, same CFL number, fresh factors: 1e-12 relative)."""
+def test_renew_makes_the_next_step_factorise_and_lag_counts_the_steps_on_the_factors():
+    """lag is 0 after a step on factors made for it and counts the steps taken on them before (here
+    the steps of restarted solves, which keep the factors); after renew() the next step factorises
+    at its state (lag 0), and in double precision it is the first step again (same state, same CFL
+    number, fresh factors: 1e-12 relative)."""
+    from solver.euler.initial import initial_state
     from solver.euler.solve import Passage
 
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
@@ -93,16 +94,15 @@ def test_renew_makes_the_next_step_factorise_and_lagged_step_says_which():
     settings = EulerSettings(stepper="backward_euler", factorisation_precision="double", progress=False)
     passage = Passage(mesh, conditions, settings)
     stepper, disc = passage.stepper, passage.disc
-    from solver.euler.initial import initial_state
-
     U = initial_state(passage.fm.centres, 0.0, 0.0, 0.6, 1.4)
     residual = disc.evaluate(U).residual
     first = stepper.step(U, residual, 10.0, None)
-    assert (stepper.factorisations, stepper.lagged_step) == (1, False)
-    stepper.restart()
-    stepper.step(U, residual, 10.0, None)
-    assert (stepper.factorisations, stepper.lagged_step) == (0, True)
+    assert (stepper.factorisations, stepper.lag) == (1, 0)
+    for lag in (1, 2):
+        stepper.restart()
+        stepper.step(U, residual, 10.0, None)
+        assert (stepper.factorisations, stepper.lag) == (0, lag)
     stepper.renew()
     renewed = stepper.step(U, residual, 10.0, None)
-    assert (stepper.factorisations, stepper.lagged_step) == (1, False)
+    assert (stepper.factorisations, stepper.lag) == (1, 0)
     assert np.abs(renewed - first).max() < 1e-12 * np.abs(first).max()

@@ -153,9 +153,9 @@ def test_relaxation_caps_the_change_and_keeps_cells_positive():
 def test_a_relaxed_step_on_lagged_factors_is_taken_again_on_fresh_ones(monkeypatch):
     """solve._retake_on_fresh_factors, watched on the plates with the cap after the first order
     lowered to 1e-5 (their steps there change cells by less than 0.1 %) so that the steps there
-    are relaxed: every lagged backward-Euler step relaxed
-    after the residual fell START_ORDERS is followed by renew() and a step that factorises and is
-    not lagged, on the same state; no other step is retaken; and some were."""
+    are relaxed: every backward-Euler step on factors RETAKE_LAG or more steps old relaxed after
+    the residual fell START_ORDERS is followed by renew() and a step on the same state that
+    factorises (lag 0); no other step is retaken; and some were."""
     import solver.euler.solve as solve_module
     from solver.euler.implicit import BackwardEuler
 
@@ -166,7 +166,7 @@ def test_a_relaxed_step_on_lagged_factors_is_taken_again_on_fresh_ones(monkeypat
     def watched_step(self, U, residual, cfl, residual_function):
         before = self.factorisations
         dU = step(self, U, residual, cfl, residual_function)
-        events.append(("step", U, self.lagged_step, self.factorisations > before, drops[-1]))
+        events.append(("step", U, self.lag, self.factorisations > before, drops[-1]))
         return dU
 
     def watched_renew(self):
@@ -188,14 +188,14 @@ def test_a_relaxed_step_on_lagged_factors_is_taken_again_on_fresh_ones(monkeypat
     for k, event in enumerate(events[:-1]):
         if event[0] != "step" or events[k + 1][0] != "relax":
             continue
-        _, U, lagged, _, drop = event
-        due = lagged and events[k + 1][1] < 1.0 and drop >= solve_module.START_ORDERS
+        _, U, lag, _, drop = event
+        due = lag >= solve_module.RETAKE_LAG and events[k + 1][1] < 1.0 and drop >= solve_module.START_ORDERS
         follows = events[k + 2:k + 4]
         if due:
             retaken += 1
             assert follows[0] == ("renew",)
-            kind, U_again, lagged_again, factorised, _ = follows[1]
-            assert kind == "step" and factorised and not lagged_again and U_again is U
+            kind, U_again, lag_again, factorised, _ = follows[1]
+            assert kind == "step" and factorised and lag_again == 0 and U_again is U
         else:
             assert not follows or follows[0] != ("renew",)
     assert retaken >= 1
