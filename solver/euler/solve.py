@@ -5,7 +5,7 @@ evolution relaxation: CFL_n = CFL_{n-1} cfl_growth min(1, r_{n-1}/r_n) omega_{n-
 [CFL_FLOOR cfl_start, cfl_max]), r the L2 norm of the density residual R_rho/V and omega the
 relaxation of the last update (it keeps rho and p changes below a cap, see MAX_RELATIVE_CHANGE): the CFL
 number grows geometrically while the residual falls and is cut when it rises or steps are
-relaxed; a relaxed step on lagged LU factors is taken again on fresh ones (see
+relaxed; a relaxed step on LU factors two or more steps old is taken again on fresh ones (see
 ``_retake_on_fresh_factors``). Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
 angle and surface Mach numbers all change by less than ``output_tolerance`` for
 ``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason;
@@ -77,7 +77,6 @@ def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
     factorisations; with the step retaken, 22 and 7. Fresh factors whose step still needs relaxing
     are kept (nothing better is at hand)."""
     return relax < 1.0 and drop >= START_ORDERS and stepper.lag is not None and stepper.lag >= RETAKE_LAG
-
 
 
 @dataclass(frozen=True)
