@@ -30,8 +30,12 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-LEVEL_POINTS = {"coarse": 100, "medium": 200, "fine": 400, "finer": 800}
-FINER_SIZE_MAX = 0.0165  # fine is 0.025: cells double per level as for the named ones
+LEVEL_POINTS = {"coarse": 100, "medium": 200, "fine": 400, "finer": 800, "finest": 1600}
+BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0088}
+"""Cap on the cell size [pitch] of the benchmark-only levels (fine is 0.025): cells double from
+fine to finer as for the named levels; finest has ~3.6 times finer's, the ~300k cells of a
+designer's final check (issue 25)."""
+DEFAULT_LEVELS = ("coarse", "medium", "fine", "finer")
 FLOOR_S = 10.0  # A2 medium at 0.8 before the speed work (9-10 s): a slower medium run is a regression
 EXIT_MACH = 0.80
 MESH_FIELDS = ("points", "triangles", "quads", "periodic_pairs")
@@ -49,8 +53,8 @@ def build(case_dir, level, quads=False):
     surfaces = case_section(case)
     points = {s.name: cluster(s, LEVEL_POINTS[level]) for s in surfaces.surfaces()}
     spec = passage_spec(case, surfaces, points)
-    if level == "finer":
-        sizing = Sizing(size_max=FINER_SIZE_MAX, points_factor=LEVEL_POINTS["finer"] / LEVEL_POINTS["medium"])
+    if level in BENCHMARK_SIZE_MAX:
+        sizing = Sizing(size_max=BENCHMARK_SIZE_MAX[level], points_factor=LEVEL_POINTS[level] / LEVEL_POINTS["medium"])
         return surfaces, build_passage_mesh(spec, "fine", quads=quads, sizing=sizing)
     return surfaces, build_passage_mesh(spec, level, quads=quads)
 
@@ -96,7 +100,7 @@ def scaling_exponent(cells, seconds):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case", nargs="?", default=str(ROOT / "cases" / "A2"))
-    parser.add_argument("--levels", nargs="+", default=list(LEVEL_POINTS), choices=list(LEVEL_POINTS))
+    parser.add_argument("--levels", nargs="+", default=list(DEFAULT_LEVELS), choices=list(LEVEL_POINTS))
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--exit-mach", type=float, default=EXIT_MACH, help="isentropic exit Mach number")
     parser.add_argument("--quads", action="store_true", help="quad-dominant meshes")
