@@ -31,7 +31,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 LEVEL_POINTS = {"coarse": 100, "medium": 200, "fine": 400, "finer": 800, "finest": 1600}
-BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0088}
+BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0063}
 """Cap on the cell size [pitch] of the benchmark-only levels (fine is 0.025): cells double from
 fine to finer as for the named levels; finest has ~3.6 times finer's, the ~300k cells of a
 designer's final check (issue 25)."""

@@ -1,5 +1,5 @@
 """Compiled kernels of the block ILU(0) of a 4x4-block CSR matrix (numba): factorisation, the
-two triangular solves and the block matrix-vector product. Cost and memory linear in the blocks.
+two triangular solves. Cost and memory linear in the blocks.
 
 Block ILU(0) in IKJ form (Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., 2003,
 algorithm 10.4 with blocks): for every block row i in order and every k < i in its pattern,
@@ -146,17 +146,3 @@ def solve(indptr, indices, diagonal, factors, pivots, cells, b, x):
                 s += pivots[i, r, c] * acc[c]
             y[i, r] = s
             x[cell, r] = s
-
-
-@njit(cache=True)
-def multiply(indptr, indices, values, v, out):
-    """out = A v for the block matrix (indptr, indices, values (blocks, 4, 4)), v and out (rows, 4)."""
-    n = len(indptr) - 1
-    for i in range(n):
-        for r in range(BLOCK):
-            s = 0.0
-            for p in range(indptr[i], indptr[i + 1]):
-                j = indices[p]
-                for c in range(BLOCK):
-                    s += values[p, r, c] * v[j, c]
-            out[i, r] = s

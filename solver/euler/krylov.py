@@ -20,10 +20,14 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
     by classical Gram-Schmidt applied twice (CGS2: as stable as modified Gram-Schmidt, but two
     products with the whole basis instead of 2k vector operations). The products are einsums, not
     BLAS calls: threaded BLAS on a busy 2-core machine took 9.7 ms for a 20-vector product that
-    einsum does in 1.7-5.6 ms (94,200 unknowns). Returns (x, iterations, relative residual)."""
+    einsum does in 1.7-5.6 ms (94,200 unknowns). The directions are stored in single precision
+    and the products are of the stored (rounded) directions, so the relation A Z_k = V_k+1 H_k
+    that GMRES minimises over holds as in double precision; only the preconditioner is applied
+    to 7 digits (half the memory of the directions: 81 -> 41 MB for 30 vectors on 85k cells).
+    Returns (x, iterations, relative residual)."""
     beta = norm(rhs)
     basis = np.empty((max_iterations + 1, len(rhs)))
-    directions = np.empty((max_iterations, len(rhs)))
+    directions = np.empty((max_iterations, len(rhs)), np.float32)
     hessenberg = np.zeros((max_iterations + 1, max_iterations))
     basis[0] = rhs / beta
     e1 = np.zeros(max_iterations + 1)
@@ -31,7 +35,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
     relative, k = 1.0, 0
     for k in range(1, max_iterations + 1):
         directions[k - 1] = precondition(basis[k - 1])
-        w = matvec(directions[k - 1])
+        w = matvec(directions[k - 1].astype(np.float64))
         for _ in range(2):
             h = np.einsum("ij,j->i", basis[:k], w)
             w -= np.einsum("i,ij->j", h, basis[:k])
@@ -42,4 +46,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
         if relative <= rtol or hessenberg[k, k - 1] <= 1e-14 * beta:
             break
         basis[k] = w / hessenberg[k, k - 1]
-    return np.einsum("i,ij->j", y, directions[:k]), k, relative
+    x = np.zeros(len(rhs))
+    for weight, direction in zip(y, directions[:k]):  # not one einsum: it would cast all k to float64 at once
+        x += weight * direction
+    return x, k, relative
