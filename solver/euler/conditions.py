@@ -79,8 +79,8 @@ class EulerSettings:
     (lagged LU throughout) or 'backward_euler_direct' (see ``implicit.py``)."""
     linear_solver: str = "auto"
     """Linear solver of V/dt + J1: 'auto' (MKL PARDISO where installed, else SuperLU),
-    'pardiso' or 'superlu' (sparse LU, see ``factors.py``), 'ilu0' (block ILU(0)-GMRES, MKL,
-    see ``incomplete.py``) or 'multigrid' (agglomeration-multigrid-GMRES, MKL, see
+    'pardiso' or 'superlu' (sparse LU, see ``factors.py``), 'ilu0' (block ILU(0)-GMRES, compiled
+    by numba, see ``incomplete.py``) or 'multigrid' (agglomeration-multigrid-GMRES, MKL, see
     ``multigrid.py``): these two are linear in cells per operation, slower end to end on these meshes;
     the converged solution is the same with any."""
     factorisation_precision: str = "single"
@@ -122,7 +122,7 @@ class EulerSettings:
             _check("limiter_length", self.limiter_length, self.limiter_length > 0, "use L > 0 or None")
         _check("linear_solver", self.linear_solver, self.linear_solver in linear_solver_names(),
                f"use one of {linear_solver_names()}")
-        needs_mkl = self.linear_solver in ("pardiso", "ilu0", "multigrid")
+        needs_mkl = self.linear_solver in ("pardiso", "multigrid")
         _check("linear_solver", self.linear_solver, not needs_mkl or pardiso.available(), MKL_MISSING)
         _check("factorisation_precision", self.factorisation_precision,
                self.factorisation_precision in ("single", "double"), "use 'single' or 'double'")

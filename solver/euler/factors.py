@@ -47,7 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from . import ilu, pardiso
+from . import pardiso
 from .errors import EulerInputError, LinearSolverError
 from .incomplete import IncompleteFactors
 from .multigrid import MultigridSolves
@@ -123,9 +123,8 @@ def pardiso_factors(precision: str = "single") -> pardiso.PardisoLU:
 @LU_SOLVERS.register("ilu0")
 def incomplete_factors(precision: str = "single") -> IncompleteFactors:
     """Block ILU(0)-GMRES solves (``incomplete.py``; the factors are single precision, the
-    ``precision`` setting does not apply); EulerInputError where MKL is not installed."""
+    ``precision`` setting does not apply; numba, no MKL)."""
     _dtype(precision)
-    _require_mkl("ilu0", ilu.available())
     return IncompleteFactors()
 
 

@@ -22,11 +22,6 @@ ORDERINGS = ("downwind", "rcm")
 ORDERING = "downwind"
 
 
-def available() -> bool:
-    """The kernels are compiled by numba, a core dependency: always True."""
-    return True
-
-
 def _bsr(matrix) -> sp.bsr_matrix:
     if matrix.format != "bsr" or matrix.blocksize != (BLOCK, BLOCK):
         matrix = sp.bsr_matrix(matrix, blocksize=(BLOCK, BLOCK))

@@ -9,11 +9,11 @@ import scipy.sparse as sp
 from helpers.implicit_matrices import implicit_matrices
 from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerInputError, EulerSettings, EulerFlowConditions, ilu, incomplete, solve_passage
+from solver.euler import EulerInputError, EulerSettings, EulerFlowConditions, ilu, incomplete, pardiso, solve_passage
 from solver.euler.errors import LinearSolverError
 from solver.euler.factors import lu_factors
 
-needs_mkl = pytest.mark.skipif(not ilu.available(), reason="MKL (the fast extra) is not installed")
+needs_mkl = pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
 
 
 def _jacobian(cfl):
@@ -35,19 +35,6 @@ def _reference_ilu0_solve(A, b):
     return np.linalg.solve(upper, np.linalg.solve(lower, b))
 
 
-def test_block_lu_reproduces_the_blocks():
-    blocks = np.random.default_rng(1).normal(size=(20, 4, 4)) + 4 * np.eye(4)
-    unit_lower, upper = ilu.block_lu(blocks)
-    assert np.allclose(np.triu(unit_lower, 1), 0) and np.allclose(np.diagonal(unit_lower, axis1=1, axis2=2), 1)
-    assert np.allclose(np.tril(upper, -1), 0)
-    assert np.abs(unit_lower @ upper - blocks).max() < 1e-13
-    singular = blocks.copy()
-    singular[3, 0, 0] = 0.0
-    with pytest.raises(LinearSolverError, match="zero pivot"):
-        ilu.block_lu(singular)
-
-
-@needs_mkl
 @pytest.mark.parametrize("cfl", [10.0, 1e6])
 def test_block_ilu0_is_the_scalar_ilu0_of_the_permuted_matrix(cfl):
     """M^-1 b of the block factors equals the reference scalar ILU(0) of the matrix permuted to
@@ -66,9 +53,9 @@ def test_block_ilu0_is_the_scalar_ilu0_of_the_permuted_matrix(cfl):
     assert np.abs(x - np.linalg.solve(matrix.toarray(), b)).max() > 1e-3 * np.abs(expected).max()
 
 
-@needs_mkl
 def test_block_ilu0_is_exact_without_fill():
-    """A block-tridiagonal matrix (a chain of cells) has no fill: ILU(0) is its LU."""
+    """A block-tridiagonal matrix (a chain of cells) numbered along the chain (reverse
+    Cuthill-McKee's order) has no fill: ILU(0) is its LU."""
     rng = np.random.default_rng(2)
     n = 30
     blocks = {(i, j): rng.normal(size=(4, 4)) + (8 * np.eye(4) if i == j else 0)
@@ -77,14 +64,13 @@ def test_block_ilu0_is_exact_without_fill():
     for (i, j), block in blocks.items():
         dense[4 * i:4 * i + 4, 4 * j:4 * j + 4] = block
     matrix = sp.bsr_matrix(dense, blocksize=(4, 4))
-    factors = ilu.BlockILU0()
+    factors = ilu.BlockILU0("rcm")
     factors.factorise(matrix)
     b = rng.normal(size=4 * n)
     x = factors.solve(b)
     assert np.linalg.norm(dense @ x - b) / np.linalg.norm(b) < 1e-5  # float32 factors
 
 
-@needs_mkl
 def test_refactorisation_and_a_changed_pattern():
     """A second matrix on the analysed pattern is factorised anew (its own ILU(0)); a matrix on
     another pattern is refused with a LinearSolverError naming the cause."""
@@ -102,7 +88,6 @@ def test_refactorisation_and_a_changed_pattern():
         factors.factorise(other)
 
 
-@needs_mkl
 def test_incomplete_factors_meet_their_tolerance():
     """ILU(0)-GMRES through the registry: |b - A x| <= RTOL |b| at both CFL numbers."""
     b = np.random.default_rng(4).normal(size=_jacobian(10.0).shape[0])
@@ -136,15 +121,72 @@ def test_iterative_solves_reach_the_flow_of_the_lu_factors(linear_solver, monkey
     assert np.abs(run.wall.mach_is - lu.wall.mach_is).max() < 1e-6
 
 
-def test_ilu0_without_mkl_is_a_clear_error(monkeypatch):
-    """Where MKL is missing the solver is refused by name, with the extra to install."""
-    from solver.euler import pardiso
-
+def test_ilu0_needs_no_mkl(monkeypatch):
+    """The block ILU(0) is compiled by numba: "ilu0" is accepted and solves where MKL is missing;
+    "multigrid" (its coarsest level is a PARDISO LU) is refused by name, with the extra to install."""
     monkeypatch.setattr(pardiso, "MKL", None)
-    assert not ilu.available()
-    with pytest.raises(EulerInputError, match="linear_solver = 'ilu0': MKL is not installed"):
-        lu_factors("ilu0", "single")
-    with pytest.raises(LinearSolverError, match="install the 'fast' extra"):
-        ilu.BlockILU0()
-    with pytest.raises(EulerInputError, match="linear_solver = 'ilu0' is not allowed; MKL is not installed"):
-        EulerSettings(linear_solver="ilu0")
+    assert not pardiso.available()
+    EulerSettings(linear_solver="ilu0")
+    solver = lu_factors("ilu0", "single")
+    matrix = _jacobian(10.0)
+    solver.factorise(matrix)
+    b = np.ones(matrix.shape[0])
+    assert np.linalg.norm(matrix @ solver.solve(b) - b) <= incomplete.RTOL * np.linalg.norm(b)
+    with pytest.raises(EulerInputError, match="linear_solver = 'multigrid' is not allowed; MKL is not installed"):
+        EulerSettings(linear_solver="multigrid")
+
+
+def _upwind_chain_matrix(n, rng):
+    """Block matrix of a chain of n cells, cell c coupled to c - 1 (its upstream neighbour) by a
+    large block and to c + 1 by a small one, numbered at random: (BSR matrix, numbering)."""
+    numbering = rng.permutation(n)  # numbering[c]: the row of the c-th cell along the flow
+    dense = np.zeros((4 * n, 4 * n))
+    for c in range(n):
+        i = numbering[c]
+        dense[4 * i:4 * i + 4, 4 * i:4 * i + 4] = rng.normal(size=(4, 4)) + 6 * np.eye(4)
+        if c > 0:
+            j = numbering[c - 1]
+            dense[4 * i:4 * i + 4, 4 * j:4 * j + 4] = rng.normal(size=(4, 4)) - 2 * np.eye(4)
+            dense[4 * j:4 * j + 4, 4 * i:4 * i + 4] = 0.01 * rng.normal(size=(4, 4))
+    return sp.bsr_matrix(dense, blocksize=(4, 4)), numbering
+
+
+def test_downwind_order_follows_the_flow():
+    """On a chain whose couplings say "upstream" one way, the order is the chain from its inlet."""
+    from solver.euler.downwind import downwind_order
+
+    matrix, numbering = _upwind_chain_matrix(40, np.random.default_rng(5))
+    matrix.sort_indices()
+    assert np.array_equal(downwind_order(matrix.indptr, matrix.indices, matrix.data), numbering)
+
+
+def test_downwind_ilu0_is_exact_on_a_one_way_graph():
+    """Blocks only from upstream cells (a block lower-triangular matrix in flow order, numbered at
+    random, each cell fed by three of its grid neighbours): in downwind order ILU(0) drops
+    nothing and is the exact LU (to the float32 factors); in the random numbering it is not."""
+    rng = np.random.default_rng(6)
+    nx, ny = 12, 5
+    n = nx * ny
+    numbering = rng.permutation(n)
+    dense = np.zeros((4 * n, 4 * n))
+    for x in range(nx):
+        for y in range(ny):
+            i = numbering[x * ny + y]
+            dense[4 * i:4 * i + 4, 4 * i:4 * i + 4] = rng.normal(size=(4, 4)) + 6 * np.eye(4)
+            upstream = [(x - 1, y)] + ([(x, y - 1)] if y > 0 else []) + ([(x - 1, y + 1)] if y < ny - 1 else [])
+            for ux, uy in upstream:
+                if ux >= 0:
+                    j = numbering[ux * ny + uy]
+                    dense[4 * i:4 * i + 4, 4 * j:4 * j + 4] = rng.normal(size=(4, 4)) - 2 * np.eye(4)
+    matrix = sp.bsr_matrix(dense, blocksize=(4, 4))
+    b = rng.normal(size=4 * n)
+    factors = ilu.BlockILU0("downwind")
+    factors.factorise(matrix)
+    assert np.linalg.norm(dense @ factors.solve(b) - b) / np.linalg.norm(b) < 1e-5
+    unordered = _reference_ilu0_solve(dense, b)
+    assert np.linalg.norm(dense @ unordered - b) / np.linalg.norm(b) > 1e-2
+
+
+def test_unknown_ordering_is_refused():
+    with pytest.raises(LinearSolverError, match="ordering 'metis' is not known; allowed"):
+        ilu.BlockILU0("metis")
