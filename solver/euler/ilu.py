@@ -3,10 +3,14 @@
 Incomplete LU with no fill (Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., 2003,
 sections 10.3-10.4): M = L U keeps exactly the blocks of A; the compiled kernels and the
 equations are in ``block_ilu.py`` (numba): factors in single precision, 64 B a block plus one
-inverted pivot block a cell, no other storage. The rows are numbered by reverse Cuthill-McKee of
-the cell graph (George & Liu 1981): on A2 the GMRES iterations to 1e-2 of the matrices at CFL
-650-9e4 were 12-16 from coarse (13k cells) to finer (85k), the same as with the mesh's own
-numbering, where a three-colour ordering took 21 (medium).
+inverted pivot block a cell, no other storage (~0.3 kB a cell on triangles). The numbering of
+the rows is chosen once, from the first matrix (``ORDERING``): "downwind" (``downwind.py``: each
+cell after the cells upstream of it, from the matrix's couplings) or "rcm" (reverse
+Cuthill-McKee of the cell graph, George & Liu 1981). On A2 medium the downwind order took fewer
+GMRES iterations on every matrix of the solve (to 1e-2: 8 against 27 near convergence, 69
+against 97 in the early ramp; ``incomplete.py``), made ILU(0) a convergent plain iteration where
+reverse Cuthill-McKee's diverged (residual 0.019 against 3.1 after 8 sweeps at CFL 1e5), and
+the "multigrid" solve 10.2 s CPU against 14.7 s for the same 23 iterations.
 """
 
 from __future__ import annotations
@@ -31,8 +35,8 @@ def _bsr(matrix) -> sp.bsr_matrix:
 
 class BlockILU0:
     """Block ILU(0) factors of matrices on one fixed 4x4-block pattern: ``factorise(matrix)``,
-    ``solve(b)`` (float64 in and out; M^-1 b). Rows in reverse Cuthill-McKee order of the cells;
-    ``order`` is the permutation of the unknowns (row i of the factors is unknown order[i])."""
+    ``solve(b)`` (float64 in and out; M^-1 b). ``cells``: the cells in the factors' order;
+    ``order`` the permutation of the unknowns (row i of the factors is unknown order[i])."""
 
     def __init__(self, ordering: str | None = None):
         from . import block_ilu  # numba: imported on first use (llvmlite adds ~110 MB to the process)

@@ -9,31 +9,33 @@ Used as the Newton steps' preconditioner, the inner GMRES varies from one produc
 which the outer GMRES allows (it keeps the preconditioned directions: flexible GMRES, Saad,
 SIAM J. Sci. Comput. 14, 1993).
 
-Measured (A2 at exit Mach 0.8, 2 cores shared with other sessions at load 14-22: CPU seconds,
-minimum of repeats). One operation, matrices of the CFL ramp (CFL ~1e4):
+Measured (A2 at exit Mach 0.8, 2 cores shared with other sessions at load 6-13: CPU seconds,
+minimum of repeats). One operation on the matrix of the initial flow at CFL 1e4, the compiled
+block ILU(0) (``block_ilu.py``) against PARDISO (single precision, its two threads counted):
 
-=======  ======  ======================  ======================
-mesh     cells   ILU(0) factorise/solve  PARDISO factorise/solve
-=======  ======  ======================  ======================
-coarse   13,218  0.056 s / 1.9 ms        0.125 s / 8.8 ms
-medium   23,548  0.096 s / 4.2 ms        0.203 s / 16.3 ms
-fine     43,404  0.150 s / 6.6 ms        0.389 s / 28.2 ms
-finer    84,624  0.336 s / 13.1 ms       0.781 s / 59.7 ms
-=======  ======  ======================  ======================
+=======  ======  ======================  ======================  ==========
+mesh     cells   ILU(0) factorise/solve  PARDISO factorise/solve  A x (BSR)
+=======  ======  ======================  ======================  ==========
+coarse   13,218  5.9 ms / 0.45 ms        92 ms / 8.1 ms           0.38 ms
+medium   23,548  13.8 ms / 0.94 ms       201 ms / 17.1 ms         0.87 ms
+fine     43,404  26.2 ms / 4.5 ms        465 ms / 28.3 ms         3.3 ms
+finer    84,624  51.7 ms / 16.8 ms       873 ms / 61.1 ms         3.9 ms
+=======  ======  ======================  ======================  ==========
 
-(both about linear in the cells at these sizes; PARDISO's CPU time counts its two threads). On
-random right-hand sides ILU(0)-GMRES needs 3 / 8-13 / 16-40 iterations to 1e-1 / 1e-2 / 1e-3,
-12-16 to 1e-2 on every level (mesh-independent); on the solver's own right-hand sides (-R at
-CFL 67, medium) 13 / 22 / 31: the smooth part of the error, which ILU(0) removes slowly, is
-what the residual is made of. Whole solves: coarse 20 iterations, 6 factorisations, 3.9-4.9 s
-CPU with PARDISO against 21, 7 and 11.7-13.0 s with "ilu0" (inner solves ~25 iterations on
-average); medium 21 / 6 / 4.5-7.3 s against 33 / 13 / 19.8 s; fine 23 / 7 / 11.0 s against 60 / 27 /
-71.0 s: the gap grows with the mesh (finer: PARDISO 23 / 8 / 30.9 s; "ilu0" had not converged
-after 900 s wall at load 8). Looser inner solves (1e-1 with
-at most 10 iterations) took 45 outer iterations on coarse; ILU(0) as the Newton steps'
-preconditioner without the inner GMRES, 34. The coarse-level correction of the smooth error is
-``multigrid.py`` (ILU(0) smoothing inside GMRES steps: as a plain iteration ILU(0) diverges on
-these matrices, which is why a two-level aggregation with plain ILU(0) smoothing stalled).
+(the factorisation linear in the cells, 15-17 times faster than PARDISO's; the numpy-level
+version before took 0.056-0.336 s, its MKL triangular solves 1.9-13.1 ms). What it cannot do is
+remove the smooth part of the error: on the solver's own right-hand sides (the first of every
+factorisation of a PARDISO solve, A2 medium; ILU analysed on the first matrix as in the solver)
+GMRES needs to 1e-1 / 1e-2, downwind order (reverse Cuthill-McKee in brackets), at CFL 10:
+2/4 (2/5), 67: 10/19 (13/22), 650: 39/69 (60/97), 9201: 34/100+ (72/100+), 6672: 5/23 (11/55),
+1.1e5: 3/8 (8/27): the early ramp, whose residual is the smooth error of the guessed start, is
+what it solves slowly, at any CFL number (the same state's matrix at CFL 1e2 ... 1e7 took 44-63
+iterations to 1e-1, one near convergence 2-3; a factorisation at a capped CFL number, 1e2-1e4,
+preconditioned the high-CFL matrices as well as their own: a CFL cap does not help). Whole solves,
+A2 medium: 28 iterations, 11 factorisations, 49 solves, 13.4-14.9 s CPU (PARDISO: 21 / 6 / 42,
+3.5-5.1 s in the same minutes); 1323 inner GMRES iterations, 27 a solve on average, at the cap
+of 30 from CFL ~700 on; with reverse Cuthill-McKee 29 / 13 / 58 and 17.0 s. The coarse-level
+correction of the smooth error is ``multigrid.py``.
 """
 
 from __future__ import annotations

@@ -41,6 +41,14 @@ solve, but the inexact solves (RTOL; 1e-3 instead took 24 s on medium) slow the 
 33 iterations and 13 factorisations against 23 and 7; finer 611 s against 15.7 s (48 iterations,
 20 factorisations, 202 solves, many at the iteration cap, against 23, 8 and 59). Not the default.
 
+With the compiled ILU(0) in the downwind order (``ilu.py``, this session; ``benchmarks/bench_euler.py
+--linear-solver multigrid --repeat 1``, load 8-13, CPU s): coarse 21 iterations, 7 factorisations,
+34 solves, 13.3 s (numba's compilation included: the kernels were new); medium 23 / 8 / 41, 9.5 s;
+fine 43 / 20 / 68, 43.4 s; finer 39 / 20 / 81, 100 s, peak 405 / 431 / 601 / 898 MB; PARDISO in
+the same hour 2.5 / 4.8 / 8.3 / 37.5 s, 185 / 272 / 419 / 762 MB. Faster than before (medium 17.6
+s, finer 611 s), still not the default: the cost of a cycle is linear, but the inexact solves
+take more nonlinear iterations and factorisations on the finer levels.
+
 ``MultigridSolves``: ``factorise(matrix)``, ``solve(b)`` by GMRES on A preconditioned by the cycle
 to RTOL (at most MAX_ITERATIONS), as ``incomplete.py`` does with ILU(0) alone.
 """
