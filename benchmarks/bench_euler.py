@@ -1,7 +1,7 @@
 """Euler solver benchmark: a case at exit Mach 0.80 (or ``--exit-mach``) on a ladder of meshes, to the
 convergence criterion.
 
-    .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer]
+    .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer finest]
         [--repeat 5] [--exit-mach 0.8] [--quads] [--flux roe|hllc] [--stepper newton_krylov|backward_euler|backward_euler_direct]
         [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid]
 
@@ -11,10 +11,12 @@ Each level's mesh is built once (gmsh, in this process) and saved; every timed r
 worker process that loads the mesh and solves (so that its peak resident set, from
 resource.getrusage, is the solver's: Python, numpy, scipy and the solve, without gmsh). Per
 level: cells, iterations, factorisations, linear solves, solver wall time (median and min over
-the runs; CPU time too, less sensitive to other load on the machine), peak memory; then the exponent b of a least-squares fit wall ~ cells^b of the medians.
-Levels: coarse, medium and fine as the pipeline builds them (100 / 200 / 400 clustered points
-per surface) and "finer" (800 points, the cap on the cell size 0.0165 pitch, ~90k cells), a
-benchmark-only level. Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
+the runs; CPU time too, less sensitive to other load on the machine), peak memory (MB and kB a
+cell, the interpreter and its imports included: ~60 MB, ~170 MB with numba); then the exponent b
+of a least-squares fit wall ~ cells^b of the medians. Levels: coarse, medium and fine as the
+pipeline builds them (100 / 200 / 400 clustered points per surface), "finer" (800 points, the
+cap on the cell size 0.0165 pitch, ~85k cells) and "finest" (1600 points, 0.0060 pitch, ~295k
+cells, not in the default ladder), benchmark-only levels. Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
 """
 
 import argparse
@@ -31,9 +33,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 LEVEL_POINTS = {"coarse": 100, "medium": 200, "fine": 400, "finer": 800, "finest": 1600}
-BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0063}
+BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0060}
 """Cap on the cell size [pitch] of the benchmark-only levels (fine is 0.025): cells double from
-fine to finer as for the named levels; finest has ~3.6 times finer's, the ~300k cells of a
+fine to finer as for the named levels; finest (294,534 cells on A2) has 3.5 times finer's, the ~300k cells of a
 designer's final check (issue 25)."""
 DEFAULT_LEVELS = ("coarse", "medium", "fine", "finer")
 FLOOR_S = 10.0  # A2 medium at 0.8 before the speed work (9-10 s): a slower medium run is a regression
@@ -147,11 +149,12 @@ def main():
     print(f"\n{Path(args.case).name}, exit M {args.exit_mach:.2f}, {'quad-dominant' if args.quads else 'triangle'} meshes, "
           f"settings {options or 'default'}, {args.repeat} runs a level")
     print("| level | cells | iterations | factorisations | linear solves | wall median [s] | wall min [s] "
-          "| CPU median [s] | peak [MB] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| CPU median [s] | peak [MB] | peak [kB/cell] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for row in rows:
         print(f"| {row['level']} | {row['cells']} | {row['iterations']} | {row['factorisations']} | "
-              f"{row['linear_solves']} | {row['median']:.2f} | {row['min']:.2f} | {row['cpu']:.2f} | {row['peak']:.0f} |")
+              f"{row['linear_solves']} | {row['median']:.2f} | {row['min']:.2f} | {row['cpu']:.2f} | {row['peak']:.0f} | "
+              f"{row['peak'] * 1024 / row['cells']:.1f} |")
     if len(rows) > 1:
         exponent = scaling_exponent([r["cells"] for r in rows], [r["median"] for r in rows])
         print(f"fitted scaling exponent (median wall ~ cells^b): b = {exponent:.2f}")
