@@ -45,6 +45,7 @@ from .krylov import gmres
 
 RTOL = 1e-2
 MAX_ITERATIONS = 30
+GRAM_SCHMIDT_PASSES = 1  # loose solves: one classical Gram-Schmidt pass (krylov.gmres)
 
 
 class IncompleteFactors:
@@ -61,6 +62,6 @@ class IncompleteFactors:
         self.matrix = matrix.tobsr() if matrix.format != "bsr" else matrix
 
     def solve(self, b):
-        x, iterations, _ = gmres(self.matrix.dot, self.ilu.solve, b, RTOL, MAX_ITERATIONS)
+        x, iterations, _ = gmres(self.matrix.dot, self.ilu.solve, b, RTOL, MAX_ITERATIONS, GRAM_SCHMIDT_PASSES)
         self.iterations += iterations
         return x

@@ -12,13 +12,15 @@ def norm(x):
     return float(np.sqrt(np.einsum("i,i->", x, x)))
 
 
-def gmres(matvec, precondition, rhs, rtol, max_iterations):
+def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2):
     """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
     Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
     (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
     LU solve saved per Newton step; the pages of unused rows are never touched). Orthogonalisation
     by classical Gram-Schmidt applied twice (CGS2: as stable as modified Gram-Schmidt, but two
-    products with the whole basis instead of 2k vector operations). The products are einsums, not
+    products with the whole basis instead of 2k vector operations); ``passes`` = 1, classical
+    Gram-Schmidt once, serves the loose inner solves: on A2 medium's ILU(0)-GMRES solves to 1e-2
+    the same iterations and true residuals, 23-32 % less time for solves of 24-30 iterations). The products are einsums, not
     BLAS calls: threaded BLAS on a busy 2-core machine took 9.7 ms for a 20-vector product that
     einsum does in 1.7-5.6 ms (94,200 unknowns). The directions are stored in single precision
     and the products are of the stored (rounded) directions, so the relation A Z_k = V_k+1 H_k
@@ -36,7 +38,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations):
     for k in range(1, max_iterations + 1):
         directions[k - 1] = precondition(basis[k - 1])
         w = matvec(directions[k - 1].astype(np.float64))
-        for _ in range(2):
+        for _ in range(passes):
             h = np.einsum("ij,j->i", basis[:k], w)
             w -= np.einsum("i,ij->j", h, basis[:k])
             hessenberg[:k, k - 1] += h

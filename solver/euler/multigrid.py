@@ -62,6 +62,7 @@ from . import pardiso
 from .agglomeration import CoarseLevel, agglomerate, coupling_graph
 from .errors import LinearSolverError
 from .ilu import BlockILU0
+from .incomplete import GRAM_SCHMIDT_PASSES
 from .krylov import gmres
 
 BLOCK = 4
@@ -130,7 +131,7 @@ class Hierarchy:
 
     def _smooth(self, level, r):
         """SMOOTHING_STEPS of GMRES on A_level preconditioned by its ILU(0), from zero."""
-        return gmres(self.matrices[level].dot, self.smoothers[level].solve, r, 0.0, SMOOTHING_STEPS)[0]
+        return gmres(self.matrices[level].dot, self.smoothers[level].solve, r, 0.0, SMOOTHING_STEPS, GRAM_SCHMIDT_PASSES)[0]
 
     def _cycle(self, level, r):
         A, pattern = self.matrices[level], self.patterns[level]
@@ -169,6 +170,7 @@ class MultigridSolves:
         self.matrix = self.hierarchy.matrices[0]
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        x, iterations, _ = gmres(self.matrix.dot, self.hierarchy.cycle, b, self.rtol, self.max_iterations)
+        x, iterations, _ = gmres(self.matrix.dot, self.hierarchy.cycle, b, self.rtol, self.max_iterations,
+                                 GRAM_SCHMIDT_PASSES)
         self.iterations += iterations
         return x
