@@ -28,14 +28,16 @@ remove the smooth part of the error: on the solver's own right-hand sides (the f
 factorisation of a PARDISO solve, A2 medium; ILU analysed on the first matrix as in the solver)
 GMRES needs to 1e-1 / 1e-2, downwind order (reverse Cuthill-McKee in brackets), at CFL 10:
 2/4 (2/5), 67: 10/19 (13/22), 650: 39/69 (60/97), 9201: 34/100+ (72/100+), 6672: 5/23 (11/55),
-1.1e5: 3/8 (8/27): the early ramp, whose residual is the smooth error of the guessed start, is
-what it solves slowly, at any CFL number (the same state's matrix at CFL 1e2 ... 1e7 took 44-63
-iterations to 1e-1, one near convergence 2-3; a factorisation at a capped CFL number, 1e2-1e4,
-preconditioned the high-CFL matrices as well as their own: a CFL cap does not help). Whole solves,
-A2 medium: 28 iterations, 11 factorisations, 49 solves, 13.4-14.9 s CPU (PARDISO: 21 / 6 / 42,
-3.5-5.1 s in the same minutes); 1323 inner GMRES iterations, 27 a solve on average, at the cap
-of 30 from CFL ~700 on; with reverse Cuthill-McKee 29 / 13 / 58 and 17.0 s. The coarse-level
-correction of the smooth error is ``multigrid.py``.
+1.1e5: 3/8 (8/27); the last factorisation 2/7 (6/19) on coarse, 5/9 (10/40) on fine, 7/21
+(9/89) on finer, the early ramp's (CFL ~1100) 35/56, 53/92, 60/100+ (52/89, 87/100+, 100+). The
+early ramp, whose residual is the smooth error of the guessed start, is what it solves slowly,
+at any CFL number (the same state's matrix at CFL 1e2 ... 1e7 took 44-63 iterations to 1e-1, one
+near convergence 2-3; a factorisation at a capped CFL number, 1e2-1e4, preconditioned the
+high-CFL matrices as well as their own: a CFL cap does not help). Whole solves, A2 medium: 28
+iterations, 11 factorisations, 49 solves, 13.4-14.9 s CPU, 10.5 s with one Gram-Schmidt pass
+(PARDISO: 21 / 6 / 42, 3.5-5.3 s in the same minutes); 1323 inner GMRES iterations, 27 a solve
+on average, at the cap of 30 from CFL ~700 on; with reverse Cuthill-McKee 29 / 13 / 58 and
+17.0 s. The coarse-level correction of the smooth error is ``multigrid.py``.
 """
 
 from __future__ import annotations
