@@ -190,3 +190,13 @@ def test_downwind_ilu0_is_exact_on_a_one_way_graph():
 def test_unknown_ordering_is_refused():
     with pytest.raises(LinearSolverError, match="ordering 'metis' is not known; allowed"):
         ilu.BlockILU0("metis")
+
+
+def test_a_singular_pivot_block_is_a_clear_error():
+    """A diagonal block that is singular (here: a zero row in a cell with no neighbours) is
+    reported with the cell, not returned as inf or NaN factors."""
+    dense = np.eye(12) * 3.0
+    dense[5, :] = 0.0  # cell 1's second equation vanishes
+    factors = ilu.BlockILU0()
+    with pytest.raises(LinearSolverError, match="pivot block of cell 1 is singular"):
+        factors.factorise(sp.bsr_matrix(dense, blocksize=(4, 4)))
