@@ -26,7 +26,8 @@ ORDERINGS = ("downwind", "rcm")
 ORDERING = "downwind"
 
 
-def _bsr(matrix) -> sp.bsr_matrix:
+def block_matrix(matrix) -> sp.bsr_matrix:
+    """``matrix`` as BSR with 4x4 blocks, indices sorted."""
     if matrix.format != "bsr" or matrix.blocksize != (BLOCK, BLOCK):
         matrix = sp.bsr_matrix(matrix, blocksize=(BLOCK, BLOCK))
     matrix.sort_indices()
@@ -51,13 +52,13 @@ class BlockILU0:
     def _analyse(self, matrix):
         """Ordering and permuted block pattern (once per pattern)."""
         n = matrix.shape[0] // BLOCK
-        blocks = sp.csr_matrix((np.ones(len(matrix.indices)), matrix.indices, matrix.indptr), shape=(n, n))
-        graph = (blocks + blocks.T).tocsr()  # the cell graph, from the block pattern (no scalar copy)
         if self.ordering == "downwind":
             from .downwind import downwind_order
 
             self.cells = downwind_order(matrix.indptr, matrix.indices, matrix.data)
         else:
+            blocks = sp.csr_matrix((np.ones(len(matrix.indices)), matrix.indices, matrix.indptr), shape=(n, n))
+            graph = (blocks + blocks.T).tocsr()  # the cell graph, from the block pattern (no scalar copy)
             self.cells = reverse_cuthill_mckee(graph, symmetric_mode=True).astype(np.int64)
         self.order = (BLOCK * self.cells[:, None] + np.arange(BLOCK)[None, :]).ravel()
         rank = np.empty(n, np.int64)
@@ -75,7 +76,7 @@ class BlockILU0:
 
     def factorise(self, matrix):
         """Block ILU(0) of ``matrix`` (BSR with 4x4 blocks, sorted, on the pattern of the first call)."""
-        matrix = _bsr(matrix)
+        matrix = block_matrix(matrix)
         if self.pattern is None:
             self._analyse(matrix)
         elif not (np.array_equal(matrix.indptr, self.pattern[0]) and np.array_equal(matrix.indices, self.pattern[1])):

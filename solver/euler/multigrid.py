@@ -56,12 +56,11 @@ to RTOL (at most MAX_ITERATIONS), as ``incomplete.py`` does with ILU(0) alone.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from . import pardiso
 from .agglomeration import CoarseLevel, agglomerate, coupling_graph
 from .errors import LinearSolverError
-from .ilu import BlockILU0
+from .ilu import BlockILU0, block_matrix
 from .incomplete import GRAM_SCHMIDT_PASSES
 from .krylov import gmres
 
@@ -72,13 +71,6 @@ SMOOTHING_STEPS = 2
 PROLONGATION_SMOOTHING = 0.5
 RTOL = 1e-2
 MAX_ITERATIONS = 30
-
-
-def _bsr(matrix) -> sp.bsr_matrix:
-    if matrix.format != "bsr" or matrix.blocksize != (BLOCK, BLOCK):
-        matrix = sp.bsr_matrix(matrix, blocksize=(BLOCK, BLOCK))
-    matrix.sort_indices()
-    return matrix
 
 
 def _dot(a, b) -> float:
@@ -106,7 +98,7 @@ class Hierarchy:
         self.smoothers = [BlockILU0() for _ in self.patterns]
 
     def factorise(self, matrix):
-        matrix = _bsr(matrix)
+        matrix = block_matrix(matrix)
         if self.patterns is None:
             self._analyse(matrix)
         self.matrices = [matrix]
