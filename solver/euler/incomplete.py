@@ -33,7 +33,9 @@ GMRES needs to 1e-1 / 1e-2, downwind order (reverse Cuthill-McKee in brackets), 
 early ramp, whose residual is the smooth error of the guessed start, is what it solves slowly,
 at any CFL number (the same state's matrix at CFL 1e2 ... 1e7 took 44-63 iterations to 1e-1, one
 near convergence 2-3; a factorisation at a capped CFL number, 1e2-1e4, preconditioned the
-high-CFL matrices as well as their own: a CFL cap does not help). Whole solves, A2 medium: 28
+high-CFL matrices as well as their own; a cap on the stepper's CFL number, cfl_max = 3000,
+took 48 iterations instead of 28 and 13.2 s CPU instead of 10.5 s on A2 medium, cfl_growth 1.5
+or 3 instead of 2: 35 or 29 iterations, 11.2 or 11.5 s: a CFL cap does not help). Whole solves, A2 medium: 28
 iterations, 11 factorisations, 49 solves, 13.4-14.9 s CPU, 10.5 s with one Gram-Schmidt pass
 (PARDISO: 21 / 6 / 42, 3.5-5.3 s in the same minutes); 1323 inner GMRES iterations, 27 a solve
 on average, at the cap of 30 from CFL ~700 on; with reverse Cuthill-McKee 29 / 13 / 58 and
