@@ -39,7 +39,8 @@ or 3 instead of 2: 35 or 29 iterations, 11.2 or 11.5 s: a CFL cap does not help)
 iterations, 11 factorisations, 49 solves, 13.4-14.9 s CPU, 10.5 s with one Gram-Schmidt pass
 (PARDISO: 21 / 6 / 42, 3.5-5.3 s in the same minutes); 1323 inner GMRES iterations, 27 a solve
 on average, at the cap of 30 from CFL ~700 on; with reverse Cuthill-McKee 29 / 13 / 58 and
-17.0 s. The coarse-level correction of the smooth error is ``multigrid.py``.
+17.0 s. Coarse / fine / finer: 21 / 8 / 36, 5.0 s; 49 / 24 / 88, 33.8 s; 51 / 25 / 112, 101 s
+(PARDISO 2.5, 8.3, 37.5 s): time ~ cells^1.65 over the four levels. The coarse-level correction of the smooth error is ``multigrid.py``.
 """
 
 from __future__ import annotations
