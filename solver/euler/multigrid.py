@@ -41,6 +41,14 @@ solve, but the inexact solves (RTOL; 1e-3 instead took 24 s on medium) slow the 
 33 iterations and 13 factorisations against 23 and 7; finer 611 s against 15.7 s (48 iterations,
 20 factorisations, 202 solves, many at the iteration cap, against 23, 8 and 59). Not the default.
 
+With the compiled ILU(0) in the downwind order (``ilu.py``, this session; ``benchmarks/bench_euler.py
+--linear-solver multigrid --repeat 1``, load 8-13, CPU s): coarse 21 iterations, 7 factorisations,
+34 solves, 13.3 s (numba's compilation included: the kernels were new); medium 23 / 8 / 41, 9.5 s;
+fine 43 / 20 / 68, 43.4 s; finer 39 / 20 / 81, 100 s, peak 405 / 431 / 601 / 898 MB; PARDISO in
+the same hour 2.5 / 4.8 / 8.3 / 37.5 s, 185 / 272 / 419 / 762 MB. Faster than before (medium 17.6
+s, finer 611 s), still not the default: the cost of a cycle is linear, but the inexact solves
+take more nonlinear iterations and factorisations on the finer levels.
+
 ``MultigridSolves``: ``factorise(matrix)``, ``solve(b)`` by GMRES on A preconditioned by the cycle
 to RTOL (at most MAX_ITERATIONS), as ``incomplete.py`` does with ILU(0) alone.
 """
@@ -48,12 +56,12 @@ to RTOL (at most MAX_ITERATIONS), as ``incomplete.py`` does with ILU(0) alone.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from . import pardiso
 from .agglomeration import CoarseLevel, agglomerate, coupling_graph
 from .errors import LinearSolverError
-from .ilu import BlockILU0
+from .ilu import BlockILU0, block_matrix
+from .incomplete import GRAM_SCHMIDT_PASSES
 from .krylov import gmres
 
 BLOCK = 4
@@ -63,13 +71,6 @@ SMOOTHING_STEPS = 2
 PROLONGATION_SMOOTHING = 0.5
 RTOL = 1e-2
 MAX_ITERATIONS = 30
-
-
-def _bsr(matrix) -> sp.bsr_matrix:
-    if matrix.format != "bsr" or matrix.blocksize != (BLOCK, BLOCK):
-        matrix = sp.bsr_matrix(matrix, blocksize=(BLOCK, BLOCK))
-    matrix.sort_indices()
-    return matrix
 
 
 def _dot(a, b) -> float:
@@ -97,7 +98,7 @@ class Hierarchy:
         self.smoothers = [BlockILU0() for _ in self.patterns]
 
     def factorise(self, matrix):
-        matrix = _bsr(matrix)
+        matrix = block_matrix(matrix)
         if self.patterns is None:
             self._analyse(matrix)
         self.matrices = [matrix]
@@ -122,7 +123,7 @@ class Hierarchy:
 
     def _smooth(self, level, r):
         """SMOOTHING_STEPS of GMRES on A_level preconditioned by its ILU(0), from zero."""
-        return gmres(self.matrices[level].dot, self.smoothers[level].solve, r, 0.0, SMOOTHING_STEPS)[0]
+        return gmres(self.matrices[level].dot, self.smoothers[level].solve, r, 0.0, SMOOTHING_STEPS, GRAM_SCHMIDT_PASSES)[0]
 
     def _cycle(self, level, r):
         A, pattern = self.matrices[level], self.patterns[level]
@@ -161,6 +162,7 @@ class MultigridSolves:
         self.matrix = self.hierarchy.matrices[0]
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        x, iterations, _ = gmres(self.matrix.dot, self.hierarchy.cycle, b, self.rtol, self.max_iterations)
+        x, iterations, _ = gmres(self.matrix.dot, self.hierarchy.cycle, b, self.rtol, self.max_iterations,
+                                 GRAM_SCHMIDT_PASSES)
         self.iterations += iterations
         return x
