@@ -52,24 +52,24 @@ def _other_nodes_term(nodes, k):
 
 
 def _perpendicular_angle(nodes, k, centre, radius, bc, guess_angle, fixed=None):
-    """Closed-form circle angle for fixed boundary values bc = (r'(P1), r''(P1), r'(Pn));
-    `fixed`: _other_nodes_term of the nodes, when known."""
+    """Closed-form circle angle for fixed boundary values bc = (r'(P1), r''(P1), r'(Pn)), or
+    their stack (..., 3, 2); `fixed`: _other_nodes_term of the nodes, when known."""
     n = nodes.shape[-2]
     _, g, h = system_matrices(n)
     row = 2 * k
     kappa = g[row, k]
     fixed = _other_nodes_term(nodes, k) if fixed is None else fixed
-    r = fixed + np.einsum("j,...jd->...d", h[row], np.stack(bc, axis=-2))
+    r = fixed + np.einsum("j,...jd->...d", h[row], bc if isinstance(bc, np.ndarray) else np.stack(bc, axis=-2))
     v = r + kappa * centre
     norm_v = np.linalg.norm(v, axis=-1)
     cosine = -kappa * radius / norm_v
     valid = np.abs(cosine) <= 1.0
     phi = np.arctan2(v[..., 1], v[..., 0])
     offset = np.arccos(np.clip(cosine, -1.0, 1.0))
-    candidates = np.stack([phi + offset, phi - offset], axis=-1)
-    distance = np.abs(np.angle(np.exp(1j * (candidates - np.asarray(guess_angle)[..., None]))))
-    pick = np.argmin(distance, axis=-1)
-    return np.take_along_axis(candidates, pick[..., None], axis=-1)[..., 0], valid
+    plus, minus = phi + offset, phi - offset  # the root nearer the guess (the first on a tie)
+    guess_angle = np.asarray(guess_angle)
+    nearer_minus = np.abs(np.angle(np.exp(1j * (minus - guess_angle)))) < np.abs(np.angle(np.exp(1j * (plus - guess_angle))))
+    return np.where(nearer_minus, minus, plus), valid
 
 
 def place_throat_node(
@@ -104,12 +104,15 @@ def place_throat_node(
     angle = guess
     valid = np.ones(guess.shape, dtype=bool)
     directions, fixed = end_directions(start_angle, end_angle), _other_nodes_term(nodes, k)  # fixed in the loop
+    _, g, h = system_matrices(n)
+    ends = [0, 1, n - 2, n - 1]  # the pass needs the end segments only: P1-P2 and Pn-1-Pn (and one between)
     for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
-        bc = boundary_values(start_angle, start_curvature, end_angle, a_start, a_end, directions)
+        bc = np.stack(boundary_values(start_angle, start_curvature, end_angle, a_start, a_end, directions), axis=-2)
         angle, ok = _perpendicular_angle(nodes, k, centre, radius, bc, angle, fixed)
         valid &= ok
         nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
-        coefficients = segment_coefficients(nodes, *node_derivatives(nodes, *bc))
+        z = g @ nodes + h @ bc  # node_derivatives
+        coefficients = segment_coefficients(nodes[..., ends, :], z[..., 0::2, :][..., ends, :], z[..., 1::2, :][..., ends, :])
         new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
                                         end_curvature)
         change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)

@@ -131,6 +131,7 @@ class Problem:
                 self._node_entries[first] = self._node_entries[first + 1] = (name, first, t)
         self._tau = dict.fromkeys(self.names)
         self._recent: dict = {}  # {x bytes: (parameters, surfaces, feet, splines)} of the last good evaluations
+        self._last_jacobian: tuple = (None, None)  # (x bytes, Jacobian): a new Levenberg-Marquardt run starts where the last ended
         self._last_spline: dict = {}  # {name: (spline parameters key, BuiltSpline)} of the last build
 
     def vector(self, x: np.ndarray) -> np.ndarray:
@@ -263,6 +264,13 @@ class Problem:
         return self.template.with_vector(self.vector(moved))
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
+        """The Jacobian at x (see the module text); a copy of the last one when x is its point."""
+        key = x.tobytes()
+        if self._last_jacobian[0] != key:
+            self._last_jacobian = (key, self._jacobian(x))
+        return self._last_jacobian[1].copy()
+
+    def _jacobian(self, x: np.ndarray) -> np.ndarray:
         _, _, feet = self.evaluate(x)
         splines = self._recent[x.tobytes()][3]
         rows = [self.points[name].shape[0] for name in self.names]
@@ -278,7 +286,7 @@ class Problem:
                 fair = slice(fair_offset, fair_offset + base_rows.size)
                 fair_offset += base_rows.size
             nose = np.nonzero(f.tau < 1.0)[0] if not self.splines_only else np.arange(0)
-            body = np.setdiff1d(np.arange(f.tau.size), nose)
+            body = np.nonzero(f.tau >= 1.0)[0] if not self.splines_only else np.arange(f.tau.size)
             body_t = f.tau[body] - (0.0 if self.splines_only else 1.0)  # spline parameter of the body feet
             columns = [j for j in range(x.size) if name in self.moves[j]]
             vectors = self._stepped_vectors(x, columns, steps)
