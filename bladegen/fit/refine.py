@@ -6,7 +6,9 @@ the current fit, or, only if that does not help, all nodes are laid anew on the 
 at equal steps (the starting layout of bladegen.fit.start); from each, the new spline is fitted
 to the current surface (TARGET_SAMPLES points per part, leading edge held, so the start is the
 current blade as closely as the new spline follows it, to within FOLLOW_WITHIN times the
-data's scatter), then everything to the points; when
+data's scatter), then everything to the points (not solved when that follow ends farther and a
+Gauss-Newton step on the points from there predicts a misfit above the current fit's: a start
+that did not follow the current blade, `hopeless`); when
 neither helps and the RMS deviation is still above FRESH_ABOVE times the data's scatter
 (bladegen.fit.scatter), the points are also fitted afresh with the new node counts
 (bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit). The closest fit is
@@ -35,7 +37,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .model import SURFACES, ThroatCircle
-from .solve import Solution, solve
+from .solve import Solution, gauss_newton_costs, solve
 from .start import node_layout
 
 MAX_NODES = 12
@@ -124,15 +126,35 @@ def relay_nodes(solution: Solution, name: str):
 
 
 def _trial(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
-           start, floor: float) -> Solution:
+           start, floor: float) -> Solution | None:
     """The fit from `start` (one more node on `name`): its spline first fitted to the current
     surface (leading edge held, P1 held along it; ended once its RMS distance to it is within
-    FOLLOW_WITHIN times the data's scatter `floor` [b]), then everything to the points."""
+    FOLLOW_WITHIN times the data's scatter `floor` [b]), then everything to the points; None (not
+    solved) when that follow ends farther from the current surface and one Gauss-Newton step on
+    the points from there predicts a misfit above the current fit's (`hopeless`)."""
     current = solution.surfaces[name]
     target = current.point(np.linspace(0.0, current.parts, TARGET_SAMPLES * current.parts + 1))
-    follow = solve({name: target}, throat, start, start.block(name)[1:],
-                   enough=target.shape[0] * (FOLLOW_WITHIN * floor) ** 2)
+    enough = target.shape[0] * (FOLLOW_WITHIN * floor) ** 2
+    follow = solve({name: target}, throat, start, start.block(name)[1:], enough=enough)
+    if follow.cost(name) > enough and hopeless(points, throat, follow, solution, name):
+        return None
     return solve(points, throat, follow.parameters)
+
+
+def hopeless(points: dict[str, np.ndarray], throat: ThroatCircle, start: Solution, solution: Solution,
+             name: str) -> bool:
+    """Whether one Gauss-Newton step on the points from `start` (bladegen.fit.solve.gauss_newton_costs)
+    leaves surface `name` farther from its points than `solution` (one node fewer) is: a start
+    that did not follow the current surface, from which the solve would end in another, worse
+    minimum. Measured on the real A1 file (tests/helpers/real_blade.py), the node inserted in
+    the first segment at 4 suction nodes: its follow stalled at an RMS distance of 5e-3 b from the
+    current surface, the step predicted 1.46e-4 b^2 and the solve ended at 1.43e-4 b^2 against the
+    current 5.45e-5 (0.6 s of solve); where a follow ended far and the trial then helped, the step
+    predicted 0.51 to 0.95 times the current misfit (the solves ended at 0.03 to 0.85)."""
+    try:
+        return gauss_newton_costs(points, throat, start.parameters)[name] > solution.cost(name)
+    except ValueError:
+        return False
 
 
 def at_floor(solution: Solution, name: str, floor: float) -> bool:
@@ -156,24 +178,32 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
     the data's scatter `floor` (bladegen.fit.scatter), also the fresh fit with that many nodes
     (the current fit may sit in a basin that one more node does not leave; at the floor there is
     nothing left to find). The closest of them is the trial."""
-    trials, failures = [], []
+    trials, failures, skipped = [], [], 0
     for layout in (insert_node, relay_nodes):
         try:
-            trials.append(_trial(points, throat, solution, name, layout(solution, name), floor))
+            trial = _trial(points, throat, solution, name, layout(solution, name), floor)
         except ValueError as exc:  # this layout builds no blade
             failures.append(str(exc))
             continue
+        if trial is None:  # hopeless: not solved
+            skipped += 1
+            continue
+        trials.append(trial)
         if _helps(trials[-1], solution, name):
             break
     stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
-    if stuck and (not trials or deviations(solution, name)[1] > FRESH_ABOVE * floor):
+    if stuck and ((not trials and not skipped) or deviations(solution, name)[1] > FRESH_ABOVE * floor):
         counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
         try:
             trials.append(fresh(counts))
         except ValueError as exc:
             failures.append(str(exc))
     if not trials:
-        return None, "; ".join(failures)
+        count = solution.parameters.spline(name).nodes.shape[0]
+        if skipped:
+            return None, (f"more nodes stop helping: from both layouts of node {count + 1} a Gauss-Newton step "
+                          f"predicts a misfit above that of {count} nodes")
+        return None, f"a node {count + 1} builds no blade ({'; '.join(failures)})"
     return min(trials, key=lambda t: t.cost(name)), ""
 
 
@@ -203,7 +233,7 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
             continue
         trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name])
         if trial is None:
-            reasons[name] = f"a node {count + 1} builds no blade ({failure})"
+            reasons[name] = failure
             continue
         helps = _helps(trial, solution, name)
         attempts[name].append(_attempt(trial, name, helps))

@@ -349,6 +349,25 @@ def _off_curve(curve: PiecewiseCurve, t: np.ndarray, eta: np.ndarray) -> np.ndar
     return curve.point(t) + eta[:, None] * normal
 
 
+def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, params: BladeParameters) -> dict[str, float]:
+    """{surface: sum of squared distances [b^2]} after one Gauss-Newton step over all parameters
+    from `params`: |e + J d|^2 per surface, d the least-squares step (columns scaled to unit
+    norm, as the solver scales them), the linear model's prediction of a solve from there.
+    Raises ValueError if `params` builds no blade."""
+    problem = Problem(points, throat, params)
+    x = problem.base[problem.free]
+    try:
+        problem.evaluate(x)
+    except _Failed as exc:
+        raise ValueError(f"the parameters build no blade: {exc}") from None
+    residual, jacobian = problem.residual(x), problem.jacobian(x)
+    scale = np.linalg.norm(jacobian, axis=0)
+    scale[scale == 0.0] = 1.0
+    moved = residual + jacobian / scale @ np.linalg.lstsq(jacobian / scale, -residual, rcond=None)[0]
+    offsets = np.cumsum([0] + [points[name].shape[0] for name in problem.names])
+    return {name: float(np.sum(moved[offsets[i]:offsets[i + 1]] ** 2)) for i, name in enumerate(problem.names)}
+
+
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
           free: np.ndarray | None = None, splines_only: bool = False,
           max_evaluations: int = MAX_EVALUATIONS, fairness: dict | None = None,
