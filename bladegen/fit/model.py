@@ -24,6 +24,7 @@ The free parameters are packed into one vector for the least-squares solver:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -235,13 +236,17 @@ def irregularity(coefficients: np.ndarray) -> str | None:
     format takes the surfaces as rising in x from node to node, and past the end of a rounded
     trailing edge no point would see a loop), and its speed |r'(u)| must stay above
     MIN_SPEED_RATIO times the segment's chord (the exact minimum of the degree-6 polynomial
-    |r'|^2 on [0, 1]): a segment that nearly stops has a near-cusp, a curvature spike that points
-    one interval apart cannot see. The Table-1 blades have speed ratios of 0.61 and more.
+    |r'|^2 on [0, 1], unless its Bernstein coefficients already bound it above with BOUND_MARGIN):
+    a segment that nearly stops has a near-cusp, a curvature spike that points one interval apart
+    cannot see. The Table-1 blades have speed ratios of 0.61 and more.
     """
     if np.min(_SLOPE_BASIS @ coefficients[:, 1:, 0].T) <= 0.0:
         return "a spline segment turns back in x"
     d = coefficients[:, 1:, :] * np.arange(1.0, 5.0)[:, None]  # r'(u) of every segment (segments, 4, 2)
     speed2 = _product(d[..., 0], d[..., 0]) + _product(d[..., 1], d[..., 1])  # |r'|^2, degree 6 (segments, 7)
+    chord = np.linalg.norm(np.sum(coefficients[:, 1:], axis=1), axis=-1)
+    if np.all(speed2 @ _BERNSTEIN.T >= (BOUND_MARGIN * MIN_SPEED_RATIO * chord[:, None]) ** 2):
+        return None  # |r'|^2 is at least its least Bernstein coefficient on [0, 1]: no segment is slow
     slope = speed2[:, 1:] * np.arange(1.0, 7.0)  # d|r'|^2/du, degree 5 (segments, 6)
     if np.all(slope[:, -1] != 0.0):  # the roots of all segments at once, as eigenvalues of their companion matrices
         companion = np.zeros((slope.shape[0], 5, 5))  # laid as numpy.polynomial.polynomial.polycompanion lays them
@@ -258,7 +263,7 @@ def irregularity(coefficients: np.ndarray) -> str | None:
         values = values * u + speed2[:, k:k + 1]
     values[:, 2:][~inside] = np.inf
     slowest = np.sqrt(np.maximum(np.min(values, axis=1), 0.0))
-    slow = np.nonzero(slowest < MIN_SPEED_RATIO * np.linalg.norm(np.sum(coefficients[:, 1:], axis=1), axis=-1))[0]
+    slow = np.nonzero(slowest < MIN_SPEED_RATIO * chord)[0]
     return f"spline segment {slow[0] + 1} nearly stops (a near-cusp)" if slow.size else None
 
 
@@ -280,6 +285,12 @@ def slope_sign_changes(surface, per_part: int = 200) -> int:
 
 
 _SLOPE_BASIS = np.arange(1, 5) * np.linspace(0.0, 1.0, 9)[:, None] ** np.arange(4)  # dx/du of a quartic
+_BERNSTEIN = np.array([[math.comb(i, k) / math.comb(6, k) if k <= i else 0.0 for k in range(7)] for i in range(7)])
+"""Power to Bernstein coefficients of a degree-6 polynomial on [0, 1], b = B c (its values lie between
+the least and the largest b)."""
+BOUND_MARGIN = 1.01
+"""The Bernstein bound settles a segment only with this margin over MIN_SPEED_RATIO, far above the
+round-off of the exact minimum that decides the others."""
 
 
 @dataclass(frozen=True)
