@@ -23,6 +23,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bladegen.polycurve import derivative_coefficients
+from bladegen.surface import Surface
+
+from .model import SplineCurve
+
 NEWTON_ITERATIONS = 30
 PARAMETER_TOLERANCE = 1e-11  # Newton stops when the largest step in tau is below this (round-off: 1e-13)
 START_SAMPLES_PER_PART = 64  # samples per surface part for the starting feet
@@ -68,11 +73,52 @@ def project(surface, points: np.ndarray, tau: np.ndarray | None = None) -> Feet:
     return _newton(surface, points, starting_parameters(surface, points), safeguarded=True)
 
 
+class _Evaluator:
+    """`derivatives` and `point` of a fitted surface (bladegen.surface.Surface without a trailing-edge
+    arc, or bladegen.fit.model.SplineCurve) with the spline's derivative coefficients computed once
+    for all the Newton steps: the numbers of the surface's own `derivatives`, bit for bit (the same
+    products and Horner steps); any other curve is left to its own methods."""
+
+    def __init__(self, surface):
+        self.surface = surface
+        fitted = isinstance(surface, Surface) and surface.trailing_edge is None
+        self.spline = surface.spline if fitted or isinstance(surface, SplineCurve) else None
+        self.leading_edge = surface.leading_edge if fitted else None
+        self.start = 1.0 if fitted else 0.0  # tau of the spline's start
+        self.coefficients = {}  # {order: (segments, 5 - order, 2)}
+
+    def derivatives(self, tau: np.ndarray, order: int) -> list[np.ndarray]:
+        if self.spline is None:
+            return self.surface.derivatives(tau, order)
+        out = [np.zeros(tau.shape + (2,)) for _ in range(order + 1)]
+        on_le = tau < self.start
+        if self.leading_edge is not None and np.any(on_le):
+            le = self.leading_edge.derivatives(tau[on_le], order)
+            for k in range(order + 1):
+                out[k][on_le] = le[k]
+        on_spline = ~on_le
+        if np.any(on_spline):
+            j, u = self.spline.locate(tau[on_spline] - self.start)
+            for k in range(order + 1):
+                if k not in self.coefficients:
+                    self.coefficients[k] = derivative_coefficients(self.spline.a, k)
+                a = self.coefficients[k][j]
+                value = np.zeros(a.shape[:-2] + (2,))
+                for power in range(a.shape[-2] - 1, -1, -1):
+                    value = value * u[..., None] + a[..., power, :]
+                out[k][on_spline] = value
+        return out
+
+    def point(self, tau: np.ndarray) -> np.ndarray:
+        return self.derivatives(tau, 0)[0]
+
+
 def _newton(surface, points: np.ndarray, tau: np.ndarray, safeguarded: bool) -> Feet:
     """Newton's method for the feet, each point until its step is below PARAMETER_TOLERANCE;
     `safeguarded` halves a step (up to HALVINGS times) where it would move a foot farther from
     its point."""
     end = float(surface.parts)
+    surface = _Evaluator(surface)
     active = np.arange(tau.size)
     for _ in range(NEWTON_ITERATIONS):
         t, p = tau[active], points[active]
