@@ -201,8 +201,9 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
     if not trials:
         count = solution.parameters.spline(name).nodes.shape[0]
         if skipped:
-            return None, (f"more nodes stop helping: from both layouts of node {count + 1} a Gauss-Newton step "
-                          f"predicts a misfit above that of {count} nodes")
+            return None, (f"more nodes stop helping: from where the follow solves of node {count + 1} ended, a "
+                          f"Gauss-Newton step predicts a misfit above that of {count} nodes"
+                          + (f" (another layout builds no blade: {'; '.join(failures)})" if failures else ""))
         return None, f"a node {count + 1} builds no blade ({'; '.join(failures)})"
     return min(trials, key=lambda t: t.cost(name)), ""
 
