@@ -42,12 +42,12 @@ from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.in
 
 REPEATS = 3
 GOAL = 10.0  # [s]
-BEFORE = {  # main before the early end of the refinement trials' follow solves (branch fit-speed3, commit 1dc26ca),
-    # `bench_fit.py --real` (median of 3) run twice, 2026-12-21 02:39-02:42 UTC, alternating with the branch on the
-    # otherwise idle machine (load 1.0): the mean of the two medians, (wall [s], CPU [s]); the runs A1 11.1 / 12.8 s,
-    # B2 4.3 / 4.2 s; the branch in the same minutes: A1 9.8 / 10.1 s, B2 4.5 / 4.1 s (CPU within 1 % of wall)
-    "A1 real file": (12.0, 12.0),
-    "B2 real file": (4.3, 4.3),
+BEFORE = {  # main a02a459, before the trial skip and the bit-for-bit evaluation cuts (branch fit-speed4), one fit
+    # each alternating with the branch, 2026-12-21 04:19-04:26 UTC at load 11-18 (the wall times of such minutes are not
+    # comparable; the CPU times less disturbed): medians of 3, (wall [s], CPU [s]); the branch in the same minutes:
+    # A1 8.7 s CPU (8.6-8.9), B2 4.3 s CPU (3.2-4.6), the same fits bit for bit
+    "A1 real file": (41.8, 10.1),
+    "B2 real file": (10.6, 4.7),
 }
 
 
@@ -78,8 +78,7 @@ def report(label: str, points: BladePoints, goal: bool) -> None:
     print(f"{label}: {wall:.2f} s wall (median of {REPEATS}; {cpu:.2f} s CPU){verdict}")
     before = next((times for key, times in BEFORE.items() if label.startswith(key)), None)
     if before is not None:
-        print(f"  main before the follow solves' early end (BEFORE): {before[0]:.1f} s wall, "
-              f"{before[1]:.1f} s CPU")
+        print(f"  main a02a459 at load 11-18 (BEFORE): {before[0]:.1f} s wall, {before[1]:.1f} s CPU")
     for name in ("suction", "pressure"):
         q = result.surface(name).quality
         print(f"  {name}: {q.points} points, {result.surface(name).nodes.shape[0]} nodes, max deviation "
