@@ -35,6 +35,7 @@ import numpy as np
 
 from solver.boundary_layer.closures.compressible import kinematic_from_shape
 from solver.boundary_layer.closures.select import exp, maximum, minimum, where
+from solver.boundary_layer.closures.turbulent import GCCON
 from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.interval import momentum_energy, shear_lag
 from solver.boundary_layer.laminar.two_equation import similarity
@@ -111,94 +112,172 @@ def transition_gap(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, w
     return n_a + rate * w * (b.xi - a.xi) - n_crit
 
 
-def _real_root(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
-    """(w, df/dw) of transition_gap on the real parts: Newton from the linear-in-N guess with the
-    interval's end rates, the derivative in w by complex step."""
+def _float(v, k: int) -> float:
+    """Interval k of the (..., K) values v as a Python float (the real part of the first copy: the
+    copies of the complex-step Jacobian share their real parts)."""
+    return float(np.real(np.asarray(v)[..., k]).ravel()[0])
+
+
+def _interval_floats(a: Stations, b: Stations, n_a, rate_a, k: int):
+    """Interval k of a -> b in Python floats, for which closures/select.py takes the math-module
+    path: (a, b with theta, delta*, ue, xi; N_a; the rate at a)."""
+    def at(st):
+        return Stations(**{name: _float(getattr(st, name), k) for name in ("theta", "delta_star", "ue", "xi")})
+    return at(a), at(b), _float(n_a, k), _float(rate_a, k)
+
+
+def _real_root(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, rate_a=None):
+    """(w, df/dw) of transition_gap on the real parts: for each interval a secant iteration in
+    Python floats from the linear-in-N guess with the interval's end rates (a few hundred float
+    operations instead of as many numpy calls; the copies of the complex-step Jacobian share
+    their real parts), to W_TOLERANCE in w, clipped to [0, 1]; then df/dw at the roots by complex
+    step, in one evaluation. rate_a: the envelope rate at a, if known."""
     ra, rb, na = _real(a), _real(b), np.real(n_a)
-    rate_a = envelope_rate(ra.hk, ra.theta, ra.rt)
+    rate_a = envelope_rate(ra.hk, ra.theta, ra.rt) if rate_a is None else np.real(rate_a)
     rate = interval_rate(rate_a, envelope_rate(rb.hk, rb.theta, rb.rt), na, n_crit, ra.theta, rb.theta, n_crit)
-    w = np.clip((n_crit - na) / np.maximum(rate * (rb.xi - ra.xi), 1e-12), 0.0, 1.0)
-    slope = np.ones_like(w)
-    for _ in range(NEWTON_W):
-        f = transition_gap(ra, rb, na, n_crit, gas, w + 1j * STEP_W, rate_a)
-        slope = np.maximum(f.imag / STEP_W, 1e-12)
-        new = np.clip(w - f.real / slope, 0.0, 1.0)
-        done = np.all(np.abs(new - w) < W_TOLERANCE)
-        w = new
-        if done:
-            break
-    return w, slope
+    guess = np.clip((n_crit - na) / np.maximum(rate * (rb.xi - ra.xi), 1e-12), 0.0, 1.0)
+    slope_guess = np.maximum(rate * (rb.xi - ra.xi), 1e-12)
+    w = np.array(guess, dtype=float)
+    count = np.shape(w)[-1]
+    for k in range(count):
+        fa, fb, nk, rk = _interval_floats(ra, rb, na, rate_a, k)
+        w_old, slope = _float(guess, k), _float(slope_guess, k)
+        f_old = transition_gap(fa, fb, nk, n_crit, gas, w_old, rk)
+        w_k = w_old
+        for _ in range(NEWTON_W):
+            w_k = min(max(w_old - f_old / slope, 0.0), 1.0)
+            if abs(w_k - w_old) < W_TOLERANCE:
+                break
+            f_k = transition_gap(fa, fb, nk, n_crit, gas, w_k, rk)
+            if f_k != f_old:
+                slope = max((f_k - f_old) / (w_k - w_old), 1e-12)
+            w_old, f_old = w_k, f_k
+        w[..., k] = w_k
+    f = transition_gap(ra, rb, na, n_crit, gas, w + 1j * STEP_W, rate_a)
+    return w, np.maximum(f.imag / STEP_W, 1e-12)
 
 
-def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas):
+def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, rate_a=None):
     """w in [0, 1] of the transition points of the intervals a -> b: the root of transition_gap,
     a continuous function of both stations' states. Newton on the real parts (_real_root), then
     one Newton step with the (complex) states themselves, which carries the implicit derivative
     dw = -(df/dstate)/(df/dw) into w; w is held at 1 where N_crit is not reached within the
-    interval, at 0 where N_a is beyond it already."""
-    w, slope = _real_root(a, b, n_a, n_crit, gas)
+    interval, at 0 where N_a is beyond it already. rate_a: the envelope rate at a, if known."""
+    w, slope = _real_root(a, b, n_a, n_crit, gas, rate_a)
     inside = (w > 0.0) & (w < 1.0)
     if not np.iscomplexobj(a.theta) and not np.iscomplexobj(n_a):
         return w
-    f = transition_gap(a, b, n_a, n_crit, gas, w)
+    f = transition_gap(a, b, n_a, n_crit, gas, w, rate_a)
     return np.where(inside, w - (f - np.real(f)) / slope, w + 0j)
 
 
-def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, at_te):
+def transition_start(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, at_te, rate_a=None):
     """(w, laminar t, turbulent t) of transition intervals a -> b: t at fraction w
     (transition_fraction; at most W_MAX where b is a trailing edge, ``at_te``), the turbulent layer
-    starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL TRDIF)."""
-    w = transition_fraction(a, b, n_a, n_crit, gas)
+    starting with S_t = 1.8 exp(-3.3/(Hk_t - 1)) S_eq,t (XFOIL TRDIF). rate_a: the envelope rate
+    at a, if known."""
+    w = transition_fraction(a, b, n_a, n_crit, gas, rate_a)
     w = where(at_te, minimum(w, W_MAX), w)
     lam, probe = _at(a, b, w, gas)
     return w, lam, with_shear(probe, CTRCON * exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq)
 
 
+def with_rates(st: Stations, kind) -> Stations:
+    """``st`` with ``rate``: the envelope rate dN/dxi (XFOIL DAMPL) at its laminar stations, 0 at
+    the others (the amplification rows read it at laminar stations only). The rate is a function
+    of a station alone, so the complex-step Jacobian takes it from the closure copies of each
+    station (solver.interaction.newton) instead of evaluating it again at both ends of every
+    interval."""
+    lam = np.flatnonzero(kind == LAMINAR)
+    rate = np.zeros(np.shape(st.theta), dtype=np.result_type(st.hk, st.theta, st.rt))
+    rate[..., lam] = envelope_rate(st.hk[..., lam], st.theta[..., lam], st.rt[..., lam])
+    return Stations(**st.__dict__, rate=rate)
+
+
 def residual(frozen: Frozen, c3, theta, dstar, ue):
     """(..., N, 3) residuals (module docstring); complex inputs give complex residuals, leading
     axes of the (..., N) inputs broadcast."""
-    st = evaluate(frozen.xi, theta, dstar, ue, c3, frozen.kind, frozen.gas)
+    st = with_rates(evaluate(frozen.xi, theta, dstar, ue, c3, frozen.kind, frozen.gas), frozen.kind)
     return station_rows(frozen, st, st)
+
+
+MOMENTUM_FIELDS = ("xi", "ue", "hk", "h", "theta", "msq", "cf", "hs", "hc", "di")
+"""What solver.boundary_layer.interval.momentum_energy reads of a station."""
+LAG_FIELDS = ("xi", "ue", "hk", "s", "cq", "cf", "rt", "delta", "delta_star", "us")
+"""What solver.boundary_layer.interval.shear_lag reads."""
+
+
+def _joined(parts: list[Stations], names, batch) -> Stations:
+    """The stations of ``parts`` one after the other (the fields ``names``, each broadcast to the
+    batch axes), so that one evaluation of the interval equations serves them all."""
+    def join(name):
+        pieces = [getattr(p, name) for p in parts]
+        return np.concatenate([np.broadcast_to(v, batch + np.shape(v)[-1:]) for v in pieces], axis=-1)
+    return Stations(**{name: join(name) for name in names})
 
 
 def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     """The residuals of every station (module docstring) with its own closures taken from ``own``
     and those of its upstream station from ``upstream`` (the same stations for the residual
-    itself; the complex-step Jacobian perturbs one set or the other, solver.interaction.newton).
-    The junction rows read ``own`` only. c3 is the stations' s."""
+    itself; the complex-step Jacobian perturbs one set or the other, solver.interaction.newton);
+    both carry the laminar stations' envelope rates (with_rates). The junction rows read ``own``
+    only. c3 is the stations' s. The momentum and energy equations of every interval (the
+    similarity stations', the transition intervals' two parts) are evaluated together, and so
+    are the shear-lag equations."""
     lay, kind = frozen.layout, frozen.kind
     n = kind.size
     batch = np.broadcast_shapes(np.shape(own.theta), np.shape(upstream.theta))[:-1]
     r = np.zeros(batch + (n, 3), dtype=np.result_type(*(getattr(st, name) for st in (own, upstream)
                                                         for name in ("theta", "delta_star", "ue", "s")), float))
     first = lay.first
+    rows = np.flatnonzero(lay.previous >= 0)
+    prev = lay.previous[rows]
+    tr = (kind[rows] == TURBULENT) & (kind[prev] == LAMINAR)
+    laminar = kind[rows] == LAMINAR
+    lag = ~laminar & ~tr
+
+    i, p = rows[laminar], prev[laminar]
+    rate = interval_rate(upstream.rate[..., p], own.rate[..., i], upstream.s[..., p], own.s[..., i],
+                         upstream.theta[..., p], own.theta[..., i], frozen.n_crit)
+    r[..., i, 2] = own.s[..., i] - upstream.s[..., p] - rate * (own.xi[..., i] - upstream.xi[..., p])
     sim = own.take(first)
-    r[..., first, 0], _ = momentum_energy(sim, sim, ulog=1.0, xlog=1.0)
     r[..., first, 1] = sim.hk - HIEMENZ_HK
     r[..., first, 2] = sim.s
 
-    rows = np.flatnonzero(lay.previous >= 0)
-    prev = lay.previous[rows]
-    a, b = upstream.take(prev), own.take(rows)
-    mom, ke = momentum_energy(a, b)
-    wake = kind[rows] == WAKE
-    lag = shear_lag(a, b, lag_factor=np.where(wake, DLCON, 1.0), wall_term=np.where(wake, 0.0, 18.0))
-    rate = interval_rate(envelope_rate(a.hk, a.theta, a.rt), envelope_rate(b.hk, b.theta, b.rt), a.s, b.s,
-                         a.theta, b.theta, frozen.n_crit)
-    ampl = b.s - a.s - rate * (b.xi - a.xi)
-    laminar = kind[rows] == LAMINAR
-    r[..., rows, 0], r[..., rows, 1] = mom, ke
-    r[..., rows, 2] = np.where(laminar, ampl, lag)
+    plain = rows[~tr]
+    a_parts, b_parts = [upstream.take(prev[~tr]), sim], [own.take(plain), sim]
+    xlog = [np.log(b_parts[0].xi / a_parts[0].xi), np.ones(first.size)]     # ue ~ xi at the similarity stations
+    lag_a, lag_b = [upstream.take(prev[lag])], [own.take(rows[lag])]
+    wake = kind[rows[lag]] == WAKE
+    lag_factor, wall_term = [np.where(wake, DLCON, 1.0)], [np.where(wake, 0.0, GCCON)]
+    i_tr = rows[tr]
+    if i_tr.size:
+        a, b = upstream.take(prev[tr]), own.take(i_tr)
+        at_te = np.isin(i_tr, lay.trailing_edges)
+        _, t_lam, t_turb = transition_start(a, b, a.s, frozen.n_crit, frozen.gas, at_te, a.rate)
+        a_parts += [a, t_turb]
+        b_parts += [t_lam, b]
+        xlog += [np.log(t_lam.xi / a.xi), np.log(b.xi / t_turb.xi)]
+        lag_a, lag_b = lag_a + [t_turb], lag_b + [b]
+        lag_factor, wall_term = lag_factor + [np.ones(i_tr.size)], wall_term + [np.full(i_tr.size, GCCON)]
 
-    tr = (kind[rows] == TURBULENT) & (kind[prev] == LAMINAR)
-    if tr.any():
-        i, p = rows[tr], prev[tr]
-        a, b = upstream.take(p), own.take(i)
-        at_te = np.isin(i, lay.trailing_edges)
-        _, t_lam, t_turb = transition_start(a, b, a.s, frozen.n_crit, frozen.gas, at_te)
-        m1, k1 = momentum_energy(a, t_lam)
-        m2, k2 = momentum_energy(t_turb, b)
-        r[..., i, 0], r[..., i, 1], r[..., i, 2] = m1 + m2, k1 + k2, shear_lag(t_turb, b)
+    a, b = _joined(a_parts, MOMENTUM_FIELDS, batch), _joined(b_parts, MOMENTUM_FIELDS, batch)
+    similarity = slice(plain.size, plain.size + first.size)
+    ulog = np.log(b.ue / a.ue)
+    ulog[..., similarity] = 1.0                                             # (XFOIL SIMI)
+    xlog = np.concatenate([np.broadcast_to(v, batch + np.shape(v)[-1:]) for v in xlog], axis=-1)
+    mom, ke = momentum_energy(a, b, ulog=ulog, xlog=xlog)
+    r[..., plain, 0], r[..., plain, 1] = mom[..., :plain.size], ke[..., :plain.size]
+    r[..., first, 0] = mom[..., similarity]
+    if i_tr.size:
+        k = plain.size + first.size
+        part = slice(k, k + i_tr.size), slice(k + i_tr.size, k + 2 * i_tr.size)
+        r[..., i_tr, 0] = mom[..., part[0]] + mom[..., part[1]]
+        r[..., i_tr, 1] = ke[..., part[0]] + ke[..., part[1]]
+    a, b = _joined(lag_a, LAG_FIELDS, batch), _joined(lag_b, LAG_FIELDS, batch)
+    shear = shear_lag(a, b, lag_factor=np.concatenate(lag_factor), wall_term=np.concatenate(wall_term))
+    r[..., rows[lag], 2] = shear[..., :np.count_nonzero(lag)]
+    r[..., i_tr, 2] = shear[..., np.count_nonzero(lag):]
 
     w0 = lay.wake_start
     lo, up = lay.trailing_edges

@@ -33,9 +33,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import lu_factor, lu_solve
 
 from solver.panel.geometry import Contour
-from solver.panel.kernel import nodal_influence, panel_influence
+from solver.panel.kernel import nodal_from_panels, nodal_influence, panel_influence
 from solver.panel.solve import vorticity_system
 
 WAKE_LENGTH = 1.0
@@ -97,13 +98,15 @@ def wake_direction(contour: Contour, exit_angle_deg: float) -> complex:
 def source_panels(contour: Contour, inlet_angle_deg: float, pitch: float | None, wake_count: int) -> SourcePanels:
     """Solve the inviscid flow and the flow of each unit source (module docstring)."""
     nodes = contour.nodes
-    matrix, rhs, weights = vorticity_system(nodes, inlet_angle_deg, pitch)
     dz = np.diff(nodes)
     length = np.abs(dz)
     normal = -1j * dz / length
     mid = 0.5 * (nodes[:-1] + nodes[1:])
     n = dz.size
-    gamma = np.linalg.solve(matrix, rhs)
+    ca, cb = panel_influence(mid, nodes[:-1], nodes[1:], pitch, self_panel=np.arange(n))
+    matrix, rhs, weights = vorticity_system(nodes, inlet_angle_deg, pitch, (ca, cb))
+    factors = lu_factor(matrix)
+    gamma = lu_solve(factors, rhs)
     circulation = float(weights @ gamma)
     a1 = np.radians(inlet_angle_deg)
     if pitch is None:
@@ -118,7 +121,6 @@ def source_panels(contour: Contour, inlet_angle_deg: float, pitch: float | None,
     wake_weights[1:] += 0.5 * spacing
 
     # u - i v per unit source: blade panels (constant), wake nodes (linear)
-    ca, cb = panel_influence(mid, nodes[:-1], nodes[1:], pitch, self_panel=np.arange(n))
     blade_on_blade = 1j * (ca + cb)
     wake_on_blade = 1j * nodal_influence(mid, wake, pitch)
     normal_sigma = np.hstack([(blade_on_blade * normal[:, None]).real + 0.5 * np.eye(n),
@@ -128,13 +130,13 @@ def source_panels(contour: Contour, inlet_angle_deg: float, pitch: float | None,
         normal_sigma += normal.real[:, None] * strength[None, :] / (2.0 * pitch)
     rhs_sigma = np.zeros((n + 1, n + wake.size))
     rhs_sigma[:n] = -normal_sigma
-    gamma_sigma = np.linalg.solve(matrix, rhs_sigma)
+    gamma_sigma = lu_solve(factors, rhs_sigma)
 
     points = wake[1:] + 1j * direction * WAKE_OFFSET * spacing
-    vortex = nodal_influence(points, nodes, pitch)
+    ca, cb = panel_influence(points, nodes[:-1], nodes[1:], pitch)
+    vortex = nodal_from_panels(ca, cb)
     onset = np.exp(-1j * a1) + (0.0 if pitch is None else -1j * circulation / (2.0 * pitch))
     wake_velocity = onset + vortex @ gamma
-    ca, cb = panel_influence(points, nodes[:-1], nodes[1:], pitch)
     direct = np.hstack([1j * (ca + cb), 1j * nodal_influence(points, wake, pitch)])
     if pitch is not None:
         direct += strength[None, :] / (2.0 * pitch)

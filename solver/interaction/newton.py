@@ -33,7 +33,7 @@ from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .block_system import NewtonSystem
-from .equations import Frozen, junction_derivatives, station_rows
+from .equations import Frozen, junction_derivatives, station_rows, with_rates
 from .layout import WAKE as WAKE_BRANCH
 from .layout import build_layout, contour_arc, placement
 from .stations import LAMINAR, TURBULENT, WAKE, Stations, evaluate
@@ -218,7 +218,8 @@ class Coupling:
         and the other way round."""
         values = np.stack([c3, theta, dstar, ue_c]).astype(complex)
         copies = values[None] + 1j * STEP * np.eye(5, 4)[:, :, None]
-        st = evaluate(frozen.xi, copies[:, 1], copies[:, 2], copies[:, 3], copies[:, 0], frozen.kind, self.gas)
+        st = with_rates(evaluate(frozen.xi, copies[:, 1], copies[:, 2], copies[:, 3], copies[:, 0], frozen.kind,
+                                 self.gas), frozen.kind)
         fields = st.__dict__
         own = Stations(**{k: v[OWN_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})
         upstream = Stations(**{k: v[UPSTREAM_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})

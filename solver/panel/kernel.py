@@ -113,8 +113,13 @@ def nodal_influence(points, nodes, pitch: float | None, self_panel=None) -> np.n
     """Complex (P, n+1) matrix K: u - i v at points = K @ gamma for nodal vortex densities gamma
     on the open chain of panels nodes[0] -> nodes[1] -> ... -> nodes[n]."""
     nodes = np.asarray(nodes)
-    c_a, c_b = panel_influence(points, nodes[:-1], nodes[1:], pitch, self_panel)
-    k = np.zeros((c_a.shape[0], nodes.size), dtype=complex)
+    return nodal_from_panels(*panel_influence(points, nodes[:-1], nodes[1:], pitch, self_panel))
+
+
+def nodal_from_panels(c_a: np.ndarray, c_b: np.ndarray) -> np.ndarray:
+    """The nodal matrix K (P, n+1) of nodal_influence from the panel coefficients (c_a, c_b) of
+    panel_influence: node k collects c_b of panel k-1 and c_a of panel k."""
+    k = np.zeros((c_a.shape[0], c_a.shape[1] + 1), dtype=complex)
     k[:, :-1] += c_a
     k[:, 1:] += c_b
     return k

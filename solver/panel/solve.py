@@ -38,7 +38,7 @@ import numpy as np
 
 from .compressible import inlet_mach_from_exit, surface_mach
 from .geometry import build_contour, check_flow
-from .kernel import nodal_influence
+from .kernel import nodal_from_panels, panel_influence
 
 
 @dataclass(frozen=True)
@@ -81,9 +81,11 @@ class PanelResult:
     warnings: list[str]
 
 
-def vorticity_system(nodes: np.ndarray, inlet_angle_deg: float, pitch: float | None):
+def vorticity_system(nodes: np.ndarray, inlet_angle_deg: float, pitch: float | None, coefficients=None):
     """(matrix, rhs, weights) of the panel equations (module docstring) for V1 = 1: the n + 1
-    nodal vortex densities solve matrix @ gamma = rhs; weights @ gamma is the circulation."""
+    nodal vortex densities solve matrix @ gamma = rhs; weights @ gamma is the circulation.
+    coefficients: the panels' (c_a, c_b) at their own midpoints (kernel.panel_influence with
+    self_panel), if the caller has them already."""
     dz = np.diff(nodes)
     length = np.abs(dz)
     normal = -1j * dz / length
@@ -94,7 +96,9 @@ def vorticity_system(nodes: np.ndarray, inlet_angle_deg: float, pitch: float | N
     weights[1:] += 0.5 * length
 
     matrix = np.empty((n + 1, n + 1))
-    influence = nodal_influence(mid, nodes, pitch, self_panel=np.arange(n))
+    if coefficients is None:
+        coefficients = panel_influence(mid, nodes[:-1], nodes[1:], pitch, self_panel=np.arange(n))
+    influence = nodal_from_panels(*coefficients)
     matrix[:n] = (influence * normal[:, None]).real
     if pitch is not None:
         matrix[:n] += normal.imag[:, None] * weights[None, :] / (2.0 * pitch)
