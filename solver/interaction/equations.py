@@ -48,7 +48,7 @@ from .stations import HK_MIN, LAMINAR, TURBULENT, WAKE, Stations, evaluate, with
 DLCON = 0.9
 """Wake factor of the lag equation's equilibrium term (XFOIL BLPINI)."""
 NEWTON_W = 12
-"""Most Newton iterations for the transition fraction w (2-4 from the linear-in-N guess)."""
+"""Most secant iterations for the transition fraction w (_real_root)."""
 W_TOLERANCE = 1e-12
 W_MAX = 0.9
 """Largest w of a side's last interval (a layer laminar to, or nearly to, the trailing edge: XFOIL
@@ -159,7 +159,7 @@ def _real_root(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, rate_
 
 def transition_fraction(a: Stations, b: Stations, n_a, n_crit: float, gas: EdgeGas, rate_a=None):
     """w in [0, 1] of the transition points of the intervals a -> b: the root of transition_gap,
-    a continuous function of both stations' states. Newton on the real parts (_real_root), then
+    a continuous function of both stations' states. The root on the real parts (_real_root), then
     one Newton step with the (complex) states themselves, which carries the implicit derivative
     dw = -(df/dstate)/(df/dw) into w; w is held at 1 where N_crit is not reached within the
     interval, at 0 where N_a is beyond it already. rate_a: the envelope rate at a, if known."""
