@@ -18,12 +18,12 @@ return the failing row (the caller raises).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .compiled import compiled
 
 BLOCK = 4
 
 
-@njit(cache=True)
+@compiled
 def _invert(block, out):
     """out = block^-1 (4x4, Gauss-Jordan with partial pivoting); False if singular."""
     a = np.empty((BLOCK, 2 * BLOCK))
@@ -62,7 +62,7 @@ def _invert(block, out):
     return True
 
 
-@njit(cache=True)
+@compiled
 def factorise(indptr, indices, diagonal, values, factors, pivots):
     """Block ILU(0) of the matrix (indptr, indices sorted, ``diagonal`` the position of each
     row's diagonal block, ``values`` (blocks, 4, 4) float64, overwritten): ``factors`` (float32,
@@ -109,7 +109,7 @@ def factorise(indptr, indices, diagonal, values, factors, pivots):
     return -1
 
 
-@njit(cache=True)
+@compiled
 def solve(indptr, indices, diagonal, factors, pivots, cells, b, x):
     """x = (L U)^-1 b in the original numbering: row i of the factors is cell ``cells[i]``;
     b and x (cells, 4) float64 (x may not alias b)."""

@@ -18,7 +18,7 @@ from pathlib import Path
 from numba import njit
 
 HERE = Path(__file__).resolve().parent
-SOURCES = ("compiled.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
+SOURCES = ("compiled.py", "block_ilu.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
            "fluxes/__init__.py", "fluxes/face.py", "fluxes/roe.py", "fluxes/hllc.py")
 CACHES = (HERE / "__pycache__", HERE / "fluxes" / "__pycache__")
 
