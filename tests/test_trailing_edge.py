@@ -67,6 +67,17 @@ def test_throat_is_the_input_to_1e12(shape, more):
     assert designed.nodes[section.throat.node_index].tolist() == throat.point.tolist()
 
 
+def g2_join_jumps(surface) -> dict:
+    """The measured jumps where a surface's spline meets its trailing-edge arc, asserted G2:
+    position to 1e-14 b, tangent to 1e-10 deg, curvature to 1e-9 of its value."""
+    end = [surface.spline.derivative(np.array(float(surface.spline.segments)), k) for k in range(4)]
+    jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
+    assert jumps["position"] < 1e-14
+    assert jumps["tangent_angle_deg"] < 1e-10
+    assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
+    return jumps
+
+
 @pytest.mark.parametrize(("shape", "more"), SHAPES)
 def test_joins_are_g2(shape, more):
     """Position, tangent and curvature continuous where each spline meets the arc (the measured jumps);
@@ -75,11 +86,7 @@ def test_joins_are_g2(shape, more):
     for name in ("suction", "pressure"):
         surface = section.designed_surface(name)
         m = surface.spline.segments
-        end = [surface.spline.derivative(np.array(float(m)), k) for k in range(4)]
-        jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
-        assert jumps["position"] < 1e-14
-        assert jumps["tangent_angle_deg"] < 1e-10
-        assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
+        jumps = g2_join_jumps(surface)
         arc = surface.trailing_edge
         expected = arc.ellipse.curvature(arc.join_phi, name)
         assert jumps["curvature_value"] == pytest.approx(expected, rel=1e-12)
@@ -240,12 +247,7 @@ def test_b_blades_take_a_circle_through_a_curvature_ramp(name, thickness):
     section = blade(data, name)
     for side in ("suction", "pressure"):
         surface = section.designed_surface(side)
-        m = surface.spline.segments
-        end = [surface.spline.derivative(np.array(float(m)), k) for k in range(4)]
-        jumps = geometric_jumps(end, surface.trailing_edge.derivatives(np.array(0.0), 3))
-        assert jumps["position"] < 1e-14
-        assert jumps["tangent_angle_deg"] < 1e-10
-        assert jumps["curvature"] < 1e-9 * abs(jumps["curvature_value"])
+        jumps = g2_join_jumps(surface)
         assert abs(jumps["curvature_value"]) == pytest.approx(2.0 / thickness, rel=1e-12)
     report = throat_report(section)
     assert abs(report.value - section.throat.radius) < 1e-12

@@ -110,6 +110,16 @@ def factorise(indptr, indices, diagonal, values, factors, pivots):
 
 
 @compiled
+def _subtract_product(acc, block, vector):
+    """acc -= block @ vector (a 4x4 block, float32 or float64, and a 4-vector)."""
+    for r in range(BLOCK):
+        s = 0.0
+        for c in range(BLOCK):
+            s += block[r, c] * vector[c]
+        acc[r] -= s
+
+
+@compiled
 def solve(indptr, indices, diagonal, factors, pivots, cells, b, x):
     """x = (L U)^-1 b in the original numbering: row i of the factors is cell ``cells[i]``;
     b and x (cells, 4) float64 (x may not alias b)."""
@@ -121,24 +131,14 @@ def solve(indptr, indices, diagonal, factors, pivots, cells, b, x):
         for r in range(BLOCK):
             acc[r] = b[cell, r]
         for p in range(indptr[i], diagonal[i]):
-            k = indices[p]
-            for r in range(BLOCK):
-                s = 0.0
-                for c in range(BLOCK):
-                    s += factors[p, r, c] * y[k, c]
-                acc[r] -= s
+            _subtract_product(acc, factors[p], y[indices[p]])
         for r in range(BLOCK):
             y[i, r] = acc[r]
     for i in range(n - 1, -1, -1):  # backward: y_i <- U_ii^-1 (y_i - sum U_ij y_j)
         for r in range(BLOCK):
             acc[r] = y[i, r]
         for p in range(diagonal[i] + 1, indptr[i + 1]):
-            j = indices[p]
-            for r in range(BLOCK):
-                s = 0.0
-                for c in range(BLOCK):
-                    s += factors[p, r, c] * y[j, c]
-                acc[r] -= s
+            _subtract_product(acc, factors[p], y[indices[p]])
         cell = cells[i]
         for r in range(BLOCK):
             s = 0.0
