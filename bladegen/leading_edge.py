@@ -118,12 +118,24 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
         if passes == 0:  # at t = 0 the polynomials are their constant terms
             q, q_t = ([Jet.constant(a[..., 0, d], order) for d in (0, 1)] for a in (segment, dq))
         else:
-            q, q_t = ([polyval(a[..., d], t) for d in (0, 1)] for a in (segment, dq))
+            q, q_t = (_xy_polyval(a, t) for a in (segment, dq))
         g = (q[0] - w) + (q[1] - base_y) * slope
         g_t = q_t[0] + q_t[1] * slope
         t = t - g / g_t
     _, _, nx, ny = parabola.frame(w, side)
-    return (polyval(segment[..., 0], t) - w) * nx + (polyval(segment[..., 1], t) - base_y) * ny
+    q = _xy_polyval(segment, t)
+    return (q[0] - w) * nx + (q[1] - base_y) * ny
+
+
+def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
+    """x(t) and y(t) of a polynomial curve of coefficients (..., n, 2) as jets. A batch of jets
+    (t of shape (M, K + 1)) takes both components in one Horner pass over a stacked axis (the same
+    products and sums per entry); a single jet one by one, since stacking would move its products
+    from np.convolve to the batch's sums, which round differently."""
+    if t.c.ndim == 1:
+        return polyval(coefficients[..., 0], t), polyval(coefficients[..., 1], t)
+    xy = polyval(np.swapaxes(coefficients, -1, -2), Jet(t.c[..., None, :])).c
+    return Jet(xy[..., 0, :]), Jet(xy[..., 1, :])
 
 
 @dataclass(frozen=True)
