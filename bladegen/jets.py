@@ -9,6 +9,7 @@ arrays over any leading shape.
 
 from __future__ import annotations
 
+from functools import cache
 from math import factorial
 
 import numpy as np
@@ -111,15 +112,24 @@ class Jet:
         a = self.c
         b = np.zeros(a.shape)
         b[..., 0] = a[..., 0] ** p
-        for k in range(1, self.order + 1):
-            j = np.arange(1, k + 1)
-            b[..., k] = np.sum((p * j - k + j) * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (
-                k * a[..., 0]
-            )
+        for k, weights in enumerate(_power_weights(float(p), self.order), start=1):
+            b[..., k] = np.sum(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (k * a[..., 0])
         return Jet(b)
 
     def sqrt(self) -> Jet:
         return self.power(0.5)
+
+
+@cache
+def _power_weights(p: float, order: int) -> tuple[np.ndarray, ...]:
+    """The weights p j - k + j, j = 1..k, of `Jet.power`'s recurrence for k = 1..order (read-only)."""
+    weights = []
+    for k in range(1, order + 1):
+        j = np.arange(1, k + 1)
+        w = p * j - k + j
+        w.flags.writeable = False
+        weights.append(w)
+    return tuple(weights)
 
 
 def polyval(coefficients, x: Jet) -> Jet:
