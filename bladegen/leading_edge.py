@@ -31,6 +31,7 @@ Nose curvature magnitude 2 / (delta^2 cos beta_c), radius delta^2 cos(beta_c) / 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from math import comb
 
 import numpy as np
@@ -208,17 +209,13 @@ class LeadingEdgeSide:
         carry a batch axis (build_batch): the result is then (M, ...) for u (...).
         """
         u = np.asarray(u, dtype=float)
-        e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
-        c = np.asarray(self.c, dtype=float)
-        zero = np.zeros(np.shape(w1))
-        thickness = [zero, self.delta * np.sqrt(w1)]
-        for k in range(4):
-            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
-        thickness[3] = self.nu * w1**1.5 + zero
-        t = _polynomial_derivatives([zero] + thickness[1:], u, order)
-        bx = _polynomial_derivatives([zero, zero, w1], u, order)
-        by = _polynomial_derivatives([zero, zero, e1 * w1, zero, e2 * w1**2], u, order)
-        q = _polynomial_derivatives([e1, zero, 2.0 * e2 * w1], u, order)
+        coefficients = self._u_coefficients[:, :, : order + 1]  # (power, polynomial, derivative, *batch)
+        batch = coefficients.shape[3:]
+        coefficients = coefficients.reshape(coefficients.shape[:3] + (1,) * max(0, u.ndim - len(batch)) + batch)
+        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once
+        for a in coefficients[-2::-1]:
+            value = value * u + a
+        t, bx, by, q = value
         h = [1.0 + q[0] ** 2] + [sum(comb(m, i) * q[i] * q[m - i] for i in range(m + 1)) for m in range(1, order + 1)]
         r = h[0] ** -0.5
         g = [r]
@@ -237,20 +234,31 @@ class LeadingEdgeSide:
             out.append(np.stack(np.broadcast_arrays(x, y), axis=-1))
         return out
 
+    @cached_property
+    def _u_coefficients(self) -> np.ndarray:
+        """Coefficients a_i in u of T, B_x, B_y and q (see `derivatives`) and of their first three
+        u-derivatives, (9 powers i, 4 polynomials, 4 derivatives, *batch), computed once per side.
+        The lower degrees are padded with zeros at the top, which leaves Horner's sums bit for bit
+        as they are without them (0 u + 0 stays +0, and +0 u + a_n is a_n + 0 u)."""
+        e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
+        c = np.asarray(self.c, dtype=float)
+        zero = np.zeros(np.shape(w1))
+        thickness = [zero, self.delta * np.sqrt(w1)]
+        for k in range(4):
+            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
+        thickness[3] = self.nu * w1**1.5 + zero
+        polynomials = ([zero] + thickness[1:], [zero, zero, w1], [zero, zero, e1 * w1, zero, e2 * w1**2],
+                       [e1, zero, 2.0 * e2 * w1])
+        out = np.zeros((len(thickness), len(polynomials), 4) + zero.shape)
+        for p, coefficients in enumerate(polynomials):
+            for m in range(4):
+                for i, a in enumerate(coefficients):
+                    out[i, p, m] = a
+                coefficients = [i * a for i, a in enumerate(coefficients) if i] or [0.0]
+        out.flags.writeable = False
+        return out
+
     @property
     def nose_radius(self) -> float:
         """Radius of curvature at the origin, delta^2 / (2 sqrt(1 + e1^2)) [b]."""
         return self.delta**2 / (2.0 * np.sqrt(1.0 + self.parabola.e1**2))
-
-
-def _polynomial_derivatives(coefficients: list, u: np.ndarray, order: int) -> list[np.ndarray]:
-    """p(u) = sum_i a_i u^i and its first `order` u-derivatives by Horner's rule; the
-    coefficients a_i (scalars or arrays) broadcast against u."""
-    out = []
-    for _ in range(order + 1):
-        value = coefficients[-1] + 0.0 * u
-        for a in coefficients[-2::-1]:
-            value = value * u + a
-        out.append(value)
-        coefficients = [i * a for i, a in enumerate(coefficients) if i] or [0.0]
-    return out
