@@ -137,5 +137,6 @@ def polyval(coefficients, x: Jet) -> Jet:
     coefficients = np.asarray(coefficients, dtype=float)
     result = Jet.constant(coefficients[..., -1], x.order)
     for k in range(coefficients.shape[-1] - 2, -1, -1):
-        result = result * x + coefficients[..., k]
+        result = result * x
+        result.c[..., 0] += coefficients[..., k]  # in place: the product is new and at least the coefficients' shape
     return result

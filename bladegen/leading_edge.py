@@ -165,7 +165,8 @@ class LeadingEdgeSide:
             )
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)  # rows m, columns c_k
-        c = np.linalg.solve(basis, d - delta * w.sqrt().c - nu * (w.sqrt() * w).c)
+        root = w.sqrt()
+        c = np.linalg.solve(basis, d - delta * root.c - nu * (root * w).c)
         return cls(parabola, side, float(delta), c, w1, float(nu))
 
     @classmethod
@@ -186,7 +187,8 @@ class LeadingEdgeSide:
         ok &= d[:, 0] > 0.0
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)
-        c = np.linalg.solve(basis, (d - deltas[:, None] * w.sqrt().c - nus[:, None] * (w.sqrt() * w).c)[..., None])[..., 0]
+        root = w.sqrt()
+        c = np.linalg.solve(basis, (d - deltas[:, None] * root.c - nus[:, None] * (root * w).c)[..., None])[..., 0]
         c[~ok] = np.nan
         column = (slice(None), None)
         return cls(ConstructionParabola(e1[column], e2[column]), side, deltas[column], c[:, None, :],
