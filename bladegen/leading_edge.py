@@ -217,7 +217,7 @@ class LeadingEdgeSide:
         value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once
         for a in coefficients[-2::-1]:
             value = value * u + a
-        t, bx, by, q = value
+        t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
         h = [1.0 + q[0] ** 2] + [sum(comb(m, i) * q[i] * q[m - i] for i in range(m + 1)) for m in range(1, order + 1)]
         r = h[0] ** -0.5
         g = [r]
@@ -227,13 +227,12 @@ class LeadingEdgeSide:
             g.append(0.75 * h[1] ** 2 * r**5 - 0.5 * h[2] * r**3)
         if order >= 3:
             g.append(-1.875 * h[1] ** 3 * r**7 + 2.25 * h[1] * h[2] * r**5 - 0.5 * h[3] * r**3)
-        nx = [-self.side * sum(comb(m, i) * q[i] * g[m - i] for i in range(m + 1)) for m in range(order + 1)]
-        ny = [self.side * gm for gm in g]
+        normal = [np.stack([-self.side * sum(comb(m, i) * q[i] * g[m - i] for i in range(m + 1)), self.side * g[m]])
+                  for m in range(order + 1)]  # (x, y), ...
         out = []
         for m in range(order + 1):
-            x = bx[m] + sum(comb(m, i) * t[i] * nx[m - i] for i in range(m + 1))
-            y = by[m] + sum(comb(m, i) * t[i] * ny[m - i] for i in range(m + 1))
-            out.append(np.stack(np.broadcast_arrays(x, y), axis=-1))
+            xy = base[:, m] + sum(comb(m, i) * t[i] * normal[m - i] for i in range(m + 1))
+            out.append(np.ascontiguousarray(np.moveaxis(xy, 0, -1)))
         return out
 
     @cached_property
