@@ -71,3 +71,59 @@ def test_jets_give_exact_derivatives():
     assert np.allclose(d[:, 0], np.sqrt(1 + x**2) / x, rtol=1e-14)
     assert np.allclose(d[:, 1], exact1, rtol=1e-13)
     assert np.allclose(d[:, 2], exact2, rtol=1e-13)
+
+
+def _jet_position(le, u0: float) -> np.ndarray:
+    """P(u) = B(w) + T N(w), w = w1 u^2, composed in jets of u (an evaluation independent of
+    LeadingEdgeSide.derivatives' closed form): P and its first three u-derivatives, (4, 2)."""
+    u = Jet.variable(u0, 3)
+    w = u * u * le.w1
+    thickness = u * (le.delta * np.sqrt(le.w1)) + u * u * u * (le.nu * le.w1**1.5)
+    power = w
+    for ck in le.c:  # w^k by products: w = 0 at the nose, where the jets' power recurrence divides by w
+        thickness = thickness + power * ck
+        power = power * w
+    x, y, nx, ny = le.parabola.frame(w, le.side)
+    return np.stack([(x + thickness * nx).derivatives(), (y + thickness * ny).derivatives()], axis=-1)
+
+
+@pytest.mark.parametrize("name", ["A1", "B2"])
+def test_closed_form_derivatives_match_jets_in_u(paper_blades, name):
+    # both evaluations are exact to round-off: the closed form's terms are O(1), so 1e-12 of the
+    # largest entry per derivative order leaves three orders of margin
+    for surface in paper_blades[name].surfaces():
+        le = surface.leading_edge
+        for u0 in (0.0, 0.37, 1.0):
+            closed = np.array(le.derivatives(np.array(u0), 3))
+            jets = _jet_position(le, u0)
+            scale = np.max(np.abs(jets), axis=1, keepdims=True)
+            assert np.all(np.abs(closed - jets) <= 1e-12 * scale), (surface.name, u0)
+
+
+def test_batched_sides_are_their_rows_bit_for_bit():
+    """A batch's derivatives (fields with a trailing unit axis, one stacked Horner pass) are each
+    row's as a batch of one, for u of any shape; a batch's x and y Horner pass equals one pass per
+    component. (Python-float fields differ from array fields in the last bit: scalar and array
+    powers round differently; the fit uses each kind consistently.)"""
+    from bladegen.jets import polyval
+    from bladegen.leading_edge import ConstructionParabola, LeadingEdgeSide, _xy_polyval
+
+    rng = np.random.default_rng(3)
+    m = 5
+    e1, e2 = rng.uniform(-0.5, 0.5, (m, 1)), rng.uniform(-2.0, 2.0, (m, 1))
+    delta, w1, nu = rng.uniform(0.05, 0.2, (m, 1)), rng.uniform(0.02, 0.1, (m, 1)), rng.uniform(-3.0, 0.0, (m, 1))
+    c = rng.standard_normal((m, 1, 4))
+    batch = LeadingEdgeSide(ConstructionParabola(e1, e2), -1.0, delta, c, w1, nu)
+    u = rng.uniform(0.0, 1.0, 7)
+    u[0] = 0.0
+    rows = batch.derivatives(u, 3)
+    for j in range(m):
+        row = slice(j, j + 1)
+        one = LeadingEdgeSide(ConstructionParabola(e1[row], e2[row]), -1.0, delta[row], c[row], w1[row], nu[row])
+        assert all(np.array_equal(d, rows[k][row]) for k, d in enumerate(one.derivatives(u, 3)))
+        at_three = one.derivatives(np.array(u[3]), 1)
+        assert all(np.array_equal(at_three[k][0, 0], rows[k][j, 3]) for k in range(2))
+    segment = rng.standard_normal((m, 5, 2))
+    t = Jet(rng.standard_normal((m, 4)))
+    x, y = _xy_polyval(segment, t)
+    assert np.array_equal(x.c, polyval(segment[..., 0], t).c) and np.array_equal(y.c, polyval(segment[..., 1], t).c)
