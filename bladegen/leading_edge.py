@@ -250,12 +250,13 @@ class LeadingEdgeSide:
         thickness[3] = self.nu * w1**1.5 + zero
         polynomials = ([zero] + thickness[1:], [zero, zero, w1], [zero, zero, e1 * w1, zero, e2 * w1**2],
                        [e1, zero, 2.0 * e2 * w1])
-        out = np.zeros((len(thickness), len(polynomials), 4) + zero.shape)
+        powers = len(thickness)
+        out = np.zeros((powers, len(polynomials), 4) + zero.shape)
         for p, coefficients in enumerate(polynomials):
-            for m in range(4):
-                for i, a in enumerate(coefficients):
-                    out[i, p, m] = a
-                coefficients = [i * a for i, a in enumerate(coefficients) if i] or [0.0]
+            out[: len(coefficients), p, 0] = np.broadcast_arrays(*coefficients, zero)[:-1]
+        factors = np.arange(1, powers).reshape((powers - 1, 1) + (1,) * zero.ndim)
+        for m in range(1, 4):  # a_(i-1) of the derivative = i a_i, as the one-by-one lists have it
+            out[: powers - 1, :, m] = factors * out[1:, :, m - 1]
         out.flags.writeable = False
         return out
 
