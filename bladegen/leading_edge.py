@@ -253,7 +253,7 @@ class LeadingEdgeSide:
         powers = len(thickness)
         out = np.zeros((powers, len(polynomials), 4) + zero.shape)
         for p, coefficients in enumerate(polynomials):
-            out[: len(coefficients), p, 0] = np.broadcast_arrays(*coefficients, zero)[:-1]
+            out[: len(coefficients), p, 0] = coefficients  # scalars, or arrays of the batch's shape
         factors = np.arange(1, powers).reshape((powers - 1, 1) + (1,) * zero.ndim)
         for m in range(1, 4):  # a_(i-1) of the derivative = i a_i, as the one-by-one lists have it
             out[: powers - 1, :, m] = factors * out[1:, :, m - 1]
