@@ -91,10 +91,11 @@ class Jet:
             return Jet(self.c * np.asarray(other, dtype=float)[..., None])
         if self.c.ndim == 1 and other.c.ndim == 1:
             return Jet(np.convolve(self.c, other.c)[: self.order + 1])
-        a, b, order = self.c, other.c, self.order
-        product = a[..., :1] * b  # c_k = sum_{i <= k} a_i b_{k-i}, the truncated Cauchy product, summed in i
+        order = self.order
+        terms = self.c[..., :, None] * other.c[..., None, :]  # a_i b_j, all in one product
+        product = terms[..., 0, :].copy()  # c_k = sum_{i <= k} a_i b_{k-i}, the truncated Cauchy product, summed in i
         for i in range(1, order + 1):
-            product[..., i:] += a[..., i:i + 1] * b[..., :order + 1 - i]
+            product[..., i:] += terms[..., i, :order + 1 - i]
         return Jet(product)
 
     __rmul__ = __mul__
