@@ -114,7 +114,7 @@ class Jet:
         b = np.zeros(a.shape)
         b[..., 0] = a[..., 0] ** p
         for k, weights in enumerate(_power_weights(float(p), self.order), start=1):
-            b[..., k] = np.sum(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (k * a[..., 0])
+            b[..., k] = np.add.reduce(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (k * a[..., 0])
         return Jet(b)
 
     def sqrt(self) -> Jet:
