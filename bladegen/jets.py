@@ -9,6 +9,7 @@ arrays over any leading shape.
 
 from __future__ import annotations
 
+from functools import cache
 from math import factorial
 
 import numpy as np
@@ -90,10 +91,11 @@ class Jet:
             return Jet(self.c * np.asarray(other, dtype=float)[..., None])
         if self.c.ndim == 1 and other.c.ndim == 1:
             return Jet(np.convolve(self.c, other.c)[: self.order + 1])
-        a, b, order = self.c, other.c, self.order
-        product = a[..., :1] * b  # c_k = sum_{i <= k} a_i b_{k-i}, the truncated Cauchy product, summed in i
+        order = self.order
+        terms = self.c[..., :, None] * other.c[..., None, :]  # a_i b_j, all in one product
+        product = terms[..., 0, :].copy()  # c_k = sum_{i <= k} a_i b_{k-i}, the truncated Cauchy product, summed in i
         for i in range(1, order + 1):
-            product[..., i:] += a[..., i:i + 1] * b[..., :order + 1 - i]
+            product[..., i:] += terms[..., i, :order + 1 - i]
         return Jet(product)
 
     __rmul__ = __mul__
@@ -111,15 +113,24 @@ class Jet:
         a = self.c
         b = np.zeros(a.shape)
         b[..., 0] = a[..., 0] ** p
-        for k in range(1, self.order + 1):
-            j = np.arange(1, k + 1)
-            b[..., k] = np.sum((p * j - k + j) * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (
-                k * a[..., 0]
-            )
+        for k, weights in enumerate(_power_weights(float(p), self.order), start=1):
+            b[..., k] = np.add.reduce(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (k * a[..., 0])
         return Jet(b)
 
     def sqrt(self) -> Jet:
         return self.power(0.5)
+
+
+@cache
+def _power_weights(p: float, order: int) -> tuple[np.ndarray, ...]:
+    """The weights p j - k + j, j = 1..k, of `Jet.power`'s recurrence for k = 1..order (read-only)."""
+    weights = []
+    for k in range(1, order + 1):
+        j = np.arange(1, k + 1)
+        w = p * j - k + j
+        w.flags.writeable = False
+        weights.append(w)
+    return tuple(weights)
 
 
 def polyval(coefficients, x: Jet) -> Jet:
@@ -127,5 +138,6 @@ def polyval(coefficients, x: Jet) -> Jet:
     coefficients = np.asarray(coefficients, dtype=float)
     result = Jet.constant(coefficients[..., -1], x.order)
     for k in range(coefficients.shape[-1] - 2, -1, -1):
-        result = result * x + coefficients[..., k]
+        result = result * x
+        result.c[..., 0] += coefficients[..., k]  # in place: the product is new and at least the coefficients' shape
     return result
