@@ -130,12 +130,18 @@ def test_auto_falls_back_to_superlu_when_pardiso_fails(monkeypatch):
     assert "error -4" in auto.fallback
 
 
-def test_pardiso_without_mkl_is_a_clear_error(monkeypatch):
+@pytest.mark.parametrize("name", ["pardiso", "multigrid"])
+def test_mkl_solvers_without_mkl_are_a_clear_error(monkeypatch, name):
+    """The linear solvers that need MKL (multigrid: its coarsest level) refuse by name without it."""
     monkeypatch.setattr(pardiso, "MKL", None)
-    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso': MKL is not installed"):
-        lu_factors("pardiso", "single")
-    with pytest.raises(EulerInputError, match="linear_solver = 'pardiso' is not allowed; MKL is not installed"):
-        EulerSettings(linear_solver="pardiso")
+    with pytest.raises(EulerInputError, match=f"linear_solver = '{name}': MKL is not installed"):
+        lu_factors(name, "single")
+    with pytest.raises(EulerInputError, match=f"linear_solver = '{name}' is not allowed; MKL is not installed"):
+        EulerSettings(linear_solver=name)
+
+
+def test_without_mkl_auto_is_superlu_and_unknown_names_are_refused(monkeypatch):
+    monkeypatch.setattr(pardiso, "MKL", None)
     with pytest.raises(EulerInputError, match="linear_solver = 'umfpack' is not allowed"):
         EulerSettings(linear_solver="umfpack")
     assert isinstance(factors.lu_factors("auto", "single").factors, SuperLUFactors)

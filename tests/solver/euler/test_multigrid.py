@@ -9,7 +9,7 @@ import pytest
 import scipy.sparse as sp
 from helpers.implicit_matrices import implicit_matrices
 
-from solver.euler import EulerInputError, EulerSettings, multigrid, pardiso
+from solver.euler import multigrid, pardiso
 from solver.euler.agglomeration import CoarseLevel, agglomerate, coupling_graph, pair_cells
 from solver.euler.factors import lu_factors
 from solver.euler.krylov import gmres
@@ -109,15 +109,6 @@ def test_multigrid_solves_meet_their_tolerance(monkeypatch):
         x = solver.solve(b)
         assert np.linalg.norm(matrix @ x - b) <= multigrid.RTOL * np.linalg.norm(b)
     assert len(solver.hierarchy.patterns) >= 2 and solver.iterations >= 2
-
-
-@needs_mkl
-def test_multigrid_without_mkl_is_a_clear_error(monkeypatch):
-    monkeypatch.setattr(pardiso, "MKL", None)
-    with pytest.raises(EulerInputError, match="linear_solver = 'multigrid': MKL is not installed"):
-        lu_factors("multigrid", "single")
-    with pytest.raises(EulerInputError, match="linear_solver"):
-        EulerSettings(linear_solver="multigrid")
 
 
 @needs_mkl
