@@ -15,7 +15,11 @@ For each point it separates the three places a difference can come from:
    station (XFOIL's |ue| interpolated in xi, D = 0: no interaction), and the same with the
    trailing-edge stations' speed extrapolated from upstream as the coupled solution's is;
 3. the edge speed: the coupled solution itself (validation/coupled_xfoil.coupled_point, the
-   coupled vector-mean angle at alpha), and its lift coefficient against XFOIL's.
+   coupled vector-mean angle at alpha), and its lift coefficient against XFOIL's;
+4. the trailing-edge station's speed (trailing_edge_speeds): bladegen's panel method and source
+   influence D applied to XFOIL's own mass defect, with the panel method's node values and
+   extrapolated from upstream (solver.interaction.layout.sharp_trailing_edge), on 81, 121 and 161
+   nodes a side, against XFOIL's viscous trailing-edge speed.
 It prints the pressure-side (SIDE) table at XFOIL's stations (x, ue, Hk, Re_theta, the critical
 Re_theta of the envelope, dN/dxi, N) for XFOIL's states and for the coupled solution's
 (interpolated at XFOIL's x; its ue over V2, XFOIL's over V_inf: V2/V_m - 1 < 0.2 %), writes it to validation/output/transition_<point>.csv and plots N,
@@ -137,6 +141,49 @@ def on_xfoil_edge_speed(designation: str, reynolds: float, alpha: float, xfoil: 
         return collect(coupling, it, xi, report, conditions, panels, 0.0)
 
 
+TE_PANEL_POINTS = (81, 121, 161)
+"""Nodes per side at which trailing_edge_speeds is printed (81: the coupled solution's)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TrailingEdgeSpeed:
+    """The trailing-edge station's speed over V_m of bladegen's panel method and source influence D
+    with XFOIL's own mass defect m = ue delta* (interpolated in xi at bladegen's stations, the wake's
+    too): inviscid (ue_inv), and with the displacement (ue_inv + D m), from the node values or
+    extrapolated from upstream as the coupled solution does; XFOIL's viscous trailing-edge speed."""
+
+    points: int
+    inviscid_node: float
+    viscous_node: float
+    inviscid_extrapolated: float
+    viscous_extrapolated: float
+    xfoil: float
+
+
+def trailing_edge_speeds(designation: str, reynolds: float, alpha: float, xfoil: dict,
+                         points: int) -> TrailingEdgeSpeed:
+    """TrailingEdgeSpeed on ``points`` nodes a side (module docstring, 4)."""
+    upper, lower = coupled_xfoil.section(designation)
+    flow = mean_angle_flow(upper, lower, alpha, coupled_xfoil.PITCH, points)
+    contour = build_contour(*repanel(upper, lower, points))
+    panels = source_panels(contour, flow.inlet_angle, coupled_xfoil.PITCH, InteractionSettings().wake_points)
+    s0 = inviscid_stagnation(panels.gamma, contour)
+    values = []
+    for extrapolate in (False, True):
+        layout = build_layout(panels, contour, s0, extrapolate_te=extrapolate)
+        mass = np.zeros(layout.xi.size)
+        for surface, branch in BRANCH.items():
+            ids = np.flatnonzero(layout.branch == branch)
+            mass[ids] = np.interp(layout.xi[ids], xfoil[surface]["xi"], xfoil[surface]["ue"] * xfoil[surface]["dstar"])
+        wake = np.flatnonzero(layout.branch == WAKE)
+        side = xfoil["wake"]
+        mass[wake] = np.interp(layout.xi[wake] - layout.xi[wake[0]], side["xi"], side["ue"] * side["dstar"])
+        te = layout.trailing_edges[1]
+        ue_inv = layout.ue_inviscid[te] * flow.v1_over_vm
+        values += [ue_inv, ue_inv + float(layout.influence[te] @ mass)]   # (V1/V_m) D (m V_m/V1)
+    return TrailingEdgeSpeed(points, *values, float(xfoil["top"]["ue"][-1]))
+
+
 def station_table(xfoil_side: dict, ours, reynolds: float) -> dict:
     """Columns at XFOIL's stations (module docstring): XFOIL's states (Re_theta on XFOIL's Re) and the
     coupled solution's laminar ones interpolated at XFOIL's x (NaN beyond its transition; N of each
@@ -182,6 +229,10 @@ def main(points, surface: str) -> None:
             te = r.boundary_layers
             print(f"     with the trailing-edge speed {label}: CD {r.drag_coefficient:.5f} (on V1: V1/V_m - 1 < 0.1 %), "
                   f"delta*_te upper {te.suction.delta_star_te:.3e}, lower {te.pressure.delta_star_te:.3e}")
+        for te in (trailing_edge_speeds(designation, reynolds, alpha, xfoil, n) for n in TE_PANEL_POINTS):
+            print(f"  4. trailing-edge speed over V_m on XFOIL's mass defect, {te.points} nodes a side: node values "
+                  f"{te.inviscid_node:.4f} inviscid, {te.viscous_node:.4f} with D m; extrapolated {te.inviscid_extrapolated:.4f}"
+                  f", {te.viscous_extrapolated:.4f}; XFOIL's {te.xfoil:.4f}")
         print(f"  3. coupled: xtr {coupled.transition_x:.4f} ({'converged' if point.solution.converged else 'NOT converged'}"
               f"), CL {point.cl:.4f} against XFOIL's {float(ref[(designation, reynolds, alpha)]['CL']):.4f}")
         table = station_table(side, coupled, reynolds)

@@ -122,8 +122,10 @@ def sharp_trailing_edge(values: np.ndarray, te: tuple[int, int]) -> None:
     values[list(te)] = values[list(te)].mean(axis=0)
 
 
-def build_layout(panels: SourcePanels, contour: Contour, s0: float) -> Layout:
-    """Stations, xi and D with the stagnation point at arc length s0 along the contour."""
+def build_layout(panels: SourcePanels, contour: Contour, s0: float, extrapolate_te: bool = True) -> Layout:
+    """Stations, xi and D with the stagnation point at arc length s0 along the contour.
+    extrapolate_te False keeps a point trailing edge's node values of ue and D (a diagnostic:
+    validation/transition_xfoil.py shows why they are not used, sharp_trailing_edge)."""
     nodes = panels.nodes
     p_end, s_end = int(contour.pressure[-1]), int(contour.suction[-1])
     k0, w = placement(nodes, s0)
@@ -180,7 +182,7 @@ def build_layout(panels: SourcePanels, contour: Contour, s0: float) -> Layout:
     ue = np.zeros(count)
     ue[: n_l + n_u] = sign * panels.gamma[blade_nodes]
     sharp = contour.suction[-1] == nodes.size - 1 and contour.pressure[-1] == 0
-    if sharp:   # the node value at a point trailing edge is an outlier: extrapolate from upstream
+    if sharp and extrapolate_te:   # the node value at a point trailing edge is an outlier: extrapolate
         sharp_trailing_edge(ue, te)
         sharp_trailing_edge(influence, te)
     speed = np.abs(panels.wake_velocity)

@@ -16,6 +16,12 @@ isolated-airfoil model (solver.interaction.isolated).
   XFOIL's edge speed but the trailing-edge stations' speed extrapolated from upstream as the coupled
   solution's is (solver.interaction.layout.sharp_trailing_edge), its delta* is 17 % and 24 % thinner
   (measured; bound 10 %) and the drag 6 % and 9 % lower.
+- Why the trailing-edge stations are extrapolated, not the panel method's node values: with
+  XFOIL's own mass defect, bladegen's panel method and source influence D give at the trailing-edge
+  node 0.977-1.014 V_m on 81 and 161 nodes a side, 16-20 % above XFOIL's 0.841-0.848 (bound 12 %),
+  and more with more nodes (the sources' influence there grows with the node count), though the
+  node's inviscid value keeps the wedge's deceleration (0.72-0.78, 0.08-0.10 below the
+  extrapolation; bound 0.05); extrapolated they are 0.4 % below to 2.7 % above XFOIL's (bound 3.5 %).
 """
 
 from __future__ import annotations
@@ -67,3 +73,14 @@ def test_extrapolated_trailing_edge_speed_thins_the_upper_layer(point):
     thin = extrapolated.boundary_layers.suction.delta_star_te / exact.boundary_layers.suction.delta_star_te
     assert thin < 0.9
     assert extrapolated.drag_coefficient < exact.drag_coefficient
+
+
+@pytest.mark.parametrize("point", POINTS, ids=lambda p: f"{p[0]}-{p[1]:.0e}-{p[2]:g}")
+def test_trailing_edge_node_value_with_the_displacement_is_an_outlier(point):
+    xfoil = harness.dump(*point)
+    coarse, fine = (harness.trailing_edge_speeds(*point, xfoil, n) for n in (81, 161))
+    for te in (coarse, fine):
+        assert te.inviscid_node < te.inviscid_extrapolated - 0.05
+        assert te.viscous_node > 1.12 * te.xfoil
+        assert te.viscous_extrapolated == pytest.approx(te.xfoil, rel=0.035)
+    assert fine.viscous_node > coarse.viscous_node
