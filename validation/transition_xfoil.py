@@ -169,8 +169,8 @@ def trailing_edge_speeds(designation: str, reynolds: float, alpha: float, xfoil:
     panels = source_panels(contour, flow.inlet_angle, coupled_xfoil.PITCH, InteractionSettings().wake_points)
     s0 = inviscid_stagnation(panels.gamma, contour)
     values = []
-    for extrapolate in (False, True):
-        layout = build_layout(panels, contour, s0, extrapolate_te=extrapolate)
+    for treatment in ("node", "extrapolated"):
+        layout = build_layout(panels, contour, s0, treatment)
         mass = np.zeros(layout.xi.size)
         for surface, branch in BRANCH.items():
             ids = np.flatnonzero(layout.branch == branch)

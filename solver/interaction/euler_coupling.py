@@ -181,10 +181,12 @@ class EulerSampler:
 
     def panels(self, base, gamma: np.ndarray, wake: np.ndarray, sigma: np.ndarray):
         """The panel solution whose inviscid speeds are the Euler ones (gamma, the wake velocity)
-        less the influence G sigma of the blade sources sigma of the last layers (G: ``base``'s)."""
+        less the influence G sigma of the blade sources sigma of the last layers (G: ``base``'s); a
+        point trailing edge's speed is extrapolated from upstream (the panel solution's condition,
+        solver.interaction.influence.trailing_edge_speed, is not the Euler flow's)."""
         n = sigma.size
         return dataclasses.replace(base, gamma=gamma - base.gamma_sigma[:, :n] @ sigma,
-                                   wake_velocity=wake - base.wake_sigma[:, :n] @ sigma)
+                                   wake_velocity=wake - base.wake_sigma[:, :n] @ sigma, trailing_edge=None)
 
     def euler_mass(self, ue_c: np.ndarray, dstar: np.ndarray) -> np.ndarray:
         """rho_e ue delta* in Euler units (rho01, sqrt(R T01), b) from ue/u2 (isentropic edge)."""

@@ -26,6 +26,18 @@ the magnitude of the velocity at the wake nodes, linearised as Re[conj(W) dW]/|W
 The wake nodes are evaluated a distance 1e-9 of the local spacing off the line, where the log
 singularities of the adjacent linear source panels cancel (the line is straight) and the normal
 jump does not enter the speed along it.
+
+A point trailing edge's speed (trailing_edge_speed): the node value of gamma there is poorly
+determined by the midpoint conditions, worst with sources (NACA 4412, XFOIL's own mass defect: 0.99
+V_m on 81 nodes a side, 1.04 on 241, growing with the node count, where XFOIL's is 0.848). As
+XFOIL's sharp trailing edge (GGCALC: the fluid inside at rest along the bisector at a point
+BISECTOR_OFFSET of the shorter trailing-edge panel inside the edge, the wake's sources left out of
+that condition, QDCALC), the trailing-edge pair gamma_0 = -gamma_n = ue_te is the value that makes
+the velocity along the bisector vanish there, the other nodes' gamma the panel solution's:
+    Re[b W(P)] = 0,  W(P) = e^(-i a1) + sum_k K_k(P) gamma_k + sum_blade S_j(P) sigma_j,
+linear in gamma_inv and sigma, so ue_te = speed + speed_sigma @ sigma. On XFOIL's mass defect it
+gives 0.840 (81 nodes a side) and 0.843 (161) for XFOIL's 0.848, with the panel method's
+inviscid 0.769 and 0.744 (XFOIL's inviscid node 0.741 on its 240 nodes).
 """
 
 from __future__ import annotations
@@ -42,6 +54,18 @@ from solver.panel.solve import vorticity_system
 WAKE_LENGTH = 1.0
 """Length of the wake [b] (XFOIL: one chord)."""
 WAKE_OFFSET = 1e-9
+BISECTOR_OFFSET = 0.1
+"""XFOIL's BWT: the interior point of the point trailing edge's condition lies this fraction of
+the shorter trailing-edge panel inside the edge, on its bisector (module docstring)."""
+
+
+@dataclass(frozen=True, eq=False)
+class TrailingEdgeSpeed:
+    """A point trailing edge's speed over V1 (module docstring): ue_te = speed + speed_sigma @ sigma,
+    speed_sigma (P,) per unit source (0 on the wake's)."""
+
+    speed: float
+    speed_sigma: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,7 +76,7 @@ class SourcePanels:
     their change per unit source, P = n blade panels + K+1 wake nodes; wake: (K+1,) complex
     wake nodes from the trailing-edge point; wake_velocity: (K,) complex u - i v of the inviscid
     flow at wake nodes 1..K; wake_sigma: (K, P) its change per unit source; exit_angle_deg:
-    the inviscid exit flow angle.
+    the inviscid exit flow angle; trailing_edge: below.
     """
 
     nodes: np.ndarray
@@ -62,6 +86,9 @@ class SourcePanels:
     wake_velocity: np.ndarray
     wake_sigma: np.ndarray
     exit_angle_deg: float
+    trailing_edge: TrailingEdgeSpeed | None = None
+    """A point trailing edge's speed (module docstring); None for a blunt or closed edge, and for
+    edge speeds that are not this panel solution's (the Euler coupling's)."""
 
 
 def wake_nodes(contour: Contour, direction: complex, count: int) -> np.ndarray:
@@ -93,6 +120,31 @@ def wake_direction(contour: Contour, exit_angle_deg: float) -> complex:
     flow = np.exp(1j * np.radians(exit_angle_deg))
     mean = bisector + flow
     return mean / abs(mean)
+
+
+def trailing_edge_speed(nodes: np.ndarray, inlet_angle_deg: float, pitch: float | None, gamma: np.ndarray,
+                        gamma_sigma: np.ndarray, wake_count: int) -> TrailingEdgeSpeed:
+    """The point trailing edge's speed (module docstring) for the solution gamma (n+1,) and its
+    change per unit source gamma_sigma (n+1, P), P = n blade panels + wake_count wake nodes."""
+    out_s, out_p = nodes[-1] - nodes[-2], nodes[0] - nodes[1]
+    bisector = out_s / abs(out_s) + out_p / abs(out_p)
+    bisector /= abs(bisector)
+    point = np.array([nodes[-1] - BISECTOR_OFFSET * min(abs(out_s), abs(out_p)) * bisector])
+    length = np.abs(np.diff(nodes))
+    ca, cb = panel_influence(point, nodes[:-1], nodes[1:], pitch)
+    vortex = nodal_from_panels(ca, cb)[0]
+    source = np.concatenate([1j * (ca + cb)[0], np.zeros(wake_count)])   # the wake's left out
+    if pitch is not None:   # the circulation's and the blade sources' far-field terms
+        weights = np.zeros(nodes.size)
+        weights[:-1] += 0.5 * length
+        weights[1:] += 0.5 * length
+        vortex = vortex - 1j * weights / (2.0 * pitch)
+        source[:length.size] += length / (2.0 * pitch)
+    along = (vortex * bisector).real          # Re[b W]: the velocity's component along b
+    pair = along[-1] - along[0]               # gamma_n = -ue_te, gamma_0 = ue_te
+    along[[0, -1]] = 0.0
+    onset = float((np.exp(-1j * np.radians(inlet_angle_deg)) * bisector).real)
+    return TrailingEdgeSpeed((onset + along @ gamma) / pair, (along @ gamma_sigma + (source * bisector).real) / pair)
 
 
 def source_panels(contour: Contour, inlet_angle_deg: float, pitch: float | None, wake_count: int) -> SourcePanels:
@@ -142,4 +194,6 @@ def source_panels(contour: Contour, inlet_angle_deg: float, pitch: float | None,
         direct += strength[None, :] / (2.0 * pitch)
         vortex = vortex - 1j * weights[None, :] / (2.0 * pitch)   # the circulation's far-field term
     wake_sigma = direct + vortex @ gamma_sigma
-    return SourcePanels(nodes, gamma, gamma_sigma, wake, wake_velocity, wake_sigma, exit_angle)
+    sharp = contour.suction[-1] == n and contour.pressure[-1] == 0
+    te = trailing_edge_speed(nodes, inlet_angle_deg, pitch, gamma, gamma_sigma, wake.size) if sharp else None
+    return SourcePanels(nodes, gamma, gamma_sigma, wake, wake_velocity, wake_sigma, exit_angle, te)

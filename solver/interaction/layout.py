@@ -14,11 +14,13 @@ sigma = (m_far - m_near)/L, on the stagnation panel (m_k0 + m_k0+1)/L (m = 0 at 
 point), at the wake nodes dm/dxi of the piecewise-linear m (one-sided at the ends, the mean of
 the two sides' slopes between). Edge speed: ue = -gamma on the upper branch, +gamma on the lower (gamma, counter-clockwise
 positive, is minus the speed along the contour's direction);
-at a point trailing edge, whose node value is an outlier of the panel method
-(solver.panel.solve), the linear extrapolation from the two stations upstream on each side, and
-both sides the mean of the two (the Kutta condition: one speed leaves the trailing edge); at
-wake node 0 (the trailing edge) the mean of the two trailing-edge stations'; at the other
-wake nodes the speed there.
+at a point trailing edge, whose node value is an outlier of the panel method with sources
+(solver.panel.solve), XFOIL's sharp trailing-edge condition, the same speed on both sides (the
+Kutta condition: one speed leaves the trailing edge; solver.interaction.influence.
+trailing_edge_speed): it keeps the deceleration over the last panel that the linear extrapolation
+from upstream (sharp_trailing_edge, the treatment before, and the Euler coupling's, whose edge
+speeds are not the panel solution's) leaves out; at wake node 0 (the trailing edge) the mean of
+the two trailing-edge stations'; at the other wake nodes the speed there.
 """
 
 from __future__ import annotations
@@ -122,10 +124,15 @@ def sharp_trailing_edge(values: np.ndarray, te: tuple[int, int]) -> None:
     values[list(te)] = values[list(te)].mean(axis=0)
 
 
-def build_layout(panels: SourcePanels, contour: Contour, s0: float, extrapolate_te: bool = True) -> Layout:
-    """Stations, xi and D with the stagnation point at arc length s0 along the contour.
-    extrapolate_te False keeps a point trailing edge's node values of ue and D (a diagnostic:
-    validation/transition_xfoil.py shows why they are not used, sharp_trailing_edge)."""
+TRAILING_EDGES = ("condition", "extrapolated", "node")
+"""A point trailing edge's speed: XFOIL's condition (panels.trailing_edge; the extrapolation where
+the panels have none), the linear extrapolation from upstream, or the panel method's node values
+(the last two are diagnostics: validation/transition_xfoil.py)."""
+
+
+def build_layout(panels: SourcePanels, contour: Contour, s0: float, trailing_edge: str = "condition") -> Layout:
+    """Stations, xi and D with the stagnation point at arc length s0 along the contour; trailing_edge
+    one of TRAILING_EDGES."""
     nodes = panels.nodes
     p_end, s_end = int(contour.pressure[-1]), int(contour.suction[-1])
     k0, w = placement(nodes, s0)
@@ -182,7 +189,12 @@ def build_layout(panels: SourcePanels, contour: Contour, s0: float, extrapolate_
     ue = np.zeros(count)
     ue[: n_l + n_u] = sign * panels.gamma[blade_nodes]
     sharp = contour.suction[-1] == nodes.size - 1 and contour.pressure[-1] == 0
-    if sharp and extrapolate_te:   # the node value at a point trailing edge is an outlier: extrapolate
+    if trailing_edge not in TRAILING_EDGES:
+        raise ValueError(f"trailing_edge={trailing_edge!r}: must be one of {TRAILING_EDGES}")
+    if sharp and trailing_edge == "condition" and panels.trailing_edge is not None:
+        ue[list(te)] = panels.trailing_edge.speed
+        influence[list(te)] = panels.trailing_edge.speed_sigma @ g
+    elif sharp and trailing_edge != "node":   # the node value is an outlier: extrapolate from upstream
         sharp_trailing_edge(ue, te)
         sharp_trailing_edge(influence, te)
     speed = np.abs(panels.wake_velocity)

@@ -1,6 +1,5 @@
 """The point trailing edge's stations (solver.interaction.layout): extrapolated from upstream (the
-coupled solution's, sharp_trailing_edge), or the panel method's own node values (extrapolate_te
-False, the diagnostic of validation/transition_xfoil.py), checked against the panel solution they
+coupled solution's, sharp_trailing_edge), or the panel method's own node values ("node", the diagnostic of validation/transition_xfoil.py), checked against the panel solution they
 come from, exactly (to rounding)."""
 
 from __future__ import annotations
@@ -19,7 +18,7 @@ def layouts():
     contour = build_contour(*repanel(upper, lower, 41))
     panels = source_panels(contour, 2.0, 20.0, 12)
     s0 = inviscid_stagnation(panels.gamma, contour)
-    return panels, build_layout(panels, contour, s0), build_layout(panels, contour, s0, extrapolate_te=False)
+    return panels, build_layout(panels, contour, s0, "extrapolated"), build_layout(panels, contour, s0, "node")
 
 
 def test_node_values_are_the_panel_solutions_and_the_extrapolation_is_linear_then_the_kutta_mean():
