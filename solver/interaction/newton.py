@@ -44,7 +44,16 @@ OWN_COPIES = np.array([0, 1, 2, 3, 4, 4, 4, 4])
 UPSTREAM_COPIES = np.array([4, 4, 4, 4, 0, 1, 2, 3])
 """The closure copies (Coupling.jacobian) the rows' own and upstream stations read."""
 MAX_CHANGE = 0.5
-"""Largest relative change of theta, delta*, ue or S in one scaled step."""
+"""Largest relative change of theta, delta*, ue or S in one scaled step (halved on a cycle, below)."""
+CYCLE_PERIODS = 4
+"""A step whose theta is within CYCLE_TOLERANCE of that of one of the last CYCLE_PERIODS steps, with
+the change still above DETECT, is a cycle of Newton's scaled steps: the step cap is halved (NACA
+0012 at Re 3e5 and 2 deg, with the trailing-edge speed of XFOIL's condition, cycled with period 3
+between the lower side's last turbulent stations, reattaching at x 0.98, for 120 iterations;
+halved once, converged in 50; measured)."""
+CYCLE_TOLERANCE = 1e-3
+MIN_CHANGE = 0.0625
+"""The smallest step cap the halving leaves."""
 MAX_DN = 2.0
 """Largest change of the amplification factor N in one scaled step."""
 DETECT = 0.1
@@ -256,8 +265,9 @@ class Coupling:
         r = r.reshape(-1)
         return system, r, r - system.speed @ r_ue, r_ue, ue, dstar
 
-    def step(self, it: Iterate, xi):
-        """One Newton step in place; returns (largest relative change, RMS residual, new xi)."""
+    def step(self, it: Iterate, xi, max_change: float = MAX_CHANGE):
+        """One Newton step in place, scaled to move nothing by more than ``max_change`` of itself
+        (MAX_CHANGE); returns (largest relative change, RMS residual, new xi)."""
         n = it.theta.size
         frozen = self.frozen(it.kind, xi)
         system, r, rhs, r_ue, ue, dstar = self.assemble(frozen, it)
@@ -271,7 +281,7 @@ class Coupling:
                                  np.abs(dc3[~lam] / it.c3[~lam])])
         big = float(change.max())
         dn = float(np.abs(dc3[lam]).max()) if lam.any() else 0.0
-        rlx = min(1.0, MAX_CHANGE / max(big, 1e-300), MAX_DN / max(dn, 1e-300))
+        rlx = min(1.0, max_change / max(big, 1e-300), MAX_DN / max(dn, 1e-300))
         it.c3 = it.c3 + rlx * dc3
         it.theta = it.theta + rlx * dth
         it.mass = it.mass + rlx * dm
@@ -371,21 +381,28 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
     """Newton until converged or max_iterations: (NewtonReport, xi, coupling, iterate), the last
     two new when the stagnation point moved to another panel (relocated). The station
     kinds are held while Newton converges (its steps below DETECT) and then found again; the
-    solution is converged when a step below tolerance leaves them unchanged."""
+    solution is converged when a step below tolerance leaves them unchanged. A cycle of the
+    scaled steps halves their cap (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
     updates = 0
+    cap, recent = MAX_CHANGE, []
     for k in range(1, max_iterations + 1):
         try:
-            change, rms, xi = coupling.step(it, xi)
+            change, rms, xi = coupling.step(it, xi, cap)
         except (FloatingPointError, np.linalg.LinAlgError) as error:
             return NewtonReport(False, k, change, rms, f"the Newton iteration failed at step {k}: {error}"), xi, coupling, it
         if not np.all(np.isfinite(it.theta)) or not np.all(np.isfinite(it.mass)):
             return NewtonReport(False, k, change, rms, f"the Newton iteration diverged at step {k}"), xi, coupling, it
+        if change >= DETECT and any(np.max(np.abs(it.theta / old - 1.0)) < CYCLE_TOLERANCE for old in recent):
+            cap, recent = max(0.5 * cap, MIN_CHANGE), []
+        elif change >= DETECT:
+            recent = (recent + [it.theta.copy()])[-CYCLE_PERIODS:]
         moved = relocated(coupling, it, settled=change < DETECT)
         if moved is not None:
             coupling, it = moved
             xi = coupling.xi(it)
+            recent = []
             continue
         if change < DETECT:
             changed = updates < MAX_KIND_UPDATES and coupling.update_kinds(it, xi)
