@@ -13,13 +13,15 @@ For each point it separates the three places a difference can come from:
 2. the boundary-layer equations and stations: bladegen's coupled equations (solver.interaction:
    stations, closures, TRCHEK2-like transition) on XFOIL's edge speed, ue prescribed at every
    station (XFOIL's |ue| interpolated in xi, D = 0: no interaction), and the same with the
-   trailing-edge stations' speed extrapolated from upstream as the coupled solution's is;
+   trailing-edge stations' speed extrapolated from upstream as the coupled solution's was
+   before XFOIL's trailing-edge condition (and the Euler coupling's is);
 3. the edge speed: the coupled solution itself (validation/coupled_xfoil.coupled_point, the
    coupled vector-mean angle at alpha), and its lift coefficient against XFOIL's;
 4. the trailing-edge station's speed (trailing_edge_speeds): bladegen's panel method and source
-   influence D applied to XFOIL's own mass defect, with the panel method's node values and
-   extrapolated from upstream (solver.interaction.layout.sharp_trailing_edge), on 81, 121 and 161
-   nodes a side, against XFOIL's viscous trailing-edge speed.
+   influence D applied to XFOIL's own mass defect, with the panel method's node values, extrapolated
+   from upstream (solver.interaction.layout.sharp_trailing_edge) and by XFOIL's sharp trailing-edge
+   condition (the coupled solution's), on 81, 121 and 161 nodes a side, against XFOIL's viscous
+   trailing-edge speed.
 It prints the pressure-side (SIDE) table at XFOIL's stations (x, ue, Hk, Re_theta, the critical
 Re_theta of the envelope, dN/dxi, N) for XFOIL's states and for the coupled solution's
 (interpolated at XFOIL's x; its ue over V2, XFOIL's over V_inf: V2/V_m - 1 < 0.2 %), writes it to validation/output/transition_<point>.csv and plots N,
@@ -110,7 +112,7 @@ def on_xfoil_edge_speed(designation: str, reynolds: float, alpha: float, xfoil: 
     """bladegen's coupled equations with XFOIL's edge speed prescribed (module docstring, 2): the
     coupled solution's layout with ue_inviscid = XFOIL's |ue| (over V1) and D = 0; trailing_edge
     "extrapolated": the trailing-edge stations' speed then extrapolated from upstream as the
-    coupled solution does (solver.interaction.layout.sharp_trailing_edge) instead of XFOIL's own.
+    coupled solution did before (solver.interaction.layout.sharp_trailing_edge) instead of XFOIL's own.
     Returns the CoupledSolution; raises RuntimeError if Newton moved the stagnation point to another
     panel (the prescription would be lost)."""
     settings = InteractionSettings(n_crit=N_CRIT)
@@ -149,14 +151,18 @@ TE_PANEL_POINTS = (81, 121, 161)
 class TrailingEdgeSpeed:
     """The trailing-edge station's speed over V_m of bladegen's panel method and source influence D
     with XFOIL's own mass defect m = ue delta* (interpolated in xi at bladegen's stations, the wake's
-    too): inviscid (ue_inv), and with the displacement (ue_inv + D m), from the node values or
-    extrapolated from upstream as the coupled solution does; XFOIL's viscous trailing-edge speed."""
+    too): inviscid (ue_inv), and with the displacement (ue_inv + D m), from the node values,
+    extrapolated from upstream (the coupled solution before) and by XFOIL's sharp trailing-edge
+    condition (the coupled solution's, solver.interaction.influence.trailing_edge_speed); XFOIL's
+    viscous trailing-edge speed."""
 
     points: int
     inviscid_node: float
     viscous_node: float
     inviscid_extrapolated: float
     viscous_extrapolated: float
+    inviscid_condition: float
+    viscous_condition: float
     xfoil: float
 
 
@@ -169,7 +175,7 @@ def trailing_edge_speeds(designation: str, reynolds: float, alpha: float, xfoil:
     panels = source_panels(contour, flow.inlet_angle, coupled_xfoil.PITCH, InteractionSettings().wake_points)
     s0 = inviscid_stagnation(panels.gamma, contour)
     values = []
-    for treatment in ("node", "extrapolated"):
+    for treatment in ("node", "extrapolated", "condition"):
         layout = build_layout(panels, contour, s0, treatment)
         mass = np.zeros(layout.xi.size)
         for surface, branch in BRANCH.items():
@@ -232,7 +238,8 @@ def main(points, surface: str) -> None:
         for te in (trailing_edge_speeds(designation, reynolds, alpha, xfoil, n) for n in TE_PANEL_POINTS):
             print(f"  4. trailing-edge speed over V_m on XFOIL's mass defect, {te.points} nodes a side: node values "
                   f"{te.inviscid_node:.4f} inviscid, {te.viscous_node:.4f} with D m; extrapolated {te.inviscid_extrapolated:.4f}"
-                  f", {te.viscous_extrapolated:.4f}; XFOIL's {te.xfoil:.4f}")
+                  f", {te.viscous_extrapolated:.4f}; XFOIL's condition {te.inviscid_condition:.4f}, "
+                  f"{te.viscous_condition:.4f}; XFOIL's {te.xfoil:.4f}")
         print(f"  3. coupled: xtr {coupled.transition_x:.4f} ({'converged' if point.solution.converged else 'NOT converged'}"
               f"), CL {point.cl:.4f} against XFOIL's {float(ref[(designation, reynolds, alpha)]['CL']):.4f}")
         table = station_table(side, coupled, reynolds)

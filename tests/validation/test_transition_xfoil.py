@@ -10,18 +10,20 @@ isolated-airfoil model (solver.interaction.isolated).
   linear between stations).
 - The coupled equations (stations, closures, transition inside Newton) on XFOIL's edge speed put
   transition where XFOIL does: within 0.01 chord, a little below bladegen's station spacing there
-  (0.012); measured 0.0015 and 0.0027. So the coupled solution's 0.026-0.031 chord is the edge
-  speed's (its lift is 4.8-5.7 % above XFOIL's), not the transition model's.
+  (0.012); measured 0.0015 and 0.0027. So the coupled solution's 0.026-0.031 chord before XFOIL's
+  trailing-edge condition was the edge speed's (its lift was 4.8-5.7 % above XFOIL's), not the
+  transition model's; with the condition it is 0.001 and 0.002 chord (lift within 0.1-0.4 %).
 - The upper side's trailing-edge layer is that sensitive to the last panel's deceleration: with
   XFOIL's edge speed but the trailing-edge stations' speed extrapolated from upstream as the coupled
-  solution's is (solver.interaction.layout.sharp_trailing_edge), its delta* is 17 % and 24 % thinner
+  solution's was (solver.interaction.layout.sharp_trailing_edge), its delta* is 17 % and 24 % thinner
   (measured; bound 10 %) and the drag 6 % and 9 % lower.
-- Why the trailing-edge stations are extrapolated, not the panel method's node values: with
-  XFOIL's own mass defect, bladegen's panel method and source influence D give at the trailing-edge
-  node 0.977-1.014 V_m on 81 and 161 nodes a side, 16-20 % above XFOIL's 0.841-0.848 (bound 12 %),
-  and more with more nodes (the sources' influence there grows with the node count), though the
-  node's inviscid value keeps the wedge's deceleration (0.72-0.78, 0.08-0.10 below the
-  extrapolation; bound 0.05); extrapolated they are 0.4 % below to 2.7 % above XFOIL's (bound 3.5 %).
+- The trailing-edge station's speed with XFOIL's own mass defect (bladegen's panel method and
+  source influence D, 81 and 161 nodes a side): the panel method's node value is an outlier,
+  0.977-1.014 V_m, 16-20 % above XFOIL's 0.841-0.848 (bound 12 %), and more with more nodes (the
+  sources' influence there grows with the node count), though its inviscid value keeps the wedge's
+  deceleration (0.72-0.78, 0.08-0.10 below the extrapolation; bound 0.05); extrapolated from
+  upstream (the treatment before) 0.4 % below to 2.7 % above XFOIL's (bound 3.5 %); by XFOIL's
+  sharp trailing-edge condition (the coupled solution's) 0.5-1.2 % below it (bound 1.5 %).
 """
 
 from __future__ import annotations
@@ -76,11 +78,12 @@ def test_extrapolated_trailing_edge_speed_thins_the_upper_layer(point):
 
 
 @pytest.mark.parametrize("point", POINTS, ids=lambda p: f"{p[0]}-{p[1]:.0e}-{p[2]:g}")
-def test_trailing_edge_node_value_with_the_displacement_is_an_outlier(point):
+def test_trailing_edge_speed_on_xfoils_mass_defect(point):
     xfoil = harness.dump(*point)
     coarse, fine = (harness.trailing_edge_speeds(*point, xfoil, n) for n in (81, 161))
     for te in (coarse, fine):
         assert te.inviscid_node < te.inviscid_extrapolated - 0.05
         assert te.viscous_node > 1.12 * te.xfoil
         assert te.viscous_extrapolated == pytest.approx(te.xfoil, rel=0.035)
+        assert te.viscous_condition == pytest.approx(te.xfoil, rel=0.015)
     assert fine.viscous_node > coarse.viscous_node
