@@ -71,7 +71,7 @@ from solver.panel.geometry import check_flow
 from .errors import InteractionError
 from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_velocity, wall_places
 from .euler_law import InteractionLaw
-from .influence import source_panels
+from .influence import TrailingEdgeSpeed, source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
 from .layout import WAKE as WAKE_BRANCH
 from .newton import Coupling, Iterate, iterate
@@ -182,11 +182,14 @@ class EulerSampler:
     def panels(self, base, gamma: np.ndarray, wake: np.ndarray, sigma: np.ndarray):
         """The panel solution whose inviscid speeds are the Euler ones (gamma, the wake velocity)
         less the influence G sigma of the blade sources sigma of the last layers (G: ``base``'s); a
-        point trailing edge's speed is extrapolated from upstream (the panel solution's condition,
-        solver.interaction.influence.trailing_edge_speed, is not the Euler flow's)."""
+        point trailing edge's speed is the Euler flow's there (the mean of both sides' samples), its
+        law the panel method's trailing-edge condition (solver.interaction.influence.trailing_edge_speed)."""
         n = sigma.size
+        te = base.trailing_edge
+        if te is not None:
+            te = TrailingEdgeSpeed(0.5 * float(gamma[0] - gamma[-1]) - float(te.speed_sigma[:n] @ sigma), te.speed_sigma)
         return dataclasses.replace(base, gamma=gamma - base.gamma_sigma[:, :n] @ sigma,
-                                   wake_velocity=wake - base.wake_sigma[:, :n] @ sigma, trailing_edge=None)
+                                   wake_velocity=wake - base.wake_sigma[:, :n] @ sigma, trailing_edge=te)
 
     def euler_mass(self, ue_c: np.ndarray, dstar: np.ndarray) -> np.ndarray:
         """rho_e ue delta* in Euler units (rho01, sqrt(R T01), b) from ue/u2 (isentropic edge)."""

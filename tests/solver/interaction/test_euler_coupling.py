@@ -121,21 +121,24 @@ def test_coupled_euler_converges_and_conserves_mass(a2_coarse_low_mach):
 @pytest.mark.slow
 def test_the_low_mach_answer_is_mains(a2_coarse_low_mach):
     """The interaction law sets the path, not the answer (solver.interaction.euler_law): A2 at exit
-    Mach 0.3 on the coarse mesh gave Y 0.022355 and suction transition x 0.2582 with main's coupling
-    (the panel method's D, 5 outer steps, interface residual 4.4e-4 V2; measured before this
-    change). 0.3 % in Y is a fifth of what an edge-speed error of the 1e-3 V2 tolerance moves it
-    (theta ~ ue^-(H+2) through the momentum equation, H 1.4)."""
+    Mach 0.3 on the coarse mesh gave Y 0.022355 and suction transition x 0.2582 with the panel
+    method's D (5 outer steps, interface residual 4.4e-4 V2; measured before the Veldman law), the
+    trailing-edge stations' speed then extrapolated from upstream; with the Euler flow's own speed
+    there (EulerSampler.panels; the law XFOIL's trailing-edge condition) Y 0.024267, the same
+    transition (4 outer steps, 1.0e-4 V2; measured). 0.3 % in Y is a fifth of what an edge-speed
+    error of the 1e-3 V2 tolerance moves it (theta ~ ue^-(H+2) through the momentum equation, H 1.4)."""
     euler, _ = a2_coarse_low_mach
-    assert euler.coupled.boundary_layers.profile_loss.total_pressure_loss == pytest.approx(0.022355, rel=3e-3)
+    assert euler.coupled.boundary_layers.profile_loss.total_pressure_loss == pytest.approx(0.024267, rel=3e-3)
     assert euler.coupled.boundary_layers.suction.transition_x == pytest.approx(0.2582, abs=0.005)
 
 
 @pytest.mark.slow
 def test_coupled_euler_and_coupled_panel_agree_at_low_mach(a2_coarse_low_mach):
     """Both use the same layers, so what differs is the inviscid speed (Euler on the coarse mesh,
-    the panel method with its Karman-Tsien correction). On the coarse and the medium mesh (README,
-    measured) Y is 0.0224 against 0.0214 (4.3 %) and the suction transition 0.258 against 0.257:
-    the tolerances, 5 % in Y and 0.03 chord in transition (the issue's transition floor), hold that."""
+    the panel method with its Karman-Tsien correction). On the coarse mesh (measured) Y is 0.0243
+    against 0.0250 (2.9 %; 0.0224 against 0.0214 before both took the trailing-edge deceleration in)
+    and the suction transition 0.258 against 0.257: the tolerances, 5 % in Y and 0.03 chord in
+    transition (the issue's transition floor), hold that."""
     euler, panel = a2_coarse_low_mach
     assert euler.converged, euler.coupled.message
     assert panel.converged
