@@ -223,11 +223,13 @@ def test_a2_at_the_papers_exit_mach_couples_and_converges():
 
 
 @pytest.mark.slow
-def test_a1_at_the_papers_exit_mach_is_mains_answer():
-    """A1 at exit Mach 0.8 (peak 0.963) converged with main's coupling too: Y 0.027597, suction
-    transition x 0.0708 on this mesh (interface residual 8.4e-4 V2, measured before this change).
-    Converged to 6e-6 V2 the answer is Y 0.027571; at the default tolerance main's and this one
-    (0.02755, 4.9e-4 V2) are both within 0.1 % of it, so 0.3 % holds the two."""
+def test_a1_at_the_papers_exit_mach():
+    """A1 at exit Mach 0.8 (peak 0.963) converged with the coupling before the Veldman law too: Y
+    0.027597, suction transition x 0.0708 on this mesh (interface residual 8.4e-4 V2; converged to
+    6e-6 V2 the answer was Y 0.027571, and at the default tolerance both laws were within 0.1 % of
+    it, so 0.3 % holds them), the trailing-edge stations' speed then extrapolated from upstream. With
+    the Euler flow's own speed there (EulerSampler.panels): Y 0.030091, transition 0.0709, 3 outer
+    steps, 9.1e-4 V2 (measured)."""
     from solver.interaction.euler_coupling import solve_euler_coupled
 
     mesh, flow, inviscid, conditions = _euler_case("A1", 0.8)
@@ -235,8 +237,8 @@ def test_a1_at_the_papers_exit_mach_is_mains_answer():
     assert result.converged, result.coupled.message
     assert len(result.steps) <= 4
     layers = result.coupled.boundary_layers
-    assert layers.profile_loss.total_pressure_loss == pytest.approx(0.027597, rel=3e-3)
-    assert layers.suction.transition_x == pytest.approx(0.0708, abs=0.005)
+    assert layers.profile_loss.total_pressure_loss == pytest.approx(0.030091, rel=3e-3)
+    assert layers.suction.transition_x == pytest.approx(0.0709, abs=0.005)
 
 
 def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_columns():
