@@ -17,10 +17,11 @@ positive, is minus the speed along the contour's direction);
 at a point trailing edge, whose node value is an outlier of the panel method with sources
 (solver.panel.solve), XFOIL's sharp trailing-edge condition, the same speed on both sides (the
 Kutta condition: one speed leaves the trailing edge; solver.interaction.influence.
-trailing_edge_speed): it keeps the deceleration over the last panel that the linear extrapolation
-from upstream (sharp_trailing_edge, the treatment before, and the Euler coupling's, whose edge
-speeds are not the panel solution's) leaves out; at wake node 0 (the trailing edge) the mean of
-the two trailing-edge stations'; at the other wake nodes the speed there.
+trailing_edge_speed; the Euler coupling's panels carry the Euler flow's own speed there with the
+condition's source influence): it keeps the deceleration over the last panel that the linear
+extrapolation from upstream (sharp_trailing_edge, the treatment before, now a diagnostic) leaves
+out; at wake node 0 (the trailing edge) the mean of the two trailing-edge stations'; at the other
+wake nodes the speed there.
 """
 
 from __future__ import annotations
@@ -118,7 +119,8 @@ def sharp_trailing_edge(values: np.ndarray, te: tuple[int, int]) -> None:
     cycle in Newton (NACA 4412, 2 deg). The extrapolation leaves out the deceleration over the last
     panel that XFOIL's trailing-edge node keeps (validation/transition_xfoil.py: with XFOIL's own
     edge speed so extrapolated, 0.866 instead of 0.848 on NACA 4412 at Re 1e6 and 0 deg, the upper
-    side's trailing-edge delta* is 17 % thinner, 24 % at Re 3e6 and 2 deg)."""
+    side's trailing-edge delta* is 17 % thinner, 24 % at Re 3e6 and 2 deg): the treatment before
+    XFOIL's condition (build_layout), kept as a diagnostic."""
     for t in te:
         values[t] = 2.0 * values[t - 1] - values[t - 2]
     values[list(te)] = values[list(te)].mean(axis=0)
