@@ -102,3 +102,24 @@ def test_condition_is_the_default_and_the_euler_panels_extrapolate():
     np.testing.assert_array_equal(again.ue_inviscid, extrapolated.ue_inviscid)
     with pytest.raises(ValueError, match="trailing_edge='kutta'"):
         build_layout(panels, contour, s0, "kutta")
+
+
+@pytest.mark.parametrize("alpha", [0.0, 4.0])
+def test_condition_gives_the_exact_trailing_edge_speed_of_a_joukowski_airfoil(alpha):
+    """Exact answer: a Joukowski airfoil (Karman-Trefftz map with a zero trailing-edge angle,
+    solver.panel.exact) has a cusped trailing edge whose exact speed is finite, the limit of
+    |dW/dzeta| / |dz/dzeta| at the circle's trailing-edge point (0.92087 V1 at 0 deg, 0.91387 at
+    4 deg, isolated). With 81 nodes a side, XFOIL's condition gives it to 0.04 % and 0.17 %
+    (41 and 161 nodes: within 0.18 %; bound 0.3 %), the extrapolation from upstream is 3.6 % and
+    0.95 % high, the panel method's node value an outlier (+220 % and +67 %; measured)."""
+    from solver.panel.exact import KarmanTrefftz
+
+    airfoil = KarmanTrefftz(tau_deg=0.0)
+    flow = airfoil.flow(800, alpha)
+    te = airfoil.mu + airfoil.radius * np.exp(1j * (np.angle(1.0 - airfoil.mu) + 1e-7))
+    exact = abs(airfoil.dw(te, alpha)[0]) / abs(airfoil.dz(te))
+    contour = build_contour(*repanel(flow.suction, flow.pressure, 81))
+    panels = source_panels(contour, alpha, None, 30)
+    assert panels.trailing_edge.speed == pytest.approx(exact, rel=3e-3)
+    extrapolated = build_layout(panels, contour, inviscid_stagnation(panels.gamma, contour), "extrapolated")
+    assert extrapolated.ue_inviscid[extrapolated.trailing_edges[1]] > exact * 1.005
