@@ -62,7 +62,7 @@ the shorter trailing-edge panel inside the edge, on its bisector (module docstri
 @dataclass(frozen=True, eq=False)
 class TrailingEdgeSpeed:
     """A point trailing edge's speed over V1 (module docstring): ue_te = speed + speed_sigma @ sigma,
-    speed_sigma (P,) per unit source (0 on the wake's)."""
+    speed_sigma (P,) per unit source (the wake's through the other nodes' gamma only)."""
 
     speed: float
     speed_sigma: np.ndarray
@@ -87,8 +87,8 @@ class SourcePanels:
     wake_sigma: np.ndarray
     exit_angle_deg: float
     trailing_edge: TrailingEdgeSpeed | None = None
-    """A point trailing edge's speed (module docstring); None for a blunt or closed edge, and for
-    edge speeds that are not this panel solution's (the Euler coupling's)."""
+    """A point trailing edge's speed (module docstring); None for a blunt or closed edge. The Euler
+    coupling's panels carry the Euler flow's own speed there (EulerSampler.panels)."""
 
 
 def wake_nodes(contour: Contour, direction: complex, count: int) -> np.ndarray:
