@@ -8,13 +8,14 @@ The blades:
 - "real files" (tests/helpers/real_blade.py): B2 and A1 with a circular rounded trailing edge
   of radius 0.01 b grafted on, 404 points in millimetres (axial chord 50 mm) rounded to
   0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
-- B2 with a circular nose of radius 0.008 b grafted on as well, given to 1e-5 mm: the paper's
-  leading edge misses it, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
+- B2 with a circular nose of radius 0.008 b, and with a 2:1 elliptic nose of semi-axes 0.032 b
+  (along the nose direction) / 0.016 b, grafted on as well, given to 1e-5 mm: the paper's
+  leading edge misses them, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
 Prints the median wall and CPU time of REPEATS runs and the fit figures, the slope-of-curvature
 sign changes after P1 of the points, of the least-squares fit and of the fair fit. Goal
 (issue 24): at most 10 s for a 400-point real blade on 2 cores.
 
-`--real` runs the real files only. Run: .venv/bin/python benchmarks/bench_fit.py [--real]
+`--real` runs the real files only (the nose files among them). Run: .venv/bin/python benchmarks/bench_fit.py [--real]
 """
 
 from __future__ import annotations
@@ -42,6 +43,10 @@ from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.in
 
 REPEATS = 3
 GOAL = 10.0  # [s]
+NOSES = {  # real files with a nose the paper's leading edge misses (tests/bladegen/fit/test_fit_round_nose.py)
+    "a circular nose of radius 0.008": {"le_radius": 0.008},
+    "a 2:1 elliptic nose of semi-axes 0.032 / 0.016": {"le_radius": 0.016, "le_aspect": 2.0},
+}
 BEFORE = {  # main a02a459, before the trial skip and the bit-for-bit evaluation cuts (branch fit-speed4), one fit
     # each alternating with the branch, 2026-12-21 04:19-04:26 UTC at load 11-18 (the wall times of such minutes are not
     # comparable; the CPU times less disturbed): medians of 3, (wall [s], CPU [s]); the branch in the same minutes:
@@ -100,12 +105,11 @@ def main() -> None:
             source = load_case(REPO / "cases" / name)
             real = load_case(write_real_case(Path(out) / name, case_section(source), source.blade.cascade))
             report(f"{name} real file (404 points, mm, 0.01 mm, rounded trailing edge)", blade_points(real), goal=True)
-        if "--real" in sys.argv[1:]:
-            return
         source = load_case(REPO / "cases" / "B2")
-        nose = load_case(write_real_case(Path(out) / "B2_nose", case_section(source), source.blade.cascade,
-                                         le_radius=0.008, decimals=5))
-        report("B2 with a circular nose of radius 0.008 (404 points, 1e-5 mm)", blade_points(nose), goal=True)
+        for label, options in NOSES.items():
+            nose = load_case(write_real_case(Path(out) / "B2_nose", case_section(source), source.blade.cascade,
+                                             decimals=5, **options))
+            report(f"B2 with {label} (404 points, 1e-5 mm)", blade_points(nose), goal=True)
 
 
 def designed() -> None:

@@ -15,7 +15,8 @@ creeps along it, nearly straight in (sigma, eta).
 
 The Levenberg-Marquardt solver (scipy.optimize.least_squares, method "lm", MINPACK) runs in
 chunks of CHUNK evaluations and stops when it converges or a chunk lowers the misfit by less
-than the fraction STALL (the RMS distance by STALL / 2, far below any tolerance). Its Jacobian
+than the fraction STALL (the RMS distance by STALL / 2, far below any tolerance; ROUND_NOSE_STALL
+with the round-nose term free). Its Jacobian
     de_i/dp_j = -u_i . (r(tau_i; p + h_j E_j) - r(tau_i; p)) / h_j,   h_j = FD_STEP max(1, |p_j|),
 is taken by forward differences (E_j the j-th unit vector) at the fixed foot parameters tau_i
 (envelope theorem; u_i the direction of bladegen.fit.projection.Feet), rebuilding only the
@@ -66,6 +67,15 @@ FAILED_RESIDUAL = 1.0  # [b] per point where the parameters build no blade
 MAX_EVALUATIONS = 400  # residual evaluations per solve
 CHUNK = 25  # evaluations per Levenberg-Marquardt run; a solve runs until converged or stalled
 STALL = 1e-4  # a run that lowers the misfit by less than this fraction ends the solve
+ROUND_NOSE_STALL = 1e-3
+"""STALL of a blade with the round-nose term nu free (bladegen.fit.model): nu, e2 and P1's place
+along the surface open a long flat valley in which Levenberg-Marquardt creeps. Measured on B2
+with a circular nose of radius 0.008 b (tests/helpers/real_blade.py, 1e-5 mm), the 4-node fit of
+all parameters: its first 50 evaluations end at a misfit of 8.5265e-8 b^2, the next 175 (2.7 s
+CPU) at 8.5163e-8 (0.12 % less, each run of 25 by 0.01-0.03 %), the largest deviations
+9.567e-5 / 5.565e-5 b against 9.558e-5 / 5.608e-5 b, mostly P1 and P2 sliding along the surfaces
+(a central-difference Jacobian creeps the same way: it is the valley, not the derivatives). So
+the solve ends at a run that lowers the RMS distance by less than 0.05 %."""
 TOLERANCES = dict(ftol=1e-8, xtol=1e-12, gtol=1e-12)
 RECENT = 4  # evaluations kept (MINPACK asks for the Jacobian at an earlier point than its last trial)
 
@@ -383,6 +393,7 @@ def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParam
     except (_Failed, ValueError) as exc:
         raise ValueError(f"the starting parameters build no blade: {exc}") from None
     x, evaluations, cost = x0, 0, np.inf
+    stall = STALL if start.leading_edge.three_halves is None else ROUND_NOSE_STALL
     while evaluations < max_evaluations:
         result = least_squares(problem.residual, x, jac=problem.jacobian, method="lm", x_scale="jac",
                                max_nfev=min(CHUNK, max_evaluations - evaluations), **TOLERANCES)
@@ -392,8 +403,8 @@ def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParam
         if enough is not None and 2.0 * result.cost <= enough:
             message = f"close enough: sum of squares {2.0 * result.cost:.3g} <= {enough:.3g}"
             break
-        if result.cost > (1.0 - STALL) * cost:
-            message = f"stalled: the misfit fell by less than {STALL:g} (relative) in {CHUNK} evaluations"
+        if result.cost > (1.0 - stall) * cost:
+            message = f"stalled: the misfit fell by less than {stall:g} (relative) in {CHUNK} evaluations"
             break
         cost = result.cost
     else:
