@@ -9,8 +9,9 @@
    the throat o.
 4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
    deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
-   the surface's other points (RMS distances), steps 2-3 again with the leading-edge thickness term nu w^(3/2) free on both sides
-   (bladegen.leading_edge), kept when it lowers the Bayesian information criterion of the two
+   the surface's other points (RMS distances), step 3 again with the leading-edge thickness term nu w^(3/2) free on both sides
+   (bladegen.leading_edge; from the same start, the fitted splines and e2 scan of its first stages shared:
+   bladegen.fit.strategy.Splines), kept when it lowers the Bayesian information criterion of the two
    surfaces (nu one more parameter each; bladegen.fit.refine.bic); the fresh fits of step 5
    then free nu too. (A warm start from the paper's fit ends in a worse minimum: B2 with a
    circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
@@ -45,7 +46,7 @@ from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
 from .solve import Solution
-from .strategy import fit_parameters
+from .strategy import fit_leading_edges, fit_splines
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
 from .tolerance import DEFAULT_TOLERANCE, TOLERANCE_RANGE
@@ -131,14 +132,17 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     throat = ThroatCircle(centre, measured.radius if points.throat is None else float(points.throat))
 
     round_nose = False
+    staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
     def fresh(counts: tuple[int, int], rounded: bool | None = None):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
         with nu free (`rounded`; default: as chosen)."""
-        start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
-        if round_nose if rounded is None else rounded:
-            start = start.with_leading_edge(start.leading_edge.round_nose())
-        return fit_parameters(data, throat, start)
+        if counts not in staged:
+            start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
+            staged[counts] = fit_splines(data, throat, start)
+        splines = staged[counts]
+        return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
+                                 else splines)
 
     try:
         solution = fresh(counts)

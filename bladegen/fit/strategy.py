@@ -29,7 +29,7 @@ Each stage is bladegen.fit.solve.solve over a subset of the parameters.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -75,10 +75,11 @@ def _e2_wells(points: np.ndarray, name: str, throat: ThroatCircle, params: Blade
 
 
 def side_leading_edge(points: np.ndarray, name: str, throat: ThroatCircle, params: BladeParameters,
-                      shared: bool) -> Solution:
+                      shared: bool, wells: list[float] | None = None) -> Solution:
     """Stage 2 for one surface, refining e2 together with P1's offset, angle and curvature and,
     if `shared`, beta_c and delta: from each of the scan's wells (`shared`), else from the
-    current e2 and only if that builds no blade from the wells; the best refinement is kept."""
+    current e2 and only if that builds no blade from the wells; the best refinement is kept.
+    `wells`: the scan's wells of `params` if already known (`Splines`), else scanned here."""
     side = SURFACES.index(name)
     nu = [4 + side] if params.leading_edge.three_halves is not None else []
     free = np.concatenate([[0, 1] if shared else [], [2 + side], nu, params.start_jet(name)]).astype(int)
@@ -94,7 +95,7 @@ def side_leading_edge(points: np.ndarray, name: str, throat: ThroatCircle, param
         return refined
 
     refined = [] if shared else refine([params.leading_edge.e2[side]])
-    refined = refined or refine(_e2_wells(points, name, throat, params))
+    refined = refined or refine(_e2_wells(points, name, throat, params) if wells is None else wells)
     if not refined:
         raise ValueError(f"no construction parabola of the {name} side builds a leading edge ending at its P1")
     best = min(solution.cost(name) for solution in refined)
@@ -109,10 +110,11 @@ def fit_spline(points: np.ndarray, name: str, throat: ThroatCircle, params: Blad
     return solve({name: points[start + 1:]}, throat, params, params.block(name)[1:], splines_only=True).parameters
 
 
-def _sides(points, throat, params: BladeParameters, shared: bool) -> BladeParameters:
+def _sides(points, throat, params: BladeParameters, shared: bool, wells: dict | None = None) -> BladeParameters:
     """Both surfaces through stage 2, combined: each side's spline and e2 (and, if `shared`,
-    the mean of the two sides' beta_c and delta)."""
-    sides = {name: side_leading_edge(points[name], name, throat, params, shared).parameters for name in SURFACES}
+    the mean of the two sides' beta_c and delta); `wells`: {surface: the scan's wells of `params`}."""
+    sides = {name: side_leading_edge(points[name], name, throat, params, shared, (wells or {}).get(name)).parameters
+             for name in SURFACES}
     s, p = sides["suction"].leading_edge, sides["pressure"].leading_edge
     nu = None if s.three_halves is None else (s.nu(0), p.nu(1))
     le = replace(params.leading_edge, e2=(s.e2[0], p.e2[1]), three_halves=nu)
@@ -122,11 +124,39 @@ def _sides(points, throat, params: BladeParameters, shared: bool) -> BladeParame
     return BladeParameters(le, sides["suction"].suction, sides["pressure"].pressure)
 
 
-def fit_parameters(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters) -> Solution:
-    """The least-squares fit of `points` ({surface: (N, 2)}) from `start` (stages 1-4)."""
+@dataclass(frozen=True)
+class Splines:
+    """Stage 1 of a fit and the e2 scan that starts stage 2: what the fits with and without the
+    round-nose term share from one start. Neither involves nu: stage 1 fits the splines alone,
+    and the scan builds its leading edges with nu = 0, which leaves the paper's thickness bit for
+    bit (bladegen.leading_edge), so `round_nose` reuses both."""
+
+    parameters: BladeParameters
+    """The start with the splines fitted (stage 1)."""
+    wells: dict
+    """{surface: e2 [1/b] of the scan's lowest local minima (`_e2_wells` of `parameters`)}."""
+
+    def round_nose(self) -> Splines:
+        """The same with nu free on both sides, from 0 (bladegen.fit.model.LeadingEdgeParameters.round_nose)."""
+        return replace(self, parameters=self.parameters.with_leading_edge(self.parameters.leading_edge.round_nose()))
+
+
+def fit_splines(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters) -> Splines:
+    """Stage 1 from `start` and the e2 scan of its leading edges."""
     splines = start
     for name in SURFACES:
         splines = fit_spline(points[name], name, throat, splines)
-    leading_edge = _sides(points, throat, _sides(points, throat, splines, shared=True), shared=False)
+    return Splines(splines, {name: _e2_wells(points[name], name, throat, splines) for name in SURFACES})
+
+
+def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines) -> Solution:
+    """Stages 2-4 from `splines` (`fit_splines`)."""
+    shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
+    leading_edge = _sides(points, throat, shared, shared=False)
     together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
     return solve(points, throat, together.parameters)
+
+
+def fit_parameters(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters) -> Solution:
+    """The least-squares fit of `points` ({surface: (N, 2)}) from `start` (stages 1-4)."""
+    return fit_leading_edges(points, throat, fit_splines(points, throat, start))
