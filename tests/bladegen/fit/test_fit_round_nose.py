@@ -28,6 +28,17 @@ pytestmark = pytest.mark.slow  # two fits of 404 points: 10 and 14 s CPU measure
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
+NOSE_RADIUS = 0.008
+"""[b] the radius of curvature of both noses at the front: the circle's r, and the ellipse's
+b^2 / a = 0.016^2 / 0.032 at the end of its major axis."""
+NOSE_CURVATURE_WITHIN = 0.10
+"""The fitted nose curvature 2 / (delta^2 cos beta_c) is within this fraction of 1 / NOSE_RADIUS.
+Measured: 131.8 1/b for the circle (+5.4 %), 121.2 1/b for the ellipse (-3.0 %). The points fix
+the curvature only through positions within the tolerance: 1e-4 b on a nose of radius 0.008 b
+lets the curvature at the very front (u = 0 of the leading-edge curve, which nu leaves alone)
+differ by a few per cent; 10 % is about twice the larger measured departure, and far below
+what a nose the fit does not follow gives (the paper's leading edge fitted to the circle file,
+nu not freed, 4 nodes: 184.6 1/b, +48 %; B2's own nose: 261 1/b)."""
 
 
 @pytest.fixture(scope="module", params=sorted(NOSES))
@@ -66,3 +77,14 @@ def test_written_case_is_the_fitted_blade(fitted):
         assert fitted_points.shape[0] == report["surfaces"][name]["points_fitted"]
         distance = project(getattr(blade, name), fitted_points).distance
         assert np.max(np.abs(distance)) <= TOLERANCE
+
+
+def test_nose_curvature_is_the_nose_radius(fitted):
+    """The written case's leading edge, at the front (the origin), has the curvature of the
+    file's nose: both surfaces (one curvature, continuous at the nose), within
+    NOSE_CURVATURE_WITHIN of 1 / NOSE_RADIUS."""
+    kind, _, out, _ = fitted
+    blade = case_section(load_case(out))
+    front = [float(getattr(blade, name).geometry(np.array([0.0]))["curvature"][0]) for name in ("suction", "pressure")]
+    assert front[0] == pytest.approx(-front[1], rel=1e-12)  # the shared delta and beta_c: one nose curvature
+    assert abs(abs(front[1]) * NOSE_RADIUS - 1.0) <= NOSE_CURVATURE_WITHIN, (kind, front)
