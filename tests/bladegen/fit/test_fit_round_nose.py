@@ -24,7 +24,7 @@ from bladegen.app.fitting import blade_points
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
-pytestmark = pytest.mark.slow  # two fits of 404 points: 10 and 14 s CPU measured under load
+pytestmark = pytest.mark.slow  # two fits of 404 points: 7-8 s CPU each at load 6-8 (benchmarks/bench_fit.py --real)
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
