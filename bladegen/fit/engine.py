@@ -12,7 +12,9 @@
    the surface's other points (RMS distances), step 3 again with the leading-edge thickness term nu w^(3/2) free on both sides
    (bladegen.leading_edge; from the same start, the fitted splines and e2 scan of its first stages shared:
    bladegen.fit.strategy.Splines), kept when it lowers the Bayesian information criterion of the two
-   surfaces (nu one more parameter each; bladegen.fit.refine.bic); the fresh fits of step 5
+   surfaces (nu one more parameter each; bladegen.fit.refine.bic) and its nu lies in the case key's
+   range (bladegen.parse.THREE_HALVES_RANGE: A2 with a circular nose of radius 0.008 b fitted
+   nu = -1.5e7, a case that does not load); the fresh fits of step 5
    then free nu too. (A warm start from the paper's fit ends in a worse minimum: B2 with a
    circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
@@ -155,7 +157,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             rounded = fresh(counts, rounded=True)
         except ValueError:  # no round-nose blade starts from these points: the paper's stays
             rounded = None
-        if rounded is not None and _round_nose_helps(solution, rounded, data):
+        if rounded is not None and rounded.parameters.leading_edge.in_case_range() and _round_nose_helps(
+                solution, rounded, data):
             solution, round_nose = rounded, True
     if nodes is None:
         refinement = refine(data, throat, solution, float(tolerance), fresh, floors)

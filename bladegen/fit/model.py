@@ -30,6 +30,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from bladegen.leading_edge import LeadingEdgeSide
+from bladegen.parse import THREE_HALVES_RANGE
 from bladegen.polycurve import PiecewiseCurve
 from bladegen.quartic import fit_quartic
 from bladegen.surface import Surface
@@ -104,6 +105,11 @@ class LeadingEdgeParameters:
     def nu(self, side: int) -> float:
         """nu of side 0 (suction) or 1 (pressure); 0 without a round nose."""
         return 0.0 if self.three_halves is None else self.three_halves[side]
+
+    def in_case_range(self) -> bool:
+        """Whether nu of both sides lies in the case key's range (bladegen.parse.THREE_HALVES_RANGE),
+        so that the fitted case loads; True without a round nose."""
+        return self.three_halves is None or all(nu in THREE_HALVES_RANGE for nu in self.three_halves)
 
     def round_nose(self) -> LeadingEdgeParameters:
         """These parameters with nu fitted (from 0 on both sides when it was not)."""

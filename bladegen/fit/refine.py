@@ -14,7 +14,8 @@ neither helps and the RMS deviation is still above FRESH_ABOVE times the data's 
 (bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit). The closest fit is
 the trial.
 The trial is kept when it lowers the Bayesian information criterion of its surface (and of the
-two surfaces together, for a fresh fit moves both),
+two surfaces together, for a fresh fit moves both; with a round nose, only with nu in the case
+key's range, bladegen.fit.model.LeadingEdgeParameters.in_case_range),
     BIC = N ln(RSS / N) + k ln N,
 N the surface's points, RSS their sum of squared distances, k its parameter count (a node adds
 two): the RSS must fall by more than the factor N^(-2/N) that two more parameters gain by
@@ -165,9 +166,10 @@ def at_floor(solution: Solution, name: str, floor: float) -> bool:
 
 
 def _helps(trial: Solution, solution: Solution, name: str) -> bool:
-    """The trial lowers the BIC of surface `name` and of the two surfaces together."""
-    return bic(trial, name) < bic(solution, name) and sum(bic(trial, n) for n in SURFACES) < sum(
-        bic(solution, n) for n in SURFACES)
+    """The trial lowers the BIC of surface `name` and of the two surfaces together, and its round
+    nose, if any, can be written (nu in the case key's range)."""
+    return trial.parameters.leading_edge.in_case_range() and bic(trial, name) < bic(solution, name) and sum(
+        bic(trial, n) for n in SURFACES) < sum(bic(solution, n) for n in SURFACES)
 
 
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
