@@ -27,8 +27,9 @@ lambda |f0 + G d|^2 (a stacked least-squares problem), RSS(lambda) = |e0 + J d|^
 log lambda for step 1 (BISECTIONS steps), the splines of the steps counted for steps 2 and 3 (the
 plain fit's count: the step at lambda = 0). The nonlinear fit at the lambda chosen then checks
 the bound and the count (the paper's, bladegen.fit.fairness.paper_sign_changes, against the plain
-fit's); if either is broken, lambda is quartered (up to RETRIES times), else the surface keeps its
-plain fit.
+fit's), and that a round nose's nu stays in the case key's range
+(bladegen.fit.model.LeadingEdgeParameters.in_case_range); if any is broken, lambda is quartered
+(up to RETRIES times), else the surface keeps its plain fit.
 """
 
 from __future__ import annotations
@@ -184,7 +185,8 @@ def fair_fit(points: dict[str, np.ndarray], throat: ThroatCircle, plain: Solutio
             trial = None
         broken = [name for name in SURFACES if trial is None or trial.cost(name) > bound[name]
                   or (met[name] and float(np.max(np.abs(trial.feet[name].distance))) > tolerance)
-                  or paper_sign_changes(trial.surfaces[name]) > changes[name]]
+                  or paper_sign_changes(trial.surfaces[name]) > changes[name]
+                  or not trial.parameters.leading_edge.in_case_range()]  # a round nose the case cannot hold
         if not broken:
             solution = trial
             break
