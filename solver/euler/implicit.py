@@ -123,6 +123,10 @@ class BackwardEuler:
         """Make the next step factorise (at its state and CFL number) whatever the rules say."""
         self.cfl_factorised = None
 
+    def measure_from(self, norm):
+        """Measure from the density-residual 2-norm ``norm`` instead of the first step's (a start
+        better than the guess, ``solve_passage(reference_residual=...)``); these steps measure nothing."""
+
 
 class NewtonKrylov(BackwardEuler):
     """Lagged backward-Euler steps (as "backward_euler") until the factorised CFL number has
@@ -179,11 +183,14 @@ class NewtonKrylov(BackwardEuler):
         self.failed, self.krylov_iterations, self.last_full_norm = False, 0, None
         self.first_norm = self.target = None
 
+    def measure_from(self, norm):
+        """The Newton entry (NEWTON_ORDERS) and the last step's target measured from ``norm``."""
+        self.first_norm, self.target = norm, self.tolerance * norm
+
     def step(self, U, residual, cfl, residual_function):
         norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self.first_norm is None:
-            self.first_norm = norm
-            self.target = self.tolerance * norm
+            self.measure_from(norm)
         if (self.cfl_factorised is None or self.cfl_factorised < NEWTON_CFL or cfl < NEWTON_CFL
                 or norm > self.first_norm * 10.0 ** -NEWTON_ORDERS):
             self.last_full_norm = None

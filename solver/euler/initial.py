@@ -53,3 +53,14 @@ def initial_state(centres, inlet_angle_deg, exit_angle_deg, exit_mach, gamma):
     speed = mach * np.sqrt(gamma * t)
     q = np.stack([p / t, speed * np.cos(alpha), speed * np.sin(alpha), p], axis=1)
     return to_conservative(q, gamma)
+
+
+def guessed_state(mesh, centres, conditions) -> np.ndarray:
+    """The solver's start on ``mesh`` (cell ``centres``) for ``conditions`` (EulerFlowConditions):
+    ``initial_state`` with the exit angle guess, else the trailing edge's direction, else the inlet angle."""
+    exit_guess = conditions.exit_angle_guess_deg
+    if exit_guess is None:
+        exit_guess = trailing_edge_angle_deg(mesh)
+    if exit_guess is None:
+        exit_guess = conditions.inlet_angle_deg
+    return initial_state(centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, conditions.gamma)

@@ -30,7 +30,7 @@ from .bcs import BoundaryData
 from .conditions import EulerSettings, EulerFlowConditions
 from .discretisation import Discretisation
 from .implicit import STEPPERS
-from .initial import initial_state, trailing_edge_angle_deg
+from .initial import guessed_state
 from .jacobian import JacobianAssembler
 from .mesh import build_face_mesh
 from .state import to_conservative, to_primitive
@@ -87,7 +87,8 @@ class EulerResult:
     reason: str
     iterations: int
     residual_history: np.ndarray
-    """Density residual L2 norm over its first value, one entry per residual evaluation."""
+    """Density residual L2 norm over its first value (or the solve's ``reference_residual``), one
+    entry per residual evaluation."""
     residual_drop: float
     """-log10 of the last normalised residual [orders]."""
     wall_s: float
@@ -193,24 +194,23 @@ class Passage:
 def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(),
                   on_iteration: Callable[[int, int, float], None] | None = None, *,
                   initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
-                  passage: Passage | None = None) -> EulerResult:
+                  passage: Passage | None = None, reference_residual: float | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
     ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
     result); ``boundary_conditions``: conditions by boundary name that replace the settings' ones
     (callables as registered in ``bcs.BCS``, e.g. ``bcs.transpiration.TranspirationWall``);
-    ``passage``: a Passage of this mesh, flow and settings to solve on (and keep) instead of new ones."""
+    ``passage``: a Passage of this mesh, flow and settings to solve on (and keep) instead of new ones;
+    ``reference_residual``: the density-residual RMS r0 that the drops (convergence, limiter freeze,
+    the stepper's Newton entry and target) are measured from, instead of the first residual's (a
+    sequenced solve passes the guessed start's on this mesh, ``sequencing.py``, so that its good
+    start converges to the direct solve's criterion)."""
     start = time.perf_counter()
     g = conditions.gamma
     passage = passage or Passage(mesh, conditions, settings)
     passage.begin(mesh, conditions, settings, boundary_conditions)
     fm, data, disc, stepper = passage.fm, passage.data, passage.disc, passage.stepper
-    exit_guess = conditions.exit_angle_guess_deg
-    if exit_guess is None:
-        exit_guess = trailing_edge_angle_deg(mesh)
-    if exit_guess is None:
-        exit_guess = conditions.inlet_angle_deg
-    U = initial_state(fm.centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, g)
+    U = guessed_state(mesh, fm.centres, conditions)
     if initial is not None:
         if np.shape(initial) != U.shape:
             raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {U.shape}")
@@ -218,6 +218,8 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
 
     history, outputs, phi = [], [], None
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
+    if reference_residual is not None:
+        stepper.measure_from(reference_residual * np.sqrt(fm.n_cells))
     bar = tqdm(total=settings.max_iterations, disable=not settings.progress, desc="euler", leave=False)
     iteration, cfl, relax = 0, settings.cfl_start, 1.0
     previous = None
@@ -233,12 +235,14 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
             break
         previous = (U, evaluation)
         history.append(res)
-        drop = np.log10(history[0] / res) if res > 0 else np.inf
+        if reference_residual is None:
+            reference_residual = history[0]
+        drop = np.log10(reference_residual / res) if res > 0 else np.inf
         outputs.append(_outputs(fm, evaluation, g))
         window = np.array(outputs[-settings.output_window - 1:])
-        bar.set_postfix_str(f"res {res / history[0]:.2e}")
+        bar.set_postfix_str(f"res {res / reference_residual:.2e}")
         if on_iteration is not None:
-            on_iteration(iteration, settings.max_iterations, res / history[0])
+            on_iteration(iteration, settings.max_iterations, res / reference_residual)
         if drop >= settings.tolerance_orders:
             converged, reason = True, f"residual dropped {drop:.2f} orders"
             break
@@ -274,7 +278,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
                   f"takes no outlet pressure, so this isentropic exit Mach number {conditions.exit_mach_is:g} "
                   f"has no answer here (lower exit_mach; {reason})")
     return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
-                   time.perf_counter() - start)
+                   time.perf_counter() - start, reference_residual)
 
 
 def state_from_result(result: EulerResult) -> np.ndarray:
@@ -285,7 +289,7 @@ def state_from_result(result: EulerResult) -> np.ndarray:
     return to_conservative(q, c.gamma)
 
 
-def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s):
+def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s, reference):
     g, p01, R = conditions.gamma, conditions.p01, conditions.gas_constant
     rho01 = p01 / (R * conditions.T01)
     speed_ref = np.sqrt(R * conditions.T01)
@@ -293,7 +297,7 @@ def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, h
     m_in, m_out = postprocess.mass_flows(evaluation)
     angle, mach = postprocess.exit_averages(evaluation, g)
     mixed = postprocess.mixed_out(evaluation, fm.pitch, g)
-    normalised = np.asarray(history) / history[0]
+    normalised = np.asarray(history) / reference
     return EulerResult(
         converged=converged, reason=reason, iterations=iteration, residual_history=normalised,
         residual_drop=float(-np.log10(normalised[-1])) if normalised[-1] > 0 else np.inf,

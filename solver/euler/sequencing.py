@@ -1,0 +1,97 @@
+"""Grid sequencing: ``solve_sequenced(meshes, conditions, settings) -> SequencedResult``.
+
+The meshes (coarse to fine, one passage; the caller builds them, this package knows nothing of
+meshing) are solved in turn: the first from the guessed start (``solve_passage``), every next one
+from the last one's solution transferred to its cells (``transfer.py``: primitive variables,
+nearest source cell plus its least-squares gradient, the source cell's value where that leaves
+rho or p non-positive). Such a start has no smooth error left, only the difference of the two
+discretisations, so the finer solve can start at a high CFL number (``SEQUENCED_CFL_START``),
+late in the ramp, where the ILU(0)-GMRES solves need few iterations.
+
+Convergence on every level is the direct solve's: the drops are measured from the residual of the
+guessed start on that level's mesh (``solve_passage(reference_residual=...)``, one residual
+evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a direct solve of
+its mesh, and reaches the same discrete solution (to the convergence level and the frozen
+limiter's path).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .conditions import EulerFlowConditions, EulerSettings
+from .initial import guessed_state
+from .solve import EulerResult, Passage, solve_passage, state_from_result
+from .state import to_conservative, to_primitive
+from .transfer import cell_transfer
+
+SEQUENCED_CFL_START = 1e4
+"""CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
+
+
+@dataclass(frozen=True)
+class SequencedResult:
+    """The finest level's result and every level's (coarse to fine); ``wall_s`` the whole
+    sequence's (the transfers and each level's set-up included)."""
+
+    result: EulerResult
+    levels: tuple[EulerResult, ...]
+    wall_s: float
+
+    @property
+    def converged(self) -> bool:
+        return all(level.converged for level in self.levels)
+
+
+def transferred_state(source: Passage, U: np.ndarray, target: Passage) -> np.ndarray:
+    """The conservative state U (non-dimensional) of ``source``'s cells on ``target``'s cells."""
+    g = source.conditions.gamma
+    transfer = cell_transfer(source.fm, target.fm.centres, target.fm.pitch)
+    q_source = to_primitive(U, g)
+    q = transfer(q_source)
+    bad = ~np.all(q[:, [0, 3]] > 0.0, axis=1)
+    q[bad] = transfer.nearest(q_source)[bad]
+    return to_conservative(q, g)
+
+
+def reference_residual(passage: Passage, settings: EulerSettings) -> float:
+    """The density-residual RMS of the guessed start on ``passage``'s mesh (a direct solve's r0)."""
+    U0 = guessed_state(passage.mesh, passage.fm.centres, passage.conditions)
+    residual = passage.disc.evaluate(U0, settings.second_order).residual
+    return float(np.sqrt(np.mean((residual[:, 0] / passage.fm.areas) ** 2)))
+
+
+def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(), *,
+                    first_settings: EulerSettings | None = None, cfl_start: float = SEQUENCED_CFL_START,
+                    on_level=None) -> SequencedResult:
+    """Solve ``meshes`` (coarse to fine) in turn, each from the last one's solution (see the module).
+    ``first_settings``: the first (coarsest) level's settings (default ``settings``); the others
+    take ``settings`` with ``cfl_start``. ``on_level(index, result)`` is called after each level.
+    A level that does not converge still starts the next; ``SequencedResult.converged`` says
+    whether all did."""
+    if not meshes:
+        raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
+    start = time.perf_counter()
+    later = dataclasses.replace(settings, cfl_start=max(cfl_start, settings.cfl_start),
+                                cfl_max=max(settings.cfl_max, cfl_start))
+    results, previous, U = [], None, None
+    for index, mesh in enumerate(meshes):
+        level_settings = (first_settings or settings) if index == 0 else later
+        passage = Passage(mesh, conditions, level_settings)
+        if previous is None:
+            result = solve_passage(mesh, conditions, level_settings, passage=passage)
+        else:
+            initial = transferred_state(previous, U, passage)
+            result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
+                                   reference_residual=reference_residual(passage, level_settings))
+        results.append(result)
+        if on_level is not None:
+            on_level(index, result)
+        U = state_from_result(result)
+        passage.stepper = None  # the factors are not needed for the transfer: free them first
+        previous = passage
+    return SequencedResult(result=results[-1], levels=tuple(results), wall_s=time.perf_counter() - start)

@@ -1,0 +1,128 @@
+"""Grid sequencing (``solver/euler/sequencing.py``) and its cell transfer (``transfer.py``): the
+transfer reproduces linear fields to round-off (the periodic seam included for fields that are
+periodic), and a sequenced solve reaches the direct solve's answer."""
+
+import numpy as np
+import pytest
+from helpers.synthetic_passages import plate_cascade
+
+from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
+from solver.euler.mesh import build_face_mesh
+from solver.euler.sequencing import solve_sequenced
+from solver.euler.transfer import cell_transfer
+
+PITCH = 0.8
+
+
+def _pair():
+    """(source FaceMesh, target FaceMesh): jittered triangle cascades, the target twice as fine."""
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, pitch=PITCH, cell="triangle", jitter=0.3, seed=1)
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, pitch=PITCH, cell="triangle", jitter=0.3, seed=2)
+    return build_face_mesh(coarse), build_face_mesh(fine)
+
+
+def test_a_linear_field_is_reproduced_to_round_off():
+    """f = 1 + 2x - 3y at the target centres, exactly (1e-12) wherever the source cell's stencil
+    and the chosen image do not cross the periodic seam (where a field that is not periodic has no
+    meaning); most targets are such."""
+    source, target = _pair()
+    transfer = cell_transfer(source, target.centres, PITCH)
+
+    def field(xy):
+        return np.stack([1.0 + 2.0 * xy[:, 0] - 3.0 * xy[:, 1], -0.5 * xy[:, 0] + xy[:, 1]], axis=1)
+
+    unshifted_image = np.all(np.abs(target.centres - transfer.offset - source.centres[transfer.source]) < 1e-12, axis=1)
+    crossing = np.zeros(source.n_cells, bool)
+    crossing[source.stencil_cell[np.any(source.stencil_shift != 0.0, axis=1)]] = True
+    inside = unshifted_image & ~crossing[transfer.source]
+    assert inside.mean() > 0.6
+    error = np.abs(transfer(field(source.centres)) - field(target.centres))[inside]
+    assert error.max() < 1e-12
+
+
+def test_the_periodic_seam_is_no_seam():
+    """A field linear in x is periodic: reproduced to round-off at every target, those whose
+    nearest source is the image across the seam included (there are some). A smooth periodic
+    field, x + sin(2 pi y / pitch), is as accurate at the seam's targets as elsewhere (the
+    reconstruction's second-order error, no jump)."""
+    source, fine = _pair()
+    centres = fine.centres + [0.0, 0.04 * PITCH]  # the passage moved up: its top row lies across the seam
+    transfer = cell_transfer(source, centres, PITCH)
+    across = np.any(np.abs(centres - transfer.offset - source.centres[transfer.source]) > 1e-12, axis=1)
+    assert across.sum() >= 20
+    linear = transfer((1.0 + 2.0 * source.centres[:, 0])[:, None])[:, 0]
+    assert np.abs(linear - (1.0 + 2.0 * centres[:, 0])).max() < 1e-12
+
+    def wave(xy):
+        return xy[:, 0] + np.sin(2.0 * np.pi * xy[:, 1] / PITCH)
+
+    error = np.abs(transfer(wave(source.centres)[:, None])[:, 0] - wave(centres))
+    assert error[across].max() < 2.0 * error[~across].max()
+    nearest = np.abs(transfer.nearest(wave(source.centres)) - wave(centres))
+    assert error.mean() < 0.5 * nearest.mean()  # the gradient term is at work
+
+
+def _rms(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
+def test_a_sequenced_solve_is_the_direct_solve():
+    """Two plate cascades, coarse then fine (ILU(0)-GMRES on the fine one from CFL 1e4): the
+    fine level converges to the direct solve's criterion (10 orders below the residual of the
+    guessed start on its mesh) in fewer iterations, and its surface Mach numbers, exit angle and
+    mass flow are the direct solve's to 1e-6."""
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
+    direct = solve_passage(fine, conditions, EulerSettings(linear_solver="superlu", **common))
+    sequenced = solve_sequenced([coarse, fine], conditions, EulerSettings(linear_solver="ilu0", **common),
+                                first_settings=EulerSettings(linear_solver="superlu", **common))
+    last = sequenced.result
+    assert sequenced.converged and direct.converged, last.reason
+    assert last.reason.startswith("residual dropped")
+    assert last.iterations < direct.iterations
+    assert len(sequenced.levels) == 2 and sequenced.levels[0].cells < last.cells
+    assert _rms(last.wall.mach_is, direct.wall.mach_is) < 1e-6
+    assert abs(last.exit_flow_angle_deg - direct.exit_flow_angle_deg) < 1e-6
+    assert abs(last.mass_flow_in - direct.mass_flow_in) < 1e-6 * direct.mass_flow_in
+
+
+def test_no_meshes_is_a_clear_error():
+    with pytest.raises(ValueError, match="give at least one mesh"):
+        solve_sequenced([], EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6))
+
+
+@pytest.fixture(scope="module")
+def a2_meshes():
+    """A2's coarse and medium passages as the pipeline builds them."""
+    from bladegen.app.case import load_case
+    from bladegen.app.run.pipeline import case_section, passage_spec
+    from bladegen.points import cluster
+    from meshing.passage_mesh import build_passage_mesh
+
+    case = load_case("cases/A2")
+    section = case_section(case)
+    meshes = {}
+    for level, points in (("coarse", 100), ("medium", 200)):
+        spec = passage_spec(case, section, {s.name: cluster(s, points) for s in section.surfaces()})
+        meshes[level] = build_passage_mesh(spec, level)
+    return section, meshes
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
+def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
+    """A2 at exit Mach 0.8 (default settings): coarse by PARDISO, then medium from it by
+    ILU(0)-GMRES; the medium level's surface Mach numbers are the direct PARDISO solve's to RMS
+    1e-6, and the coarse level's are the coarse direct solve's (the same solve)."""
+    section, meshes = a2_meshes
+    conditions = EulerFlowConditions(section.inlet_angle, 0.8, exit_angle_guess_deg=section.exit_angle)
+    settings = EulerSettings(progress=False)
+    direct = {level: solve_passage(mesh, conditions, settings) for level, mesh in meshes.items()}
+    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions,
+                                EulerSettings(progress=False, linear_solver="ilu0"), first_settings=settings)
+    assert sequenced.converged, [r.reason for r in sequenced.levels]
+    for level, result in zip(("coarse", "medium"), sequenced.levels):
+        assert _rms(result.wall.mach_is, direct[level].wall.mach_is) < 1e-6, level
+    assert sequenced.result.iterations < direct["medium"].iterations
