@@ -3,7 +3,7 @@ convergence criterion.
 
     .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer finest]
         [--repeat 5] [--exit-mach 0.8] [--quads] [--flux roe|hllc] [--stepper newton_krylov|backward_euler|backward_euler_direct]
-        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid]
+        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid] [--sequenced]
 
 Options not given keep the solver's defaults (``EulerSettings``).
 
@@ -17,6 +17,13 @@ of a least-squares fit wall ~ cells^b of the medians. Levels: coarse, medium and
 pipeline builds them (100 / 200 / 400 clustered points per surface), "finer" (800 points, the
 cap on the cell size 0.0165 pitch, ~85k cells) and "finest" (1600 points, 0.0060 pitch, ~295k
 cells, not in the default ladder), benchmark-only levels. Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
+
+``--sequenced``: every level is solved by grid sequencing (``solver.euler.sequencing``) up the
+ladder coarse, medium, ... to it, each level from the last one's solution; the time, CPU and
+peak memory are the whole ladder's (the coarser levels' solves included, their meshing not),
+iterations / factorisations / solves are the level's own and the ``ladder`` column lists every
+level's. The table also prints the peak above the worker's resident set before the solve (the
+interpreter, numpy, scipy, numba and the solver's kernels), per cell.
 """
 
 import argparse
@@ -74,20 +81,38 @@ def load_mesh(path):
     return mesh, float(data["inlet_angle"]), float(data["exit_angle"])
 
 
-def worker(path, options, exit_mach=EXIT_MACH):
-    """One solve of a saved mesh with the given EulerSettings fields; prints its figures as JSON."""
-    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
+def resident_mb():
+    """The process's resident set now [MB] (Linux /proc)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return float(line.split()[1]) / 1024.0
+    return float("nan")
 
-    mesh, inlet_angle, exit_angle = load_mesh(path)
+
+def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
+    """One solve of the last saved mesh of ``paths`` with the given EulerSettings fields (with
+    ``sequenced``, of all of them, coarse to fine, by grid sequencing); prints its figures as JSON."""
+    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
+    from solver.euler.sequencing import solve_sequenced
+
+    loaded = [load_mesh(path) for path in paths]
+    meshes, (_, inlet_angle, exit_angle) = [m for m, _, _ in loaded], loaded[-1]
     conditions = EulerFlowConditions(inlet_angle, exit_mach, exit_angle_guess_deg=exit_angle)
     settings = EulerSettings(progress=False, **options)
+    before_mb = resident_mb()
     cpu = time.process_time()
-    r = solve_passage(mesh, conditions, settings)
+    if sequenced:
+        ladder = solve_sequenced(meshes, conditions, settings)
+        r, levels, wall = ladder.result, ladder.levels, ladder.wall_s
+    else:
+        r = solve_passage(meshes[-1], conditions, settings)
+        levels, wall = (r,), r.wall_s
     cpu = time.process_time() - cpu
     print(json.dumps(dict(
-        cells=r.cells, converged=r.converged, reason=r.reason, iterations=r.iterations,
-        factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=r.wall_s, cpu_s=cpu,
-        peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        cells=r.cells, converged=all(level.converged for level in levels), reason=r.reason, iterations=r.iterations,
+        factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=wall, cpu_s=cpu,
+        ladder=" + ".join(f"{x.iterations}/{x.factorisations}/{x.linear_solves}" for x in levels),
+        peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, before_mb=before_mb,
         residual_drop=r.residual_drop, mass_flow_error=r.mass_flow_error,
         exit_angle=r.exit_flow_angle_deg, exit_mach=r.exit_mach, loss=r.loss,
         mixed_out_mach=r.mixed_out_mach, mixed_out_angle=r.mixed_out_angle_deg,
@@ -110,7 +135,9 @@ def main():
     parser.add_argument("--stepper")
     parser.add_argument("--precision")
     parser.add_argument("--linear-solver")
-    parser.add_argument("--worker", help=argparse.SUPPRESS)
+    parser.add_argument("--sequenced", action="store_true",
+                        help="solve each level by grid sequencing from coarse (the whole ladder timed)")
+    parser.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
     fields = {"flux": args.flux, "stepper": args.stepper, "factorisation_precision": args.precision,
               "linear_solver": args.linear_solver}
@@ -120,19 +147,23 @@ def main():
     if not 0.0 < args.exit_mach <= EXIT_MACH_MAX:
         parser.error(f"--exit-mach {args.exit_mach:g} is not allowed; use 0 < M2is <= {EXIT_MACH_MAX:g}")
     if args.worker:
-        return worker(args.worker, options, args.exit_mach)
-    flags = [f"--exit-mach={args.exit_mach}"] + [f"--{name}={value}" for name, value in
+        return worker(args.worker, options, args.exit_mach, args.sequenced)
+    flags = [f"--exit-mach={args.exit_mach}"] + ["--sequenced"] * args.sequenced + [f"--{name}={value}" for name, value in
              (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
               ("linear-solver", args.linear_solver)) if value]
-    rows = []
+    rows, paths = [], {}
+    ladder = list(LEVEL_POINTS)
     with tempfile.TemporaryDirectory() as tmp:
         for level in args.levels:
-            surfaces, mesh = build(args.case, level, args.quads)
-            path = Path(tmp) / f"{level}.npz"
-            save_mesh(mesh, surfaces, path)
+            needed = ladder[:ladder.index(level) + 1] if args.sequenced else [level]
+            for name in needed:
+                if name not in paths:
+                    surfaces, mesh = build(args.case, name, args.quads)
+                    paths[name] = Path(tmp) / f"{name}.npz"
+                    save_mesh(mesh, surfaces, paths[name])
             runs = []
             for _ in range(args.repeat):
-                out = subprocess.run([sys.executable, __file__, "--worker", str(path), *flags],
+                out = subprocess.run([sys.executable, __file__, *flags, "--worker", *map(str, (paths[n] for n in needed))],
                                      check=True, capture_output=True, text=True).stdout
                 runs.append(json.loads(out.strip().splitlines()[-1]))
             walls = [run["wall_s"] for run in runs]
@@ -147,17 +178,19 @@ def main():
                   f"max surface M_is {first['max_mach']:.3f}; wall {', '.join(f'{w:.2f}' for w in walls)} s",
                   flush=True)
     print(f"\n{Path(args.case).name}, exit M {args.exit_mach:.2f}, {'quad-dominant' if args.quads else 'triangle'} meshes, "
-          f"settings {options or 'default'}, {args.repeat} runs a level")
-    print("| level | cells | iterations | factorisations | linear solves | wall median [s] | wall min [s] "
-          "| CPU median [s] | peak [MB] | peak [kB/cell] |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          f"settings {options or 'default'}{', grid sequencing' * args.sequenced}, {args.repeat} runs a level")
+    print("| level | cells | iterations | factorisations | linear solves | ladder (it/LU/solves) | wall median [s] "
+          "| wall min [s] | CPU median [s] | peak [MB] | peak [kB/cell] | peak above start [kB/cell] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for row in rows:
+        above = max(run["peak_mb"] - run["before_mb"] for run in row["runs"])
         print(f"| {row['level']} | {row['cells']} | {row['iterations']} | {row['factorisations']} | "
-              f"{row['linear_solves']} | {row['median']:.2f} | {row['min']:.2f} | {row['cpu']:.2f} | {row['peak']:.0f} | "
-              f"{row['peak'] * 1024 / row['cells']:.1f} |")
+              f"{row['linear_solves']} | {row['ladder']} | {row['median']:.2f} | {row['min']:.2f} | {row['cpu']:.2f} | "
+              f"{row['peak']:.0f} | {row['peak'] * 1024 / row['cells']:.1f} | {above * 1024 / row['cells']:.1f} |")
     if len(rows) > 1:
         exponent = scaling_exponent([r["cells"] for r in rows], [r["median"] for r in rows])
-        print(f"fitted scaling exponent (median wall ~ cells^b): b = {exponent:.2f}")
+        cpu_exponent = scaling_exponent([r["cells"] for r in rows], [r["cpu"] for r in rows])
+        print(f"fitted scaling exponent (median wall ~ cells^b): b = {exponent:.2f}; CPU: b = {cpu_exponent:.2f}")
     for row in rows:
         if row["level"] == "medium" and args.exit_mach == EXIT_MACH and row["median"] > FLOOR_S:
             print(f"SLOW: medium {row['median']:.1f} s > {FLOOR_S} s floor")

@@ -6,7 +6,11 @@ from the last one's solution transferred to its cells (``transfer.py``: primitiv
 nearest source cell plus its least-squares gradient, the source cell's value where that leaves
 rho or p non-positive). Such a start has no smooth error left, only the difference of the two
 discretisations, so the finer solve can start at a high CFL number (``SEQUENCED_CFL_START``),
-late in the ramp, where the ILU(0)-GMRES solves need few iterations.
+late in the ramp: a level then takes 3-5 iterations and 1-2 factorisations where a direct
+solve takes 20-22 and 6-7 (A2 at exit Mach 0.8; see README "Transonic exits"). The start is not
+free of smooth error, though: the difference of two second-order discretisations is smooth, and
+ILU(0)-GMRES removes it as slowly as the guessed start's (see the README), so the LU factors
+(PARDISO) stay the linear solver that wins.
 
 Convergence on every level is the direct solve's: the drops are measured from the residual of the
 guessed start on that level's mesh (``solve_passage(reference_residual=...)``, one residual
@@ -31,6 +35,14 @@ from .transfer import cell_transfer
 
 SEQUENCED_CFL_START = 1e4
 """CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
+SEQUENCED_FREEZE_ORDERS = 5.0
+"""The limiter is frozen on the transferred levels once the residual is this far below r0 (or the
+settings' limiter_freeze_orders if more). The frozen limiter fixes the discrete solution, and the
+state it is frozen at depends on the path: A2 medium at exit Mach 0.8, a direct solve frozen at 3
+orders (the default) and one frozen at 4 differ by 1.4e-6 RMS in surface Mach number; the
+sequenced level frozen at 3 orders (the state after its first Newton step from a start 2.8 orders
+down) by 7.0e-6 from the first and 8.1e-6 from the second; frozen at 5, by 1.4e-6 and 1.8e-8:
+the direct solve's answer with the same frozen limiter."""
 
 
 @dataclass(frozen=True)
@@ -77,7 +89,8 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()
     later = dataclasses.replace(settings, cfl_start=max(cfl_start, settings.cfl_start),
-                                cfl_max=max(settings.cfl_max, cfl_start))
+                                cfl_max=max(settings.cfl_max, cfl_start),
+                                limiter_freeze_orders=max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS))
     results, previous, U = [], None, None
     for index, mesh in enumerate(meshes):
         level_settings = (first_settings or settings) if index == 0 else later
