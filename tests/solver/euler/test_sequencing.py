@@ -8,7 +8,7 @@ from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
 from solver.euler.mesh import build_face_mesh
-from solver.euler.sequencing import solve_sequenced
+from solver.euler.sequencing import SEQUENCED_FREEZE_ORDERS, solve_sequenced
 from solver.euler.transfer import cell_transfer
 
 PITCH = 0.8
@@ -113,16 +113,22 @@ def a2_meshes():
 @pytest.mark.slow
 @pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
 def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
-    """A2 at exit Mach 0.8 (default settings): coarse by PARDISO, then medium from it by
-    ILU(0)-GMRES; the medium level's surface Mach numbers are the direct PARDISO solve's to RMS
-    1e-6, and the coarse level's are the coarse direct solve's (the same solve)."""
+    """A2 at exit Mach 0.8, default settings: coarse, then medium from it. The coarse level is the
+    direct coarse solve (the same path); the medium level is the direct medium solve with its
+    limiter frozen where the sequenced level freezes it (SEQUENCED_FREEZE_ORDERS) to RMS 1e-6 in
+    surface Mach number (measured 1.8e-8), and no farther from today's direct solve (frozen at 3
+    orders) than that one is (both ~1.4e-6: the frozen limiter's path), in fewer iterations."""
     section, meshes = a2_meshes
     conditions = EulerFlowConditions(section.inlet_angle, 0.8, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
-    direct = {level: solve_passage(mesh, conditions, settings) for level, mesh in meshes.items()}
-    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions,
-                                EulerSettings(progress=False, linear_solver="ilu0"), first_settings=settings)
+    coarse = solve_passage(meshes["coarse"], conditions, settings)
+    medium = solve_passage(meshes["medium"], conditions, settings)
+    frozen_alike = solve_passage(meshes["medium"], conditions,
+                                 EulerSettings(progress=False, limiter_freeze_orders=SEQUENCED_FREEZE_ORDERS))
+    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions, settings)
     assert sequenced.converged, [r.reason for r in sequenced.levels]
-    for level, result in zip(("coarse", "medium"), sequenced.levels):
-        assert _rms(result.wall.mach_is, direct[level].wall.mach_is) < 1e-6, level
-    assert sequenced.result.iterations < direct["medium"].iterations
+    first, last = sequenced.levels
+    assert _rms(first.wall.mach_is, coarse.wall.mach_is) == 0.0
+    assert _rms(last.wall.mach_is, frozen_alike.wall.mach_is) < 1e-6
+    assert _rms(last.wall.mach_is, medium.wall.mach_is) <= 1.05 * _rms(frozen_alike.wall.mach_is, medium.wall.mach_is)
+    assert last.iterations < medium.iterations and last.factorisations < medium.factorisations
