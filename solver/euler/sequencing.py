@@ -99,6 +99,7 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
             result = solve_passage(mesh, conditions, level_settings, passage=passage)
         else:
             initial = transferred_state(previous, U, passage)
+            previous = U = None  # the coarser level's face mesh and discretisation: freed before this solve
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
                                    reference_residual=reference_residual(passage, level_settings))
         results.append(result)
