@@ -4,13 +4,13 @@ The meshes (coarse to fine, one passage; the caller builds them, this package kn
 meshing) are solved in turn: the first from the guessed start (``solve_passage``), every next one
 from the last one's solution transferred to its cells (``transfer.py``: primitive variables,
 nearest source cell plus its least-squares gradient, the source cell's value where that leaves
-rho or p non-positive). Such a start has no smooth error left, only the difference of the two
-discretisations, so the finer solve can start at a high CFL number (``SEQUENCED_CFL_START``),
-late in the ramp: a level then takes 3-5 iterations and 1-2 factorisations where a direct
-solve takes 20-22 and 6-7 (A2 at exit Mach 0.8; see README "Transonic exits"). The start is not
-free of smooth error, though: the difference of two second-order discretisations is smooth, and
-ILU(0)-GMRES removes it as slowly as the guessed start's (see the README), so the LU factors
-(PARDISO) stay the linear solver that wins.
+rho or p non-positive). Such a start is 2.8-3.6 orders below the guessed one's residual, so the
+finer solve can start at a high CFL number (``SEQUENCED_CFL_START``), late in the ramp: a level
+then takes 3-5 iterations and 1-2 factorisations where a direct solve takes 20-44 and 6-26 (A2
+at exit Mach 0.8, medium to the 294,534-cell finest; see README "Transonic exits"). Its error is
+still smooth, though (the difference of two second-order discretisations), and ILU(0)-GMRES
+removes it as slowly as the guessed start's, so the LU factors (PARDISO) stay the linear solver
+that wins.
 
 Convergence on every level is the direct solve's: the drops are measured from the residual of the
 guessed start on that level's mesh (``solve_passage(reference_residual=...)``, one residual
