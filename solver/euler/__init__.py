@@ -8,6 +8,6 @@ from bladegen.lazy import lazy_exports
 
 EXPORTS = {"EulerInputError": "errors", "EulerResult": "solve", "EulerSettings": "conditions",
            "EulerFlowConditions": "conditions", "MeshError": "errors", "WallFaces": "postprocess",
-           "solve_passage": "solve", "write_flow_vtu": "output"}
+           "solve_passage": "solve", "solve_sequenced": "sequencing", "write_flow_vtu": "output"}
 __all__ = sorted(EXPORTS)
 __getattr__ = lazy_exports(__name__, EXPORTS)
