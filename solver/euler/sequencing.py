@@ -37,7 +37,10 @@ SEQUENCED_CFL_START = 1e4
 """CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
 SEQUENCED_FREEZE_ORDERS = 5.0
 """The limiter is frozen on the transferred levels once the residual is this far below r0 (or the
-settings' limiter_freeze_orders if more). The frozen limiter fixes the discrete solution, and the
+settings' limiter_freeze_orders if more), or once the residual rises past the settings'
+limiter_freeze_orders (``solve._freeze_limiter``: with shocks an unfrozen limiter stalls the
+residual at 3-4 orders; A2 medium at exit Mach 1.1 then converges in 5 iterations, 1
+factorisation). The frozen limiter fixes the discrete solution, and the
 state it is frozen at depends on the path: A2 medium at exit Mach 0.8, a direct solve frozen at 3
 orders (the default) and one frozen at 4 differ by 1.4e-6 RMS in surface Mach number; the
 sequenced level frozen at 3 orders (the state after its first Newton step from a start 2.8 orders
@@ -89,8 +92,8 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()
     later = dataclasses.replace(settings, cfl_start=max(cfl_start, settings.cfl_start),
-                                cfl_max=max(settings.cfl_max, cfl_start),
-                                limiter_freeze_orders=max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS))
+                                cfl_max=max(settings.cfl_max, cfl_start))
+    late_freeze = max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS)
     results, previous, U = [], None, None
     for index, mesh in enumerate(meshes):
         level_settings = (first_settings or settings) if index == 0 else later
@@ -101,7 +104,8 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
             initial = transferred_state(previous, U, passage)
             previous = U = None  # the coarser level's face mesh and discretisation: freed before this solve
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
-                                   reference_residual=reference_residual(passage, level_settings))
+                                   reference_residual=reference_residual(passage, level_settings),
+                                   late_freeze_orders=late_freeze)
         results.append(result)
         if on_level is not None:
             on_level(index, result)

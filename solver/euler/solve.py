@@ -79,6 +79,17 @@ def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
     return relax < 1.0 and drop >= START_ORDERS and stepper.lag is not None and stepper.lag >= RETAKE_LAG
 
 
+def _freeze_limiter(drop, history, settings, late_freeze_orders) -> bool:
+    """Whether to freeze the limiter now: once the drop reaches ``settings.limiter_freeze_orders``;
+    with ``late_freeze_orders`` (a sequenced level, ``sequencing.py``) once it reaches that, or
+    once the residual rose at a drop past the settings' (where an unfrozen limiter stalls it: A2
+    medium at exit Mach 1.1 from the coarse solution stayed at 3-4 orders for 120 iterations)."""
+    if late_freeze_orders is None:
+        return drop >= settings.limiter_freeze_orders
+    rose = len(history) > 1 and history[-1] > history[-2]
+    return drop >= late_freeze_orders or (rose and drop >= settings.limiter_freeze_orders)
+
+
 @dataclass(frozen=True)
 class EulerResult:
     """Solution and derived quantities (SI units, per metre span, axial chord 1 m)."""
@@ -194,7 +205,8 @@ class Passage:
 def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(),
                   on_iteration: Callable[[int, int, float], None] | None = None, *,
                   initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
-                  passage: Passage | None = None, reference_residual: float | None = None) -> EulerResult:
+                  passage: Passage | None = None, reference_residual: float | None = None,
+                  late_freeze_orders: float | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
     ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
@@ -204,7 +216,9 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
     ``reference_residual``: the density-residual RMS r0 that the drops (convergence, limiter freeze,
     the stepper's Newton entry and target) are measured from, instead of the first residual's (a
     sequenced solve passes the guessed start's on this mesh, ``sequencing.py``, so that its good
-    start converges to the direct solve's criterion)."""
+    start converges to the direct solve's criterion); ``late_freeze_orders``: freeze the limiter at
+    this drop instead, or at the first rise of the residual once it is past the settings'
+    limiter_freeze_orders (see ``_freeze_limiter``)."""
     start = time.perf_counter()
     g = conditions.gamma
     passage = passage or Passage(mesh, conditions, settings)
@@ -252,7 +266,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
             break
         if iteration == settings.max_iterations:
             break
-        if settings.second_order and phi is None and drop >= settings.limiter_freeze_orders:
+        if settings.second_order and phi is None and _freeze_limiter(drop, history, settings, late_freeze_orders):
             phi = evaluation.phi
         if iteration:
             trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
