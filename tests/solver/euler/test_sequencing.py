@@ -132,3 +132,37 @@ def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
     assert _rms(last.wall.mach_is, frozen_alike.wall.mach_is) < 1e-6
     assert _rms(last.wall.mach_is, medium.wall.mach_is) <= 1.05 * _rms(frozen_alike.wall.mach_is, medium.wall.mach_is)
     assert last.iterations < medium.iterations and last.factorisations < medium.factorisations
+
+
+def test_a_transferred_level_freezes_its_limiter_late_or_when_the_residual_rises():
+    """solve._freeze_limiter: the direct rule (3 orders) without late_freeze_orders; with it, at
+    that drop, or at a rise of the residual past the settings' 3 orders, never before them."""
+    from solver.euler.solve import _freeze_limiter
+
+    settings = EulerSettings(progress=False)
+    falling, rising = [1.0, 0.5], [0.5, 1.0]
+    assert _freeze_limiter(3.2, falling, settings, None) and not _freeze_limiter(2.9, rising, settings, None)
+    assert not _freeze_limiter(3.5, falling, settings, 5.0)
+    assert _freeze_limiter(3.5, rising, settings, 5.0)
+    assert not _freeze_limiter(2.5, rising, settings, 5.0)
+    assert _freeze_limiter(5.1, falling, settings, 5.0)
+    assert not _freeze_limiter(3.5, [0.5], settings, 5.0)  # the first residual has nothing to rise from
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
+def test_sequenced_a2_medium_at_a_transonic_exit_converges(a2_meshes):
+    """A2 at exit Mach 1.1 (shocks; the limiter frozen at the residual's first rise past 3
+    orders): the sequenced medium level converges in fewer factorisations than the direct solve,
+    to its exit angle within 1e-3 deg and its loss within 1e-4 (measured 1.3e-4 deg and 1e-5:
+    the frozen limiter's path at the shocks)."""
+    section, meshes = a2_meshes
+    conditions = EulerFlowConditions(section.inlet_angle, 1.1, exit_angle_guess_deg=section.exit_angle)
+    settings = EulerSettings(progress=False)
+    direct = solve_passage(meshes["medium"], conditions, settings)
+    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions, settings)
+    last = sequenced.result
+    assert sequenced.converged and last.reason.startswith("residual dropped"), last.reason
+    assert last.factorisations < direct.factorisations and last.iterations < direct.iterations
+    assert abs(last.exit_flow_angle_deg - direct.exit_flow_angle_deg) < 1e-3
+    assert abs(last.loss - direct.loss) < 1e-4
