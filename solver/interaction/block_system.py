@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
+from solver.euler.compiled import compiled
+
 SOLVE_TOLERANCE = 1e-10
 """Largest |M x - b| / |b| accepted from the structured solve."""
 REFINEMENTS = 2
@@ -73,22 +75,22 @@ class NewtonSystem:
         np.add.at(y, self.rows, np.einsum("kij,kj->ki", self.lower, x3[self.cols]))
         return y.reshape(-1) + self.speed @ (self.influence @ x3[:, 2])
 
-    def _factors(self) -> tuple[np.ndarray, list]:
-        """(inverses of the diagonal blocks, [(row, column, block scaled by the row's inverse)] in
-        row order); raises numpy.linalg.LinAlgError where a diagonal block is singular."""
+    def _factors(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(inverses of the diagonal blocks, and in row order the rows, columns and blocks of L
+        scaled by their row's inverse); raises numpy.linalg.LinAlgError where a diagonal block is
+        singular."""
         inverse = np.linalg.inv(self.diagonal)
         order = np.argsort(self.rows, kind="stable")
-        scaled = np.matmul(inverse[self.rows[order]], self.lower[order])
-        return inverse, list(zip(self.rows[order].tolist(), self.cols[order].tolist(), scaled))
+        scaled = np.ascontiguousarray(np.matmul(inverse[self.rows[order]], self.lower[order]))
+        return inverse, self.rows[order].astype(np.int64), self.cols[order].astype(np.int64), scaled
 
     def _forward(self, factors, b: np.ndarray) -> np.ndarray:
         """L^-1 b for b (3N, M): each station's rows scaled by the inverse of its diagonal block,
         then forward substitution block by block in row order (every block's column is an
-        earlier station)."""
-        inverse, blocks = factors
-        z = np.matmul(inverse, b.reshape(inverse.shape[0], 3, -1))
-        for row, col, block in blocks:
-            z[row] -= block @ z[col]
+        earlier station; ``_substitute``)."""
+        inverse, rows, cols, scaled = factors
+        z = np.ascontiguousarray(np.matmul(inverse, b.reshape(inverse.shape[0], 3, -1)))
+        _substitute(z, rows, cols, scaled)
         return z.reshape(b.shape)
 
     def lower_solve(self, b: np.ndarray) -> np.ndarray:
@@ -114,3 +116,17 @@ class NewtonSystem:
             a = self._forward(factors, error[:, None])[:, 0]
             x = x + a - z @ lu_solve(coupled, self.influence @ a[2::3])
         return np.linalg.solve(self.dense(), b)
+
+
+@compiled
+def _substitute(z, rows, cols, scaled):
+    """z[rows[k]] -= scaled[k] @ z[cols[k]] for k in order, in place (z (N, 3, M)): the block
+    forward substitution of ``NewtonSystem._forward``, compiled because its ~2N steps on 3 x M
+    blocks cost numpy's call overhead, not arithmetic (45 of 370 ms CPU of a coupled NACA 0012
+    solution at 4 deg)."""
+    for k in range(rows.shape[0]):
+        row, col = rows[k], cols[k]
+        for i in range(3):
+            a0, a1, a2 = scaled[k, i, 0], scaled[k, i, 1], scaled[k, i, 2]
+            for m in range(z.shape[2]):
+                z[row, i, m] -= a0 * z[col, 0, m] + a1 * z[col, 1, m] + a2 * z[col, 2, m]
