@@ -19,6 +19,10 @@
    fit is well above the data's scatter (bladegen.fit.scatter).
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
+7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
+   itself with both splines ending G2 on the fitted circle as the written case builds them
+   (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
+   throat node at o from the blade above's arc), so the deviations reported are the written blade's.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
@@ -39,12 +43,12 @@ from .fair import fair_fit
 from .fairness import paper_sign_changes
 from .inputs import BladePoints
 from .interpolation import PointCurve
-from .model import SURFACES, ThroatCircle
+from .model import SURFACES, ArcEnd, ThroatCircle
 from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import Solution
+from .solve import Solution, solve
 from .strategy import fit_parameters
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -163,6 +167,12 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                        f"--nodes out and the fit chooses the count"
                                  for i, name in enumerate(SURFACES)})
     solution, fairing = fair_fit(data, throat, refinement.solution, float(tolerance))
+    rounding, rounding_throat = kept_rounding(points, data)
+    rounding_note = None
+    if rounding is not None:
+        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch)
+        if rounding_note is not None:
+            rounding, rounding_throat = None, None
     params = solution.parameters
     surfaces = {}
     for name in SURFACES:
@@ -177,12 +187,6 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]
-    rounding, rounding_throat = kept_rounding(points, data)
-    rounding_note = None
-    if rounding is not None:
-        rounding_note = rounding_refusal(rounding, surfaces)
-        if rounding_note is not None:
-            rounding, rounding_throat = None, None
     return FitResult(
         suction=surfaces["suction"], pressure=surfaces["pressure"],
         construction_angle=params.leading_edge.construction_angle, root_thickness=params.leading_edge.root_thickness,
@@ -203,6 +207,27 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
     rounding = fit_rounding(*regions)
     measured = measure_throat(data["suction"], rounding.centre + np.array([0.0, points.pitch]))
     return rounding, measured.radius - rounding.radius
+
+
+def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
+               rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
+    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
+    fit's parameters and weights (bladegen.fit.fair) solved again with every evaluation building the
+    surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
+    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``."""
+    params = fair.parameters
+    note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
+    if note is not None:
+        return fair, note
+    angles = params.suction.end_angle, params.pressure.end_angle
+    ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
+    weights = {name: math.sqrt(fairing[name].weight) for name in SURFACES}
+    try:
+        return solve(data, throat, params, fairness=weights, ends=ends), None
+    except ValueError as error:
+        return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the rounding "
+                      f"is left out and the surfaces end where it begins")
 
 
 def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:

@@ -33,7 +33,8 @@ from bladegen.leading_edge import LeadingEdgeSide
 from bladegen.polycurve import PiecewiseCurve
 from bladegen.quartic import fit_quartic
 from bladegen.surface import Surface
-from bladegen.throat import place_throat_node
+from bladegen.throat import place_throat_node, place_throat_node_on_arc
+from bladegen.trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse
 
 CONSTRUCTION_X = 0.2
 """Xc [b] of the reported construction points (the paper's value in Table 1)."""
@@ -206,12 +207,69 @@ class BuiltSpline:
     """End-segment arc length A at P1 [b]."""
     a_end: float
     """End-segment arc length A at Pn [b]."""
+    ramp: np.ndarray | None = None
+    """(6, 2) a_k of the curvature ramp from the spline's end B to the join on a trailing-edge arc
+    (bladegen.trailing_edge.CurvatureRamp), or None; ``coefficients`` are then the quartics P1..B."""
+
+    def curve(self) -> tuple[np.ndarray, PiecewiseCurve]:
+        """(nodes, curve) of the surface's spline part: the quartics and, with a ramp, the ramp (its
+        start B a node, the quartics padded to degree 5, as bladegen.blade.ramped_spline lays them)."""
+        if self.ramp is None:
+            return self.parameters.nodes, PiecewiseCurve(self.coefficients)
+        padded = np.pad(self.coefficients, ((0, 0), (0, 1), (0, 0)))
+        nodes = np.insert(self.parameters.nodes, -1, self.ramp[0], axis=0)
+        return nodes, PiecewiseCurve(np.concatenate([padded, self.ramp[None]]))
 
 
-def build_splines(splines: list[SplineParameters], throat: ThroatCircle | None) -> list[BuiltSpline]:
+@dataclass(frozen=True)
+class ArcEnd:
+    """One surface's end on the fitted rounding, as the fitted case builds it (bladegen.blade): Pn is
+    the join J of the circle for the spline's end angle, met G2 (bladegen.blade.spline_to_arc: the
+    matched end scale, else a curvature ramp); the suction throat node lies at the throat o from
+    the blade above's circle (bladegen.throat.place_throat_node_on_arc). For a circle the join and
+    its curvature -+1/r depend on the end angle only, so the ellipse's axis (the bisector of the end
+    angles it was laid with) does not matter."""
+
+    ellipse: TrailingEdgeEllipse
+    side: str
+    throat: float
+    """o [b] from the blade above's arc to the throat node."""
+    pitch: float
+    """S [b]: the blade above is this one moved by (0, S)."""
+
+    def build(self, spline: SplineParameters) -> BuiltSpline:
+        """The spline ending on the arc; ValueError subclasses when it cannot (bladegen.blade's errors)."""
+        from bladegen.blade import spline_to_arc
+
+        arc = TrailingEdgeArc(self.ellipse, self.side, self.ellipse.join_angle(self.side, spline.end_angle, "fit"))
+        nodes = spline.nodes.copy()
+        nodes[-1] = arc.join
+        if not nodes[-1, 0] > nodes[-2, 0]:
+            raise ValueError(f"the join x = {nodes[-1, 0]:.6g} is not downstream of the last node")
+        k = spline.throat_index
+        if k is not None:
+            frame = lambda phi: self.ellipse.offset_frame(phi, (0.0, self.pitch))  # noqa: E731 - the solver's target
+            placed, _ = place_throat_node_on_arc(nodes, k, frame, self.throat, spline.start_angle,
+                                                 spline.start_curvature, spline.end_angle, arc.join_curvature)
+            if not placed.nodes[k - 1, 0] < placed.nodes[k, 0] < placed.nodes[k + 1, 0]:
+                raise ValueError("the throat node leaves the x order of its neighbours")
+            return BuiltSpline(replace(spline, nodes=placed.nodes), placed.coefficients, float(placed.a_start),
+                               float(placed.a_end))
+        out, coefficients, a_start, a_end = spline_to_arc(spline, nodes, arc)
+        if out.shape[0] == nodes.shape[0]:
+            return BuiltSpline(replace(spline, nodes=nodes), coefficients, float(a_start), float(a_end))
+        return BuiltSpline(replace(spline, nodes=nodes), coefficients[:-1, :5], float(a_start), float(a_end),
+                           coefficients[-1].copy())
+
+
+def build_splines(splines: list[SplineParameters], throat: ThroatCircle | None,
+                  end: ArcEnd | None = None) -> list[BuiltSpline]:
     """Solve splines of one surface (same node count and throat node) in one batch; the throat
     node, if any, is moved onto the throat circle by bladegen.throat (the current node is the
-    starting guess). Raises ValueError subclasses when any of them has no solution."""
+    starting guess). With ``end``, each ends on the trailing-edge arc instead (ArcEnd.build, one by
+    one). Raises ValueError subclasses when any of them has no solution."""
+    if end is not None:
+        return [end.build(spline) for spline in splines]
     nodes = np.stack([spline.nodes for spline in splines])
     angles = np.array([[spline.start_angle, spline.start_curvature, spline.end_angle] for spline in splines]).T
     k = splines[0].throat_index
@@ -229,7 +287,7 @@ def build_spline(spline: SplineParameters, throat: ThroatCircle | None) -> Built
     return build_splines([spline], throat)[0]
 
 
-def irregularity(coefficients: np.ndarray) -> str | None:
+def irregularity(coefficients: np.ndarray, joined: bool = False) -> str | None:
     """Why the spline (n-1, 5, 2) is no fair blade surface, or None.
 
     Its x must rise along every segment (x' > 0, sampled at nine points per segment: the case
@@ -238,10 +296,14 @@ def irregularity(coefficients: np.ndarray) -> str | None:
     MIN_SPEED_RATIO times the segment's chord (the exact minimum of the degree-6 polynomial
     |r'|^2 on [0, 1], unless its Bernstein coefficients already bound it above with BOUND_MARGIN):
     a segment that nearly stops has a near-cusp, a curvature spike that points one interval apart
-    cannot see. The Table-1 blades have speed ratios of 0.61 and more.
+    cannot see. The Table-1 blades have speed ratios of 0.61 and more. A spline ``joined`` to a
+    trailing-edge arc (bladegen.fit.model.ArcEnd) is slow at its end by design: the matched end scale
+    that meets the arc's curvature there is short, so its last segment is held to x rising only.
     """
     if np.min(_SLOPE_BASIS @ coefficients[:, 1:, 0].T) <= 0.0:
         return "a spline segment turns back in x"
+    if joined:
+        coefficients = coefficients[:-1]
     d = coefficients[:, 1:, :] * np.arange(1.0, 5.0)[:, None]  # r'(u) of every segment (segments, 4, 2)
     speed2 = _product(d[..., 0], d[..., 0]) + _product(d[..., 1], d[..., 1])  # |r'|^2, degree 6 (segments, 7)
     chord = np.linalg.norm(np.sum(coefficients[:, 1:], axis=1), axis=-1)
@@ -320,5 +382,5 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
     curve = LeadingEdgeSide.build(leading_edge.construction_angle, leading_edge.construction_point(side),
                                   leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
                                   leading_edge.nu(side))
-    return Surface(name, spline.parameters.nodes, PiecewiseCurve(spline.coefficients), curve, spline.a_start,
-                   spline.a_end)
+    nodes, body = spline.curve()
+    return Surface(name, nodes, body, curve, spline.a_start, spline.a_end)

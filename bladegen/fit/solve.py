@@ -98,12 +98,15 @@ class Problem:
     """The residual and Jacobian of one fit: data points per surface, throat circle, layout."""
 
     def __init__(self, points: dict[str, np.ndarray], throat: ThroatCircle, template: BladeParameters,
-                 free: np.ndarray | None = None, splines_only: bool = False, fairness: dict | None = None):
+                 free: np.ndarray | None = None, splines_only: bool = False, fairness: dict | None = None,
+                 ends: dict | None = None):
         """`points`: {surface: (N, 2)} for the surfaces fitted; `free`: indices of the parameter
         vector the fit moves (default all); the rest keep their values in `template`;
         `splines_only`: fit the splines alone (SplineCurve, no leading edge; `free` must then
-        hold no leading-edge parameter)."""
+        hold no leading-edge parameter); `ends`: {surface: bladegen.fit.model.ArcEnd} of the surfaces
+        that end on a rounded trailing edge's arc (their splines built one by one)."""
         self.splines_only = splines_only
+        self.ends = dict(ends or {})
         self.fairness = {name: float(weight) for name, weight in (fairness or {}).items() if weight > 0.0}
         """{surface: sqrt(lambda)}: the unfairness rows (bladegen.fit.fairness) appended per surface."""
         self.names = tuple(name for name in SURFACES if name in points)
@@ -174,21 +177,21 @@ class Problem:
         with `fair`, is no fair surface (the Jacobian's steps of 1e-7 do not ask)."""
         if not np.all(np.isfinite(spline.coefficients)):
             raise _Failed("the spline is not finite")
-        reason = irregularity(spline.coefficients) if fair else None
+        reason = irregularity(spline.coefficients, name in self.ends) if fair else None
         if reason:
             raise _Failed(reason)
         if self.splines_only:
-            return SplineCurve(PiecewiseCurve(spline.coefficients))
+            return SplineCurve(spline.curve()[1])
         try:
             with np.errstate(all="ignore"):
                 return build_leading_edge(name, leading_edge, spline)
         except ValueError as exc:
             raise _Failed(str(exc)) from None
 
-    def _splines_of(self, splines: list[SplineParameters]) -> list[BuiltSpline]:
+    def _splines_of(self, name: str, splines: list[SplineParameters]) -> list[BuiltSpline]:
         try:
             with np.errstate(all="ignore"):  # hopeless trial steps overflow; they fail in _surface
-                return build_splines(splines, self.throat)
+                return build_splines(splines, self.throat, self.ends.get(name))
         except ValueError as exc:
             raise _Failed(str(exc)) from None
 
@@ -199,7 +202,7 @@ class Problem:
         for name in names:
             key = params.spline(name).key()
             if self._last_spline.get(name, (None,))[0] != key:  # moving the leading edge keeps the spline
-                self._last_spline[name] = (key, self._splines_of([params.spline(name)])[0])
+                self._last_spline[name] = (key, self._splines_of(name, [params.spline(name)])[0])
             spline = self._last_spline[name][1]
             built[name] = (self._surface(name, params.leading_edge, spline), spline)
         return params, built
@@ -239,8 +242,17 @@ class Problem:
             return np.full(self.rows(), FAILED_RESIDUAL)
         splines = self._recent[x.tobytes()][3]
         return np.concatenate([feet[name].distance for name in self.names]
-                              + [self.fairness[name] * unfairness_rows(splines[name].coefficients)
+                              + [self.fairness[name] * self._unfairness(name, splines[name].coefficients)
                                  for name in self._fair_names()])
+
+    def _unfairness(self, name: str, coefficients: np.ndarray) -> np.ndarray:
+        """The unfairness rows of surface `name`'s splines (bladegen.fit.fairness); for a spline ending on
+        a trailing-edge arc those of its last segment zero: its curvature climbs to the arc's there by
+        design (G2 join), which is no wiggle to penalise."""
+        rows = unfairness_rows(coefficients)
+        if name in self.ends:
+            rows[..., -FAIR_POINTS:] = 0.0
+        return rows
 
     def _noses(self, name: str, variants: list, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Leading-edge points at fixed parameters `tau` (K,) of M variants (leading-edge
@@ -282,7 +294,7 @@ class Problem:
             f = feet[name]
             fair = None
             if name in self.fairness:  # the spline's unfairness rows: moved by the spline columns only
-                base_rows = unfairness_rows(splines[name].coefficients)
+                base_rows = self._unfairness(name, splines[name].coefficients)
                 fair = slice(fair_offset, fair_offset + base_rows.size)
                 fair_offset += base_rows.size
             nose = np.nonzero(f.tau < 1.0)[0] if not self.splines_only else np.arange(0)
@@ -294,9 +306,11 @@ class Problem:
             spline_columns = [j for j in columns if self.free[j] >= self.n_le]
             try:  # one batch for all the columns that move the spline
                 batch = dict(zip(spline_columns, self._splines_of(
-                    [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns])))
+                    name, [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns])))
             except _Failed:
                 batch = {}
+            if any(spline.ramp is not None for spline in (splines[name], *batch.values())):
+                batch = {}  # a ramp adds a part: the feet's segments differ, each column one step back
             forward = [j for j in columns if self.free[j] < self.n_le
                        or (j in batch and np.all(np.isfinite(batch[j].coefficients)))]
             if nose.size and forward:  # the leading edges of all forward steps as one batch
@@ -320,17 +334,17 @@ class Problem:
                 jac[distances, built] = (-np.sum(f.direction * (shifted - f.point), axis=-1) / steps[built][:, None]).T
                 if fair is not None and stepped:
                     columns_moved = [built[i] for i in stepped]
-                    jac[fair, columns_moved] = (self.fairness[name] * (unfairness_rows(stack) - base_rows)
+                    jac[fair, columns_moved] = (self.fairness[name] * (self._unfairness(name, stack) - base_rows)
                                                 / steps[columns_moved][:, None]).T
             for j in (j for j in columns if j not in noses):  # one step back where the forward step builds no blade
                 shifted, step, spline = f.point.copy(), -steps[j], None
                 try:
                     moved = self._params(x, j, step)
                     if self.free[j] >= self.n_le:
-                        spline = self._splines_of([moved.spline(name)])[0]
+                        spline = self._splines_of(name, [moved.spline(name)])[0]
                         if not np.all(np.isfinite(spline.coefficients)):
                             continue
-                        shifted[body] = PiecewiseCurve(spline.coefficients).point(body_t)
+                        shifted[body] = spline.curve()[1].point(body_t)
                     if nose.size:
                         le = self._surface(name, moved.leading_edge, spline or splines[name], fair=False)
                         shifted[nose] = le.point(f.tau[nose])
@@ -338,7 +352,7 @@ class Problem:
                     continue
                 jac[distances, j] = -np.sum(f.direction * (shifted - f.point), axis=-1) / step
                 if fair is not None and spline is not None:
-                    jac[fair, j] = self.fairness[name] * (unfairness_rows(spline.coefficients) - base_rows) / step
+                    jac[fair, j] = self.fairness[name] * (self._unfairness(name, spline.coefficients) - base_rows) / step
         return jac
 
 
@@ -371,13 +385,14 @@ def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, para
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
           free: np.ndarray | None = None, splines_only: bool = False,
           max_evaluations: int = MAX_EVALUATIONS, fairness: dict | None = None,
-          enough: float | None = None) -> Solution:
+          enough: float | None = None, ends: dict | None = None) -> Solution:
     """Least-squares fit of `points` ({surface: (N, 2)}, one or both surfaces) from `start` over
     the parameters `free` (default all; see Problem); raises ValueError if `start` builds no blade.
     `enough`: a sum of squared residuals [b^2] at which the solve ends after the Levenberg-Marquardt
-    run that reaches it (for a fit that only starts another, e.g. bladegen.fit.refine's)."""
+    run that reaches it (for a fit that only starts another, e.g. bladegen.fit.refine's); `ends`: the
+    surfaces ending on a rounded trailing edge's arc (Problem)."""
     try:
-        problem = Problem(points, throat, start, free, splines_only, fairness)
+        problem = Problem(points, throat, start, free, splines_only, fairness, ends)
         x0 = problem.base[problem.free]
         problem.evaluate(x0)
     except (_Failed, ValueError) as exc:
