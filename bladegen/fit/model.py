@@ -210,6 +210,8 @@ class BuiltSpline:
     ramp: np.ndarray | None = None
     """(6, 2) a_k of the curvature ramp from the spline's end B to the join on a trailing-edge arc
     (bladegen.trailing_edge.CurvatureRamp), or None; ``coefficients`` are then the quartics P1..B."""
+    arc: TrailingEdgeArc | None = None
+    """The half arc of the trailing edge after Pn (bladegen.fit.model.ArcEnd), or None: a wedge."""
 
     def curve(self) -> tuple[np.ndarray, PiecewiseCurve]:
         """(nodes, curve) of the surface's spline part: the quartics and, with a ramp, the ramp (its
@@ -254,12 +256,12 @@ class ArcEnd:
             if not placed.nodes[k - 1, 0] < placed.nodes[k, 0] < placed.nodes[k + 1, 0]:
                 raise ValueError("the throat node leaves the x order of its neighbours")
             return BuiltSpline(replace(spline, nodes=placed.nodes), placed.coefficients, float(placed.a_start),
-                               float(placed.a_end))
+                               float(placed.a_end), arc=arc)
         out, coefficients, a_start, a_end = spline_to_arc(spline, nodes, arc)
         if out.shape[0] == nodes.shape[0]:
-            return BuiltSpline(replace(spline, nodes=nodes), coefficients, float(a_start), float(a_end))
+            return BuiltSpline(replace(spline, nodes=nodes), coefficients, float(a_start), float(a_end), arc=arc)
         return BuiltSpline(replace(spline, nodes=nodes), coefficients[:-1, :5], float(a_start), float(a_end),
-                           coefficients[-1].copy())
+                           coefficients[-1].copy(), arc)
 
 
 def build_splines(splines: list[SplineParameters], throat: ThroatCircle | None,
@@ -383,4 +385,4 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
                                   leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
                                   leading_edge.nu(side))
     nodes, body = spline.curve()
-    return Surface(name, nodes, body, curve, spline.a_start, spline.a_end)
+    return Surface(name, nodes, body, curve, spline.a_start, spline.a_end, trailing_edge=spline.arc)
