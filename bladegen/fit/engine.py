@@ -40,7 +40,7 @@ from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
 from .fair import fair_fit
-from .fairness import paper_sign_changes
+from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ArcEnd, ThroatCircle
@@ -173,6 +173,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch)
         if rounding_note is not None:
             rounding, rounding_throat = None, None
+        else:
+            fairing = {name: joined_fairing(fairing[name], solution, name, data[name].shape[0]) for name in SURFACES}
     params = solution.parameters
     surfaces = {}
     for name in SURFACES:
@@ -209,12 +211,20 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
     return rounding, measured.radius - rounding.radius
 
 
+JOINED_RETRIES = 2
+"""Times the joined fit is solved again with the fairing weight of a surface over its RMS bound quartered
+(as bladegen.fit.fair retries); measured on the real B2 file: 6.964e-5 b against the bound 6.954e-5 b
+with the fair fit's weight."""
+
+
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
                rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
     """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
     fit's parameters and weights (bladegen.fit.fair) solved again with every evaluation building the
     surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
-    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``."""
+    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
+    whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
+    quartered, up to JOINED_RETRIES times."""
     params = fair.parameters
     note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
@@ -222,12 +232,47 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
     ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
-    weights = {name: math.sqrt(fairing[name].weight) for name in SURFACES}
-    try:
-        return solve(data, throat, params, fairness=weights, ends=ends), None
-    except ValueError as error:
-        return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the rounding "
-                      f"is left out and the surfaces end where it begins")
+    weights = {name: fairing[name].weight for name in SURFACES}
+    for _ in range(JOINED_RETRIES + 1):
+        try:
+            joined = solve(data, throat, params, fairness={n: math.sqrt(w) for n, w in weights.items()}, ends=ends)
+        except ValueError as error:
+            return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
+                          f"rounding is left out and the surfaces end where it begins")
+        broken = [name for name in SURFACES if weights[name] > 0.0
+                  and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
+        if not broken:
+            break
+        for name in broken:
+            weights[name] *= 0.25
+    return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
+
+
+def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, rounding: RoundingFit,
+                     rounding_throat: float, pitch: float) -> Solution:
+    """``joined`` with its arcs laid from its own end angles' bisector, as the written case lays them: the
+    same circle and joins (ArcEnd), only the arcs' parameter differs, and with it the round-off of dC/ds
+    on them that the sign-change count would otherwise see (measured on the real B2 file: one change at
+    the pressure join, where dC/ds is zero on both sides)."""
+    import dataclasses
+
+    params = joined.parameters
+    angles = params.suction.end_angle, params.pressure.end_angle
+    ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
+    laid = solve(data, throat, params, ends=ends, max_evaluations=0)
+    return dataclasses.replace(joined, parameters=laid.parameters, surfaces=laid.surfaces, feet=laid.feet)
+
+
+def joined_fairing(fairing, joined: Solution, name: str, count: int):
+    """``fairing`` (bladegen.fit.fair.Fairing) with the joined fit's RMS distance and unfairness U after it,
+    U over the quartic segments but the last, which climbs to the arc's curvature by design (as the
+    solve leaves it out, bladegen.fit.solve.Problem._unfairness)."""
+    import dataclasses
+
+    quartics = joined.parameters.spline(name).nodes.shape[0] - 1
+    return dataclasses.replace(fairing, rms_after=float(np.sqrt(joined.cost(name) / count)),
+                               unfairness_after=unfairness(joined.surfaces[name].spline.a[:quartics - 1, :5]))
 
 
 def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:

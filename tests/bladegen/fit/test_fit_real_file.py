@@ -4,10 +4,11 @@ rounded to 0.01 mm), fitted by `bladegen fit` with the node count left to the fi
 
 The points' rounding scatters them by q / sqrt(12) normal to the surface, q = 0.01 mm / 50 mm =
 2e-4 b, so their largest deviation from any smooth blade exceeds the tolerance 1e-4: the fit must
-reach that floor (RMS within 25 % of it; measured 6.4e-5 and 5.9e-5 against 5.8e-5), keep the
-file's rounded trailing edge out of the fit, report the slope-of-curvature sign changes of the
-points, of the least-squares fit and of the fair fit and the paper's checks, and be fairer than
-the least-squares fit without leaving the points by more than their scatter.
+reach that floor (RMS within 25 % of it; measured 7.0e-5 and 6.1e-5 against 5.8e-5), keep the
+file's rounded trailing edge as the fitted circle, both surfaces fitted ending G2 on it (bladegen.fit
+.engine.joined_fit), report the slope-of-curvature sign changes of the points, of the least-squares
+fit and of the fair fit and the paper's checks, and be fairer than the least-squares fit without
+leaving the points by more than their scatter.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from helpers.real_blade import write_real_case
 
 from bladegen.app.case import load_case
 from bladegen.app.cli import EXIT_OK, main
+from bladegen.analysis import surface_report
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.engine import paper_sign_changes
 
@@ -46,27 +48,56 @@ def test_the_file_is_a_real_one(b2_real):
     assert len(lines) == 404 and all(len(word.split(".")[1]) == 2 for line in lines for word in line.split())
 
 
+def _fitted_points(source) -> dict[str, np.ndarray]:
+    """The file's points that the fit fits, per surface (the rounding's own points left out) [b]."""
+    from bladegen.app.fitting import blade_points
+
+    points = blade_points(load_case(source))
+    return {name: points.fitted(name) for name in ("suction", "pressure")}
+
+
+def _fitted_distances(source, out, name: str) -> np.ndarray:
+    """|distance| [b] of the fitted points of surface ``name`` from the written case's designed surface, its
+    trailing-edge arc included (what bladegen.app.fitting.rounding_that_keeps_the_fit measures)."""
+    from bladegen.fit.projection import project
+
+    surface = case_section(load_case(out)).designed_surface(name)
+    return np.abs(project(surface, _fitted_points(source)[name]).distance)
+
+
 def test_fit_reaches_the_rounding_floor(b2_real):
-    _, _, report = b2_real
+    """Every point within 4 scatters of the written blade but the suction side's last, the rounding's start:
+    it lies 2.4e-4 b inside the fitted circle, and the spline joins that circle tangentially, so its
+    deviation is its distance from the circle (to 2e-5 b: the arc is the surface there)."""
+    source, out, report = b2_real
     for name in ("suction", "pressure"):
         surface = report["surfaces"][name]
         assert ROUNDING < surface["rms_deviation"] < 1.25 * ROUNDING
-        assert surface["max_deviation"] < 4.0 * ROUNDING
-        assert surface["points_excluded_trailing_edge"] > 0  # the rounding is left out
+        assert surface["points_excluded_trailing_edge"] > 0  # the rounding's points are the circle's
+        distance = _fitted_distances(source, out, name)
+        assert np.max(distance[:-1]) < 4.0 * ROUNDING
+        assert np.max(distance) == pytest.approx(surface["max_deviation"], rel=1e-6)  # the fit's are the written blade's
         assert not surface["tolerance_met"] and "more nodes stop helping" in surface["reason"]
+    te = report["trailing_edge"]
+    last = _fitted_points(source)["suction"][-1]
+    inside = abs(np.linalg.norm(last - np.array(te["centre"])) - 0.5 * te["thickness"])
+    assert _fitted_distances(source, out, "suction")[-1] == pytest.approx(inside, abs=2e-5)
 
 
 def test_fair_and_within_the_scatter(b2_real):
     _, out, report = b2_real
     fitted = case_section(load_case(out))
-    # both surfaces could end G2 on the fitted circle (the pressure side through a curvature ramp), but that
-    # would move the written suction surface 2.1e-3 b from the points (bladegen.app.fitting.
-    # rounding_that_keeps_the_fit): the rounding is left out, and the note says so
-    assert report["trailing_edge"]["kept"] is False and "from the fitted points" in report["trailing_edge"]["note"]
+    assert report["trailing_edge"]["kept"] is True  # the written blade is the fitted one (test below)
     for name in ("suction", "pressure"):
         surface = report["surfaces"][name]
         signs, fairing = surface["slope_of_curvature_sign_changes"], surface["fairing"]
-        assert signs["fit"] <= signs["plain_fit"] and signs["points"] > 50  # the points' curvature is the rounding's
+        assert signs["points"] > 50  # the points' curvature is the rounding's
+        # the plain fit ends in the wedge; the fit in the arc, the pressure side through a curvature ramp whose
+        # start B (a node) turns the concave surface to the convex arc: dC/ds changes sign there (G2, not G3)
+        designed = fitted.designed_surface(name)
+        ramp_start = designed.nodes[-2, 0] if designed.spline.a.shape[1] == 6 else np.inf
+        upstream = [c for c in surface_report(designed, {}).slope_of_curvature_sign_changes if c.x < ramp_start - 1e-9]
+        assert len(upstream) <= signs["plain_fit"] and signs["fit"] <= len(upstream) + 1
         assert signs["fit"] == paper_sign_changes(getattr(fitted, name))  # the written case is the fair blade
         assert signs["paper_check_at_most_one"] == (signs["fit"] <= 1)
         assert fairing["weight"] > 0.0 and fairing["rms_after"] <= fairing["rms_bound"]
@@ -75,6 +106,37 @@ def test_fair_and_within_the_scatter(b2_real):
     assert report["checks"]["suction_slope_of_curvature_at_most_one_sign_change"] == (
         report["surfaces"]["suction"]["slope_of_curvature_sign_changes"]["fit"] <= 1)
     assert (out / "fit" / "fit.png").stat().st_size > 20_000
+
+
+def test_the_rounding_is_kept_as_fitted(b2_real):
+    """The fit writes the file's rounding as the fitted circle: the written blade (its designed surfaces,
+    arcs included) is within the bound of bladegen.app.fitting.rounding_that_keeps_the_fit (the larger of
+    the tolerance and the fit's own largest deviation, to 1e-9 b: the fit measured this very blade), the
+    throat is the data's from the blade above's circle (the placed node at o from its arc, to 1e-12) and
+    each spline meets the arc G2 (position 1e-12 b, direction 1e-9 rad, curvature 1e-6 relative).
+    Measured before the fit solved the joined blade: the written suction surface 2.1e-3 b off."""
+    source, out, report = b2_real
+    te = report["trailing_edge"]
+    fitted = case_section(load_case(out))
+    for name in ("suction", "pressure"):
+        bound = max(1e-4, report["surfaces"][name]["max_deviation"])
+        assert np.max(_fitted_distances(source, out, name)) <= bound + 1e-9
+        surface = fitted.designed_surface(name)
+        arc = surface.trailing_edge
+        assert arc is not None and arc.join_curvature == pytest.approx((-1.0 if name == "suction" else 1.0)
+                                                                       / (0.5 * te["thickness"]), rel=1e-12)
+        end = surface.spline.geometry(np.array([float(surface.spline.segments)]))
+        start = arc.derivatives(np.array([0.0]), 2)
+        tangent = start[1][0] / np.linalg.norm(start[1][0])
+        assert np.linalg.norm(end["point"][0] - arc.join) < 1e-12
+        assert np.linalg.norm(end["tangent"][0] - tangent) < 1e-9
+        assert end["curvature"][0] == pytest.approx(arc.join_curvature, rel=1e-6)
+    throat = fitted.throat
+    assert throat.radius == pytest.approx(te["throat"], abs=1e-12)
+    assert np.linalg.norm(throat.point - throat.centre) == pytest.approx(te["throat"], abs=1e-12)
+    above = np.array(te["centre"]) + np.array([0.0, fitted.pitch])
+    assert np.linalg.norm(throat.point - above) - 0.5 * te["thickness"] == pytest.approx(te["throat"], abs=1e-12)
+    assert te["kept"] is True  # `fit` ran rounding_that_keeps_the_fit and it kept the rounding
 
 
 def test_noise_floor_stop_keeps_the_fit(paper_cases, paper_blades, tmp_path, monkeypatch):
