@@ -5,11 +5,10 @@
 The file is the paper blade as a drawing office would publish it (tests/helpers/real_blade.py: a
 circular rounding of radius 0.01 b grafted on, 404 points in mm rounded to 0.01 mm). It is solved
 three ways with the Euler solver at the case's default flow (exit Mach 0.8): the coordinate case as
-given (its rounding closed by the default wedge), the fit with the rounding kept as a [trailing_edge]
-circle (both surfaces ending G2 on it, bladegen.fit.engine.rounding_refusal; the check that the written
-blade still follows the points, bladegen.app.fitting.rounding_that_keeps_the_fit, bypassed), and the fit
-with the rounding left out (the refusal forced: its surfaces end where the rounding begins). It says
-which of the two `bladegen fit` writes. Per surface it prints the sum of |second differences| of the isentropic surface Mach number
+given (its rounding closed by the default wedge), the fit as `bladegen fit` writes it (the rounding kept
+as a [trailing_edge] circle, both surfaces fitted ending G2 on it, bladegen.fit.engine.joined_fit, and
+checked by bladegen.app.fitting.rounding_that_keeps_the_fit; or refused, and the row says why), and the
+fit with the rounding left out (the refusal forced: its surfaces end where the rounding begins). Per surface it prints the sum of |second differences| of the isentropic surface Mach number
 interpolated on a uniform x grid (GRID points over 0.05..0.95 axial chords: the smoothness, issue 24)
 and the exit flow angle.
 """
@@ -64,27 +63,24 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         source = write_real_case(tmp / "file", case_section(case), case.blade.cascade)
-        check = fitting.rounding_that_keeps_the_fit
-        fitting.rounding_that_keeps_the_fit = lambda result, case: result
-        try:
-            kept = fitting.fit_case(load_case(source), tmp / "kept", 1e-4, None)
-        finally:
-            fitting.rounding_that_keeps_the_fit = check
+        kept = fitting.fit_case(load_case(source), tmp / "kept", 1e-4, None)
         refusal = engine.rounding_refusal
         engine.rounding_refusal = lambda rounding, surfaces: "left out for this comparison"
         try:
             fitting.fit_case(load_case(source), tmp / "left_out", 1e-4, None)
         finally:
             engine.rounding_refusal = refusal
-        rounding = kept.result.rounding
-        written = kept.result if rounding is None else check(kept.result, load_case(source))
-        label = ("fit, rounding kept" if rounding is not None
-                 else f"fit, rounding refused ({kept.result.rounding_note})")
+        written = kept.result
+        label = ("fit, rounding kept" if written.rounding is not None
+                 else f"fit, rounding refused ({written.rounding_note})")
         rows = [("file (closed by default)", *solved(source, args.level)),
                 (label, *solved(tmp / "kept", args.level)),
                 ("fit, rounding left out", *solved(tmp / "left_out", args.level))]
-    if rounding is not None:
+    if written.rounding is not None:
+        rounding = written.rounding
         print(f"fitted circle: r = {rounding.radius:.4f} b, RMS {rounding.rms:.2g} b, {rounding.points} points")
+        print("the written blade's largest distance from the fitted points: " + ", ".join(
+            f"{name} {getattr(written, name).quality.max_deviation:.2g} b" for name in ("suction", "pressure")))
     print("bladegen fit writes: " + ("the rounding kept" if written.rounding is not None
                                      else f"the rounding left out ({written.rounding_note})"))
     print(f"{args.blade} real file, Euler {args.level}: sum |second differences| of M on {GRID.size} x, "

@@ -2,8 +2,9 @@
 
 The coordinate blade's points, in bladegen's frame (leading edge at the origin, axial chords:
 any unit of the file works), are split at the leading edge into the two surfaces and handed to
-the fitting engine (bladegen.fit). A rounded trailing edge is left out from where the surfaces
-leave the rounding (bladegen.fit.rounding_start); a blunt one ends the surfaces at its corners.
+the fitting engine (bladegen.fit). A rounded trailing edge's points are left out from where the
+surfaces leave the rounding (bladegen.fit.rounding_start) and kept as the fitted circle, the surfaces
+fitted ending G2 on it (bladegen.fit.engine.joined_fit); a blunt one ends the surfaces at its corners.
 The new case directory gets the fitted `case.toml` (the fit quality in its comments, and the
 original's flow, mesh, solver and viscous tables) and `fit/` with `fit.json` and `fit.png` (with
 the paper's geometric checks of the fitted blade);
@@ -111,12 +112,13 @@ def blade_points(case: Case) -> BladePoints:
 
 def rounding_that_keeps_the_fit(result: FitResult, case: Case) -> FitResult:
     """``result``, or with the file's rounding left out (its note saying why) when the case written with
-    the rounding kept leaves the fitted points by more than the fit itself does: ending each spline on
-    the circle (bladegen.blade.spline_to_arc, the throat node placed from its arc) reshapes the last
-    segment, and the written blade must stay the fitted one. The bound per surface is the larger of the
-    tolerance and the fit's own largest deviation; measured on the real A2 file (tests/helpers/
-    real_blade.py): 3.2e-3 b on the suction side (the matched end scale, x = 0.91) and 1.1e-3 b on the
-    pressure side (the curvature ramp's 1 deg turn spread over the last segment), against 3.2e-4."""
+    the rounding kept leaves the fitted points by more than the fit itself does: the written blade must
+    be the fitted one. The bound per surface is the larger of the tolerance and the fit's own largest
+    deviation. The fit solves the joined blade itself (bladegen.fit.engine.joined_fit), so this is the
+    check that the case text builds what the fit measured; before it did (the splines fitted wedge-ended,
+    then ended on the circle) the real A2 file (tests/helpers/real_blade.py) was written 3.2e-3 b off on
+    the suction side and 1.1e-3 b on the pressure side against the fit's 3.2e-4, and the rounding was
+    left out."""
     import dataclasses
     import tomllib
 
