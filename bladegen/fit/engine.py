@@ -217,6 +217,13 @@ JOINED_RETRIES = 2
 with the fair fit's weight."""
 
 
+JOINED_RMS_RATIO = 1.25
+"""The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
+many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.20 and
+1.11; B2 with a circular nose of radius 0.008 b and 1e-5 mm decimals 140 (4 suction nodes: the
+last segment, from the throat node at x = 0.67 to the join, cannot bend to the arc)."""
+
+
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
                rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
     """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
@@ -224,7 +231,8 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
     surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
     angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
     whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
-    quartered, up to JOINED_RETRIES times."""
+    quartered, up to JOINED_RETRIES times; the rounding refused when a surface's RMS distance is more
+    than JOINED_RMS_RATIO times the fair fit's."""
     params = fair.parameters
     note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
@@ -239,12 +247,20 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
         except ValueError as error:
             return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
                           f"rounding is left out and the surfaces end where it begins")
+        rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
+        worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
         broken = [name for name in SURFACES if weights[name] > 0.0
                   and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
-        if not broken:
+        if not broken or any(weights[name] == 0.0 for name in worse):  # done, or no weight left to lower
             break
         for name in broken:
             weights[name] *= 0.25
+    if worse:
+        name = worse[0]
+        return fair, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
+                      f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
+                      f"times: too few nodes to bend the last segment to the arc); the rounding is left out "
+                      f"and the surfaces end where it begins")
     return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
 
 
