@@ -4,7 +4,7 @@ rounded to 0.01 mm), fitted by `bladegen fit` with the node count left to the fi
 
 The points' rounding scatters them by q / sqrt(12) normal to the surface, q = 0.01 mm / 50 mm =
 2e-4 b, so their largest deviation from any smooth blade exceeds the tolerance 1e-4: the fit must
-reach that floor (RMS within 25 % of it; measured 7.0e-5 and 6.1e-5 against 5.8e-5), keep the
+reach that floor (RMS within 25 % of it; measured 6.9e-5 and 6.1e-5 against 5.8e-5), keep the
 file's rounded trailing edge as the fitted circle, both surfaces fitted ending G2 on it (bladegen.fit
 .engine.joined_fit), report the slope-of-curvature sign changes of the points, of the least-squares
 fit and of the fair fit and the paper's checks, and be fairer than the least-squares fit without
