@@ -171,13 +171,15 @@ def place_throat_node_on_arc(nodes, k: int, arc, throat: float, start_angle, sta
             return float((r + kappa * (q[0] + throat * normal[0])) @ normal[0])
 
         values = np.sum((r + kappa * (q_grid + throat * n_grid)) * n_grid, axis=-1)
-        roots = [bracketed_root(g, phi_grid[i], phi_grid[i + 1], xtol=1e-15)
-                 for i in np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)[0]]
-        if not roots:
+        brackets = np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)[0]
+        if not len(brackets):
             raise ThroatError(f"no point at the throat o = {throat:.6g} from the trailing-edge arc of the blade above "
                               f"makes the suction spline perpendicular to the throat line; change the throat, the "
                               f"suction end angle or the other nodes")
-        return min(roots, key=lambda x: abs(np.angle(np.exp(1j * (x - guess)))))
+        # the root nearest the guess lies in the bracket nearest it (brackets are one grid step wide)
+        middle = 0.5 * (phi_grid[brackets] + phi_grid[brackets + 1])
+        i = brackets[np.argmin(np.abs(np.angle(np.exp(1j * (middle - guess)))))]
+        return bracketed_root(g, phi_grid[i], phi_grid[i + 1], xtol=1e-15)
 
     change = np.inf
     for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
