@@ -31,6 +31,7 @@ Nose curvature magnitude 2 / (delta^2 cos beta_c), radius delta^2 cos(beta_c) / 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from math import comb
 
 import numpy as np
@@ -118,12 +119,24 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
         if passes == 0:  # at t = 0 the polynomials are their constant terms
             q, q_t = ([Jet.constant(a[..., 0, d], order) for d in (0, 1)] for a in (segment, dq))
         else:
-            q, q_t = ([polyval(a[..., d], t) for d in (0, 1)] for a in (segment, dq))
+            q, q_t = (_xy_polyval(a, t) for a in (segment, dq))
         g = (q[0] - w) + (q[1] - base_y) * slope
         g_t = q_t[0] + q_t[1] * slope
         t = t - g / g_t
     _, _, nx, ny = parabola.frame(w, side)
-    return (polyval(segment[..., 0], t) - w) * nx + (polyval(segment[..., 1], t) - base_y) * ny
+    q = _xy_polyval(segment, t)
+    return (q[0] - w) * nx + (q[1] - base_y) * ny
+
+
+def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
+    """x(t) and y(t) of a polynomial curve of coefficients (..., n, 2) as jets. A batch of jets
+    (t of shape (M, K + 1)) takes both components in one Horner pass over a stacked axis (the same
+    products and sums per entry); a single jet one by one, since stacking would move its products
+    from np.convolve to the batch's sums, which round differently."""
+    if t.c.ndim == 1:
+        return polyval(coefficients[..., 0], t), polyval(coefficients[..., 1], t)
+    xy = polyval(np.swapaxes(coefficients, -1, -2), Jet(t.c[..., None, :])).c
+    return Jet(xy[..., 0, :]), Jet(xy[..., 1, :])
 
 
 @dataclass(frozen=True)
@@ -152,7 +165,8 @@ class LeadingEdgeSide:
             )
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)  # rows m, columns c_k
-        c = np.linalg.solve(basis, d - delta * w.sqrt().c - nu * (w.sqrt() * w).c)
+        root = w.sqrt()
+        c = np.linalg.solve(basis, d - delta * root.c - nu * (root * w).c)
         return cls(parabola, side, float(delta), c, w1, float(nu))
 
     @classmethod
@@ -173,7 +187,8 @@ class LeadingEdgeSide:
         ok &= d[:, 0] > 0.0
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)
-        c = np.linalg.solve(basis, (d - deltas[:, None] * w.sqrt().c - nus[:, None] * (w.sqrt() * w).c)[..., None])[..., 0]
+        root = w.sqrt()
+        c = np.linalg.solve(basis, (d - deltas[:, None] * root.c - nus[:, None] * (root * w).c)[..., None])[..., 0]
         c[~ok] = np.nan
         column = (slice(None), None)
         return cls(ConstructionParabola(e1[column], e2[column]), side, deltas[column], c[:, None, :],
@@ -196,17 +211,13 @@ class LeadingEdgeSide:
         carry a batch axis (build_batch): the result is then (M, ...) for u (...).
         """
         u = np.asarray(u, dtype=float)
-        e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
-        c = np.asarray(self.c, dtype=float)
-        zero = np.zeros(np.shape(w1))
-        thickness = [zero, self.delta * np.sqrt(w1)]
-        for k in range(4):
-            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
-        thickness[3] = self.nu * w1**1.5 + zero
-        t = _polynomial_derivatives([zero] + thickness[1:], u, order)
-        bx = _polynomial_derivatives([zero, zero, w1], u, order)
-        by = _polynomial_derivatives([zero, zero, e1 * w1, zero, e2 * w1**2], u, order)
-        q = _polynomial_derivatives([e1, zero, 2.0 * e2 * w1], u, order)
+        coefficients = self._u_coefficients[:, :, : order + 1]  # (power, polynomial, derivative, *batch)
+        batch = coefficients.shape[3:]
+        coefficients = coefficients.reshape(coefficients.shape[:3] + (1,) * max(0, u.ndim - len(batch)) + batch)
+        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once
+        for a in coefficients[-2::-1]:
+            value = value * u + a
+        t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
         h = [1.0 + q[0] ** 2] + [sum(comb(m, i) * q[i] * q[m - i] for i in range(m + 1)) for m in range(1, order + 1)]
         r = h[0] ** -0.5
         g = [r]
@@ -216,29 +227,40 @@ class LeadingEdgeSide:
             g.append(0.75 * h[1] ** 2 * r**5 - 0.5 * h[2] * r**3)
         if order >= 3:
             g.append(-1.875 * h[1] ** 3 * r**7 + 2.25 * h[1] * h[2] * r**5 - 0.5 * h[3] * r**3)
-        nx = [-self.side * sum(comb(m, i) * q[i] * g[m - i] for i in range(m + 1)) for m in range(order + 1)]
-        ny = [self.side * gm for gm in g]
+        normal = [np.stack([-self.side * sum(comb(m, i) * q[i] * g[m - i] for i in range(m + 1)), self.side * g[m]])
+                  for m in range(order + 1)]  # (x, y), ...
         out = []
         for m in range(order + 1):
-            x = bx[m] + sum(comb(m, i) * t[i] * nx[m - i] for i in range(m + 1))
-            y = by[m] + sum(comb(m, i) * t[i] * ny[m - i] for i in range(m + 1))
-            out.append(np.stack(np.broadcast_arrays(x, y), axis=-1))
+            xy = base[:, m] + sum(comb(m, i) * t[i] * normal[m - i] for i in range(m + 1))
+            out.append(np.ascontiguousarray(np.moveaxis(xy, 0, -1)))
+        return out
+
+    @cached_property
+    def _u_coefficients(self) -> np.ndarray:
+        """Coefficients a_i in u of T, B_x, B_y and q (see `derivatives`) and of their first three
+        u-derivatives, (9 powers i, 4 polynomials, 4 derivatives, *batch), computed once per side.
+        The lower degrees are padded with zeros at the top, which leaves Horner's sums bit for bit
+        as they are without them (0 u + 0 stays +0, and +0 u + a_n is a_n + 0 u)."""
+        e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
+        c = np.asarray(self.c, dtype=float)
+        zero = np.zeros(np.shape(w1))
+        thickness = [zero, self.delta * np.sqrt(w1)]
+        for k in range(4):
+            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
+        thickness[3] = self.nu * w1**1.5 + zero
+        polynomials = ([zero] + thickness[1:], [zero, zero, w1], [zero, zero, e1 * w1, zero, e2 * w1**2],
+                       [e1, zero, 2.0 * e2 * w1])
+        powers = len(thickness)
+        out = np.zeros((powers, len(polynomials), 4) + zero.shape)
+        for p, coefficients in enumerate(polynomials):
+            out[: len(coefficients), p, 0] = coefficients  # scalars, or arrays of the batch's shape
+        factors = np.arange(1, powers).reshape((powers - 1, 1) + (1,) * zero.ndim)
+        for m in range(1, 4):  # a_(i-1) of the derivative = i a_i, as the one-by-one lists have it
+            out[: powers - 1, :, m] = factors * out[1:, :, m - 1]
+        out.flags.writeable = False
         return out
 
     @property
     def nose_radius(self) -> float:
         """Radius of curvature at the origin, delta^2 / (2 sqrt(1 + e1^2)) [b]."""
         return self.delta**2 / (2.0 * np.sqrt(1.0 + self.parabola.e1**2))
-
-
-def _polynomial_derivatives(coefficients: list, u: np.ndarray, order: int) -> list[np.ndarray]:
-    """p(u) = sum_i a_i u^i and its first `order` u-derivatives by Horner's rule; the
-    coefficients a_i (scalars or arrays) broadcast against u."""
-    out = []
-    for _ in range(order + 1):
-        value = coefficients[-1] + 0.0 * u
-        for a in coefficients[-2::-1]:
-            value = value * u + a
-        out.append(value)
-        coefficients = [i * a for i, a in enumerate(coefficients) if i] or [0.0]
-    return out
