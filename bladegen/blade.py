@@ -216,8 +216,8 @@ def build_spline_blade(spec: SplineBladeSpec, name: str, source: str = "case.tom
         shift = np.array([0.0, cascade.resolved_pitch])
         with np.errstate(all="ignore"):
             placed, foot = place_throat_node_on_arc(
-                s_nodes, k, lambda phi: s_arc.ellipse.offset_frame(phi, shift), radius, s_spec.start_angle,
-                s_spec.start_curvature, s_spec.end_angle, s_arc.join_curvature)
+                s_nodes, k, s_arc.ellipse, shift, radius, s_spec.start_angle, s_spec.start_curvature,
+                s_spec.end_angle, s_arc.join_curvature)
         _check_placed_node(placed.nodes, k)
         throat = Throat(foot, radius, k, placed.nodes[k].copy(), s_nodes[k].copy())
         s_nodes, s_coeff, s_a = placed.nodes, placed.coefficients, (placed.a_start, placed.a_end)

@@ -250,9 +250,9 @@ class ArcEnd:
             raise ValueError(f"the join x = {nodes[-1, 0]:.6g} is not downstream of the last node")
         k = spline.throat_index
         if k is not None:
-            frame = lambda phi: self.ellipse.offset_frame(phi, (0.0, self.pitch))
-            placed, _ = place_throat_node_on_arc(nodes, k, frame, self.throat, spline.start_angle,
-                                                 spline.start_curvature, spline.end_angle, arc.join_curvature)
+            placed, _ = place_throat_node_on_arc(nodes, k, self.ellipse, (0.0, self.pitch), self.throat,
+                                                 spline.start_angle, spline.start_curvature, spline.end_angle,
+                                                 arc.join_curvature)
             if not placed.nodes[k - 1, 0] < placed.nodes[k, 0] < placed.nodes[k + 1, 0]:
                 raise ValueError("the throat node leaves the x order of its neighbours")
             return BuiltSpline(replace(spline, nodes=placed.nodes), placed.coefficients, float(placed.a_start),

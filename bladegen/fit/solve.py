@@ -304,13 +304,15 @@ class Problem:
             vectors = self._stepped_vectors(x, columns, steps)
             leading_edges = {j: self.template.leading_edge.with_vector(vectors[j][:self.n_le]) for j in columns}
             spline_columns = [j for j in columns if self.free[j] >= self.n_le]
+            batch = {}  # a ramp adds a part: the feet's segments differ, each column one step back (not built forward)
             try:  # one batch for all the columns that move the spline
-                batch = dict(zip(spline_columns, self._splines_of(
-                    name, [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns])))
+                if splines[name].ramp is None:
+                    batch = dict(zip(spline_columns, self._splines_of(
+                        name, [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns])))
             except _Failed:
+                pass
+            if any(spline.ramp is not None for spline in batch.values()):
                 batch = {}
-            if any(spline.ramp is not None for spline in (splines[name], *batch.values())):
-                batch = {}  # a ramp adds a part: the feet's segments differ, each column one step back
             forward = [j for j in columns if self.free[j] < self.n_le
                        or (j in batch and np.all(np.isfinite(batch[j].coefficients)))]
             if nose.size and forward:  # the leading edges of all forward steps as one batch
