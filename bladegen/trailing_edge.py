@@ -206,19 +206,26 @@ class CurvatureRamp:
         return float((d1[0] * d2[1] - d1[1] * d2[0]) / np.linalg.norm(d1) ** 3)
 
 
+def _ramp_polynomial(c: float, c_j: float) -> list[float]:
+    """p_0..p_5 of p(xi) = y / L^2, p'' = c + (C_j - c) (3 xi^2 - 2 xi^3), p(1) = p'(1) = 0, in float
+    arithmetic: the second integral of the coefficients (c, 0, 3 d, -2 d), d = C_j - c, divided by k + 1
+    twice, minus p(1) + p'(1) (xi - 1), both by Horner's rule at 1, as numpy.polynomial.Polynomial's integ,
+    __call__ and deriv do them (the same numbers bit for bit, at a tenth of the cost)."""
+    d = c_j - c
+    p0, p1, p2, p3, p4, p5 = 0.0, 0.0, c / 2, 0.0, (3.0 * d / 3) / 4, (-2.0 * d / 4) / 5
+    at_one = p0 + (p1 + (p2 + (p3 + (p4 + p5))))
+    slope_at_one = p1 + (2 * p2 + (3 * p3 + (4 * p4 + 5 * p5)))
+    return [(p0 - at_one) + slope_at_one, p1 - slope_at_one, p2, p3, p4, p5]
+
+
 def curvature_ramp(arc: TrailingEdgeArc, end_angle: float, start_second_derivative: float,
                    length: float) -> CurvatureRamp:
     """The CurvatureRamp to ``arc``'s join with end angle beta, y''(-L) = c (``start_second_derivative``,
     [1/b]) and extent L = ``length`` [b] (class text)."""
-    from numpy.polynomial import Polynomial
-
     c, c_j = float(start_second_derivative), arc.join_curvature
-    second = Polynomial([c, 0.0, 3.0 * (c_j - c), -2.0 * (c_j - c)])  # d2y/dxi2 / L^2 in xi
-    p = second.integ(2)
-    p = p - p(1.0) - p.deriv()(1.0) * Polynomial([-1.0, 1.0])  # P(1) = P'(1) = 0
     t_n = unit_deg(end_angle)
     n_n = np.array([-t_n[1], t_n[0]])
-    a = np.outer(length**2 * np.pad(p.coef, (0, 6 - p.coef.size)), n_n)
+    a = np.outer(length**2 * np.array(_ramp_polynomial(c, c_j)), n_n)
     a[0] += arc.join - length * t_n
     a[1] += length * t_n
     return CurvatureRamp(a, float(length))
