@@ -149,7 +149,7 @@ at changes of 1.1e-14 .. 1.1e-13 in 35 of them (200 passes, then "does not settl
 
 
 class _OffsetPlacement:
-    """One pass of place_throat_node_on_arc's fixed point, A = (A1, An) -> Phi(A), batched over rows of A (m, 2).
+    """One pass of place_throat_node_on_arc's fixed point, A = (A1, An) -> Phi(A), in float arithmetic.
 
     For fixed A the boundary values bc are fixed and the spline tangent at node k is f_k = v + kappa P_k,
     v = G[f_k row] (nodes but k) + H[f_k row] bc. Node k goes to the offset point Q(phi) + o n(phi)
@@ -158,12 +158,12 @@ class _OffsetPlacement:
     the axis e), so the condition is
         |w| cos(theta - psi) = -kappa (R + o),   w = v + kappa c,   psi the angle of w:
     two closed-form roots theta = psi +- arccos(-kappa (R + o) / |w|). On an ellipse the root is Brent's
-    (bladegen.roots) in the sampled bracket nearest the guess, on scalar float evaluations. Then
-    Phi(A) = (the first segment's arc length A1', the end scale matched to the end curvature
-    Cn with A1', sqrt((t_n x s_n(An = 0)) / Cn)), as bladegen.quartic.end_scales. Only the rows f1, s1,
-    f2, f_k and s_n of z = G nodes + H bc are needed, each the fixed nodes' part plus G[row, k] P_k plus
-    H[row, 0] A1 t1 + H[row, 1] A1^2 C1 n1 + H[row, 2] An tn; the first segment's r'(u) at the
-    Gauss-Legendre points is linear in (P2 - P1, f1, s1, f2) (eq. 10)."""
+    (bladegen.roots) in the sampled bracket nearest the guess. Then Phi(A) = (the first segment's arc
+    length A1', the end scale matched to the end curvature Cn with A1', sqrt((t_n x s_n(An = 0)) / Cn)),
+    as bladegen.quartic.end_scales. Only the rows f1, s1, f2, f_k and s_n of z = G nodes + H bc are
+    needed, each the fixed nodes' part plus G[row, k] P_k plus H[row, 0] A1 t1 + H[row, 1] A1^2 C1 n1 +
+    H[row, 2] An tn: ten numbers per row, computed once, and a pass is a few dozen float operations and
+    the first segment's 24-point Gauss-Legendre length (bladegen.polycurve.segment_lengths)."""
 
     def __init__(self, nodes, k, ellipse, shift, throat, start_angle, start_curvature, end_angle, end_curvature,
                  samples):
@@ -172,20 +172,20 @@ class _OffsetPlacement:
         rows = [0, 1, 2, 2 * k, 2 * n - 1]  # f1, s1, f2, f_k, s_n
         others = nodes.copy()
         others[k] = 0.0
-        t1, n1, tn = (np.asarray(d, dtype=float) for d in end_directions(start_angle, end_angle))
-        self.fixed, self.node_weight = g[rows] @ others, g[rows, k][:, None]  # (5, 2), (5, 1)
-        self.by_start = h[rows, 0][:, None] * t1  # (5, 2): the rows' parts per A1, A1^2 and An
-        self.by_start2 = h[rows, 1][:, None] * (float(start_curvature) * n1)
-        self.by_end = h[rows, 2][:, None] * tn
-        self.kappa, self.tn, self.end_curvature = float(g[2 * k, k]), tn, float(end_curvature)
-        speed, self.weights = _first_segment_speed()
-        self.speed_by_z = speed[:, 1:]  # (24, 3): r'(u_q) per f1, s1, f2
-        self.speed_by_chord = speed[:, :1]  # (24, 1): per P2 - P1
-        self.chord = None if k == 1 else nodes[1] - nodes[0]  # P2 - P1, unless P2 is node k
-        self.chord_speed = None if k == 1 else self.speed_by_chord * self.chord
-        self.first = nodes[0].copy()
+        b1, bn = math.radians(start_angle), math.radians(end_angle)
+        t1x, t1y, tnx, tny = math.cos(b1), math.sin(b1), math.cos(bn), math.sin(bn)
+        c1 = float(start_curvature)
+        self.rows = [(fx, fy, w, hs * t1x, hs * t1y, -hq * c1 * t1y, hq * c1 * t1x, he * tnx, he * tny)
+                     for (fx, fy), w, (hs, hq, he) in zip((g[rows] @ others).tolist(), g[rows, k].tolist(),
+                                                           h[rows].tolist())]
+        """Per row: the fixed nodes' part (x, y), G[row, k], and the parts (x, y) per A1, A1^2 and An."""
+        self.kappa = float(g[2 * k, k])
+        self.tn, self.end_curvature = (tnx, tny), float(end_curvature)
+        self.first = nodes[0].tolist()
+        self.chord = None if k == 1 else (nodes[1] - nodes[0]).tolist()  # P2 - P1, unless P2 is node k
+        self.powers, self.weights = _gauss_powers()
         self.ellipse, self.shift, self.throat = ellipse, np.asarray(shift, dtype=float), float(throat)
-        self.centre = ellipse.centre + self.shift
+        self.centre = (ellipse.centre + self.shift).tolist()
         self.circle = ellipse.semi_major == ellipse.semi_minor
         self.axis_angle = math.atan2(float(ellipse.axis[1]), float(ellipse.axis[0]))
         if not self.circle:
@@ -197,86 +197,86 @@ class _OffsetPlacement:
         """The starting angle phi: the offset curve's point nearest the given node (exact on a circle, else
         the nearest sample)."""
         if self.circle:
-            d = node - self.centre
-            return math.atan2(float(d[1]), float(d[0])) - self.axis_angle
+            return math.atan2(float(node[1]) - self.centre[1], float(node[0]) - self.centre[0]) - self.axis_angle
         return float(self.phi_grid[np.argmin(np.linalg.norm(self.offset_grid - node, axis=-1))])
 
-    def rows(self, a):
-        """The rows f1, s1, f2, f_k, s_n of z without node k's part, (m, 5, 2), for rows (A1, An) of a (m, 2)."""
-        a1, an = a[:, :1, None], a[:, 1:, None]
-        return self.fixed + a1 * self.by_start + a1 * a1 * self.by_start2 + an * self.by_end
+    def row(self, i: int, a1: float, an: float, point=None) -> tuple[float, float]:
+        """Row i (0..4: f1, s1, f2, f_k, s_n) of z for A = (a1, an), with node k at ``point`` (None: left out)."""
+        fx, fy, w, sx, sy, qx, qy, ex, ey = self.rows[i]
+        x, y = fx + a1 * sx + a1 * a1 * qx + an * ex, fy + a1 * sy + a1 * a1 * qy + an * ey
+        return (x, y) if point is None else (x + w * point[0], y + w * point[1])
 
-    def angles(self, v, guess: float) -> tuple[np.ndarray, np.ndarray]:
-        """(phi (m,), node k (m, 2)) for the fixed tangent parts v (m, 2); NaN where no root exists."""
-        if self.circle:
-            w = v + self.kappa * self.centre
-            reach = self.ellipse.semi_minor + self.throat
-            with np.errstate(invalid="ignore"):
-                offset = np.arccos(-self.kappa * reach / np.hypot(w[:, 0], w[:, 1]))
-            psi = np.arctan2(w[:, 1], w[:, 0]) - self.axis_angle
-            plus, minus = psi + offset, psi - offset  # the root nearer the guess (the first on a tie)
-            phi = np.where(np.abs(_wrapped(minus - guess)) < np.abs(_wrapped(plus - guess)), minus, plus)
-            theta = phi + self.axis_angle
-            return phi, self.centre + reach * np.stack([np.cos(theta), np.sin(theta)], axis=-1)
-        phi = np.array([self._ellipse_root(row, guess) for row in v])
-        points = np.full((phi.size, 2), np.nan)
-        found = np.isfinite(phi)
-        if np.any(found):
-            q, normal = self.ellipse.offset_frame(phi[found], self.shift)
-            points[found] = q + self.throat * normal
-        return phi, points
+    def angle(self, v, guess: float):
+        """(phi, node k) for the fixed tangent part v of f_k, or None where no root exists."""
+        if not self.circle:
+            return self._ellipse_root(v, guess)
+        (cx, cy), kappa = self.centre, self.kappa
+        wx, wy = v[0] + kappa * cx, v[1] + kappa * cy
+        reach = self.ellipse.semi_minor + self.throat
+        cosine = -kappa * reach / math.hypot(wx, wy)
+        if not abs(cosine) <= 1.0:
+            return None
+        offset, psi = math.acos(cosine), math.atan2(wy, wx) - self.axis_angle
+        plus, minus = psi + offset, psi - offset  # the root nearer the guess (the first on a tie)
+        phi = minus if abs(_wrapped(minus - guess)) < abs(_wrapped(plus - guess)) else plus
+        theta = phi + self.axis_angle
+        return phi, (cx + reach * math.cos(theta), cy + reach * math.sin(theta))
 
-    def _ellipse_root(self, v, guess: float) -> float:
-        """phi of (v + kappa (Q + o n)) . n = 0 nearest the guess on an ellipse, NaN without a sign change."""
+    def _ellipse_root(self, v, guess: float):
+        """(phi, node k) of (v + kappa (Q + o n)) . n = 0 nearest the guess on an ellipse, None without a sign
+        change on the samples."""
         from .roots import bracketed_root
 
-        values = np.sum((v + self.kappa * self.offset_grid) * self.n_grid, axis=-1)
+        values = np.sum((np.asarray(v) + self.kappa * self.offset_grid) * self.n_grid, axis=-1)
         brackets = np.nonzero(np.sign(values[:-1]) * np.sign(values[1:]) < 0)[0]
         if not len(brackets):
-            return math.nan
+            return None
         middle = 0.5 * (self.phi_grid[brackets] + self.phi_grid[brackets + 1])  # brackets are one grid step wide
         i = brackets[np.argmin(np.abs(_wrapped(middle - guess)))]
-        (cx, cy), (ex, ey), (nx, ny) = self.centre.tolist(), self.ellipse.axis.tolist(), self.ellipse.normal.tolist()
+        (cx, cy), (ex, ey), (nx, ny) = self.centre, self.ellipse.axis.tolist(), self.ellipse.normal.tolist()
         a, r, o, kappa = self.ellipse.semi_major, self.ellipse.semi_minor, self.throat, self.kappa
-        vx, vy = float(v[0]), float(v[1])
+        vx, vy = v
 
-        def g(phi: float) -> float:
+        def offset_point(phi: float) -> tuple[float, float, float, float]:
             cos, sin = math.cos(phi), math.sin(phi)
             tx, ty = -a * sin * ex + r * cos * nx, -a * sin * ey + r * cos * ny
             length = math.hypot(tx, ty)
             normal_x, normal_y = ty / length, -tx / length
-            qx, qy = cx + a * cos * ex + r * sin * nx, cy + a * cos * ey + r * sin * ny
-            return (vx + kappa * (qx + o * normal_x)) * normal_x + (vy + kappa * (qy + o * normal_y)) * normal_y
+            return cx + a * cos * ex + r * sin * nx + o * normal_x, cy + a * cos * ey + r * sin * ny + o * normal_y, \
+                normal_x, normal_y
 
-        return bracketed_root(g, float(self.phi_grid[i]), float(self.phi_grid[i + 1]), xtol=1e-15)
+        def g(phi: float) -> float:
+            px, py, normal_x, normal_y = offset_point(phi)
+            return (vx + kappa * px) * normal_x + (vy + kappa * py) * normal_y
 
-    def __call__(self, a, guess: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(Phi(A) (m, 2), phi (m,), node k (m, 2)) for the rows of a (m, 2); NaN where no node exists."""
-        z = self.rows(a)
-        phi, point = self.angles(z[:, 3], guess)
-        z = z + self.node_weight * point[:, None, :]
-        speed = self.speed_by_z @ z[:, :3]  # (m, 24, 2): r'(u_q) of the first segment
-        speed += self.speed_by_chord * (point - self.first)[:, None, :] if self.chord is None else self.chord_speed
-        a_start = np.hypot(speed[..., 0], speed[..., 1]) @ self.weights
-        s_n = (z[:, 4] - a[:, 1:] * self.by_end[4] + (a_start - a[:, 0])[:, None] * self.by_start[4]
-               + (a_start**2 - a[:, 0] ** 2)[:, None] * self.by_start2[4])  # with A1' and An = 0
-        cross = self.tn[0] * s_n[:, 1] - self.tn[1] * s_n[:, 0]
-        with np.errstate(invalid="ignore"):
-            return np.stack([a_start, np.sqrt(cross / self.end_curvature)], axis=1), phi, point
+        phi = bracketed_root(g, float(self.phi_grid[i]), float(self.phi_grid[i + 1]), xtol=1e-15)
+        return phi, offset_point(phi)[:2]
+
+    def __call__(self, a1: float, an: float, guess: float):
+        """(Phi(A) = (A1', An'), phi, node k) for A = (a1, an); None where no node or end scale exists."""
+        placed = self.angle(self.row(3, a1, an), guess)
+        if placed is None:
+            return None
+        phi, point = placed
+        (f1x, f1y), (s1x, s1y), (f2x, f2y) = (self.row(i, a1, an, point) for i in range(3))
+        dx, dy = (point[0] - self.first[0], point[1] - self.first[1]) if self.chord is None else self.chord
+        a3x, a3y = 4.0 * dx - f2x - 3.0 * f1x - s1x, 4.0 * dy - f2y - 3.0 * f1y - s1y  # eq. 10
+        a4x, a4y = -3.0 * dx + f2x + 2.0 * f1x + 0.5 * s1x, -3.0 * dy + f2y + 2.0 * f1y + 0.5 * s1y
+        speed = self.powers @ np.array([[f1x, f1y], [s1x, s1y], [3.0 * a3x, 3.0 * a3y], [4.0 * a4x, 4.0 * a4y]])
+        a_start = float(np.hypot(speed[:, 0], speed[:, 1]) @ self.weights)
+        snx, sny = self.row(4, a_start, 0.0, point)  # s_n with A1' and An = 0
+        ratio = (self.tn[0] * sny - self.tn[1] * snx) / self.end_curvature
+        if not ratio > 0.0:
+            return None
+        return (a_start, math.sqrt(ratio)), phi, point
 
 
 @lru_cache(maxsize=1)
-def _first_segment_speed() -> tuple[np.ndarray, np.ndarray]:
-    """(S (24, 4), w (24,)): r'(u_q) = S @ (P2 - P1, f1, s1, f2) for a segment of eq. 10 at the 24
-    Gauss-Legendre points u_q of bladegen.polycurve.segment_lengths, and their weights."""
+def _gauss_powers() -> tuple[np.ndarray, np.ndarray]:
+    """(u_q^j (24, 4), w_q): powers of the 24 Gauss-Legendre points of bladegen.polycurve.segment_lengths
+    and their weights, r'(u_q) = sum_j q_j u_q^j for a quartic segment's derivative."""
     u, weights = gauss_legendre(24)
-    basis = np.arange(5) * u[:, None] ** np.maximum(np.arange(5) - 1, 0)  # (24, 5): d/du of u^k, k = 0..4
-    coefficients = np.array([[0.0, 0.0, 0.0, 0.0],  # a0 .. a4 of eq. 10 per (P2 - P1, f1, s1, f2)
-                             [0.0, 1.0, 0.0, 0.0],
-                             [0.0, 0.0, 0.5, 0.0],
-                             [4.0, -3.0, -1.0, -1.0],
-                             [-3.0, 2.0, 0.5, 1.0]])
-    return basis @ coefficients, weights
+    return u[:, None] ** np.arange(4), weights
 
 
 def _wrapped(angle):
@@ -295,7 +295,7 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     circle; on an ellipse sampled at ``samples`` angles, then Brent's method), the one nearest the
     given node. A = (A1, An) is the fixed point A = Phi(A) of the placed spline's first-segment length
     and matched end scale, solved by Newton's method on Phi(A) - A with Phi's Jacobian by forward
-    differences (step NEWTON_STEP A, the three maps as one batch): a step that does not lower the change
+    differences (step NEWTON_STEP A, _newton_step): a step that does not lower the change
     |Phi(A) - A| / Phi(A) is replaced by the plain pass A <- Phi(A) from the point before it. Converged when
     that change is below ``tolerance``; A is then Phi(A), as after a plain pass. Returns the placement
     and the foot Q, where the throat is measured from."""
@@ -306,36 +306,54 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     placement = _OffsetPlacement(nodes, k, ellipse, shift, throat, start_angle, start_curvature, end_angle,
                                  end_curvature, samples)
     phi = placement.guess(nodes[k])
-    a = np.array([np.linalg.norm(nodes[1] - nodes[0]), np.linalg.norm(nodes[-1] - nodes[-2])])
-    change, before, retreat = np.inf, np.inf, None  # retreat: Phi of the point before a Newton step
+    a = (float(np.linalg.norm(nodes[1] - nodes[0])), float(np.linalg.norm(nodes[-1] - nodes[-2])))
+    change, before, retreat = math.inf, math.inf, None  # retreat: Phi of the point before a Newton step
     for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
-        h = NEWTON_STEP * a
-        mapped, angles, _ = placement(np.array([a, a + [h[0], 0.0], a + [0.0, h[1]]]), phi)
-        if not np.isfinite(angles[0]):
+        mapped = placement(*a, phi)
+        if mapped is None:
             raise ThroatError(f"no point at the throat o = {throat:.6g} from the trailing-edge arc of the blade "
-                              f"above makes the suction spline perpendicular to the throat line; change the "
-                              f"throat, the suction end angle or the other nodes")
-        with np.errstate(invalid="ignore"):
-            change = float(np.max(np.abs(mapped[0] - a) / mapped[0]))
+                              f"above makes the suction spline perpendicular to the throat line, or the spline "
+                              f"cannot end with the arc's curvature; change the throat, the suction end angle or "
+                              f"the other nodes")
+        (m1, mn), angle, _ = mapped
+        change = max(abs(m1 - a[0]) / m1, abs(mn - a[1]) / mn)
         if change < tolerance or (change < ROUND_OFF and not change < before):  # settled, or at the map's round-off
-            a, phi = mapped[0], float(angles[0])
+            a, phi = (m1, mn), angle
             break
         if retreat is not None and not change < before:  # the Newton step did not help: the plain pass instead
             a, retreat = retreat, None
             continue
-        phi, before = float(angles[0]), change
-        jacobian = (mapped[1:] - mapped[0]).T / h  # dPhi_i / dA_j
-        with np.errstate(all="ignore"):
-            step = np.linalg.solve(np.eye(2) - jacobian, mapped[0] - a) if np.all(np.isfinite(jacobian)) else None
-        if step is not None and np.all(np.isfinite(step)) and np.all(a + step > 0.0):
-            a, retreat = a + step, mapped[0]
-        else:
-            a, retreat = mapped[0], None
+        phi, before = angle, change
+        a, retreat = _newton_step(placement, a, (m1, mn), phi)
     if not (change < tolerance or change < ROUND_OFF and not change < before):
         raise ThroatError(f"the throat node on the trailing-edge arc's offset does not settle ({change:.2e} after "
                           f"{iteration} passes); change the throat, the suction end angle or the other nodes")
-    phi = float(placement.angles(placement.rows(a[None])[:, 3], phi)[0][0])
+    phi = placement.angle(placement.row(3, *a), phi)[0]
     q, normal = ellipse.offset_frame(np.array([phi]), shift)
     nodes[k] = q[0] + throat * normal[0]
     coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a[0], a[1])
     return ThroatPlacement(nodes, coefficients, np.array(phi), a[0], a[1], iteration, np.array(True)), q[0]
+
+
+def _newton_step(placement: _OffsetPlacement, a, mapped, phi: float):
+    """(the next A, Phi(A) to retreat to) from A with Phi(A) = ``mapped``: Newton's step on Phi(A) - A = 0,
+    (I - J) step = Phi(A) - A, J by forward differences of step NEWTON_STEP A; the plain pass (Phi(A), None)
+    where a difference or the step cannot be taken."""
+    jacobian = []
+    for j in range(2):
+        h = NEWTON_STEP * a[j]
+        stepped = placement(a[0] + h * (j == 0), a[1] + h * (j == 1), phi)
+        if stepped is None:
+            return mapped, None
+        jacobian.append(((stepped[0][0] - mapped[0]) / h, (stepped[0][1] - mapped[1]) / h))  # column j: dPhi / dA_j
+    (j11, j21), (j12, j22) = jacobian
+    m11, m12, m21, m22 = 1.0 - j11, -j12, -j21, 1.0 - j22  # I - J
+    determinant = m11 * m22 - m12 * m21
+    r1, r2 = mapped[0] - a[0], mapped[1] - a[1]
+    if determinant == 0.0 or not math.isfinite(determinant):
+        return mapped, None
+    step = ((m22 * r1 - m12 * r2) / determinant, (m11 * r2 - m21 * r1) / determinant)
+    moved = (a[0] + step[0], a[1] + step[1])
+    if not (moved[0] > 0.0 and moved[1] > 0.0 and math.isfinite(moved[0]) and math.isfinite(moved[1])):
+        return mapped, None
+    return moved, mapped
