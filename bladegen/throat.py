@@ -141,6 +141,8 @@ NEWTON_STEP = 1e-7
 """Relative step h / A of the forward differences of the arc placement's fixed-point map (place_throat_node_on_arc)."""
 
 
+START_HALVINGS = 10
+"""A cold start halves the last chord as An up to this many times (_OffsetPlacement.start)."""
 ROUND_OFF = 1e-12
 """A change |Phi(A) - A| / Phi(A) below this that a Newton step no longer lowers is the map's own round-off: the
 placement has settled (place_throat_node_on_arc). The map's end scale sqrt((t_n x s_n(0)) / Cn) is a difference of
@@ -199,6 +201,20 @@ class _OffsetPlacement:
         if self.circle:
             return math.atan2(float(node[1]) - self.centre[1], float(node[0]) - self.centre[0]) - self.axis_angle
         return float(self.phi_grid[np.argmin(np.linalg.norm(self.offset_grid - node, axis=-1))])
+
+    def start(self, node, chord_start: float, chord_end: float, guess: float) -> tuple[float, float]:
+        """A cold start: A1 the first chord, An the end scale matched with node k where it is given, or where
+        that has none the first of the last chord halved up to START_HALVINGS times from which a pass places
+        node k and matches An. The chord itself can be far from the matched scale (0.28 against 0.0046 b on
+        the real B2 file's joined fit) and turn f_k, and with it node k, to where no matched scale exists."""
+        snx, sny = self.row(4, chord_start, 0.0, (float(node[0]), float(node[1])))
+        ratio = (self.tn[0] * sny - self.tn[1] * snx) / self.end_curvature
+        if ratio > 0.0:
+            return chord_start, math.sqrt(ratio)
+        for halving in range(START_HALVINGS + 1):
+            if self(chord_start, chord_end * 0.5**halving, guess) is not None:
+                return chord_start, chord_end * 0.5**halving
+        return chord_start, chord_end
 
     def row(self, i: int, a1: float, an: float, point=None) -> tuple[float, float]:
         """Row i (0..4: f1, s1, f2, f_k, s_n) of z for A = (a1, an), with node k at ``point`` (None: left out)."""
@@ -286,7 +302,7 @@ def _wrapped(angle):
 
 def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start_angle, start_curvature,
                              end_angle, end_curvature, tolerance: float = 1e-14, max_iterations: int = 100,
-                             samples: int = 721) -> tuple[ThroatPlacement, np.ndarray]:
+                             samples: int = 721, start=None) -> tuple[ThroatPlacement, np.ndarray]:
     """Node k on the offset at distance o of the facing blade's trailing-edge arc (one blade, not batched).
 
     The arc is ``ellipse`` (bladegen.trailing_edge.TrailingEdgeEllipse) moved by ``shift`` (the blade
@@ -297,8 +313,9 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     and matched end scale, solved by Newton's method on Phi(A) - A with Phi's Jacobian by forward
     differences (step NEWTON_STEP A, _newton_step): a step that does not lower the change
     |Phi(A) - A| / Phi(A) is replaced by the plain pass A <- Phi(A) from the point before it. Converged when
-    that change is below ``tolerance``; A is then Phi(A), as after a plain pass. Returns the placement
-    and the foot Q, where the throat is measured from."""
+    that change is below ``tolerance``; A is then Phi(A), as after a plain pass. A starts from
+    _OffsetPlacement.start, or from ``start`` (A1, An), e.g. a nearby spline's placement (the root is the same to the
+    map's round-off). Returns the placement and the foot Q, where the throat is measured from."""
     nodes = np.array(nodes, dtype=float)
     n = nodes.shape[-2]
     if not 0 < k < n - 1:
@@ -306,7 +323,11 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     placement = _OffsetPlacement(nodes, k, ellipse, shift, throat, start_angle, start_curvature, end_angle,
                                  end_curvature, samples)
     phi = placement.guess(nodes[k])
-    a = (float(np.linalg.norm(nodes[1] - nodes[0])), float(np.linalg.norm(nodes[-1] - nodes[-2])))
+    if start is None:
+        a = placement.start(nodes[k], float(np.linalg.norm(nodes[1] - nodes[0])),
+                            float(np.linalg.norm(nodes[-1] - nodes[-2])), phi)
+    else:
+        a = (float(start[0]), float(start[1]))
     change, before, retreat = math.inf, math.inf, None  # retreat: Phi of the point before a Newton step
     for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
         mapped = placement(*a, phi)

@@ -269,13 +269,14 @@ def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, roundin
     """``joined`` with its arcs laid from its own end angles' bisector, as the written case lays them: the
     same circle and joins (ArcEnd), only the arcs' parameter differs, and with it the round-off of dC/ds
     on them that the sign-change count would otherwise see (measured on the real B2 file: one change at
-    the pressure join, where dC/ds is zero on both sides)."""
+    the pressure join, where dC/ds is zero on both sides). The throat node placed from the chords (ArcEnd
+    warm=False), as bladegen.blade places it in the written case."""
     import dataclasses
 
     params = joined.parameters
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
-    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
+    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch), warm=False) for name in SURFACES}
     laid = solve(data, throat, params, ends=ends, max_evaluations=0)
     return dataclasses.replace(joined, parameters=laid.parameters, surfaces=laid.surfaces, feet=laid.feet)
 

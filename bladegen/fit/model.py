@@ -25,7 +25,7 @@ The free parameters are packed into one vector for the least-squares solver:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from bladegen.leading_edge import LeadingEdgeSide
 from bladegen.polycurve import PiecewiseCurve
 from bladegen.quartic import fit_quartic
 from bladegen.surface import Surface
+from bladegen.errors import ThroatError
 from bladegen.throat import place_throat_node, place_throat_node_on_arc
 from bladegen.trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse
 
@@ -238,6 +239,12 @@ class ArcEnd:
     """o [b] from the blade above's arc to the throat node."""
     pitch: float
     """S [b]: the blade above is this one moved by (0, S)."""
+    warm: bool = True
+    """Start each throat placement from the last one's A (the fit's evaluations are near each other;
+    bladegen.throat.place_throat_node_on_arc start); False: from the chords, as the written case is built
+    (bladegen.blade)."""
+    last: dict = field(default_factory=dict, compare=False, repr=False)
+    """{"a": (A1, An)} of the last throat placement, with ``warm``."""
 
     def build(self, spline: SplineParameters) -> BuiltSpline:
         """The spline ending on the arc; ValueError subclasses when it cannot (bladegen.blade's errors)."""
@@ -250,9 +257,16 @@ class ArcEnd:
             raise ValueError(f"the join x = {nodes[-1, 0]:.6g} is not downstream of the last node")
         k = spline.throat_index
         if k is not None:
-            placed, _ = place_throat_node_on_arc(nodes, k, self.ellipse, (0.0, self.pitch), self.throat,
-                                                 spline.start_angle, spline.start_curvature, spline.end_angle,
-                                                 arc.join_curvature)
+            place = lambda start: place_throat_node_on_arc(
+                nodes, k, self.ellipse, (0.0, self.pitch), self.throat, spline.start_angle, spline.start_curvature,
+                spline.end_angle, arc.join_curvature, start=start)
+            try:
+                placed, _ = place(self.last.get("a") if self.warm else None)
+            except ThroatError:  # from the chord lengths, as without a last placement
+                if "a" not in self.last or not self.warm:
+                    raise
+                placed, _ = place(None)
+            self.last["a"] = (float(placed.a_start), float(placed.a_end))
             if not placed.nodes[k - 1, 0] < placed.nodes[k, 0] < placed.nodes[k + 1, 0]:
                 raise ValueError("the throat node leaves the x order of its neighbours")
             return BuiltSpline(replace(spline, nodes=placed.nodes), placed.coefficients, float(placed.a_start),
