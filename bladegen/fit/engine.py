@@ -232,7 +232,10 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
     angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
     whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
     quartered, up to JOINED_RETRIES times; the rounding refused when a surface's RMS distance is more
-    than JOINED_RMS_RATIO times the fair fit's."""
+    than JOINED_RMS_RATIO times the fair fit's, at once: the weight is no cure for that (real A1 file:
+    suction 1.39418e-4, 1.39402e-4, 1.39466e-4 b, 2.36 times the fair fit's, pressure 3.8065e-4,
+    3.8064e-4, 3.8068e-4 b, 6.6 times, with the weights as fitted, quartered and quartered again; 7 s of
+    a 15 s fit at load 7)."""
     params = fair.parameters
     note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
@@ -251,7 +254,7 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
         worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
         broken = [name for name in SURFACES if weights[name] > 0.0
                   and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
-        if not broken or any(weights[name] == 0.0 for name in worse):  # done, or no weight left to lower
+        if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
             break
         for name in broken:
             weights[name] *= 0.25
