@@ -12,6 +12,13 @@ v = r + kappa c: two closed-form roots theta = phi +- arccos(-kappa o / |v|); th
 starting guess is taken. The outer loop is the fixed point in A (as for any quartic spline), so
 the placement always terminates: it converges, or it stops with a clear error when the circle
 holds no perpendicular point (|kappa o| > |v|) or A does not settle.
+
+On a rounded trailing edge the node lies on the offset at o of the blade above's arc
+(place_throat_node_on_arc): on a circle the same closed form with the radius R + o about its centre,
+on an ellipse a scalar root; the end scale An is matched to the arc's curvature, and the fixed point in
+A is solved by Newton's method (the plain passes took 10.6 on average where they settled and stalled at
+their round-off, 1.1e-14 .. 1.1e-13 against the tolerance 1e-14, in 43 of the real B2 fit's 298
+placements: 200 passes, then an error).
 """
 
 from __future__ import annotations
