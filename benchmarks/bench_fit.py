@@ -8,6 +8,8 @@ The blades:
 - "real files" (tests/helpers/real_blade.py): B2 and A1 with a circular rounded trailing edge
   of radius 0.01 b grafted on, 404 points in millimetres (axial chord 50 mm) rounded to
   0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
+  the fit keeps B2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit) and refuses A1's
+  after one joined solve;
 - B2 with a circular nose of radius 0.008 b grafted on as well, given to 1e-5 mm: the paper's
   leading edge misses it, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
 Prints the median wall and CPU time of REPEATS runs and the fit figures, the slope-of-curvature
@@ -42,13 +44,12 @@ from helpers.real_blade import write_real_case  # noqa: E402 - after sys.path.in
 
 REPEATS = 3
 GOAL = 10.0  # [s]
-BEFORE = {  # main a02a459, before the trial skip and the bit-for-bit evaluation cuts (branch fit-speed4), one fit
-    # each alternating with the branch, 2026-12-21 04:19-04:26 UTC at load 11-18 (the wall times of such minutes are not
-    # comparable; the CPU times less disturbed): medians of 3, (wall [s], CPU [s]); the branch in the same minutes:
-    # A1 8.7 s CPU (8.6-8.9), B2 4.3 s CPU (3.2-4.6), the same fits bit for bit
-    "A1 real file": (41.8, 10.1),
-    "B2 real file": (10.6, 4.7),
+BEFORE = {  # branch fit-te 7d874f8 (the joined fit before its speed-up: the rounding kept for B2, tried and refused
+    # for A1), one fit each, 2026-12-21 06:14-06:20 UTC at load 1.2-4.2: (wall [s], CPU [s])
+    "A1 real file": (150.0, 82.2),
+    "B2 real file": (22.9, 17.6),
 }
+BEFORE_LABEL = "fit-te 7d874f8 at load 1.2-4.2 (BEFORE)"
 
 
 def exported_points(name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -78,7 +79,10 @@ def report(label: str, points: BladePoints, goal: bool) -> None:
     print(f"{label}: {wall:.2f} s wall (median of {REPEATS}; {cpu:.2f} s CPU){verdict}")
     before = next((times for key, times in BEFORE.items() if label.startswith(key)), None)
     if before is not None:
-        print(f"  main a02a459 at load 11-18 (BEFORE): {before[0]:.1f} s wall, {before[1]:.1f} s CPU")
+        print(f"  {BEFORE_LABEL}: {before[0]:.1f} s wall, {before[1]:.1f} s CPU")
+    if result.rounding is not None or result.rounding_note is not None:
+        print("  trailing-edge rounding: " + ("kept (joined fit)" if result.rounding is not None
+                                              else f"left out ({result.rounding_note.split(';')[0]})"))
     for name in ("suction", "pressure"):
         q = result.surface(name).quality
         print(f"  {name}: {q.points} points, {result.surface(name).nodes.shape[0]} nodes, max deviation "
