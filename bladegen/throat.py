@@ -152,9 +152,9 @@ START_HALVINGS = 10
 """A cold start halves the last chord as An up to this many times (_OffsetPlacement.start)."""
 ROUND_OFF = 1e-12
 """A change |Phi(A) - A| / Phi(A) below this that a Newton step no longer lowers is the map's own round-off: the
-placement has settled (place_throat_node_on_arc). The map's end scale sqrt((t_n x s_n(0)) / Cn) is a difference of
-terms some 1e3 times its size; measured on the 298 placements of the real B2 file's joined fit, the plain pass stalled
-at changes of 1.1e-14 .. 1.1e-13 in 35 of them (200 passes, then "does not settle"), 1e-14 being the tolerance."""
+placement has settled (place_throat_node_on_arc). The map's end scale sqrt((t_n x s_n(0)) / Cn) comes from a sum of
+larger terms; measured on the 298 placements of the real B2 file's joined fit, the plain pass stalled at changes of
+1.1e-14 .. 1.1e-13 in 43 of them (200 passes, then "does not settle"), 1e-14 being the tolerance."""
 
 
 class _OffsetPlacement:
