@@ -22,6 +22,10 @@
    fit is well above the data's scatter (bladegen.fit.scatter).
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
+7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
+   itself with both splines ending G2 on the fitted circle as the written case builds them
+   (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
+   throat node at o from the blade above's arc), so the deviations reported are the written blade's.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
@@ -39,15 +43,15 @@ from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
 from .fair import fair_fit
-from .fairness import paper_sign_changes
+from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
-from .model import SURFACES, ThroatCircle
+from .model import SURFACES, ArcEnd, ThroatCircle
 from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import Solution
+from .solve import Solution, solve
 from .strategy import fit_leading_edges, fit_splines
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -170,6 +174,14 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                        f"--nodes out and the fit chooses the count"
                                  for i, name in enumerate(SURFACES)})
     solution, fairing = fair_fit(data, throat, refinement.solution, float(tolerance))
+    rounding, rounding_throat = kept_rounding(points, data)
+    rounding_note = None
+    if rounding is not None:
+        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch)
+        if rounding_note is not None:
+            rounding, rounding_throat = None, None
+        else:
+            fairing = {name: joined_fairing(fairing[name], solution, name, data[name].shape[0]) for name in SURFACES}
     params = solution.parameters
     surfaces = {}
     for name in SURFACES:
@@ -184,12 +196,6 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]
-    rounding, rounding_throat = kept_rounding(points, data)
-    rounding_note = None
-    if rounding is not None:
-        rounding_note = rounding_refusal(rounding, surfaces)
-        if rounding_note is not None:
-            rounding, rounding_throat = None, None
     return FitResult(
         suction=surfaces["suction"], pressure=surfaces["pressure"],
         construction_angle=params.leading_edge.construction_angle, root_thickness=params.leading_edge.root_thickness,
@@ -210,6 +216,90 @@ def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, 
     rounding = fit_rounding(*regions)
     measured = measure_throat(data["suction"], rounding.centre + np.array([0.0, points.pitch]))
     return rounding, measured.radius - rounding.radius
+
+
+JOINED_RETRIES = 2
+"""Times the joined fit is solved again with the fairing weight of a surface over its RMS bound quartered
+(as bladegen.fit.fair retries); measured on the real B2 file: 6.964e-5 b against the bound 6.954e-5 b
+with the fair fit's weight."""
+
+
+JOINED_RMS_RATIO = 1.25
+"""The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
+many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.11 and
+1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF); B2 with a circular nose of radius 0.008 b and 1e-5 mm decimals 140 (4 suction nodes: the
+last segment, from the throat node at x = 0.67 to the join, cannot bend to the arc)."""
+
+
+def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
+               rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
+    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
+    fit's parameters and weights (bladegen.fit.fair) solved again with every evaluation building the
+    surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
+    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
+    whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
+    quartered, up to JOINED_RETRIES times; the rounding refused when a surface's RMS distance is more
+    than JOINED_RMS_RATIO times the fair fit's, at once: the weight is no cure for that (real A1 file:
+    suction 1.39418e-4, 1.39402e-4, 1.39466e-4 b, 2.36 times the fair fit's, pressure 3.8065e-4,
+    3.8064e-4, 3.8068e-4 b, 6.6 times, with the weights as fitted, quartered and quartered again; 7 s of
+    a 15 s fit at load 7)."""
+    params = fair.parameters
+    note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
+    if note is not None:
+        return fair, note
+    angles = params.suction.end_angle, params.pressure.end_angle
+    ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
+    weights = {name: fairing[name].weight for name in SURFACES}
+    for _ in range(JOINED_RETRIES + 1):
+        try:
+            joined = solve(data, throat, params, fairness={n: math.sqrt(w) for n, w in weights.items()}, ends=ends)
+        except ValueError as error:
+            return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
+                          f"rounding is left out and the surfaces end where it begins")
+        rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
+        worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
+        broken = [name for name in SURFACES if weights[name] > 0.0
+                  and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
+        if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
+            break
+        for name in broken:
+            weights[name] *= 0.25
+    if worse:
+        name = worse[0]
+        return fair, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
+                      f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
+                      f"times: too few nodes to bend the last segment to the arc); the rounding is left out "
+                      f"and the surfaces end where it begins")
+    return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
+
+
+def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, rounding: RoundingFit,
+                     rounding_throat: float, pitch: float) -> Solution:
+    """``joined`` with its arcs laid from its own end angles' bisector, as the written case lays them: the
+    same circle and joins (ArcEnd), only the arcs' parameter differs, and with it the round-off of dC/ds
+    on them that the sign-change count would otherwise see (measured on the real B2 file: one change at
+    the pressure join, where dC/ds is zero on both sides). The throat node placed from the chords (ArcEnd
+    warm=False), as bladegen.blade places it in the written case."""
+    import dataclasses
+
+    params = joined.parameters
+    angles = params.suction.end_angle, params.pressure.end_angle
+    ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch), warm=False) for name in SURFACES}
+    laid = solve(data, throat, params, ends=ends, max_evaluations=0)
+    return dataclasses.replace(joined, parameters=laid.parameters, surfaces=laid.surfaces, feet=laid.feet)
+
+
+def joined_fairing(fairing, joined: Solution, name: str, count: int):
+    """``fairing`` (bladegen.fit.fair.Fairing) with the joined fit's RMS distance and unfairness U after it,
+    U over the quartic segments but the last, which climbs to the arc's curvature by design (as the
+    solve leaves it out, bladegen.fit.solve.Problem._unfairness)."""
+    import dataclasses
+
+    quartics = joined.parameters.spline(name).nodes.shape[0] - 1
+    return dataclasses.replace(fairing, rms_after=float(np.sqrt(joined.cost(name) / count)),
+                               unfairness_after=unfairness(joined.surfaces[name].spline.a[:quartics - 1, :5]))
 
 
 def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:
