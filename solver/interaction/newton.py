@@ -377,16 +377,16 @@ def relocated(coupling: Coupling, it: Iterate, settled: bool) -> tuple[Coupling,
     return fresh, Iterate(c3=c3, theta=theta, mass=mass, ue=ue, kind=kind)
 
 
-def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: float):
+def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: float, max_change: float = MAX_CHANGE):
     """Newton until converged or max_iterations: (NewtonReport, xi, coupling, iterate), the last
     two new when the stagnation point moved to another panel (relocated). The station
     kinds are held while Newton converges (its steps below DETECT) and then found again; the
-    solution is converged when a step below tolerance leaves them unchanged. A cycle of the
-    scaled steps halves their cap (CYCLE_PERIODS)."""
+    solution is converged when a step below tolerance leaves them unchanged. The scaled steps
+    start with the cap ``max_change``; a cycle of them halves it (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
     updates = 0
-    cap, recent = MAX_CHANGE, []
+    cap, recent = max_change, []
     for k in range(1, max_iterations + 1):
         try:
             change, rms, xi = coupling.step(it, xi, cap)
