@@ -79,6 +79,14 @@ def _inscribed_nose(suction, pressure, radius: float, aspect: float) -> tuple[np
     return arc @ np.linalg.inv(frame).T, *feet
 
 
+def grafted_nose(blade, radius: float, aspect: float = 1.0) -> tuple[np.ndarray, float, float]:
+    """The nose `real_blade_points` grafts on with `le_radius` = `radius` [b] (elliptic with `le_aspect` =
+    `aspect`): (its dense points [b], from the pressure foot round the front to the suction foot; the
+    suction and pressure surface parameters of its feet, where the file's curvature jumps from the
+    nose's to the blade's)."""
+    return _inscribed_nose(blade.suction, blade.pressure, radius, aspect)
+
+
 def _arc(centre: np.ndarray, radius: float, start: np.ndarray, end: np.ndarray, clockwise: bool) -> np.ndarray:
     """Dense points of the circle from `start` to `end` (both on it), the way round asked."""
     a, b = (np.arctan2(*(p - centre)[::-1]) for p in (start, end))
