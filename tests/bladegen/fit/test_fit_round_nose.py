@@ -30,10 +30,13 @@ TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
 NOSE_RADIUS = 0.008
 """[b] the radius of curvature of both noses at the front: the circle's r, and the ellipse's
-b^2 / a = 0.016^2 / 0.032 at the end of its major axis."""
+b^2 / a = 0.016^2 / 0.032 at the end of its major axis. The fit's unit is the file's own axial chord
+(bladegen.coordinate_blade.normalise), shorter than b by the grafted nose and the trailing-edge
+rounding (the circle file's 0.960 b), so the nose radius in it is NOSE_RADIUS / 0.960 (`fit_unit_radius`)."""
 NOSE_CURVATURE_WITHIN = 0.10
-"""The fitted nose curvature 2 / (delta^2 cos beta_c) is within this fraction of 1 / NOSE_RADIUS.
-Measured: 131.8 1/b for the circle (+5.4 %), 121.2 1/b for the ellipse (-3.0 %). The points fix
+"""The fitted nose curvature 2 / (delta^2 cos beta_c) is within this fraction of 1 / r, r the nose
+radius in the fit's unit. Measured (validation/fit_nose_curvature.py): 131.8 for the circle against
+120.0 (+9.8 %; +5.4 % against 1 / NOSE_RADIUS, the comparison this test made first). The points fix
 the curvature only through positions within the tolerance: 1e-4 b on a nose of radius 0.008 b
 lets the curvature at the very front (u = 0 of the leading-edge curve, which nu leaves alone)
 differ by a few per cent; 10 % is about twice the larger measured departure, and far below
@@ -83,8 +86,44 @@ def test_nose_curvature_is_the_nose_radius(fitted):
     """The written case's leading edge, at the front (the origin), has the curvature of the
     file's nose: both surfaces (one curvature, continuous at the nose), within
     NOSE_CURVATURE_WITHIN of 1 / NOSE_RADIUS."""
-    kind, _, out, _ = fitted
+    kind, source, out, _ = fitted
     blade = case_section(load_case(out))
     front = [float(getattr(blade, name).geometry(np.array([0.0]))["curvature"][0]) for name in ("suction", "pressure")]
     assert front[0] == pytest.approx(-front[1], rel=1e-12)  # the shared delta and beta_c: one nose curvature
-    assert abs(abs(front[1]) * NOSE_RADIUS - 1.0) <= NOSE_CURVATURE_WITHIN, (kind, front)
+    assert abs(abs(front[1]) * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, (kind, front)
+
+
+def fit_unit_radius(source) -> float:
+    """NOSE_RADIUS in the fit's unit, the axial chord of the file in `source` (written at 50 mm per b)."""
+    return NOSE_RADIUS * 50.0 / case_section(load_case(source)).frame.axial_chord
+
+
+A_NOSE_MISSES = ("the paper's construction (and nu w^(3/2), and a tried w^(5/2) term) cannot follow the file's "
+                 "curvature jumps where the circle leaves A's surfaces, 118 -> 26 1/b (suction, 3e-4 b after the "
+                 "front) and 118 -> 43 (pressure); measured 3.8e-4 / 3.3e-4 b at the nose, nose curvature -18 % "
+                 "(validation/fit_nose_curvature.py)")
+
+
+@pytest.fixture(scope="module")
+def a1_fitted(paper_cases, paper_blades, tmp_path_factory):
+    root = tmp_path_factory.mktemp("A1_circle")
+    source = write_real_case(root / "A1_nose", paper_blades["A1"], paper_cases["A1"].blade.cascade, decimals=5,
+                             **NOSES["circle"])
+    out = root / "A1_fitted"
+    assert main(["--quiet", "fit", str(source), "--out", str(out)]) == EXIT_OK
+    return source, out, json.loads((out / "fit" / "fit.json").read_text())
+
+
+@pytest.mark.xfail(strict=True, reason=A_NOSE_MISSES)
+def test_a1_circular_nose_fitted_within_the_tolerance(a1_fitted):
+    """A1 with the 0.008 b circle (the fit writes its case, the tolerance missed at the nose)."""
+    report = a1_fitted[2]
+    deviations = {name: report["surfaces"][name]["max_deviation"] for name in ("suction", "pressure")}
+    assert all(value <= TOLERANCE for value in deviations.values()), deviations
+
+
+@pytest.mark.xfail(strict=True, reason=A_NOSE_MISSES)
+def test_a1_nose_curvature_is_the_nose_radius(a1_fitted):
+    source, out, _ = a1_fitted
+    nose = abs(float(case_section(load_case(out)).pressure.geometry(np.array([0.0]))["curvature"][0]))
+    assert abs(nose * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, nose
