@@ -36,10 +36,12 @@ rounding (the circle file's 0.960 b), so the nose radius in it is NOSE_RADIUS / 
 NOSE_CURVATURE_WITHIN = 0.10
 """The fitted nose curvature 2 / (delta^2 cos beta_c) is within this fraction of 1 / r, r the nose
 radius in the fit's unit. Measured (validation/fit_nose_curvature.py): 131.8 for the circle against
-120.0 (+9.8 %; +5.4 % against 1 / NOSE_RADIUS, the comparison this test made first). The points fix
+120.0 (+9.8 %; +5.4 % against 1 / NOSE_RADIUS, the comparison this test made first), 121.2 for
+the ellipse against 120.0 (+1.0 %; the file's axial chord 0.960 b too). The points fix
 the curvature only through positions within the tolerance: 1e-4 b on a nose of radius 0.008 b
 lets the curvature at the very front (u = 0 of the leading-edge curve, which nu leaves alone)
-differ by a few per cent; 10 % is about twice the larger measured departure, and far below
+differ by a few per cent; 10 % was chosen as twice the first comparison's +5.4 %, and the circle's
++9.8 % against the right radius leaves it little margin; it is still far below
 what a nose the fit does not follow gives (the paper's leading edge fitted to the circle file,
 nu not freed, 4 nodes: 184.6 1/b, +48 %; B2's own nose: 261 1/b)."""
 
