@@ -86,10 +86,11 @@ def study(name: str, out: Path) -> None:
         joined = float(surface.geometry(np.array([feet[name_s]]))["curvature"][0]) / scale  # the fit's frame
         q = result.surface(name_s).quality
         nu = result.surface(name_s).three_halves_thickness
+        round_nose = "not kept" if nu is None else f"nu = {nu:.4g}"
         print(f"  {name_s}: the circle leaves the surface at x = {scale * surface.point(np.array([feet[name_s]]))[0, 0] + shift[0]:.4f} b, "
               f"curvature {np.sign(joined) / circle:.1f} -> {joined:.1f} 1/b (jump {1 / circle - abs(joined):.0f}); "
               f"fit {fitted.nodes.shape[0]} nodes, max deviation {q.max_deviation:.2e} b at x = {q.max_at[0]:.4f}, "
-              f"s = {q.max_at[2]:.4f}; round nose {'nu = %.4g' % nu if nu is not None else 'not kept'}")
+              f"s = {q.max_at[2]:.4f}; round nose {round_nose}")
         x, curvature = file_curvature(surface, feet[name_s], arc, scale, shift)
         axes[0, k].plot(x, curvature, "k-", lw=2, label=f"file (circle r = {RADIUS} b, then {name})")
         tau = np.linspace(0.0, 1.5, 600)
