@@ -8,6 +8,9 @@ The paper's leading edge misses both (measured: 2.5e-4 b at the circle's nose, a
 ellipse's; a slimmer 2:1 ellipse of semi-minor axis 0.012 b it meets, 9.3e-5); the fit must then
 free the thickness term nu w^(3/2) (bladegen.leading_edge) and meet the tolerance on both
 surfaces, and the case it writes must carry nu and build the fitted blade again.
+
+A1 with the same circle is not fitted within the tolerance (strict xfails, A_NOSE_MISSES; README
+"Fitting an existing blade", round noses).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from bladegen.app.fitting import blade_points
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
-pytestmark = pytest.mark.slow  # two fits of 404 points: 7-8 s CPU each at load 6-8 (benchmarks/bench_fit.py --real)
+pytestmark = pytest.mark.slow  # three fits of 404 points: B2's 6-8 s CPU each, A1's 15 s (load 3-8)
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
