@@ -13,10 +13,10 @@ resource.getrusage, is the solver's: Python, numpy, scipy and the solve, without
 level: cells, iterations, factorisations, linear solves, solver wall time (median and min over
 the runs; CPU time too, less sensitive to other load on the machine), peak memory (MB and kB a
 cell, the interpreter and its imports included: ~60 MB, ~170 MB with numba); then the exponent b
-of a least-squares fit wall ~ cells^b of the medians. Levels: coarse, medium and fine as the
-pipeline builds them (100 / 200 / 400 clustered points per surface), "finer" (800 points, the
-cap on the cell size 0.0165 pitch, ~85k cells) and "finest" (1600 points, 0.0060 pitch, ~295k
-cells, not in the default ladder), benchmark-only levels. Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
+of a least-squares fit wall ~ cells^b of the medians. Levels: the pipeline's
+(``meshing.sizing.LEVELS``, at the default 200 points a surface on medium): coarse, medium, fine,
+finer (100 / 200 / 400 / 800 clustered points per surface) and finest (1600 points, ~295k cells,
+not in the default ladder). Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
 
 ``--sequenced``: every level is solved by grid sequencing (``solver.euler.sequencing``) up the
 ladder coarse, medium, ... to it, each level from the last one's solution; the time, CPU and
@@ -39,11 +39,11 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-LEVEL_POINTS = {"coarse": 100, "medium": 200, "fine": 400, "finer": 800, "finest": 1600}
-BENCHMARK_SIZE_MAX = {"finer": 0.0165, "finest": 0.0060}
-"""Cap on the cell size [pitch] of the benchmark-only levels (fine is 0.025): cells double from
-fine to finer as for the named levels; finest (294,534 cells on A2) has 3.5 times finer's, the ~300k cells of a
-designer's final check (issue 25)."""
+sys.path.insert(0, str(ROOT))
+from meshing.sizing import LEVELS, blade_points  # noqa: E402 - after sys.path.insert
+
+MEDIUM_POINTS = 200
+"""Blade points per surface on the medium level (the case default [mesh] surface_points)."""
 DEFAULT_LEVELS = ("coarse", "medium", "fine", "finer")
 FLOOR_S = 10.0  # A2 medium at 0.8 before the speed work (9-10 s): a slower medium run is a regression
 EXIT_MACH = 0.80
@@ -56,16 +56,11 @@ def build(case_dir, level, quads=False):
     from bladegen.app.run.pipeline import case_section, passage_spec
     from bladegen.points import cluster
     from meshing.passage_mesh import build_passage_mesh
-    from meshing.sizing import Sizing
 
     case = load_case(case_dir)
     surfaces = case_section(case)
-    points = {s.name: cluster(s, LEVEL_POINTS[level]) for s in surfaces.surfaces()}
-    spec = passage_spec(case, surfaces, points)
-    if level in BENCHMARK_SIZE_MAX:
-        sizing = Sizing(size_max=BENCHMARK_SIZE_MAX[level], points_factor=LEVEL_POINTS[level] / LEVEL_POINTS["medium"])
-        return surfaces, build_passage_mesh(spec, "fine", quads=quads, sizing=sizing)
-    return surfaces, build_passage_mesh(spec, level, quads=quads)
+    points = {s.name: cluster(s, blade_points(level, MEDIUM_POINTS)) for s in surfaces.surfaces()}
+    return surfaces, build_passage_mesh(passage_spec(case, surfaces, points), level, quads=quads)
 
 
 def save_mesh(mesh, surfaces, path):
@@ -127,7 +122,7 @@ def scaling_exponent(cells, seconds):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case", nargs="?", default=str(ROOT / "cases" / "A2"))
-    parser.add_argument("--levels", nargs="+", default=list(DEFAULT_LEVELS), choices=list(LEVEL_POINTS))
+    parser.add_argument("--levels", nargs="+", default=list(DEFAULT_LEVELS), choices=list(LEVELS))
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--exit-mach", type=float, default=EXIT_MACH, help="isentropic exit Mach number")
     parser.add_argument("--quads", action="store_true", help="quad-dominant meshes")
@@ -152,7 +147,7 @@ def main():
              (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
               ("linear-solver", args.linear_solver)) if value]
     rows, paths = [], {}
-    ladder = list(LEVEL_POINTS)
+    ladder = list(LEVELS)
     with tempfile.TemporaryDirectory() as tmp:
         for level in args.levels:
             needed = ladder[:ladder.index(level) + 1] if args.sequenced else [level]

@@ -8,8 +8,10 @@ d, gmsh's Extend field blends linearly,
 
 with the cap h_max = size_max * S and the blend distance D = h_max / GROWTH, so the size grows
 by about GROWTH per unit length whatever the level. The levels scale h_max so that the cell
-count roughly doubles per level when the caller doubles the blade points (100 / 200 / 400 per
-surface); medium gives about 20k triangles for the paper's blades (b = 1, S ~ 1.15).
+count roughly doubles per level when the caller doubles the blade points (100 / 200 / 400 / 800
+per surface); medium gives about 20k triangles for the paper's blades (b = 1, S ~ 1.15), finest
+(1600 points, h_max 0.0060 S) about 300k, the mesh of a designer's final check (issue 25; A2:
+13k / 24k / 43k / 85k / 295k cells from coarse to finest).
 """
 
 from dataclasses import dataclass
@@ -42,8 +44,11 @@ LEVELS = {
     "coarse": Sizing(size_max=0.05, points_factor=0.5),
     "medium": Sizing(size_max=0.035, points_factor=1.0),
     "fine": Sizing(size_max=0.025, points_factor=2.0),
+    "finer": Sizing(size_max=0.0165, points_factor=4.0),
+    "finest": Sizing(size_max=0.0060, points_factor=8.0),
 }
-"""The refinement levels, coarsest first."""
+"""The refinement levels, coarsest first. finer's cap keeps the doubling of cells from fine;
+finest's (2.75 times smaller) gives 3.5 times finer's cells, the ~300k cells of a final check."""
 TRAILING_EDGE_UPSTREAM = 0.35
 """The trailing-edge region starts this far upstream of the trailing edge [b] (the pressure-side
 shock reaches the neighbour's suction side about there on the paper's blades)..."""
@@ -80,7 +85,7 @@ def blade_points(level, medium_points):
 
 
 def sizing(level):
-    """Sizing of a named level (`coarse`, `medium`, `fine`)."""
+    """Sizing of a named level (a key of LEVELS: `coarse` ... `finest`)."""
     try:
         return LEVELS[level]
     except (KeyError, TypeError):

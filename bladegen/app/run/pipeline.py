@@ -30,6 +30,7 @@ from solver.interface import FlowInputError, FlowProblem, FlowSolution, Progress
 from solver.solvers import SOLVERS
 
 from bladegen.app.run import reuse
+from bladegen.app.run.sequencing import solve_ladder, solve_levels
 from bladegen.app.case import Case
 from bladegen.app.run.geometry_outputs import geometry_outputs, write_geometry
 from bladegen.app.run.pictures import ALL_PLOTS, Plots
@@ -194,14 +195,28 @@ def flow_problem(case: Case, section: BladeSection, points: dict[str, SurfacePoi
                        section.exit_angle, case.flow)
 
 
+def coarser_meshes(case: Case, section: BladeSection, solver_name: str, level: str, elements: str,
+                   mesher=build_mesh) -> tuple[PassageMesh, ...]:
+    """The meshes of the levels below ``level`` that a sequenced solve climbs (coarse first; none
+    for a direct solve: see sequencing.solve_levels), each from its level's own surface points."""
+    return tuple(mesher(passage_spec(case, section, surface_points(case, section, below)), below, elements)[0]
+                 for below in solve_levels(solver_name, level)[:-1])
+
+
 def solve(case: Case, section: BladeSection, points: dict[str, SurfacePoints], solver_name: str,
-          mesh: PassageMesh | None = None, progress: Progress = False) -> FlowSolution:
+          mesh: PassageMesh | None = None, progress: Progress = False, coarser: tuple = (),
+          level: str | None = None) -> FlowSolution:
     """The flow solution of the named solver (with its settings from the case); ``progress``: a
-    progress bar (True) or a callable given each iteration's SolveProgress. A flow condition the
-    solver has no answer for (the panel method at a sonic exit) is a CaseError naming it."""
+    progress bar (True) or a callable given each iteration's SolveProgress (a sequenced solve shows
+    only the bar). With ``coarser`` meshes (coarser_meshes at ``level``), the solve on ``mesh`` is
+    sequenced through them (sequencing.solve_ladder). A flow condition the solver has no answer
+    for (the panel method at a sonic exit) is a CaseError naming it."""
     solver = SOLVERS.get(solver_name)
     try:
-        return solver.solve(flow_problem(case, section, points), case.solver.settings_for(solver_name), mesh, progress)
+        problem, settings = flow_problem(case, section, points), case.solver.settings_for(solver_name)
+        if coarser:
+            return solve_ladder(problem, settings, (*coarser, mesh), solve_levels(solver_name, level), progress is True)
+        return solver.solve(problem, settings, mesh, progress)
     except FlowInputError as error:
         raise CaseError(f"{case.source}: [flow] {error.field} = {error.value!r}: {error.allowed}") from None
 
@@ -238,10 +253,12 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS) -> tuple[RunSummary, StageResult, FlowSolution | None]:
+                plots: Plots = ALL_PLOTS, elements: str | None = None) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
-    different solver left in ``out_dir`` are removed (they would describe another answer).
-    Returns the summary, the stage result and the solution (None when the stored one was reused)."""
+    different solver left in ``out_dir`` are removed (they would describe another answer). A level
+    finer than medium meshes the coarser levels of ``elements`` and is solved by sequencing
+    through them (bladegen.app.run.sequencing). Returns the summary, the stage result and the
+    solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
@@ -253,7 +270,8 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
     if reason is None:
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
         return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
-    solution = solve(case, section, points, solver_name, mesh, progress)
+    coarser = () if mesh is None else coarser_meshes(case, section, solver_name, level, elements or case.mesh.elements)
+    solution = solve(case, section, points, solver_name, mesh, progress, coarser, level)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
         write_surface_csv(solution.surfaces, stage / "surface.csv")
@@ -294,10 +312,13 @@ def evaluate(case: Case, solver_name: str | None = None, level: str | None = Non
     level = level or case.mesh.level
     section = section or case_section(case)
     points = surface_points(case, section, level)
-    mesh = None
+    mesh, coarser = None, ()
     if SOLVERS.get(solver_name).needs_mesh:
-        mesh, _ = mesher(passage_spec(case, section, points), level, elements or case.mesh.elements)
-    return SolvedCase(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress))
+        elements = elements or case.mesh.elements
+        mesh, _ = mesher(passage_spec(case, section, points), level, elements)
+        coarser = coarser_meshes(case, section, solver_name, level, elements, mesher)
+    return SolvedCase(case, section, points, mesh, solve(case, section, points, solver_name, mesh, progress, coarser,
+                                                         level))
 
 
 def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: str | None = None,
@@ -322,7 +343,7 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         upstream = meshed
     announce(f"solve ({solver_name})")
     summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
-                                            progress, plots)
+                                            progress, plots, elements)
     done.append(solved)
     from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
 

@@ -30,6 +30,7 @@ from bladegen.errors import CaseError
 from bladegen.parse import COORDINATE_TABLES, SPLINE_TABLES
 
 from bladegen.app.case import CASE_FILE, read_case_file
+from bladegen.app.run.sequencing import solve_levels
 
 RECORD = "stages.json"
 DESIGN_SECTIONS = ("name", "cad") + tuple(dict.fromkeys(SPLINE_TABLES + COORDINATE_TABLES))
@@ -120,10 +121,13 @@ def mesh_key(case, design: str, level: str, elements: str) -> StageKey:
 
 
 def solve_key(case, upstream: str, upstream_digest: str, solver: str, level: str) -> StageKey:
-    """The solve's key; ``upstream`` names the stage it follows (mesh, or design for the panel method)."""
+    """The solve's key; ``upstream`` names the stage it follows (mesh, or design for the panel method).
+    "the levels solved" is the grid-sequencing ladder (sequencing.solve_levels): its coarser
+    meshes follow from the same design, [mesh] and meshing code as the mesh stage's."""
     raw = raw_case(case)
     return StageKey.of("solve", {f"the {upstream}": upstream_digest, "[flow]": raw.get("flow"),
-                                 "[solver]": raw.get("solver"), "solver": solver, "level": level}, ("solver",))
+                                 "[solver]": raw.get("solver"), "solver": solver, "level": level,
+                                 "the levels solved": solve_levels(solver, level)}, ("solver",))
 
 
 def viscous_key(case, solve: str) -> StageKey:

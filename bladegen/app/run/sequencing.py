@@ -1,0 +1,77 @@
+"""The final-check levels: an Euler solve on a level finer than medium by grid sequencing.
+
+A level finer than ``LAST_DIRECT_LEVEL`` (fine, finer, finest: 43k / 85k / 295k cells on A2) is
+solved up the ladder of the levels from coarse to it (``solve_levels``), each mesh from the last
+one's solution (``solver.euler.sequencing.solve_sequenced``): the finer levels then take 3-5
+iterations and 1-2 factorisations where a direct solve takes 20-44 and 6-26, and stop at the
+same 10^-tolerance_orders r0 of their own mesh as a direct solve (README "Transonic exits").
+The pipeline builds the coarser meshes (this module knows no mesher); the answer is the last
+level's, with every level's cells, iterations and factorisations (``LevelSolve``) in its
+summary's details (``SEQUENCED_KEY``, in summary.json).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from meshing.sizing import LEVELS
+from solver.interface import FlowProblem, FlowSolution
+
+SEQUENCED_SOLVERS = ("euler",)
+"""The solvers whose fine levels are solved by grid sequencing."""
+LAST_DIRECT_LEVEL = "medium"
+"""The finest level solved directly; every finer one is sequenced from coarse."""
+SEQUENCED_KEY = "sequenced_levels"
+"""The details entry listing the levels of a sequenced solve (LevelSolve.to_json, coarse to fine)."""
+
+
+def solve_levels(solver_name: str, level: str) -> tuple[str, ...]:
+    """The levels solved for an answer at ``level``, coarse to fine: (level,) for a direct solve;
+    coarse ... level for a sequenced solver on a level finer than LAST_DIRECT_LEVEL."""
+    names = tuple(LEVELS)
+    if solver_name not in SEQUENCED_SOLVERS or level not in names or \
+            names.index(level) <= names.index(LAST_DIRECT_LEVEL):
+        return (level,)
+    return names[:names.index(level) + 1]
+
+
+@dataclass(frozen=True)
+class LevelSolve:
+    """One level of a sequenced solve, for summary.json."""
+
+    level: str
+    cells: int
+    iterations: int
+    factorisations: int
+    converged: bool
+    wall_s: float
+    """This level's own solve [s] (not its meshing, nor the transfer to it)."""
+
+    def to_json(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Sequence[str],
+                 progress: bool = False) -> FlowSolution:
+    """The Euler solution on ``meshes[-1]`` by grid sequencing through ``meshes`` (the passage at
+    ``levels``, coarse to fine) with the case's EulerSettings; its summary's wall time is the whole
+    ladder's, ``converged`` the last level's (a coarser level that did not converge still starts
+    the next; its entry under SEQUENCED_KEY says so)."""
+    from solver.euler import EulerFlowConditions
+    from solver.euler.adapter import summary, surface_flows
+    from solver.euler.sequencing import solve_sequenced
+
+    c = problem.conditions
+    conditions = EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
+                                     p01=c.total_pressure, T01=c.total_temperature, gamma=c.gamma,
+                                     gas_constant=c.gas_constant, exit_angle_guess_deg=problem.exit_angle)
+    ladder = solve_sequenced(list(meshes), conditions, dataclasses.replace(settings, progress=progress))
+    steps = [LevelSolve(level, int(r.cells), int(r.iterations), int(r.factorisations), bool(r.converged),
+                        float(r.wall_s)).to_json() for level, r in zip(levels, ladder.levels, strict=True)]
+    mesh, result = meshes[-1], ladder.result
+    flow = summary(result)
+    flow = dataclasses.replace(flow, wall_s=float(ladder.wall_s), details={**flow.details, SEQUENCED_KEY: steps})
+    return FlowSolution(flow, surface_flows(mesh, result, problem), result, mesh)
+
