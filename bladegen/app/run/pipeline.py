@@ -196,9 +196,11 @@ def flow_problem(case: Case, section: BladeSection, points: dict[str, SurfacePoi
 
 
 def coarser_meshes(case: Case, section: BladeSection, solver_name: str, level: str, elements: str,
-                   mesher=build_mesh) -> tuple[PassageMesh, ...]:
+                   mesher=None) -> tuple[PassageMesh, ...]:
     """The meshes of the levels below ``level`` that a sequenced solve climbs (coarse first; none
-    for a direct solve: see sequencing.solve_levels), each from its level's own surface points."""
+    for a direct solve: see sequencing.solve_levels), each from its level's own surface points;
+    ``mesher``: as evaluate's (default build_mesh)."""
+    mesher = mesher or build_mesh
     return tuple(mesher(passage_spec(case, section, surface_points(case, section, below)), below, elements)[0]
                  for below in solve_levels(solver_name, level)[:-1])
 

@@ -1,0 +1,102 @@
+"""The final-check levels (issue 25): a level finer than medium is solved by grid sequencing
+through the coarser levels (bladegen.app.run.sequencing), in ``evaluate`` and ``bladegen run``.
+
+The real run is A2 at ``fine`` (coarse -> medium -> fine): its surface Mach numbers must equal a
+direct solve of the same fine mesh to RMS 1e-5. Both stop at 10^-8 r0 of the fine mesh; what
+separates them is the frozen limiter's path (the sequenced level freezes it at 5 orders, the
+direct solve at 3), measured at 0.8e-6 RMS on fine (README "Transonic exits"), so 1e-5 is
+that with a margin, and far below the 1e-3-1e-2 that a mesh level changes them by.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from helpers import CASES
+
+from bladegen.app import case as case_module
+from bladegen.app.cli import EXIT_OK, main
+from bladegen.app.review.compare import read_columns
+from bladegen.app.run import pipeline, reuse, sequencing
+from bladegen.app.run.sequencing import SEQUENCED_KEY, solve_levels
+from meshing.sizing import LEVELS, blade_points
+
+
+def test_levels_finer_than_medium_climb_the_ladder_from_coarse():
+    assert tuple(LEVELS) == ("coarse", "medium", "fine", "finer", "finest")
+    assert solve_levels("euler", "finer") == ("coarse", "medium", "fine", "finer")
+    assert solve_levels("euler", "finest") == tuple(LEVELS)
+    assert solve_levels("euler", "medium") == ("medium",) and solve_levels("euler", "coarse") == ("coarse",)
+    assert solve_levels("panel", "finest") == ("finest",)  # no mesh, nothing to sequence
+
+
+def test_points_double_per_level():
+    assert [blade_points(level, 200) for level in LEVELS] == [100, 200, 400, 800, 1600]
+
+
+def test_the_ladder_is_part_of_the_solve_key(monkeypatch):
+    """The rule that picks the ladder changes the answer, so it is in the stage key."""
+    case = case_module.load_case(CASES / "A2")
+    sequenced = reuse.solve_key(case, "mesh", "digest", "euler", "fine")
+    monkeypatch.setattr(sequencing, "LAST_DIRECT_LEVEL", "fine")
+    direct = reuse.solve_key(case, "mesh", "digest", "euler", "fine")
+    assert sequenced.digest != direct.digest
+    assert [name for name in sequenced.parts if sequenced.parts[name] != direct.parts[name]] == ["the levels solved"]
+
+
+def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypatch):
+    """Without gmsh or a solve: the meshes handed to solve_ladder are coarse, medium, fine and
+    finer, each built from its own level's surface points, in that order."""
+    case = case_module.load_case(CASES / "A2")
+    meshed, calls = [], []
+
+    def mesher(spec, level, elements):
+        meshed.append((level, spec.suction.shape[0], elements))
+        return f"mesh {level}", None
+
+    def ladder(problem, settings, meshes, levels, progress):
+        calls.append((tuple(meshes), tuple(levels), problem.suction.xy.shape[0]))
+        return "the sequenced solution"
+
+    monkeypatch.setattr(pipeline, "solve_ladder", ladder)
+    solved = pipeline.evaluate(case, "euler", "finer", mesher=mesher)
+    assert solved.solution == "the sequenced solution"
+    assert meshed == [("finer", 800, "tri"), ("coarse", 100, "tri"), ("medium", 200, "tri"), ("fine", 400, "tri")]
+    assert calls == [(("mesh coarse", "mesh medium", "mesh fine", "mesh finer"),
+                      ("coarse", "medium", "fine", "finer"), 800)]
+
+
+@pytest.mark.slow  # three meshes and two fine solves: ~30-60 s on 2 loaded cores
+def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
+    assert main(["--quiet", "run", str(CASES / "A2"), "--solver", "euler", "--level", "fine", "--no-plots",
+                 "--out", str(tmp_path)]) == EXIT_OK
+    out = tmp_path / "A2"
+    summary = json.loads((out / "summary.json").read_text())
+    ladder = summary["details"][SEQUENCED_KEY]
+    assert [step["level"] for step in ladder] == ["coarse", "medium", "fine"]
+    assert all(step["converged"] for step in ladder) and summary["converged"] is True
+    cells = [step["cells"] for step in ladder]
+    assert cells == sorted(cells) and cells[-1] == summary["cells"] and summary["level"] == "fine"
+    assert ladder[-1]["iterations"] == summary["iterations"] and ladder[-1]["iterations"] <= 8
+    assert summary["wall_s"] >= sum(step["wall_s"] for step in ladder)
+    assert abs(summary["mass_flow_error"]) < 1e-6
+
+    case = case_module.load_case(CASES / "A2")
+    section = pipeline.case_section(case)
+    points = pipeline.surface_points(case, section, "fine")
+    direct = pipeline.solve(case, section, points, "euler", pipeline.load_mesh(out / "passage_mesh.npz"))
+    assert SEQUENCED_KEY not in direct.summary.details and direct.summary.converged
+    assert direct.summary.iterations > ladder[-1]["iterations"]
+    surface = read_columns(out / "surface.csv")
+    for side in ("suction", "pressure"):
+        np.testing.assert_allclose(surface[side]["s"], direct.surfaces[side].s, rtol=0, atol=1e-9)
+        rms = float(np.sqrt(np.mean((surface[side]["mach_is"] - direct.surfaces[side].mach_is) ** 2)))
+        assert rms < 1e-5, (side, rms)
+
+    again = main(["--quiet", "run", str(CASES / "A2"), "--solver", "euler", "--level", "fine", "--no-plots",
+                  "--out", str(tmp_path)])
+    assert again == EXIT_OK
+    record = json.loads((out / "stages.json").read_text())
+    assert "the levels solved" in record["solve_euler"]["parts"]
