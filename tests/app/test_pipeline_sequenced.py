@@ -14,7 +14,7 @@ import json
 
 import numpy as np
 import pytest
-from helpers import CASES
+from helpers import CASES, fresh_case, without_viscous
 
 from bladegen.app import case as case_module
 from bladegen.app.cli import EXIT_OK, main
@@ -68,11 +68,15 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
                       ("coarse", "medium", "fine", "finer"), 800)]
 
 
-@pytest.mark.slow  # three meshes and two fine solves: ~30-60 s on 2 loaded cores
+@pytest.mark.slow  # three meshes and two fine solves: ~35 s on 2 loaded cores
 def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
-    assert main(["--quiet", "run", str(CASES / "A2"), "--solver", "euler", "--level", "fine", "--no-plots",
-                 "--out", str(tmp_path)]) == EXIT_OK
-    out = tmp_path / "A2"
+    """A2 without its [viscous] table (the coupled boundary layers would add ~45 s)."""
+    directory = fresh_case("A2", tmp_path / "A2")
+    (directory / "case.toml").write_text(without_viscous((directory / "case.toml").read_text()))
+    command = ["--quiet", "run", str(directory), "--solver", "euler", "--level", "fine", "--no-plots",
+               "--out", str(tmp_path / "out")]
+    assert main(command) == EXIT_OK
+    out = tmp_path / "out" / "A2"
     summary = json.loads((out / "summary.json").read_text())
     ladder = summary["details"][SEQUENCED_KEY]
     assert [step["level"] for step in ladder] == ["coarse", "medium", "fine"]
@@ -83,7 +87,7 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
     assert summary["wall_s"] >= sum(step["wall_s"] for step in ladder)
     assert abs(summary["mass_flow_error"]) < 1e-6
 
-    case = case_module.load_case(CASES / "A2")
+    case = case_module.load_case(directory)
     section = pipeline.case_section(case)
     points = pipeline.surface_points(case, section, "fine")
     direct = pipeline.solve(case, section, points, "euler", pipeline.load_mesh(out / "passage_mesh.npz"))
@@ -95,8 +99,6 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
         rms = float(np.sqrt(np.mean((surface[side]["mach_is"] - direct.surfaces[side].mach_is) ** 2)))
         assert rms < 1e-5, (side, rms)
 
-    again = main(["--quiet", "run", str(CASES / "A2"), "--solver", "euler", "--level", "fine", "--no-plots",
-                  "--out", str(tmp_path)])
-    assert again == EXIT_OK
-    record = json.loads((out / "stages.json").read_text())
-    assert "the levels solved" in record["solve_euler"]["parts"]
+    assert main(command) == EXIT_OK  # all reused: the sequenced solve's key is stable
+    assert json.loads((out / "summary.json").read_text()) == summary
+    assert "the levels solved" in json.loads((out / "stages.json").read_text())["solve_euler"]["parts"]
