@@ -68,7 +68,7 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
                       ("coarse", "medium", "fine", "finer"), 800)]
 
 
-@pytest.mark.slow  # three meshes and two fine solves: ~35 s on 2 loaded cores
+@pytest.mark.slow  # six meshes, two ladders and a direct fine solve: ~35 s on 2 loaded cores
 def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
     """A2 without its [viscous] table (the coupled boundary layers would add ~45 s)."""
     directory = fresh_case("A2", tmp_path / "A2")
@@ -98,6 +98,15 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
         np.testing.assert_allclose(surface[side]["s"], direct.surfaces[side].s, rtol=0, atol=1e-9)
         rms = float(np.sqrt(np.mean((surface[side]["mach_is"] - direct.surfaces[side].mach_is) ** 2)))
         assert rms < 1e-5, (side, rms)
+
+    steps = []
+    evaluated = pipeline.evaluate(case, "euler", "fine", progress=steps.append).solution
+    iterations = np.cumsum([step["iterations"] for step in ladder])
+    assert [(p.iteration, p.max_iterations) for p in steps] == [(int(n), case.solver.settings_for("euler").max_iterations)
+                                                                for n in iterations]
+    assert all(0.0 < p.residual < 1e-7 for p in steps)  # each level converged to 8 orders below its r0
+    for side in ("suction", "pressure"):  # evaluate (in memory) gives the run's answer
+        np.testing.assert_allclose(evaluated.surfaces[side].mach_is, surface[side]["mach_is"], rtol=0, atol=1e-8)
 
     assert main(command) == EXIT_OK  # all reused: the sequenced solve's key is stable
     assert json.loads((out / "summary.json").read_text()) == summary

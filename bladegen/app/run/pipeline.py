@@ -209,15 +209,15 @@ def solve(case: Case, section: BladeSection, points: dict[str, SurfacePoints], s
           mesh: PassageMesh | None = None, progress: Progress = False, coarser: tuple = (),
           level: str | None = None) -> FlowSolution:
     """The flow solution of the named solver (with its settings from the case); ``progress``: a
-    progress bar (True) or a callable given each iteration's SolveProgress (a sequenced solve shows
-    only the bar). With ``coarser`` meshes (coarser_meshes at ``level``), the solve on ``mesh`` is
+    progress bar (True) or a callable given each iteration's SolveProgress (each level's, a
+    sequenced solve). With ``coarser`` meshes (coarser_meshes at ``level``), the solve on ``mesh`` is
     sequenced through them (sequencing.solve_ladder). A flow condition the solver has no answer
     for (the panel method at a sonic exit) is a CaseError naming it."""
     solver = SOLVERS.get(solver_name)
     try:
         problem, settings = flow_problem(case, section, points), case.solver.settings_for(solver_name)
         if coarser:
-            return solve_ladder(problem, settings, (*coarser, mesh), solve_levels(solver_name, level), progress is True)
+            return solve_ladder(problem, settings, (*coarser, mesh), solve_levels(solver_name, level), progress)
         return solver.solve(problem, settings, mesh, progress)
     except FlowInputError as error:
         raise CaseError(f"{case.source}: [flow] {error.field} = {error.value!r}: {error.allowed}") from None

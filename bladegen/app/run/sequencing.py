@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from meshing.sizing import LEVELS
-from solver.interface import FlowProblem, FlowSolution
+from solver.interface import FlowProblem, FlowSolution, Progress, SolveProgress
 
 SEQUENCED_SOLVERS = ("euler",)
 """The solvers whose fine levels are solved by grid sequencing."""
@@ -54,11 +54,13 @@ class LevelSolve:
 
 
 def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Sequence[str],
-                 progress: bool = False) -> FlowSolution:
+                 progress: Progress = False) -> FlowSolution:
     """The Euler solution on ``meshes[-1]`` by grid sequencing through ``meshes`` (the passage at
     ``levels``, coarse to fine) with the case's EulerSettings; its summary's wall time is the whole
     ladder's, ``converged`` the last level's (a coarser level that did not converge still starts
-    the next; its entry under SEQUENCED_KEY says so)."""
+    the next; its entry under SEQUENCED_KEY says so). ``progress``: each level's bar (True), or a
+    callable given a SolveProgress after each level (the ladder's iterations so far, the last
+    level's residual)."""
     from solver.euler import EulerFlowConditions
     from solver.euler.adapter import summary, surface_flows
     from solver.euler.sequencing import solve_sequenced
@@ -67,7 +69,14 @@ def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Seque
     conditions = EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
                                      p01=c.total_pressure, T01=c.total_temperature, gamma=c.gamma,
                                      gas_constant=c.gas_constant, exit_angle_guess_deg=problem.exit_angle)
-    ladder = solve_sequenced(list(meshes), conditions, dataclasses.replace(settings, progress=progress))
+    done = []
+
+    def on_level(index, result) -> None:
+        done.append(int(result.iterations))
+        progress(SolveProgress(sum(done), settings.max_iterations, float(10.0 ** -result.residual_drop)))
+
+    ladder = solve_sequenced(list(meshes), conditions, dataclasses.replace(settings, progress=progress is True),
+                             on_level=on_level if callable(progress) else None)
     steps = [LevelSolve(level, int(r.cells), int(r.iterations), int(r.factorisations), bool(r.converged),
                         float(r.wall_s)).to_json() for level, r in zip(levels, ladder.levels, strict=True)]
     mesh, result = meshes[-1], ladder.result
