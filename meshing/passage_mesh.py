@@ -126,17 +126,15 @@ def _assemble(node_tags, points, triangles, quads, edges, periodic, blade_tags, 
                        periodic_pairs=pairs, pitch=float(pitch), surface_nodes=surfaces)
 
 
-def build_passage_mesh(spec, level="medium", *, quads=False, verbose=False, min_clearance=0.1,
-                       sizing=None):
-    """Mesh the passage of `spec` (a PassageSpec) at `level` (coarse, medium or fine).
+def build_passage_mesh(spec, level="medium", *, quads=False, verbose=False, min_clearance=0.1):
+    """Mesh the passage of `spec` (a PassageSpec) at `level` (a key of meshing.sizing.LEVELS:
+    coarse ... finest).
 
     quads: quad-dominant mesh by blossom recombination instead of triangles.
     verbose: show gmsh's log. min_clearance: see passage.build_domain.
-    sizing: a `meshing.sizing.Sizing` used instead of the level's (e.g. a finer one for a
-    scaling benchmark); None: the level's.
     Raises MeshingError for bad geometry or an unknown level.
     """
-    level_sizing = level_sizing_of(level) if sizing is None else sizing
+    level_sizing = level_sizing_of(level)
     domain = build_domain(spec, min_clearance=min_clearance)
     with gmsh_session(verbose=verbose) as gmsh:
         tags = add_passage(gmsh, domain, level_sizing, quads=quads, trailing_edge=spec.trailing_edge)
