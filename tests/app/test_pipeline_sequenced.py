@@ -68,11 +68,30 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
                       ("coarse", "medium", "fine", "finer"), 800)]
 
 
-@pytest.mark.slow  # six meshes, two ladders and a direct fine solve: ~35 s on 2 loaded cores
-def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
-    """A2 without its [viscous] table (the coupled boundary layers would add ~45 s)."""
+def a2_without_viscous(tmp_path):
+    """A copy of A2 without its [viscous] table (the coupled boundary layers would add ~45 s on fine)."""
     directory = fresh_case("A2", tmp_path / "A2")
     (directory / "case.toml").write_text(without_viscous((directory / "case.toml").read_text()))
+    return directory
+
+
+@pytest.mark.slow  # four meshes and the ladder to 85k cells: ~21 s on 2 loaded cores
+def test_bladegen_run_at_finer_climbs_the_ladder(tmp_path):
+    directory = a2_without_viscous(tmp_path)
+    out = tmp_path / "out"
+    assert main(["--quiet", "run", str(directory), "--level", "finer", "--no-plots", "--out", str(out)]) == EXIT_OK
+    summary = json.loads((out / "A2" / "summary.json").read_text())
+    ladder = summary["details"][SEQUENCED_KEY]
+    assert [step["level"] for step in ladder] == ["coarse", "medium", "fine", "finer"]
+    assert summary["level"] == "finer" and summary["converged"] is True and summary["residual_drop"] >= 8.0
+    cells = [step["cells"] for step in ladder]
+    assert all(1.6 < b / a < 2.2 for a, b in zip(cells, cells[1:])) and cells[-1] == summary["cells"]  # ~doubling
+    assert abs(summary["mass_flow_error"]) < 1e-6 and abs(summary["exit_mach"] - 0.8) < 0.02
+
+
+@pytest.mark.slow  # six meshes, two ladders and a direct fine solve: ~35 s on 2 loaded cores
+def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
+    directory = a2_without_viscous(tmp_path)
     command = ["--quiet", "run", str(directory), "--solver", "euler", "--level", "fine", "--no-plots",
                "--out", str(tmp_path / "out")]
     assert main(command) == EXIT_OK
