@@ -130,3 +130,13 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
     assert main(command) == EXIT_OK  # all reused: the sequenced solve's key is stable
     assert json.loads((out / "summary.json").read_text()) == summary
     assert "the levels solved" in json.loads((out / "stages.json").read_text())["solve_euler"]["parts"]
+
+
+def test_the_report_states_the_ladder_in_one_row():
+    from bladegen.app.review.report_rows import _detail
+
+    steps = [{"level": "coarse", "cells": 13218, "iterations": 20, "factorisations": 6, "converged": True, "wall_s": 1.0},
+             {"level": "medium", "cells": 23548, "iterations": 4, "factorisations": 1, "converged": False, "wall_s": 1.0}]
+    row = _detail(SEQUENCED_KEY, steps)
+    assert row.label == "levels solved by grid sequencing (iterations / factorisations)"
+    assert row.value == "coarse 13,218 cells 20 / 6, medium 23,548 cells 4 / 1 (not converged)"

@@ -20,6 +20,7 @@ from bladegen.geometry_report import DesignFigures, Extreme, FileFigures, Geomet
 from meshing.quality import MeshQuality
 from solver.interface import SURFACE_NAMES, FlowSummary
 
+from bladegen.app.run.sequencing import SEQUENCED_KEY, ladder_text
 from bladegen.app.viscous.summary import ViscousSummary
 
 NONE = "–"
@@ -184,6 +185,8 @@ here is shown by its name with 6 significant digits."""
 
 
 def _detail(key: str, value: Any) -> Row:
+    if key == SEQUENCED_KEY:
+        return Row("levels solved by grid sequencing (iterations / factorisations)", ladder_text(value))
     label, spec, unit = SOLVER_DETAILS.get(key, (key.replace("_", " "), ".6g", ""))
     return Row(label, number(value, spec) if isinstance(value, (int, float)) or value is None else str(value), unit)
 

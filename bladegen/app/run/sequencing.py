@@ -53,6 +53,13 @@ class LevelSolve:
         return dataclasses.asdict(self)
 
 
+def ladder_text(steps: Sequence[dict]) -> str:
+    """The SEQUENCED_KEY entries in one line: "coarse 13,218 cells 20 / 6, medium ..." (iterations
+    / factorisations per level)."""
+    return ", ".join(f"{s['level']} {s['cells']:,} cells {s['iterations']} / {s['factorisations']}"
+                     f"{'' if s['converged'] else ' (not converged)'}" for s in steps)
+
+
 def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Sequence[str],
                  progress: Progress = False) -> FlowSolution:
     """The Euler solution on ``meshes[-1]`` by grid sequencing through ``meshes`` (the passage at
