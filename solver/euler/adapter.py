@@ -59,6 +59,14 @@ def surface_flows(mesh, result: EulerResult, problem: FlowProblem) -> dict[str, 
     return out
 
 
+def flow_conditions(problem: FlowProblem) -> EulerFlowConditions:
+    """The Euler solver's flow conditions of a solver-neutral problem (its exit angle the guess)."""
+    c = problem.conditions
+    return EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach, p01=c.total_pressure,
+                               T01=c.total_temperature, gamma=c.gamma, gas_constant=c.gas_constant,
+                               exit_angle_guess_deg=problem.exit_angle)
+
+
 def summary(result: EulerResult) -> FlowSummary:
     return FlowSummary(
         solver="euler", converged=bool(result.converged), reason=result.reason, iterations=int(result.iterations),
@@ -88,10 +96,8 @@ class EulerSolver:
     def solve(self, problem: FlowProblem, settings: EulerSettings, mesh=None, progress: Progress = False) -> FlowSolution:
         from .solve import solve_passage  # imported by the first solve: reading a case needs only the settings
 
-        c = problem.conditions
-        conditions = EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
-                                    p01=c.total_pressure, T01=c.total_temperature, gamma=c.gamma,
-                                    gas_constant=c.gas_constant, exit_angle_guess_deg=problem.exit_angle)
+        conditions = flow_conditions(problem)
+
         def report(iteration: int, cap: int, residual: float) -> None:
             progress(SolveProgress(iteration, cap, residual))
 

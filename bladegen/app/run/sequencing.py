@@ -68,14 +68,10 @@ def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Seque
     the next; its entry under SEQUENCED_KEY says so). ``progress``: each level's bar (True), or a
     callable given a SolveProgress after each level (the ladder's iterations so far, the last
     level's residual)."""
-    from solver.euler import EulerFlowConditions
-    from solver.euler.adapter import summary, surface_flows
+    from solver.euler.adapter import flow_conditions, summary, surface_flows
     from solver.euler.sequencing import solve_sequenced
 
-    c = problem.conditions
-    conditions = EulerFlowConditions(inlet_angle_deg=problem.inlet_angle, exit_mach_is=c.exit_mach,
-                                     p01=c.total_pressure, T01=c.total_temperature, gamma=c.gamma,
-                                     gas_constant=c.gas_constant, exit_angle_guess_deg=problem.exit_angle)
+    conditions = flow_conditions(problem)
     done = []
 
     def on_level(index, result) -> None:
