@@ -7,15 +7,34 @@ numba's cache checks only the source file of the function it compiled, yet a ker
 per-face functions of other files (and the registries' integer codes). So on import the cached
 code of all of them is dropped when any of their sources changed (one digest over ``SOURCES``,
 kept next to the cache): an edited flux never runs from a stale kernel.
+
+``compiled_parallel`` kernels spread their loops over numba's threads (``prange``; the threading
+layer numba picks, OpenMP here). Their thread count follows OMP_NUM_THREADS where it is set, as
+MKL's does: Dask's workers set it to 1, so a worker's kernels stay on its one core.
 """
 
 from __future__ import annotations
 
 import hashlib
+import os
 from functools import partial
 from pathlib import Path
 
-from numba import njit
+
+def _threads():
+    """numba's threads, set before numba is imported (it reads them then): OMP_NUM_THREADS where
+    it is set and NUMBA_NUM_THREADS is not, and the workqueue layer unless NUMBA_THREADING_LAYER
+    names another (numba's default here, OpenMP, made the kernels 2-4 times slower than one thread
+    on the 2-core machine at load 5-7: its threads spin at every barrier while the other waits for
+    a core; the workqueue's wait)."""
+    limit = os.environ.get("OMP_NUM_THREADS", "")
+    if limit.isdigit() and int(limit) > 0:
+        os.environ.setdefault("NUMBA_NUM_THREADS", limit)
+    os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+
+
+_threads()
+from numba import njit, prange  # noqa: E402 - after _threads, whose settings numba reads on import
 
 HERE = Path(__file__).resolve().parent
 SOURCES = ("compiled.py", "block_ilu.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
@@ -40,3 +59,5 @@ def _drop_stale_caches():
 
 _drop_stale_caches()
 compiled = partial(njit, cache=True, error_model="numpy")
+compiled_parallel = partial(njit, cache=True, error_model="numpy", parallel=True)
+__all__ = ["compiled", "compiled_parallel", "prange"]

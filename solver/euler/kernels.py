@@ -1,28 +1,53 @@
 """Compiled (numba) loops of the residual and the first-order Jacobian: one pass over the faces
-each, scattering to the cells, without face-sized temporaries.
+each, scattering to the cells.
 
 The flux and the limiter are chosen by their registry codes (``fluxes.face.face_flux``,
 ``limiter_functions.limit``): a kernel that took a compiled function as argument would be compiled anew
 in every process (numba's cache keys such arguments by object). Every kernel is cached on disk
 (``cache=True``, ``__pycache__`` next to the sources; ``compiled.py`` drops the cache when any of
 the compiled sources changed): the first process compiles, later ones load.
+
+The gradients, the limiter and the faces' fluxes and Jacobian blocks run on all of numba's
+threads (``prange``). The results are those of one thread to the bit: each cell's values are its
+own (gradients, limiter), and the face values, computed in parallel FACE_BLOCK faces at a time
+into a small buffer, are added to the cells by one thread in face order, the order of the serial
+loop (a floating-point sum depends on its order).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .compiled import compiled
+from .compiled import compiled, compiled_parallel, prange
 
 from .fluxes.face import face_flux
 from .limiter_functions import limit
 from .state_functions import normal_flux, primitive
 
+FACE_BLOCK = 16384
+"""Faces computed in parallel before their values are added to the cells: a buffer of 0.5 MB
+(fluxes) or 4 MB (Jacobian blocks) whatever the mesh, instead of arrays the size of the faces
+(A2 medium has 35,094 interior faces: three blocks, three parallel launches a kernel)."""
+CHUNK = 256
+"""Cells or faces a parallel iteration takes (its work arrays made once for them). A count of
+parts from numba's ``get_num_threads`` inside a kernel would make it uncacheable (a dynamic global)."""
+
 
 @compiled
+def _span(count, part):
+    """[start, stop) of chunk ``part`` of range(count) in CHUNK-long chunks."""
+    return part * CHUNK, min(count, (part + 1) * CHUNK)
+
+
+@compiled
+def _chunks(count):
+    return (count + CHUNK - 1) // CHUNK
+
+
+@compiled_parallel
 def gradients(q, indptr, indices, weight_x, weight_y, grad):
     """grad (C, 2, 4) = (Gx q, Gy q), the gradient operators' rows on one CSR pattern (their union)."""
-    for i in range(q.shape[0]):
+    for i in prange(q.shape[0]):
         for v in range(4):
             grad[i, 0, v] = 0.0
             grad[i, 1, v] = 0.0
@@ -33,7 +58,7 @@ def gradients(q, indptr, indices, weight_x, weight_y, grad):
                 grad[i, 1, v] += wy * q[j, v]
 
 
-@compiled
+@compiled_parallel
 def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start, face_r, face_start, eps2, phi):
     """phi (C, 4): per cell and variable the minimum over the cell's faces of ``limit(code, d1, d2,
     eps2)``, d2 = grad q . r_face, d1 = q_max - q (d2 > 0) or q_min - q, the extremes over the cell
@@ -42,7 +67,7 @@ def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start
     n_groups = node_start.shape[0] - 1
     group_max = np.empty((n_groups, 4))
     group_min = np.empty((n_groups, 4))
-    for g in range(n_groups):
+    for g in prange(n_groups):
         for v in range(4):
             group_max[g, v] = -np.inf
             group_min[g, v] = np.inf
@@ -51,26 +76,28 @@ def limiter_values(code, q, grad, node_cells, node_start, cell_nodes, cell_start
             for v in range(4):
                 group_max[g, v] = max(group_max[g, v], q[c, v])
                 group_min[g, v] = min(group_min[g, v], q[c, v])
-    bounds = np.empty((3, 4))  # to q_max, to q_min, phi of one cell
-    to_max, to_min, value = bounds[0], bounds[1], bounds[2]
-    for i in range(q.shape[0]):
-        for v in range(4):
-            to_max[v], to_min[v], value[v] = -np.inf, np.inf, np.inf
-        for k in range(cell_start[i], cell_start[i + 1]):
-            g = cell_nodes[k]
+    for part in prange(_chunks(q.shape[0])):
+        bounds = np.empty((3, 4))  # to q_max, to q_min, phi of one cell
+        to_max, to_min, value = bounds[0], bounds[1], bounds[2]
+        first, stop = _span(q.shape[0], part)
+        for i in range(first, stop):
             for v in range(4):
-                to_max[v] = max(to_max[v], group_max[g, v])
-                to_min[v] = min(to_min[v], group_min[g, v])
-        for v in range(4):
-            to_max[v] -= q[i, v]
-            to_min[v] -= q[i, v]
-        for k in range(face_start[i], face_start[i + 1]):
-            rx, ry = face_r[k, 0], face_r[k, 1]
+                to_max[v], to_min[v], value[v] = -np.inf, np.inf, np.inf
+            for k in range(cell_start[i], cell_start[i + 1]):
+                g = cell_nodes[k]
+                for v in range(4):
+                    to_max[v] = max(to_max[v], group_max[g, v])
+                    to_min[v] = min(to_min[v], group_min[g, v])
             for v in range(4):
-                d2 = rx * grad[i, 0, v] + ry * grad[i, 1, v]
-                value[v] = min(value[v], limit(code, to_max[v] if d2 > 0.0 else to_min[v], d2, eps2[i]))
-        for v in range(4):
-            phi[i, v] = value[v]
+                to_max[v] -= q[i, v]
+                to_min[v] -= q[i, v]
+            for k in range(face_start[i], face_start[i + 1]):
+                rx, ry = face_r[k, 0], face_r[k, 1]
+                for v in range(4):
+                    d2 = rx * grad[i, 0, v] + ry * grad[i, 1, v]
+                    value[v] = min(value[v], limit(code, to_max[v] if d2 > 0.0 else to_min[v], d2, eps2[i]))
+            for v in range(4):
+                phi[i, v] = value[v]
 
 
 @compiled
@@ -81,26 +108,36 @@ def _face_state(q, grad, phi, cell, rx, ry, out):
     return not (out[0] <= 0.0 or out[3] <= 0.0)
 
 
-@compiled
+@compiled_parallel
 def interior_residual(code, second_order, q, grad, phi, owner, neighbour, r_owner, r_neighbour, normal, length,
-                      gamma, residual):
+                      gamma, residual, block=FACE_BLOCK):
     """residual += the interior faces' fluxes F(q_L, q_R) |f| out of the owners, into the
     neighbours. Second order: q_L, q_R reconstructed with the limited slopes phi grad q, both sides first
-    order where either reconstruction has a non-positive density or pressure."""
-    qL, qR = np.empty(4), np.empty(4)
-    for f in range(owner.shape[0]):
-        o, n = owner[f], neighbour[f]
-        if not (second_order
-                and _face_state(q, grad, phi, o, r_owner[f, 0], r_owner[f, 1], qL)
-                and _face_state(q, grad, phi, n, r_neighbour[f, 0], r_neighbour[f, 1], qR)):
+    order where either reconstruction has a non-positive density or pressure. ``block`` faces at a
+    time: their fluxes on all threads, then added to the cells in face order."""
+    n_faces = owner.shape[0]
+    values = np.empty((min(block, n_faces), 4))
+    for start in range(0, n_faces, block):
+        count = min(block, n_faces - start)
+        for part in prange(_chunks(count)):
+            qL, qR = np.empty(4), np.empty(4)
+            first, stop = _span(count, part)
+            for f in range(start + first, start + stop):
+                o, n = owner[f], neighbour[f]
+                if not (second_order
+                        and _face_state(q, grad, phi, o, r_owner[f, 0], r_owner[f, 1], qL)
+                        and _face_state(q, grad, phi, n, r_neighbour[f, 0], r_neighbour[f, 1], qR)):
+                    for v in range(4):
+                        qL[v], qR[v] = q[o, v], q[n, v]
+                flux = face_flux(code, qL[0], qL[1], qL[2], qL[3], qR[0], qR[1], qR[2], qR[3],
+                                 normal[f, 0], normal[f, 1], gamma)
+                for v in range(4):
+                    values[f - start, v] = flux[v] * length[f]
+        for f in range(start, start + count):
+            o, n = owner[f], neighbour[f]
             for v in range(4):
-                qL[v], qR[v] = q[o, v], q[n, v]
-        flux = face_flux(code, qL[0], qL[1], qL[2], qL[3], qR[0], qR[1], qR[2], qR[3],
-                         normal[f, 0], normal[f, 1], gamma)
-        for v in range(4):
-            value = flux[v] * length[f]
-            residual[o, v] += value
-            residual[n, v] -= value
+                residual[o, v] += values[f - start, v]
+                residual[n, v] -= values[f - start, v]
 
 
 @compiled
@@ -141,39 +178,52 @@ def _primitive_into(U, gamma, out):
     out[0], out[1], out[2], out[3] = primitive(U[0], U[1], U[2], U[3], gamma)
 
 
-@compiled
-def interior_jacobian(code, sigma, U, owner, neighbour, normal, length, gamma, step, blocks_of_face, data):
+@compiled_parallel
+def interior_jacobian(code, sigma, U, owner, neighbour, normal, length, gamma, step, blocks_of_face, data,
+                      block=FACE_BLOCK):
     """data (blocks, 4, 4) += the interior faces' blocks: A_K = dF/dU_K |f| (K = L, R) by forward
     differences, A_K[:, j] = (F(U_K + h_j e_j) - F(U)) / h_j, h_j = step (|U_K,j| + 1), F the
     ``_blended_flux`` of q(U_L), q(U_R); at the blocks (o,o) += A_L, (o,n) += A_R, (n,o) -= A_L,
-    (n,n) -= A_R, whose indices are the rows of ``blocks_of_face`` (F, 4)."""
-    work = np.empty((7, 4))
-    UL, UR, qL, qR, shifted, base, moved = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
-    for f in range(owner.shape[0]):
-        o, n = owner[f], neighbour[f]
-        nx, ny, size = normal[f, 0], normal[f, 1], length[f]
-        for v in range(4):
-            UL[v], UR[v] = U[o, v], U[n, v]
-        _primitive_into(UL, gamma, qL)
-        _primitive_into(UR, gamma, qR)
-        _blended_flux(code, sigma, qL, qR, nx, ny, gamma, base)
-        for side in range(2):
-            Uk = UL if side == 0 else UR
-            plus, minus = blocks_of_face[f, side], blocks_of_face[f, 2 + side]
-            for j in range(4):
-                h = step * (abs(Uk[j]) + 1.0)
-                kept = Uk[j]
-                Uk[j] = kept + h
-                _primitive_into(Uk, gamma, shifted)
-                Uk[j] = kept
-                if side == 0:
-                    _blended_flux(code, sigma, shifted, qR, nx, ny, gamma, moved)
-                else:
-                    _blended_flux(code, sigma, qL, shifted, nx, ny, gamma, moved)
-                for a in range(4):
-                    value = (moved[a] - base[a]) / h * size
-                    data[plus, a, j] += value
-                    data[minus, a, j] -= value
+    (n,n) -= A_R, whose indices are the rows of ``blocks_of_face`` (F, 4). ``block`` faces at a
+    time: their A_L, A_R on all threads, then added to the blocks in face order."""
+    n_faces = owner.shape[0]
+    values = np.empty((min(block, n_faces), 2, 4, 4))  # [face, side, a, j]
+    for start in range(0, n_faces, block):
+        count = min(block, n_faces - start)
+        for part in prange(_chunks(count)):
+            work = np.empty((7, 4))
+            UL, UR, qL, qR, shifted, base, moved = work[0], work[1], work[2], work[3], work[4], work[5], work[6]
+            first, stop = _span(count, part)
+            for f in range(start + first, start + stop):
+                o, n = owner[f], neighbour[f]
+                nx, ny, size = normal[f, 0], normal[f, 1], length[f]
+                for v in range(4):
+                    UL[v], UR[v] = U[o, v], U[n, v]
+                _primitive_into(UL, gamma, qL)
+                _primitive_into(UR, gamma, qR)
+                _blended_flux(code, sigma, qL, qR, nx, ny, gamma, base)
+                for side in range(2):
+                    Uk = UL if side == 0 else UR
+                    for j in range(4):
+                        h = step * (abs(Uk[j]) + 1.0)
+                        kept = Uk[j]
+                        Uk[j] = kept + h
+                        _primitive_into(Uk, gamma, shifted)
+                        Uk[j] = kept
+                        if side == 0:
+                            _blended_flux(code, sigma, shifted, qR, nx, ny, gamma, moved)
+                        else:
+                            _blended_flux(code, sigma, qL, shifted, nx, ny, gamma, moved)
+                        for a in range(4):
+                            values[f - start, side, a, j] = (moved[a] - base[a]) / h * size
+        for f in range(start, start + count):
+            for side in range(2):
+                plus, minus = blocks_of_face[f, side], blocks_of_face[f, 2 + side]
+                for j in range(4):
+                    for a in range(4):
+                        value = values[f - start, side, a, j]
+                        data[plus, a, j] += value
+                        data[minus, a, j] -= value
 
 
 @compiled

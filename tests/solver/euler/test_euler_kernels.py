@@ -116,3 +116,48 @@ def test_every_compiled_source_is_in_the_cache_digest():
                      if "@compiled" in path.read_text() or "import compiled" in path.read_text()}
     assert with_compiled <= set(compiled.SOURCES), with_compiled - set(compiled.SOURCES)
     assert {"limiters.py", "fluxes/__init__.py"} <= set(compiled.SOURCES)
+
+
+def test_parallel_kernels_give_the_bits_of_one_thread():
+    """The gradients, the limiter, the residual and the first-order Jacobian run on all of numba's
+    threads, chunk by chunk and FACE_BLOCK faces at a time; each cell's sums keep the order of the
+    serial loop, so any thread count and any face block give one thread's values to the bit (a
+    floating-point sum depends on its order). 1,890 cells and 2,793 interior faces: several chunks
+    of CHUNK and, with a block of 1,000 faces, three face blocks."""
+    import numba
+
+    from solver.euler import kernels
+    from solver.euler.jacobian import JacobianAssembler
+
+    fm = build_face_mesh(plate_cascade(n_up=12, n_blade=21, n_down=12, ny=21, cell="triangle", wave=0.1,
+                                       jitter=0.3))
+    disc = Discretisation(fm, EulerSettings(), BoundaryData(GAMMA, np.array([1.0, 0.0]), 0.7))
+    assert fm.n_cells > 4 * kernels.CHUNK and len(fm.face_owner) > 2 * 1000
+    rng = np.random.default_rng(1)
+    q = np.stack([0.9 + 0.2 * rng.random(fm.n_cells), 0.5 + 0.2 * rng.random(fm.n_cells),
+                  0.1 * rng.random(fm.n_cells), 0.75 + 0.1 * rng.random(fm.n_cells)], axis=1)
+    U = to_conservative(q, GAMMA)
+    assembler = JacobianAssembler(disc)
+
+    def values(block):
+        grad = disc.gradients(q)
+        phi = disc.limiter_values(q, grad)
+        residual = np.zeros((fm.n_cells, 4))
+        kernels.interior_residual(disc.flux.code, True, q, grad, phi, fm.face_owner, fm.face_neighbour,
+                                  disc.r_owner, disc.r_neighbour, fm.face_normal, fm.face_length, GAMMA, residual,
+                                  block)
+        data = np.zeros((len(assembler.indices), 4, 4))
+        kernels.interior_jacobian(disc.flux.code, 0.75, U, fm.face_owner, fm.face_neighbour, fm.face_normal,
+                                  fm.face_length, GAMMA, 1.5e-8, assembler.face_blocks, data, block)
+        return grad, phi, residual, data, disc.evaluate(U).residual, assembler.matrix(U, np.ones(fm.n_cells)).data
+
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        serial = values(kernels.FACE_BLOCK)
+    finally:
+        numba.set_num_threads(threads)
+    for block in (kernels.FACE_BLOCK, 1000):
+        for one, many in zip(serial, values(block)):
+            assert np.array_equal(one, many)
+    assert np.abs(serial[2]).max() > 0 and np.abs(serial[3]).max() > 0
