@@ -87,6 +87,7 @@ def worker(path, options, exit_mach=EXIT_MACH):
     print(json.dumps(dict(
         cells=r.cells, converged=r.converged, reason=r.reason, iterations=r.iterations,
         factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=r.wall_s, cpu_s=cpu,
+        threads=getattr(r, "threads", None),
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         residual_drop=r.residual_drop, mass_flow_error=r.mass_flow_error,
         exit_angle=r.exit_flow_angle_deg, exit_mach=r.exit_mach, loss=r.loss,
@@ -136,6 +137,7 @@ def main():
                                      check=True, capture_output=True, text=True).stdout
                 runs.append(json.loads(out.strip().splitlines()[-1]))
             walls = [run["wall_s"] for run in runs]
+            cpus, threads = [run["cpu_s"] for run in runs], [run["threads"] for run in runs]
             first = runs[0]
             rows.append(dict(level=level, median=float(np.median(walls)), min=min(walls),
                              cpu=float(np.median([run["cpu_s"] for run in runs])),
@@ -144,7 +146,8 @@ def main():
                   f"drop {first['residual_drop']:.2f}, mass error {first['mass_flow_error']:.1e}, "
                   f"exit M {first['exit_mach']:.4f}, angle {first['exit_angle']:.3f} deg, mixed-out M "
                   f"{first['mixed_out_mach']:.4f}, angle {first['mixed_out_angle']:.3f} deg, loss {first['loss']:.5f}, "
-                  f"max surface M_is {first['max_mach']:.3f}; wall {', '.join(f'{w:.2f}' for w in walls)} s",
+                  f"max surface M_is {first['max_mach']:.3f}; wall {', '.join(f'{w:.2f}' for w in walls)} s, CPU "
+                  f"{', '.join(f'{cpu:.2f}' for cpu in cpus)} s, threads {threads}",
                   flush=True)
     print(f"\n{Path(args.case).name}, exit M {args.exit_mach:.2f}, {'quad-dominant' if args.quads else 'triangle'} meshes, "
           f"settings {options or 'default'}, {args.repeat} runs a level")

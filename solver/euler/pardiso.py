@@ -101,6 +101,11 @@ def library():
     return MKL
 
 
+def loaded():
+    """libmkl_rt if it has been loaded, else None (does not load it)."""
+    return None if MKL is NOT_LOADED else MKL
+
+
 def available() -> bool:
     return library() is not None
 

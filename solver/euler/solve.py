@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from solver.gas import AXIAL_MACH_MAX, isentropic_mach, total_to_static_pressure_ratio
 
-from . import postprocess
+from . import cores, postprocess
 from .bcs import BoundaryData
 from .conditions import EulerSettings, EulerFlowConditions
 from .discretisation import Discretisation
@@ -119,6 +119,8 @@ class EulerResult:
     conditions: EulerFlowConditions
     factorisations: int
     linear_solves: int
+    threads: int
+    """Threads of the factorisations and kernels (``cores.py``; the answer's bits do not depend on it)."""
 
 
 def _outputs(fm, evaluation, gamma):
@@ -168,6 +170,7 @@ class Passage:
     convergence (measured under load)."""
 
     def __init__(self, mesh, conditions: EulerFlowConditions, settings: EulerSettings):
+        since = cores.snapshot()
         g = conditions.gamma
         self.mesh, self.conditions, self.settings = mesh, conditions, settings
         self.fm = build_face_mesh(mesh)
@@ -179,6 +182,7 @@ class Passage:
         self.settings_bcs = dict(self.disc.bcs)
         self.stepper = STEPPERS.get(settings.stepper)(self.disc, JacobianAssembler(self.disc), settings)
         self.solves = 0
+        self.threads = cores.threads_since(since)  # the cores left free while this single thread built the rest
 
     def begin(self, mesh, conditions: EulerFlowConditions, settings: EulerSettings, boundary_conditions: dict | None):
         """Set up the next solve (ValueError for another mesh, flow or settings than the passage's)."""
@@ -190,32 +194,10 @@ class Passage:
         self.solves += 1
 
 
-def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(),
-                  on_iteration: Callable[[int, int, float], None] | None = None, *,
-                  initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
-                  passage: Passage | None = None) -> EulerResult:
-    """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
-    ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
-    ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
-    result); ``boundary_conditions``: conditions by boundary name that replace the settings' ones
-    (callables as registered in ``bcs.BCS``, e.g. ``bcs.transpiration.TranspirationWall``);
-    ``passage``: a Passage of this mesh, flow and settings to solve on (and keep) instead of new ones."""
-    start = time.perf_counter()
-    g = conditions.gamma
-    passage = passage or Passage(mesh, conditions, settings)
-    passage.begin(mesh, conditions, settings, boundary_conditions)
-    fm, data, disc, stepper = passage.fm, passage.data, passage.disc, passage.stepper
-    exit_guess = conditions.exit_angle_guess_deg
-    if exit_guess is None:
-        exit_guess = trailing_edge_angle_deg(mesh)
-    if exit_guess is None:
-        exit_guess = conditions.inlet_angle_deg
-    U = initial_state(fm.centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, g)
-    if initial is not None:
-        if np.shape(initial) != U.shape:
-            raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {U.shape}")
-        U = np.array(initial, dtype=float)
-
+def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration):
+    """The pseudo-time iteration from U to the stopping test: (U, its evaluation, converged, reason,
+    iterations, residual history)."""
+    fm, disc, stepper, g = passage.fm, passage.disc, passage.stepper, passage.conditions.gamma
     history, outputs, phi = [], [], None
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
     bar = tqdm(total=settings.max_iterations, disable=not settings.progress, desc="euler", leave=False)
@@ -267,6 +249,37 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
         iteration += 1
         bar.update(1)
     bar.close()
+    return U, evaluation, converged, reason, iteration, history
+
+
+def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(),
+                  on_iteration: Callable[[int, int, float], None] | None = None, *,
+                  initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
+                  passage: Passage | None = None) -> EulerResult:
+    """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
+    ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
+    ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
+    result); ``boundary_conditions``: conditions by boundary name that replace the settings' ones
+    (callables as registered in ``bcs.BCS``, e.g. ``bcs.transpiration.TranspirationWall``);
+    ``passage``: a Passage of this mesh, flow and settings to solve on (and keep) instead of new ones."""
+    start = time.perf_counter()
+    g = conditions.gamma
+    passage = passage or Passage(mesh, conditions, settings)
+    passage.begin(mesh, conditions, settings, boundary_conditions)
+    fm, data, stepper = passage.fm, passage.data, passage.stepper
+    exit_guess = conditions.exit_angle_guess_deg
+    if exit_guess is None:
+        exit_guess = trailing_edge_angle_deg(mesh)
+    if exit_guess is None:
+        exit_guess = conditions.inlet_angle_deg
+    U = initial_state(fm.centres, conditions.inlet_angle_deg, exit_guess, conditions.exit_mach_is, g)
+    if initial is not None:
+        if np.shape(initial) != U.shape:
+            raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {U.shape}")
+        U = np.array(initial, dtype=float)
+
+    with cores.using(passage.threads):
+        U, evaluation, converged, reason, iteration, history = _iterate(U, passage, settings, on_iteration)
     axial = postprocess.outlet_axial_mach(evaluation, g, fm.boundaries["outlet"].normal)
     if axial >= AXIAL_MACH_MAX:
         converged = False
@@ -274,7 +287,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
                   f"takes no outlet pressure, so this isentropic exit Mach number {conditions.exit_mach_is:g} "
                   f"has no answer here (lower exit_mach; {reason})")
     return _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper,
-                   time.perf_counter() - start)
+                   time.perf_counter() - start, passage.threads)
 
 
 def state_from_result(result: EulerResult) -> np.ndarray:
@@ -285,7 +298,7 @@ def state_from_result(result: EulerResult) -> np.ndarray:
     return to_conservative(q, c.gamma)
 
 
-def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s):
+def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, history, stepper, wall_s, threads):
     g, p01, R = conditions.gamma, conditions.p01, conditions.gas_constant
     rho01 = p01 / (R * conditions.T01)
     speed_ref = np.sqrt(R * conditions.T01)
@@ -305,5 +318,5 @@ def _result(fm, U, evaluation, conditions, data, converged, reason, iteration, h
         mixed_out_mach=mixed.mach, mixed_out_angle_deg=mixed.angle_deg,
         loss=postprocess.loss_coefficient(mixed, data.exit_pressure),
         entropy=postprocess.entropy(q, g, R), conditions=conditions,
-        factorisations=stepper.factorisations, linear_solves=stepper.solves,
+        factorisations=stepper.factorisations, linear_solves=stepper.solves, threads=threads,
     )

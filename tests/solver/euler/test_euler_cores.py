@@ -1,0 +1,65 @@
+"""The thread count of a solve (solver/euler/cores.py): free cores from idle time, the count they
+give, the thread settings applied and restored, and the same answer on one thread or two."""
+
+import numba
+import numpy as np
+import pytest
+from helpers.synthetic_passages import plate_cascade
+
+from solver.euler import EulerFlowConditions, EulerSettings
+from solver.euler import cores, pardiso
+from solver.euler.solve import Passage, solve_passage
+
+
+def test_free_cores_are_idle_seconds_over_the_window():
+    """One second, 100 ticks a second: 100 idle ticks summed over the CPUs are one free core."""
+    since = cores.IdleSnapshot(wall=10.0, idle_ticks=5000)
+    assert cores.free_cores(since, cores.IdleSnapshot(11.0, 5100), 100.0) == pytest.approx(1.0)
+    assert cores.free_cores(since, cores.IdleSnapshot(10.5, 5025), 100.0) == pytest.approx(0.5)
+    assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005), 100.0) is None  # 5 ticks: too short
+    assert cores.free_cores(None, since, 100.0) is None and cores.free_cores(since, None, 100.0) is None
+
+
+@pytest.mark.parametrize("free, limit, threads", [(None, 2, 2), (0.0, 2, 1), (0.74, 2, 1), (0.76, 2, 2),
+                                                  (1.0, 2, 2), (3.0, 2, 2), (1.0, 1, 1), (1.8, 4, 3)])
+def test_one_thread_for_this_process_and_one_per_free_core(free, limit, threads):
+    assert cores.thread_count(free, limit) == threads
+
+
+def test_snapshots_read_the_machines_idle_time():
+    first = cores.snapshot()
+    if first is None:
+        pytest.skip("/proc/stat cannot be read here (not Linux)")
+    second = cores.snapshot()
+    assert second.wall >= first.wall and second.idle_ticks >= first.idle_ticks
+    assert 1 <= cores.threads_since(first) <= cores.thread_limit()
+
+
+def test_using_sets_and_restores_the_thread_counts():
+    mkl = pardiso.library()
+    before = numba.get_num_threads(), mkl.MKL_Get_Max_Threads() if mkl else None
+    with cores.using(1):
+        assert numba.get_num_threads() == 1
+        if mkl:
+            assert mkl.MKL_Get_Max_Threads() == 1
+    assert (numba.get_num_threads(), mkl.MKL_Get_Max_Threads() if mkl else None) == before
+
+
+def test_one_thread_or_two_give_the_same_bits():
+    """The kernels add in the serial order and PARDISO's reproducibility (iparm[33]) holds on fewer
+    threads than it was set for: a solve on one thread and on two returns the same flow to the bit."""
+    if cores.thread_limit() < 2:
+        pytest.skip("one thread only here (OMP_NUM_THREADS, NUMBA_NUM_THREADS or a 1-core machine)")
+    mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
+    conditions, settings = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), EulerSettings(progress=False)
+    results = []
+    for threads in (1, 2):
+        passage = Passage(mesh, conditions, settings)
+        passage.threads = threads
+        results.append(solve_passage(mesh, conditions, settings, passage=passage))
+    one, two = results
+    assert one.converged and (one.threads, two.threads) == (1, 2)
+    assert one.iterations == two.iterations and one.factorisations == two.factorisations
+    for name in ("rho", "u", "v", "p"):
+        assert np.array_equal(getattr(one, name), getattr(two, name)), name
+    assert np.array_equal(one.residual_history, two.residual_history)
