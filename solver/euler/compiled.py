@@ -10,7 +10,8 @@ kept next to the cache): an edited flux never runs from a stale kernel.
 
 ``compiled_parallel`` kernels spread their loops over numba's threads (``prange``; the threading
 layer numba picks, OpenMP here). Their thread count follows OMP_NUM_THREADS where it is set, as
-MKL's does: Dask's workers set it to 1, so a worker's kernels stay on its one core.
+MKL's does: Dask's workers set it to 1, so a worker's kernels stay on its one core; within that,
+a solve sets it to the cores that are free (``cores.py``).
 """
 
 from __future__ import annotations
@@ -22,15 +23,14 @@ from pathlib import Path
 
 
 def _threads():
-    """numba's threads, set before numba is imported (it reads them then): OMP_NUM_THREADS where
-    it is set and NUMBA_NUM_THREADS is not, and the workqueue layer unless NUMBA_THREADING_LAYER
-    names another (numba's default here, OpenMP, made the kernels 2-4 times slower than one thread
-    on the 2-core machine at load 5-7: its threads spin at every barrier while the other waits for
-    a core; the workqueue's wait)."""
+    """numba's thread pool no larger than OMP_NUM_THREADS where that is set (and NUMBA_NUM_THREADS
+    is not): numba reads its size on import. The threading layer stays numba's default, OpenMP
+    here, which is thread-safe (the workqueue layer aborts the process when two Python threads
+    launch parallel kernels at once, as the threads of a Dask worker could); its threads spin at
+    every barrier, so a solve takes a second one only where a core is free (``cores.py``)."""
     limit = os.environ.get("OMP_NUM_THREADS", "")
     if limit.isdigit() and int(limit) > 0:
         os.environ.setdefault("NUMBA_NUM_THREADS", limit)
-    os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
 
 
 _threads()

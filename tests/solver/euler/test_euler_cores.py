@@ -1,6 +1,11 @@
 """The thread count of a solve (solver/euler/cores.py): free cores from idle time, the count they
 give, the thread settings applied and restored, and the same answer on one thread or two."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numba
 import numpy as np
 import pytest
@@ -63,3 +68,35 @@ def test_one_thread_or_two_give_the_same_bits():
     for name in ("rho", "u", "v", "p"):
         assert np.array_equal(getattr(one, name), getattr(two, name)), name
     assert np.array_equal(one.residual_history, two.residual_history)
+
+
+def test_two_python_threads_may_solve_at_once():
+    """The parallel kernels' threading layer is thread-safe (numba's workqueue layer would abort
+    the process: 'Concurrent access has been detected'): two solves in two Python threads of one
+    process, as in a Dask worker with two threads, finish with the answer of one solve alone.
+    In a fresh interpreter, so that an abort fails this test and not the session."""
+    code = """
+import threading
+import numpy as np
+from helpers.synthetic_passages import plate_cascade
+from solver.euler import EulerFlowConditions, EulerSettings, solve_passage
+from solver.euler.solve import Passage
+
+mesh = plate_cascade(n_up=12, n_blade=21, n_down=12, ny=21, cell="triangle", camber_deg=-30.0)
+conditions, settings = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), EulerSettings(progress=False)
+alone = solve_passage(mesh, conditions, settings)
+results = [None, None]
+def solve(k):
+    passage = Passage(mesh, conditions, settings)
+    passage.threads = 2
+    results[k] = solve_passage(mesh, conditions, settings, passage=passage)
+threads = [threading.Thread(target=solve, args=(k,)) for k in range(2)]
+[t.start() for t in threads]
+[t.join() for t in threads]
+assert all(np.array_equal(r.p, alone.p) for r in results)
+print("both", alone.iterations)
+"""
+    repo = Path(__file__).resolve().parents[3]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(repo), str(repo / "tests")])}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    assert run.returncode == 0 and "both" in run.stdout, run.stdout + run.stderr
