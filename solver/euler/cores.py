@@ -66,13 +66,14 @@ def thread_count(free: float | None, limit: int) -> int:
 
 
 def thread_limit() -> int:
-    """The most threads numba's and MKL's settings allow (numba's pool size; MKL's maximum)."""
+    """The most threads numba's and MKL's settings allow (numba's pool size; MKL's maximum where
+    MKL is loaded: the factors of a solve that uses it have loaded it)."""
     import numba
 
     from . import pardiso
 
     limit = numba.config.NUMBA_NUM_THREADS
-    mkl = pardiso.library()
+    mkl = pardiso.loaded()
     return min(limit, mkl.MKL_Get_Max_Threads()) if mkl is not None else limit
 
 
