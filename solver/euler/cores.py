@@ -3,11 +3,11 @@
 The LU factorisations and solves (MKL PARDISO, OpenMP) and the compiled kernels (numba,
 ``kernels.py``) give the same bits on any number of threads (PARDISO's conditional numerical
 reproducibility, iparm[33], holds from 1 thread up to the number it was set for; the kernels
-add in the serial order), so the count is free to follow the machine. Measured on A2 medium at
-exit Mach 0.8 on the 2-core machine at load 8-10, three solves each, alternating: 2.8-3.2 s CPU
-on one thread against 3.5-3.8 s on two (main's code 4.0-4.4 s), wall 6.5-8.9 s against 7.2-9.4 s:
-where the other core is busy, a second thread waits for it at every barrier. On an idle machine
-the second core shortens the factorisations and the kernels.
+add in the serial order), so the count is free to follow the machine. A2 medium at exit Mach
+0.8 on the 2-core machine at load 7, one solve each: 7.9 s wall, 3.2 s CPU on one thread, 12.8 s
+and 5.4 s forced onto two: where the other core is busy, a second thread waits for it at every
+barrier (numba's OpenMP threads spinning). On an idle machine the second core shortens the
+factorisations and the kernels.
 
 Free cores are read from the kernel's idle time (/proc/stat, idle + iowait of all CPUs) over a
 window in which this process runs one thread (``Passage`` building the face mesh, the
