@@ -41,6 +41,7 @@ def _span(count, part):
 
 @compiled
 def _chunks(count):
+    """How many CHUNK-long chunks cover range(count)."""
     return (count + CHUNK - 1) // CHUNK
 
 
