@@ -105,7 +105,7 @@ def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
     cpu = time.process_time() - cpu
     print(json.dumps(dict(
         cells=r.cells, converged=all(level.converged for level in levels), reason=r.reason, iterations=r.iterations,
-        factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=wall, cpu_s=cpu,
+        factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=wall, cpu_s=cpu, threads=r.threads,
         ladder=" + ".join(f"{x.iterations}/{x.factorisations}/{x.linear_solves}" for x in levels),
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, before_mb=before_mb,
         residual_drop=r.residual_drop, mass_flow_error=r.mass_flow_error,
@@ -162,6 +162,7 @@ def main():
                                      check=True, capture_output=True, text=True).stdout
                 runs.append(json.loads(out.strip().splitlines()[-1]))
             walls = [run["wall_s"] for run in runs]
+            cpus, threads = [run["cpu_s"] for run in runs], [run["threads"] for run in runs]
             first = runs[0]
             rows.append(dict(level=level, median=float(np.median(walls)), min=min(walls),
                              cpu=float(np.median([run["cpu_s"] for run in runs])),
@@ -170,7 +171,8 @@ def main():
                   f"drop {first['residual_drop']:.2f}, mass error {first['mass_flow_error']:.1e}, "
                   f"exit M {first['exit_mach']:.4f}, angle {first['exit_angle']:.3f} deg, mixed-out M "
                   f"{first['mixed_out_mach']:.4f}, angle {first['mixed_out_angle']:.3f} deg, loss {first['loss']:.5f}, "
-                  f"max surface M_is {first['max_mach']:.3f}; wall {', '.join(f'{w:.2f}' for w in walls)} s",
+                  f"max surface M_is {first['max_mach']:.3f}; wall {', '.join(f'{w:.2f}' for w in walls)} s, CPU "
+                  f"{', '.join(f'{cpu:.2f}' for cpu in cpus)} s, threads {threads}",
                   flush=True)
     print(f"\n{Path(args.case).name}, exit M {args.exit_mach:.2f}, {'quad-dominant' if args.quads else 'triangle'} meshes, "
           f"settings {options or 'default'}{', grid sequencing' * args.sequenced}, {args.repeat} runs a level")

@@ -7,15 +7,34 @@ numba's cache checks only the source file of the function it compiled, yet a ker
 per-face functions of other files (and the registries' integer codes). So on import the cached
 code of all of them is dropped when any of their sources changed (one digest over ``SOURCES``,
 kept next to the cache): an edited flux never runs from a stale kernel.
+
+``compiled_parallel`` kernels spread their loops over numba's threads (``prange``; the threading
+layer numba picks, OpenMP here). Their thread count follows OMP_NUM_THREADS where it is set, as
+MKL's does: Dask's workers set it to 1, so a worker's kernels stay on its one core; within that,
+a solve sets it to the cores that are free (``cores.py``).
 """
 
 from __future__ import annotations
 
 import hashlib
+import os
 from functools import partial
 from pathlib import Path
 
-from numba import njit
+
+def _threads():
+    """numba's thread pool no larger than OMP_NUM_THREADS where that is set (and NUMBA_NUM_THREADS
+    is not): numba reads its size on import. The threading layer stays numba's default, OpenMP
+    here, which is thread-safe (the workqueue layer aborts the process when two Python threads
+    launch parallel kernels at once, as the threads of a Dask worker could); its threads spin at
+    every barrier, so a solve takes a second one only where a core is free (``cores.py``)."""
+    limit = os.environ.get("OMP_NUM_THREADS", "")
+    if limit.isdigit() and int(limit) > 0:
+        os.environ.setdefault("NUMBA_NUM_THREADS", limit)
+
+
+_threads()
+from numba import njit, prange  # noqa: E402 - after _threads, whose settings numba reads on import
 
 HERE = Path(__file__).resolve().parent
 SOURCES = ("compiled.py", "block_ilu.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
@@ -40,3 +59,5 @@ def _drop_stale_caches():
 
 _drop_stale_caches()
 compiled = partial(njit, cache=True, error_model="numpy")
+compiled_parallel = partial(njit, cache=True, error_model="numpy", parallel=True)
+__all__ = ["compiled", "compiled_parallel", "prange"]
