@@ -85,11 +85,14 @@ def threads_since(since: IdleSnapshot | None) -> int:
 @contextmanager
 def using(threads: int):
     """numba's and MKL's thread counts of this thread set to ``threads`` inside the block (MKL's
-    where it is loaded: a solve's factors have loaded it before they factorise)."""
+    where it is loaded: a solve's factors have loaded it before they factorise), at most today's
+    ``thread_limit()``: a limit may have fallen since the count was chosen (Dask's LocalCluster
+    sets OMP_NUM_THREADS = 1 in its own process, and numba re-reads its settings when it compiles)."""
     import numba
 
     from . import pardiso
 
+    threads = max(1, min(threads, thread_limit()))
     mkl = pardiso.loaded()
     kernels_before = numba.get_num_threads()
     numba.set_num_threads(threads)

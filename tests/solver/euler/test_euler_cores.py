@@ -7,13 +7,9 @@ import sys
 from pathlib import Path
 
 import numba
-import numpy as np
 import pytest
-from helpers.synthetic_passages import plate_cascade
 
-from solver.euler import EulerFlowConditions, EulerSettings
 from solver.euler import cores, pardiso
-from solver.euler.solve import Passage, solve_passage
 
 
 def test_free_cores_are_idle_seconds_over_the_window():
@@ -50,24 +46,49 @@ def test_using_sets_and_restores_the_thread_counts():
     assert (numba.get_num_threads(), mkl.MKL_Get_Max_Threads() if mkl else None) == before
 
 
+THREAD_LIMITS = ("OMP_NUM_THREADS", "NUMBA_NUM_THREADS", "MKL_NUM_THREADS")
+"""Left out of the fresh interpreters' environment: a Dask cluster earlier in the session leaves
+OMP_NUM_THREADS = 1 in this process (LocalCluster sets it in its own), which would give them one
+thread."""
+
+
+def _in_a_fresh_interpreter(code: str) -> subprocess.CompletedProcess:
+    """``code`` run by a new Python of this environment without the thread limits (THREAD_LIMITS)."""
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("a 1-core machine: one thread only")
+    repo = Path(__file__).resolve().parents[3]
+    env = {**{k: v for k, v in os.environ.items() if k not in THREAD_LIMITS},
+           "PYTHONPATH": os.pathsep.join([str(repo), str(repo / "tests")])}
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+
+
 def test_one_thread_or_two_give_the_same_bits():
     """The kernels add in the serial order and PARDISO's reproducibility (iparm[33]) holds on fewer
     threads than it was set for: a solve on one thread and on two returns the same flow to the bit."""
-    if cores.thread_limit() < 2:
-        pytest.skip("one thread only here (OMP_NUM_THREADS, NUMBA_NUM_THREADS or a 1-core machine)")
-    mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
-    conditions, settings = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), EulerSettings(progress=False)
-    results = []
-    for threads in (1, 2):
-        passage = Passage(mesh, conditions, settings)
-        passage.threads = threads
-        results.append(solve_passage(mesh, conditions, settings, passage=passage))
-    one, two = results
-    assert one.converged and (one.threads, two.threads) == (1, 2)
-    assert one.iterations == two.iterations and one.factorisations == two.factorisations
-    for name in ("rho", "u", "v", "p"):
-        assert np.array_equal(getattr(one, name), getattr(two, name)), name
-    assert np.array_equal(one.residual_history, two.residual_history)
+    code = """
+import numpy as np
+from helpers.synthetic_passages import plate_cascade
+from solver.euler import EulerFlowConditions, EulerSettings, cores
+from solver.euler.solve import Passage, solve_passage
+
+assert cores.thread_limit() >= 2, cores.thread_limit()
+mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
+conditions, settings = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), EulerSettings(progress=False)
+results = []
+for threads in (1, 2):
+    passage = Passage(mesh, conditions, settings)
+    passage.threads = threads
+    results.append(solve_passage(mesh, conditions, settings, passage=passage))
+one, two = results
+assert one.converged and (one.threads, two.threads) == (1, 2)
+assert one.iterations == two.iterations and one.factorisations == two.factorisations
+for name in ("rho", "u", "v", "p"):
+    assert np.array_equal(getattr(one, name), getattr(two, name)), name
+assert np.array_equal(one.residual_history, two.residual_history)
+print("same bits", one.iterations)
+"""
+    run = _in_a_fresh_interpreter(code)
+    assert run.returncode == 0 and "same bits" in run.stdout, run.stdout + run.stderr
 
 
 def test_two_python_threads_may_solve_at_once():
@@ -96,7 +117,5 @@ threads = [threading.Thread(target=solve, args=(k,)) for k in range(2)]
 assert all(np.array_equal(r.p, alone.p) for r in results)
 print("both", alone.iterations)
 """
-    repo = Path(__file__).resolve().parents[3]
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(repo), str(repo / "tests")])}
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=600)
+    run = _in_a_fresh_interpreter(code)
     assert run.returncode == 0 and "both" in run.stdout, run.stdout + run.stderr
