@@ -25,7 +25,8 @@
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
    itself with both splines ending G2 on the fitted circle as the written case builds them
    (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
-   throat node at o from the blade above's arc), so the deviations reported are the written blade's.
+   throat node at o from the blade above's arc), so the deviations reported are the written blade's;
+   where that solve leaves a surface too far off, solved again surface by surface, the leading edge held.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
@@ -227,8 +228,10 @@ with the fair fit's weight."""
 JOINED_RMS_RATIO = 1.25
 """The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
 many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.11 and
-1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF); B2 with a circular nose of radius 0.008 b and 1e-5 mm decimals 140 (4 suction nodes: the
-last segment, from the throat node at x = 0.67 to the join, cannot bend to the arc)."""
+1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF), the real
+A1 file 1.042 and 1.008 (surfaces solved one by one: joined_fit); B2 with a circular nose of radius 0.008 b
+and 1e-5 mm decimals 140 (4 suction nodes: the last segment, from the throat node at x = 0.67 to the join,
+cannot bend to the arc)."""
 
 
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
