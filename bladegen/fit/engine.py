@@ -296,8 +296,7 @@ def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict
     wedge-ended fit's RMS distances; this one ends at 1.042 / 1.008 (75 and 7 evaluations; the one
     Gauss-Newton step from the start predicts 1.008 / 1.002)."""
     for name in SURFACES:
-        block = params.block(name)
-        free = block[2:] if params.spline(name).free_nodes[0] == 0 else block  # P1's two coordinates held
+        free = params.block(name)[2:]  # P1 (the first free node, bladegen.fit.model) held
         params = solve({name: data[name]}, throat, params, free=free, fairness={name: fairness[name]},
                        ends={name: ends[name]}).parameters
     return solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=0)
