@@ -74,18 +74,12 @@ from .euler_law import InteractionLaw
 from .influence import TrailingEdgeSpeed, source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
 from .layout import WAKE as WAKE_BRANCH
-from .newton import MAX_CHANGE, Coupling, Iterate, iterate
+from .newton import Coupling, Iterate, iterate_with_retry
 from .panelling import blade_contour
 from .results import CoupledSolution, collect
 from .settings import InteractionSettings
 from .solve import initial_iterate, single_threaded
 
-RETRY_CAPS = (MAX_CHANGE, MAX_CHANGE / 2)
-"""Step caps of the layers' Newton solutions from the march's start when the one from the previous
-layers failed (on the first outer step the start is the march's, so only the second): B1_round_te
-(coarse, Re 8e5, Tu 1 %) cycled with period 2 at the wake's second station behind the base region's
-closure with MAX_CHANGE after a change of its design by 6e-17, and converged from the same start
-with 0.25 and 0.35 to the same Y, 0.030350 (measured)."""
 WARM_CFL = 1e4
 """CFL number of the first pseudo-time step of a warm-started Euler solve."""
 WARM_ORDERS = 2.0
@@ -246,17 +240,10 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
         layout = coupling.layout
         for _ in range(settings.max_outer):
-            report, xi, solved, layers = iterate(coupling, _copy(it), settings.interaction.max_iterations,
-                                                 settings.interaction.tolerance)
-            # from the previous layers it failed: once more from the march's start (after the first
-            # outer step, where the start was another), then from there with steps half as large
-            retries = () if report.converged else RETRY_CAPS if steps else RETRY_CAPS[1:]
-            for cap in retries:
-                cold = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
-                report, xi, solved, layers = iterate(coupling, cold, settings.interaction.max_iterations,
-                                                     settings.interaction.tolerance, cap)
-                if report.converged:
-                    break
+            # from the previous layers; where that fails, from the march's start (newton.RETRY_CAPS)
+            report, xi, solved, layers = iterate_with_retry(
+                coupling, _copy(it), lambda c: initial_iterate(c, c.set_xi(c.layout.xi.copy()), conditions.reynolds),
+                settings.interaction.max_iterations, settings.interaction.tolerance, start_is_fresh=not steps)
             it, layout = layers, solved.layout
             if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
                 mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)

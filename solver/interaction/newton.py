@@ -25,7 +25,8 @@ no N by more than 100 x tolerance, with the station kinds unchanged.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -52,6 +53,12 @@ the change still above DETECT, is a cycle of Newton's scaled steps: the step cap
 between the lower side's last turbulent stations, reattaching at x 0.98, for 120 iterations;
 halved once, converged in 50; measured)."""
 CYCLE_TOLERANCE = 1e-3
+RETRY_CAPS = (MAX_CHANGE, MAX_CHANGE / 2)
+"""Step caps of the retries of a Newton solution that failed (iterate_with_retry), each from the
+march's start: B1_round_te (Euler coupling, coarse, Re 8e5, Tu 1 %) cycled with period 2 at the
+wake's second station behind the base region's closure with MAX_CHANGE after a change of its
+design by 6e-17, and converged from the same start with 0.25 and 0.35 to the same Y, 0.030350
+(measured)."""
 MIN_CHANGE = 0.0625
 """The smallest step cap the halving leaves."""
 MAX_DN = 2.0
@@ -418,3 +425,24 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
                 return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations{held}"), xi, coupling, it
     return NewtonReport(False, max_iterations, change, rms,
                         f"not converged in {max_iterations} Newton iterations (last relative change {change:.2e})"), xi, coupling, it
+
+
+def iterate_with_retry(coupling: Coupling, start: Iterate, fresh_start: Callable[[Coupling], Iterate], max_iterations: int,
+                       tolerance: float, start_is_fresh: bool = True):
+    """iterate() from ``start`` with the full step cap; where that fails (diverged, stopped, or
+    cycling on to max_iterations), again from ``fresh_start(coupling)`` (solve.initial_iterate)
+    with each cap of RETRY_CAPS in turn until one converges, the first of them (the full cap again)
+    skipped when ``start`` was that start already (``start_is_fresh``). The panel and the Euler
+    couplings both solve their layers through this. Returns iterate's (report, xi, coupling,
+    iterate) of the last solve, whose message names the cap and the first solve's failure when it
+    was a retry."""
+    result = iterate(coupling, start, max_iterations, tolerance)
+    first = result[0]
+    for cap in RETRY_CAPS[1:] if start_is_fresh else RETRY_CAPS:
+        if result[0].converged:
+            break
+        result = iterate(coupling, fresh_start(coupling), max_iterations, tolerance, cap)
+        result = (replace(result[0], message=f"{result[0].message} (retried from the start with the step cap {cap:g}: "
+                                             f"the first solve {first.message.replace('the Newton iteration ', '')})"),
+                  *result[1:])
+    return result

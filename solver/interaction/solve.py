@@ -62,7 +62,7 @@ from .errors import InteractionError
 from .influence import source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
 from .layout import WAKE as WAKE_BRANCH
-from .newton import Coupling, Iterate, iterate
+from .newton import Coupling, Iterate, iterate_with_retry
 from .panelling import blade_contour
 from .results import CoupledSolution, collect
 from .settings import InteractionSettings
@@ -165,9 +165,13 @@ def solve_coupled(suction, pressure, inlet_angle: float, pitch: float | None, co
     gas = EdgeGas(conditions)
     n_crit = settings.n_crit if settings.n_crit is not None else critical_n(conditions.turbulence_intensity)
     coupling = Coupling(panels, contour, layout, gas, n_crit, te_gap, edge_speed_map(conditions), v2)
-    it = initial_iterate(coupling, coupling.set_xi(layout.xi.copy()), conditions.reynolds)
+
+    def fresh_start(c: Coupling) -> Iterate:
+        return initial_iterate(c, c.set_xi(c.layout.xi.copy()), conditions.reynolds)
+
     # the closures evaluate both sides of each branch (closures/select.py): the unused side may be
     # inf or NaN, harmlessly
     with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        report, xi, coupling, it = iterate(coupling, it, settings.max_iterations, settings.tolerance)
+        report, xi, coupling, it = iterate_with_retry(coupling, fresh_start(coupling), fresh_start,
+                                                      settings.max_iterations, settings.tolerance)
         return collect(coupling, it, xi, report, conditions, panels, time.perf_counter() - start)
