@@ -207,12 +207,19 @@ LAG_FIELDS = ("xi", "ue", "hk", "s", "cq", "cf", "rt", "delta", "delta_star", "u
 """What solver.boundary_layer.interval.shear_lag reads."""
 
 
-def _joined(parts: list[Stations], names, batch) -> Stations:
-    """The stations of ``parts`` one after the other (the fields ``names``, each broadcast to the
-    batch axes), so that one evaluation of the interval equations serves them all."""
+def _joined(parts: list[tuple[Stations, np.ndarray | None]], names, batch) -> Stations:
+    """The stations of ``parts`` one after the other (each a Stations and the indices of the
+    stations taken from it, None for all), the fields ``names`` each broadcast to the batch axes,
+    so that one evaluation of the interval equations serves them all."""
+    sizes = [np.shape(st.theta)[-1] if index is None else index.size for st, index in parts]
+    ends = np.cumsum(sizes)
+
     def join(name):
-        pieces = [getattr(p, name) for p in parts]
-        return np.concatenate([np.broadcast_to(v, batch + np.shape(v)[-1:]) for v in pieces], axis=-1)
+        pieces = [getattr(st, name) if index is None else getattr(st, name)[..., index] for st, index in parts]
+        out = np.empty(batch + (int(ends[-1]),), dtype=np.result_type(*pieces))
+        for v, end, size in zip(pieces, ends, sizes):
+            out[..., end - size:end] = v
+        return out
     return Stations(**{name: join(name) for name in names})
 
 
@@ -240,25 +247,24 @@ def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     rate = interval_rate(upstream.rate[..., p], own.rate[..., i], upstream.s[..., p], own.s[..., i],
                          upstream.theta[..., p], own.theta[..., i], frozen.n_crit)
     r[..., i, 2] = own.s[..., i] - upstream.s[..., p] - rate * (own.xi[..., i] - upstream.xi[..., p])
-    sim = own.take(first)
-    r[..., first, 1] = sim.hk - HIEMENZ_HK
-    r[..., first, 2] = sim.s
+    r[..., first, 1] = own.hk[..., first] - HIEMENZ_HK
+    r[..., first, 2] = own.s[..., first]
 
     plain = rows[~tr]
-    a_parts, b_parts = [upstream.take(prev[~tr]), sim], [own.take(plain), sim]
-    xlog = [np.log(b_parts[0].xi / a_parts[0].xi), np.ones(first.size)]     # ue ~ xi at the similarity stations
-    lag_a, lag_b = [upstream.take(prev[lag])], [own.take(rows[lag])]
+    a_parts, b_parts = [(upstream, prev[~tr]), (own, first)], [(own, plain), (own, first)]
+    xlog = [np.log(own.xi[..., plain] / upstream.xi[..., prev[~tr]]), np.ones(first.size)]  # ue ~ xi at the similarity stations
+    lag_a, lag_b = [(upstream, prev[lag])], [(own, rows[lag])]
     wake = kind[rows[lag]] == WAKE
     lag_factor, wall_term = [np.where(wake, DLCON, 1.0)], [np.where(wake, 0.0, GCCON)]
     i_tr = rows[tr]
     if i_tr.size:
         a, b = upstream.take(prev[tr]), own.take(i_tr)
-        at_te = np.isin(i_tr, lay.trailing_edges)
+        at_te = (i_tr == lay.trailing_edges[0]) | (i_tr == lay.trailing_edges[1])
         _, t_lam, t_turb = transition_start(a, b, a.s, frozen.n_crit, frozen.gas, at_te, a.rate)
-        a_parts += [a, t_turb]
-        b_parts += [t_lam, b]
+        a_parts += [(a, None), (t_turb, None)]
+        b_parts += [(t_lam, None), (b, None)]
         xlog += [np.log(t_lam.xi / a.xi), np.log(b.xi / t_turb.xi)]
-        lag_a, lag_b = lag_a + [t_turb], lag_b + [b]
+        lag_a, lag_b = lag_a + [(t_turb, None)], lag_b + [(b, None)]
         lag_factor, wall_term = lag_factor + [np.ones(i_tr.size)], wall_term + [np.full(i_tr.size, GCCON)]
 
     a, b = _joined(a_parts, MOMENTUM_FIELDS, batch), _joined(b_parts, MOMENTUM_FIELDS, batch)
