@@ -152,7 +152,7 @@ def solve_coupled(suction, pressure, inlet_angle: float, pitch: float | None, co
     start = time.perf_counter()
     settings = settings or InteractionSettings()
     check_flow(inlet_angle, pitch, None, conditions.gamma)
-    with single_threaded():  # the panel solutions and D too
+    with single_threaded():  # the panel solutions, D and Newton's solves (one scan of the libraries: 3 ms)
         contour, te_gap = blade_contour(suction, pressure, settings.panel_points, separation)
         panels = source_panels(contour, inlet_angle, pitch, settings.wake_points)
         try:
@@ -160,18 +160,18 @@ def solve_coupled(suction, pressure, inlet_angle: float, pitch: float | None, co
         except ValueError as error:
             raise InteractionError(str(error)) from None
         layout = build_layout(panels, contour, s0)
-    a1 = np.radians(inlet_angle)
-    v2 = 1.0 if pitch is None else float(np.cos(a1) / np.cos(np.radians(panels.exit_angle_deg)))
-    gas = EdgeGas(conditions)
-    n_crit = settings.n_crit if settings.n_crit is not None else critical_n(conditions.turbulence_intensity)
-    coupling = Coupling(panels, contour, layout, gas, n_crit, te_gap, edge_speed_map(conditions), v2)
+        a1 = np.radians(inlet_angle)
+        v2 = 1.0 if pitch is None else float(np.cos(a1) / np.cos(np.radians(panels.exit_angle_deg)))
+        gas = EdgeGas(conditions)
+        n_crit = settings.n_crit if settings.n_crit is not None else critical_n(conditions.turbulence_intensity)
+        coupling = Coupling(panels, contour, layout, gas, n_crit, te_gap, edge_speed_map(conditions), v2)
 
-    def fresh_start(c: Coupling) -> Iterate:
-        return initial_iterate(c, c.set_xi(c.layout.xi.copy()), conditions.reynolds)
+        def fresh_start(c: Coupling) -> Iterate:
+            return initial_iterate(c, c.set_xi(c.layout.xi.copy()), conditions.reynolds)
 
-    # the closures evaluate both sides of each branch (closures/select.py): the unused side may be
-    # inf or NaN, harmlessly
-    with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        report, xi, coupling, it = iterate_with_retry(coupling, fresh_start(coupling), fresh_start,
-                                                      settings.max_iterations, settings.tolerance)
-        return collect(coupling, it, xi, report, conditions, panels, time.perf_counter() - start)
+        # the closures evaluate both sides of each branch (closures/select.py): the unused side may be
+        # inf or NaN, harmlessly
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            report, xi, coupling, it = iterate_with_retry(coupling, fresh_start(coupling), fresh_start,
+                                                          settings.max_iterations, settings.tolerance)
+            return collect(coupling, it, xi, report, conditions, panels, time.perf_counter() - start)
