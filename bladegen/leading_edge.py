@@ -26,6 +26,23 @@ The curve is evaluated in u = sqrt(w / w1) in [0, 1], in which it is polynomial 
 smooth factor 1/sqrt(1 + p'^2), so it stays regular at the nose: r_u(0) = delta sqrt(w1) N(0).
 Nose curvature magnitude 2 / (delta^2 cos beta_c), radius delta^2 cos(beta_c) / 2, with any nu
 (nu w^(3/2) = nu w1^(3/2) u^3 enters r_uuu(0) only).
+
+Noses joined with slope continuity only (the case keys `shoulder_thickness` mu and
+`shoulder_width` w0 per side; default mu = 0, no term): a real blade's circular nose often meets
+its surfaces with a jump of curvature (a grafted circle of 118 1/b going on into a surface of
+26-43), which a curve whose every term acts over the whole of [0, w1] spreads over about 0.01 b.
+A continuous curvature that falls by dC over an arc length L departs from the jumping one by
+about dC L^2 / 24 (3.5e-5 b for dC = 92 1/b, L = 0.003 b), so a G3 curve can follow the jump if it
+may change over such a short length. The shoulder
+    mu w^(5/2) / (w0 + w)^2  =  (mu / w0^2) w^(5/2) + O(w^(7/2))   for w << w0,
+                             =  mu sqrt(w) - 2 mu w0 / sqrt(w) + ... for w >> w0,
+changes the root thickness from delta at the nose to delta + mu beyond about w0 from it. Being
+O(w^(5/2)) (u^5) it leaves the nose to delta and nu: the curvature 2 / (delta^2 cos beta_c) and its
+first two derivatives along the curve at the front, so that a circular nose (nu = -1 / (2 delta)
+on a straight line) stays one to that order on both sides while each side takes its own thickness
+root after it. c1..c4 still match the spline to third order at P1. In u (w = w1 u^2, a = w0 / w1)
+it is mu sqrt(w1) f(u), f = A B with A = u^5, B = s^(-2), s = a + u^2, whose u-derivatives are
+B1 = -4 u s^(-3), B2 = -4 s^(-3) + 24 u^2 s^(-4), B3 = 72 u s^(-4) - 192 u^3 s^(-5) (Leibniz).
 """
 
 from __future__ import annotations
@@ -128,6 +145,11 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
     return (q[0] - w) * nx + (q[1] - base_y) * ny
 
 
+def _shoulder_jet(w: Jet, w0) -> Jet:
+    """w^(5/2) / (w0 + w)^2 as a jet (the shoulder's shape, module text); w0 broadcasts against w's value."""
+    return w.sqrt() * w * w * (w + w0).power(-2.0)
+
+
 def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
     """x(t) and y(t) of a polynomial curve of coefficients (..., n, 2) as jets. A batch of jets
     (t of shape (M, K + 1)) takes both components in one Horner pass over a stacked axis (the same
@@ -149,12 +171,15 @@ class LeadingEdgeSide:
     c: np.ndarray  # c1..c4 of T(w)
     w1: float  # construction-line parameter of the foot of P1 [b]
     nu: float = 0.0  # coefficient nu of w^(3/2) in T(w) [b^(-1/2)]; 0 the paper's leading edge
+    mu: float = 0.0  # the shoulder's change of root thickness mu [b^(1/2)] in mu w^(5/2) / (w0 + w)^2; 0: no term
+    w0: float = 1.0  # the shoulder's width w0 [b] (> 0; unused with mu = 0)
 
     @classmethod
     def build(cls, angle_deg: float, construction_point, delta: float, side: float, segment: np.ndarray, name: str,
-              nu: float = 0.0):
+              nu: float = 0.0, mu: float = 0.0, w0: float = 1.0):
         """Construct the side from the first spline segment (coefficients (5, 2), starting at P1);
-        nu: the coefficient of w^(3/2) in T(w) (0: the paper's T)."""
+        nu: the coefficient of w^(3/2) in T(w) (0: the paper's T); mu, w0: the shoulder
+        mu w^(5/2) / (w0 + w)^2 (mu = 0: none)."""
         parabola = ConstructionParabola.through(angle_deg, construction_point)
         w1 = parabola.foot(segment[0])
         d = spline_distance_jet(parabola, side, segment, w1).c  # d_m = d^(m)(w1) / m!
@@ -166,13 +191,18 @@ class LeadingEdgeSide:
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)  # rows m, columns c_k
         root = w.sqrt()
-        c = np.linalg.solve(basis, d - delta * root.c - nu * (root * w).c)
-        return cls(parabola, side, float(delta), c, w1, float(nu))
+        target = d - delta * root.c - nu * (root * w).c
+        if mu != 0.0:
+            target = target - mu * _shoulder_jet(w, w0).c
+        c = np.linalg.solve(basis, target)
+        return cls(parabola, side, float(delta), c, w1, float(nu), float(mu), float(w0))
 
     @classmethod
     def build_batch(cls, angles_deg: np.ndarray, construction_points: np.ndarray, deltas: np.ndarray, side: float,
-                    segments: np.ndarray, nus: np.ndarray | None = None) -> tuple[LeadingEdgeSide, np.ndarray]:
-        """M sides at once, as `build` makes them one by one (angles, deltas, nus (M,; None: all 0),
+                    segments: np.ndarray, nus: np.ndarray | None = None, mus: np.ndarray | None = None,
+                    w0s: np.ndarray | None = None) -> tuple[LeadingEdgeSide, np.ndarray]:
+        """M sides at once, as `build` makes them one by one (angles, deltas, nus, mus, w0s (M,; None: nu
+        and mu all 0, w0 all 1),
         points (M, 2), segments (M, 5, 2)): (a batched side whose `derivatives(u)` are (M, ...) and whose fields
         have a trailing unit axis, boolean (M,) whether each has a solution). The jets broadcast
         over the batch, so M sides cost about as much as one; a side without a solution (no
@@ -188,16 +218,23 @@ class LeadingEdgeSide:
         w = Jet.variable(w1, 3)
         basis = np.stack([w.power(k).c for k in range(1, 5)], axis=-1)
         root = w.sqrt()
-        c = np.linalg.solve(basis, (d - deltas[:, None] * root.c - nus[:, None] * (root * w).c)[..., None])[..., 0]
+        mus = np.zeros(angles.size) if mus is None else np.asarray(mus, dtype=float)
+        w0s = np.ones(angles.size) if w0s is None else np.asarray(w0s, dtype=float)
+        target = d - deltas[:, None] * root.c - nus[:, None] * (root * w).c
+        if np.any(mus != 0.0):
+            target = target - mus[:, None] * _shoulder_jet(w, w0s).c
+        c = np.linalg.solve(basis, target[..., None])[..., 0]
         c[~ok] = np.nan
         column = (slice(None), None)
         return cls(ConstructionParabola(e1[column], e2[column]), side, deltas[column], c[:, None, :],
-                   w1[column], nus[column]), ok
+                   w1[column], nus[column], mus[column], w0s[column]), ok
 
     def thickness(self, w) -> np.ndarray:
         """T(w) [b]."""
         w = np.asarray(w, dtype=float)
-        return self.delta * np.sqrt(w) + self.nu * w**1.5 + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c))
+        shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if np.any(self.mu != 0.0) else 0.0
+        return (self.delta * np.sqrt(w) + self.nu * w**1.5 + shoulder
+                + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c)))
 
     def derivatives(self, u, order: int = 3) -> list[np.ndarray]:
         """Position and u-derivatives up to `order` (<= 3), each (..., 2), in closed form.
@@ -218,6 +255,8 @@ class LeadingEdgeSide:
         for a in coefficients[-2::-1]:
             value = value * u + a
         t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
+        if np.any(self.mu != 0.0):
+            t = t + self._shoulder_u(u, order)
         h = [1.0 + q[0] ** 2] + [sum(comb(m, i) * q[i] * q[m - i] for i in range(m + 1)) for m in range(1, order + 1)]
         r = h[0] ** -0.5
         g = [r]
@@ -234,6 +273,16 @@ class LeadingEdgeSide:
             xy = base[:, m] + sum(comb(m, i) * t[i] * normal[m - i] for i in range(m + 1))
             out.append(np.ascontiguousarray(np.moveaxis(xy, 0, -1)))
         return out
+
+    def _shoulder_u(self, u: np.ndarray, order: int) -> np.ndarray:
+        """The shoulder mu sqrt(w1) f(u) and its u-derivatives up to `order` (module text),
+        (derivative, ...) as `derivatives`' thickness."""
+        s = self.w0 / self.w1 + u * u
+        u2 = u * u
+        a = [u2 * u2 * u, 5.0 * u2 * u2, 20.0 * u2 * u, 60.0 * u2]
+        b = [s**-2, -4.0 * u * s**-3, -4.0 * s**-3 + 24.0 * u2 * s**-4, 72.0 * u * s**-4 - 192.0 * u2 * u * s**-5]
+        scale = self.mu * np.sqrt(self.w1)
+        return np.stack([scale * sum(comb(m, i) * a[i] * b[m - i] for i in range(m + 1)) for m in range(order + 1)])
 
     @cached_property
     def _u_coefficients(self) -> np.ndarray:

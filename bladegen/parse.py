@@ -63,6 +63,12 @@ blades have |C(P1)| of 1 to 4 and a nose radius of 5e-3)."""
 THREE_HALVES_RANGE = Interval(-100.0, 100.0, lo_closed=True, hi_closed=True)
 """Allowed nu [b^(-1/2)] of a round nose (bladegen.leading_edge): a circle of radius R needs
 -1 / (2 sqrt(2 R)), -11 at R = 0.001 b."""
+SHOULDER_THICKNESS_RANGE = Interval(-0.5, 0.5, lo_closed=True, hi_closed=True)
+"""Allowed mu [b^(1/2)] of a leading-edge shoulder (bladegen.leading_edge), like root_thickness's
+range (0, 0.5); delta + mu must stay positive too."""
+SHOULDER_WIDTH_RANGE = Interval(0.0, 0.1, hi_closed=True)
+"""Allowed w0 [b] of a leading-edge shoulder: a width along the construction line within the nose
+region (the paper's w1 is 0.05-0.12 b)."""
 
 
 def is_coordinate_case(data: Mapping[str, Any]) -> bool:
@@ -166,9 +172,18 @@ def _parse_cascade(t: Table) -> Cascade:
 
 def _parse_leading_edge_side(t: Table) -> LeadingEdgeSide:
     t.check_keys(field_names(LeadingEdgeSide))
+    root_thickness = t.number("root_thickness", Interval(0.0, 0.5))
+    shoulder = t.number("shoulder_thickness", SHOULDER_THICKNESS_RANGE, default=0.0)
+    if not root_thickness + shoulder > 0.0:
+        t.fail("shoulder_thickness", shoulder, f"out of range; root_thickness + shoulder_thickness must be positive "
+               f"(the thickness root beyond the shoulder), expected a number above {-root_thickness:g}")
+    width = None
+    if shoulder != 0.0 or "shoulder_width" in t.data:
+        width = t.number("shoulder_width", SHOULDER_WIDTH_RANGE)  # required with a shoulder
     return LeadingEdgeSide(construction_point=t.point("construction_point", Interval(0.0, 1.0)),
-                           root_thickness=t.number("root_thickness", Interval(0.0, 0.5)),
-                           three_halves_thickness=t.number("three_halves_thickness", THREE_HALVES_RANGE, default=0.0))
+                           root_thickness=root_thickness,
+                           three_halves_thickness=t.number("three_halves_thickness", THREE_HALVES_RANGE, default=0.0),
+                           shoulder_thickness=shoulder, shoulder_width=width)
 
 
 def _parse_leading_edge(t: Table) -> LeadingEdge:

@@ -80,6 +80,11 @@ class LeadingEdgeSide:
     """delta [-], coefficient of sqrt(w) in the thickness T(w)."""
     three_halves_thickness: float = 0.0
     """nu [b^(-1/2)], coefficient of w^(3/2) in T(w) (round noses, bladegen.leading_edge); 0 the paper's T."""
+    shoulder_thickness: float = 0.0
+    """mu [b^(1/2)] of the shoulder mu w^(5/2) / (w0 + w)^2 in T(w) (noses joined with a jump of curvature,
+    bladegen.leading_edge): the root thickness delta + mu beyond about w0 from the nose; 0 none."""
+    shoulder_width: float | None = None
+    """w0 [b] of the shoulder; given with a nonzero shoulder_thickness, else None."""
 
 
 @dataclass(frozen=True)

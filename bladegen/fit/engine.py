@@ -20,6 +20,12 @@
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
    fit is well above the data's scatter (bladegen.fit.scatter).
+5a. A shoulder (a nose joined to the surfaces with a jump of curvature, bladegen.leading_edge):
+   when a surface still misses the tolerance with its nose standing out as in step 4, the fit
+   of step 5 solved again with the shoulder mu w^(5/2) / (w0 + w)^2 free on both sides and nu the
+   circular nose's (bladegen.fit.model.LeadingEdgeParameters.circular_nu), from each of
+   SHOULDER_STARTS; the lowest misfit kept if it lowers the BIC (mu and w0 two more parameters per
+   surface, less nu's if that was fitted) and its keys lie in the case's ranges.
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
@@ -66,6 +72,14 @@ rest's and the scatter's. Measured on the 4-node fits: B2 with a circular or a 2
 3.8-5.7; the real A1 file (the paper's nose, rounded to 0.01 mm) 1.4 on the pressure side, where
 a round nose chosen at 4 nodes led the refinement to a worse fit (5 suction nodes, RMS 9.1e-5
 against 8 nodes, 6.2e-5)."""
+
+
+SHOULDER_STARTS = ((0.0002, 0.004), (0.001, 0.003))
+"""Starting widths w0 [b] (suction, pressure) of the shoulder's fits (mu = 0). Measured on A1 with a
+circular nose of radius 0.008 b (tests/bladegen/fit/test_fit_round_nose.py), from its 6 / 4-node
+fit: both end in the same minimum (misfit 2.887e-7 b^2, the suction w0 at its lower bound); of
+other starts (0.0005, 0.0005), (0.002, 0.002), (0.0005, 0.008) b some stay at the start, P1 of the
+pressure side then on its construction parabola (the edge of the blades that build)."""
 
 
 def _node_counts(nodes, points: dict[str, np.ndarray]) -> tuple[int, int]:
@@ -121,6 +135,29 @@ def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.nda
     return sum(bic(plain, name) - bic(rounded, name) - np.log(data[name].shape[0]) for name in SURFACES) > 0.0
 
 
+def _shouldered(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, tolerance: float,
+                floors: dict) -> Solution | None:
+    """Step 5a (module text): the shoulder fit that replaces `solution`, or None."""
+    if not any(deviations(solution, name)[0] > tolerance and _nose_misfit(solution, name, floors[name])
+               for name in SURFACES):
+        return None
+    trials = []
+    for widths in SHOULDER_STARTS:
+        start = solution.parameters.with_leading_edge(solution.parameters.leading_edge.with_shoulder(widths))
+        try:
+            trial = solve(data, throat, start)
+        except ValueError:
+            continue
+        if trial.parameters.leading_edge.in_case_range():
+            trials.append(trial)
+    if not trials:
+        return None
+    best = min(trials, key=lambda trial: sum(trial.cost(name) for name in SURFACES))
+    extra = (best.parameters.leading_edge.size - solution.parameters.leading_edge.size) // 2  # per surface
+    gain = sum(bic(solution, name) - bic(best, name) - extra * np.log(data[name].shape[0]) for name in SURFACES)
+    return best if gain > 0.0 else None
+
+
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
     """Fit the blade `points` (see the module text).
 
@@ -173,6 +210,9 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                        f"always closer: a fit of many nodes can end in a local optimum); leave "
                                        f"--nodes out and the fit chooses the count"
                                  for i, name in enumerate(SURFACES)})
+    shouldered = _shouldered(data, throat, refinement.solution, float(tolerance), floors)
+    if shouldered is not None:
+        refinement = Refinement(shouldered, refinement.attempts, refinement.reasons)
     solution, fairing = fair_fit(data, throat, refinement.solution, float(tolerance))
     rounding, rounding_throat = kept_rounding(points, data)
     rounding_note = None
@@ -191,8 +231,10 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
             start_curvature=spline.start_curvature, end_angle=spline.end_angle,
             throat_node=throat_node(spline.throat_index),
             construction_point=params.leading_edge.construction_point(SURFACES.index(name)),
-            three_halves_thickness=(None if params.leading_edge.three_halves is None
+            three_halves_thickness=(None if params.leading_edge.three_halves is None and params.leading_edge.shoulder is None
                                     else params.leading_edge.nu(SURFACES.index(name))),
+            shoulder=(None if params.leading_edge.shoulder is None
+                      else (params.leading_edge.mu(SURFACES.index(name)), params.leading_edge.w0(SURFACES.index(name)))),
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]

@@ -11,14 +11,17 @@ P1..Pn (bladegen.surface.Surface). Its parameters:
   curvature continuity there: the nose curvature is 2 / (delta^2 cos beta_c) on either side,
   method.md); per side the construction parabola y = e1 w + e2 w^2, e1 = tan(beta_c) and, for
   a round nose, the coefficient nu of w^(3/2) in the thickness (bladegen.leading_edge; absent:
-  the paper's thickness, nu = 0, not fitted).
+  the paper's thickness, nu = 0, not fitted) and, for a nose joined to the surfaces with a jump of
+  curvature, the shoulder mu w^(5/2) / (w0 + w)^2 (mu and w0, fitted as ln w0 so that w0 stays
+  positive; with nu only).
 
 Only e2 of a construction point (Xc, Yc) is identifiable (any point of the parabola gives the
 same blade); the fit reports the point at Xc = CONSTRUCTION_X, Yc = e1 Xc + e2 Xc^2, the
 paper's Xc of all four Table-1 blades.
 
 The free parameters are packed into one vector for the least-squares solver:
-    [beta_c, delta, e2_s, e2_p, (nu_s, nu_p, with a round nose), suction free nodes (x, y)...,
+    [beta_c, delta, e2_s, e2_p, (nu_s, nu_p, with a round nose), (mu_s, mu_p, ln w0_s, ln w0_p, with a
+     shoulder), suction free nodes (x, y)...,
      beta_1s, C_1s, beta_rs, pressure free nodes (x, y)..., beta_1p, C_1p, beta_rp].
 """
 
@@ -30,7 +33,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from bladegen.leading_edge import LeadingEdgeSide
-from bladegen.parse import THREE_HALVES_RANGE
+from bladegen.parse import SHOULDER_THICKNESS_RANGE, SHOULDER_WIDTH_RANGE, THREE_HALVES_RANGE
 from bladegen.polycurve import PiecewiseCurve
 from bladegen.quartic import fit_quartic
 from bladegen.surface import Surface
@@ -44,6 +47,9 @@ CONSTRUCTION_X = 0.2
 SURFACES = ("suction", "pressure")
 MIN_SPEED_RATIO = 0.25
 SIDE = {"suction": 1.0, "pressure": -1.0}
+LN_WIDTH_LIMITS = (math.log(1e-6), math.log(0.1))
+"""Bounds of ln w0 [w0 in b] as a shoulder reads it: 1e-6 b (far below any point spacing) to 0.1 b,
+the case key's range (bladegen.parse.SHOULDER_WIDTH_RANGE)."""
 
 
 @dataclass(frozen=True)
@@ -98,33 +104,72 @@ class LeadingEdgeParameters:
     three_halves: tuple[float, float] | None = None
     """nu [b^(-1/2)] of w^(3/2) in T(w), suction and pressure, fitted (a round nose); None: the
     paper's thickness (nu = 0), not fitted."""
+    shoulder: tuple[float, float, float, float] | None = None
+    """(mu_s, mu_p [b^(1/2)], ln w0_s, ln w0_p [w0 in b]) of the shoulder mu w^(5/2) / (w0 + w)^2 in T(w),
+    fitted; nu is then not fitted but `circular_nu` (`three_halves` None); None: no shoulder."""
 
     @property
     def size(self) -> int:
-        """Vector length: beta_c, delta, e2 of both sides and, with a round nose, nu of both."""
-        return 4 if self.three_halves is None else 6
+        """Vector length: beta_c, delta, e2 of both sides and, with a round nose, nu of both, with a
+        shoulder mu and ln w0 of both."""
+        return 4 + (0 if self.three_halves is None else 2) + (0 if self.shoulder is None else 4)
 
     def nu(self, side: int) -> float:
-        """nu of side 0 (suction) or 1 (pressure); 0 without a round nose."""
+        """nu of side 0 (suction) or 1 (pressure); 0 without a round nose, `circular_nu` with a shoulder."""
+        if self.shoulder is not None:
+            return self.circular_nu()
         return 0.0 if self.three_halves is None else self.three_halves[side]
 
+    def circular_nu(self) -> float:
+        """nu of a shouldered leading edge: the one that makes its nose a circle to O(w^(3/2)) on
+        both sides (the shoulder is O(w^(5/2))): a circle of radius R on a straight construction line of
+        slope e1 has the thickness sqrt(2 R v - v^2), v = w sqrt(1 + e1^2) the distance along the line,
+        = delta sqrt(w) - (1 + e1^2) w^(3/2) / (2 delta) + O(w^(5/2)), delta = sqrt(2 R) (1 + e1^2)^(1/4)."""
+        e1 = math.tan(math.radians(self.construction_angle))
+        return -(1.0 + e1 * e1) / (2.0 * self.root_thickness)
+
+    def extra_indices(self, side: int) -> list[int]:
+        """Indices in the leading-edge block of side 0's or 1's own nose terms: nu, or the shoulder's
+        mu and ln w0 (none for the paper's leading edge)."""
+        if self.shoulder is not None:
+            return [4 + side, 6 + side]
+        return [] if self.three_halves is None else [4 + side]
+
+    def mu(self, side: int) -> float:
+        """The shoulder's mu [b^(1/2)] of side 0 (suction) or 1 (pressure); 0 without a shoulder."""
+        return 0.0 if self.shoulder is None else self.shoulder[side]
+
+    def w0(self, side: int) -> float:
+        """The shoulder's width w0 [b] of side 0 or 1; 1 (unused) without a shoulder. ln w0 is read
+        within LN_WIDTH_LIMITS (beyond them the solve sees no change, and w0 stays a number)."""
+        return 1.0 if self.shoulder is None else math.exp(min(max(self.shoulder[2 + side], LN_WIDTH_LIMITS[0]),
+                                                              LN_WIDTH_LIMITS[1]))
+
     def in_case_range(self) -> bool:
-        """Whether nu of both sides lies in the case key's range (bladegen.parse.THREE_HALVES_RANGE),
-        so that the fitted case loads; True without a round nose."""
-        return self.three_halves is None or all(nu in THREE_HALVES_RANGE for nu in self.three_halves)
+        """Whether nu (and the shoulder's mu, delta + mu and w0) of both sides lie in the case keys'
+        ranges (bladegen.parse), so that the fitted case loads; True without a round nose."""
+        return ((self.three_halves is None or all(nu in THREE_HALVES_RANGE for nu in self.three_halves))
+                and (self.shoulder is None or all(
+                    self.mu(side) in SHOULDER_THICKNESS_RANGE and self.root_thickness + self.mu(side) > 0.0
+                    and self.w0(side) in SHOULDER_WIDTH_RANGE for side in (0, 1))))
 
     def round_nose(self) -> LeadingEdgeParameters:
         """These parameters with nu fitted (from 0 on both sides when it was not)."""
         return self if self.three_halves is not None else replace(self, three_halves=(0.0, 0.0))
 
+    def with_shoulder(self, widths: tuple[float, float]) -> LeadingEdgeParameters:
+        """These parameters with the shoulder fitted, from mu = 0 and `widths` w0 [b], and nu `circular_nu`."""
+        return replace(self, three_halves=None, shoulder=(0.0, 0.0, *(math.log(w) for w in widths)))
+
     def vector(self) -> list[float]:
         """The leading-edge block of the parameter vector."""
-        return [self.construction_angle, self.root_thickness, *self.e2, *(self.three_halves or ())]
+        return [self.construction_angle, self.root_thickness, *self.e2, *(self.three_halves or ()), *(self.shoulder or ())]
 
     def with_vector(self, x: np.ndarray) -> LeadingEdgeParameters:
         """These parameters with the values of the leading-edge block x (the layout of `vector`)."""
         nu = None if self.three_halves is None else (float(x[4]), float(x[5]))
-        return LeadingEdgeParameters(float(x[0]), float(x[1]), (float(x[2]), float(x[3])), nu)
+        shoulder = None if self.shoulder is None else tuple(float(v) for v in x[-4:])
+        return LeadingEdgeParameters(float(x[0]), float(x[1]), (float(x[2]), float(x[3])), nu, shoulder)
 
     def construction_point(self, side: int) -> tuple[float, float]:
         """(Xc, Yc) [b] at Xc = CONSTRUCTION_X of side 0 (suction) or 1 (pressure)."""
@@ -403,6 +448,6 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
     side = SURFACES.index(name)
     curve = LeadingEdgeSide.build(leading_edge.construction_angle, leading_edge.construction_point(side),
                                   leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
-                                  leading_edge.nu(side))
+                                  leading_edge.nu(side), leading_edge.mu(side), leading_edge.w0(side))
     nodes, body = spline.curve()
     return Surface(name, nodes, body, curve, spline.a_start, spline.a_end, trailing_edge=spline.arc)

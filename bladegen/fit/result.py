@@ -75,6 +75,9 @@ class FittedSurface:
     three_halves_thickness: float | None = None
     """nu [b^(-1/2)] of w^(3/2) in the leading-edge thickness, fitted for a round nose; None: the
     paper's thickness (nu = 0; the case then has no such key)."""
+    shoulder: tuple[float, float] | None = None
+    """(mu [b^(1/2)], w0 [b]) of the leading-edge shoulder mu w^(5/2) / (w0 + w)^2, fitted for a nose
+    joined with a jump of curvature; None: none (the case then has no such keys)."""
 
     @property
     def trailing_edge(self) -> tuple[float, float]:
@@ -170,6 +173,8 @@ class FitResult:
             side = {"construction_point": toml_value(surface.construction_point), "root_thickness": self.root_thickness}
             if surface.three_halves_thickness is not None:
                 side["three_halves_thickness"] = surface.three_halves_thickness
+            if surface.shoulder is not None:
+                side["shoulder_thickness"], side["shoulder_width"] = surface.shoulder
             leading_edge[surface.name] = side
         doc["leading_edge"] = leading_edge
         for surface in (self.suction, self.pressure):
@@ -232,6 +237,8 @@ class FitResult:
                 "throat_node": surface.throat_node,
                 "construction_point": list(surface.construction_point),
                 "three_halves_thickness": surface.three_halves_thickness,
+                "shoulder": None if surface.shoulder is None else {"thickness": surface.shoulder[0],
+                                                                   "width": surface.shoulder[1]},
             }
 
         return {
