@@ -1,4 +1,4 @@
-"""Why the fit misses a circular nose on A1 and A2 and meets it on B2: the curvature near the nose.
+"""How the fit follows a circular nose on A1, A2 and B2: the curvature near the nose.
 
     PYTHONPATH=. .venv/bin/python validation/fit_nose_curvature.py [A1 A2 B2] [--out DIR]
 
@@ -8,7 +8,9 @@ tests/bladegen/fit/test_fit_round_nose.py builds B2's) is fitted by `bladegen fi
 (bladegen.fit.fit_blade, the tolerance 1e-4 b, the node count left to it). Per blade it prints the
 file's curvature jump where the circle leaves each surface (from 1 / RADIUS to the blade's), the
 fit's nose curvature 2 / (delta^2 cos beta_c) against 1 / RADIUS, each surface's largest deviation
-and where, and whether the round-nose term nu w^(3/2) was kept; and it draws
+and where, and whether the round-nose term nu w^(3/2) or the shoulder mu w^(5/2) / (w0 + w)^2
+(bladegen.leading_edge; A1 and A2, whose circle leaves the surfaces with a jump of curvature) was
+kept; and it draws
 `nose_curvature_<blade>.png`: the file's and the fit's curvature against x near the nose, and the
 normal deviations of the points against the arc length s of their feet on the fit.
 """
@@ -86,7 +88,10 @@ def study(name: str, out: Path) -> None:
         joined = float(surface.geometry(np.array([feet[name_s]]))["curvature"][0]) / scale  # the fit's frame
         q = result.surface(name_s).quality
         nu = result.surface(name_s).three_halves_thickness
+        shoulder = result.surface(name_s).shoulder
         round_nose = "not kept" if nu is None else f"nu = {nu:.4g}"
+        if shoulder is not None:
+            round_nose += f", shoulder mu = {shoulder[0]:.4g}, w0 = {shoulder[1]:.3g} b"
         print(f"  {name_s}: the circle leaves the surface at x = {scale * surface.point(np.array([feet[name_s]]))[0, 0] + shift[0]:.4f} b, "
               f"curvature {np.sign(joined) / circle:.1f} -> {joined:.1f} 1/b (jump {1 / circle - abs(joined):.0f}); "
               f"fit {fitted.nodes.shape[0]} nodes, max deviation {q.max_deviation:.2e} b at x = {q.max_at[0]:.4f}, "

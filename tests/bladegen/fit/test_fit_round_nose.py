@@ -9,7 +9,11 @@ ellipse's; a slimmer 2:1 ellipse of semi-minor axis 0.012 b it meets, 9.3e-5); t
 free the thickness term nu w^(3/2) (bladegen.leading_edge) and meet the tolerance on both
 surfaces, and the case it writes must carry nu and build the fitted blade again.
 
-A1 with the same circle is not fitted within the tolerance (strict xfails, A_NOSE_MISSES; README
+A1 and A2 with the same circle: the circle leaves their surfaces with a jump of curvature right
+after the front (suction) and at x = 0.005 b (pressure), which nu w^(3/2) cannot follow; the fit then
+frees the leading-edge shoulder mu w^(5/2) / (w0 + w)^2 (bladegen.leading_edge, bladegen.fit.engine
+step 5a) and meets the tolerance, and the case it writes carries the shoulder keys and builds the
+fitted blade again. Its nose curvature is not the circle's (strict xfail, A_NOSE_CURVATURE; README
 "Fitting an existing blade", round noses).
 """
 
@@ -27,7 +31,7 @@ from bladegen.app.fitting import blade_points
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
-pytestmark = pytest.mark.slow  # three fits of 404 points: B2's 6-8 s CPU each, A1's 15 s (load 3-8)
+pytestmark = pytest.mark.slow  # four fits of 404 points: B2's 6-8 s CPU each, A1's 17 s, A2's 32 s (load 3-8)
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
@@ -108,32 +112,51 @@ def fit_unit_radius(source) -> float:
     return NOSE_RADIUS * 50.0 / case_section(load_case(source)).frame.axial_chord
 
 
-A_NOSE_MISSES = ("the paper's construction (and nu w^(3/2), and a tried w^(5/2) term) cannot follow the file's "
-                 "curvature jumps where the circle leaves A's surfaces, 118 -> 26 1/b (suction, 3e-4 b after the "
-                 "front) and 118 -> 43 (pressure); measured 3.8e-4 / 3.3e-4 b at the nose, nose curvature -18 % "
-                 "(validation/fit_nose_curvature.py)")
+A_NOSE_CURVATURE = ("the shoulder fit's nose curvature 2 / (delta^2 cos beta_c) is 84.7 1/b on A1 (-28 %) and 104.2 on "
+                    "A2 (-11.7 %) against the circle's 117.6 / 118.1 in the fit's unit: the circle's points lie almost "
+                    "all on the pressure side, where the fitted curvature rises to 150 before the join and falls "
+                    "after it (validation/fit_nose_curvature.py), the points within 1e-4 b but the front not fixed by them")
 
 
-@pytest.fixture(scope="module")
-def a1_fitted(paper_cases, paper_blades, tmp_path_factory):
-    root = tmp_path_factory.mktemp("A1_circle")
-    source = write_real_case(root / "A1_nose", paper_blades["A1"], paper_cases["A1"].blade.cascade, decimals=5,
+@pytest.fixture(scope="module", params=["A1", "A2"])
+def a_fitted(request, paper_cases, paper_blades, tmp_path_factory):
+    name = request.param
+    root = tmp_path_factory.mktemp(f"{name}_circle")
+    source = write_real_case(root / f"{name}_nose", paper_blades[name], paper_cases[name].blade.cascade, decimals=5,
                              **NOSES["circle"])
-    out = root / "A1_fitted"
+    out = root / f"{name}_fitted"
     assert main(["--quiet", "fit", str(source), "--out", str(out)]) == EXIT_OK
-    return source, out, json.loads((out / "fit" / "fit.json").read_text())
+    return name, source, out, json.loads((out / "fit" / "fit.json").read_text())
 
 
-@pytest.mark.xfail(strict=True, reason=A_NOSE_MISSES)
-def test_a1_circular_nose_fitted_within_the_tolerance(a1_fitted):
-    """A1 with the 0.008 b circle (the fit writes its case, the tolerance missed at the nose)."""
-    report = a1_fitted[2]
-    deviations = {name: report["surfaces"][name]["max_deviation"] for name in ("suction", "pressure")}
-    assert all(value <= TOLERANCE for value in deviations.values()), deviations
+def test_a_circular_nose_fitted_within_the_tolerance_with_a_shoulder(a_fitted):
+    """A1 and A2 with the 0.008 b circle: both surfaces within the tolerance, the shoulder fitted on
+    both sides (nu the circular nose's, bladegen.fit.model.LeadingEdgeParameters.circular_nu)."""
+    name, _, _, report = a_fitted
+    deviations = {side: report["surfaces"][side]["max_deviation"] for side in ("suction", "pressure")}
+    assert all(value <= TOLERANCE for value in deviations.values()), (name, deviations)
+    assert all(report["surfaces"][side]["tolerance_met"] for side in ("suction", "pressure"))
+    assert all(report["surfaces"][side]["shoulder"] is not None for side in ("suction", "pressure"))
 
 
-@pytest.mark.xfail(strict=True, reason=A_NOSE_MISSES)
-def test_a1_nose_curvature_is_the_nose_radius(a1_fitted):
-    source, out, _ = a1_fitted
+def test_a_written_case_is_the_fitted_blade(a_fitted):
+    """The written case's keys are the fit's, and its own blade lies within the tolerance of the file's points."""
+    name, source, out, report = a_fitted
+    case = load_case(out)
+    for side_name in ("suction", "pressure"):
+        side = getattr(case.blade.leading_edge, side_name)
+        fitted = report["surfaces"][side_name]
+        assert (side.shoulder_thickness, side.shoulder_width) == (fitted["shoulder"]["thickness"], fitted["shoulder"]["width"])
+        assert side.three_halves_thickness == fitted["three_halves_thickness"]
+    blade = case_section(case)
+    points = blade_points(load_case(source))
+    for side_name in ("suction", "pressure"):
+        distance = project(getattr(blade, side_name), points.fitted(side_name)).distance
+        assert np.max(np.abs(distance)) <= TOLERANCE, (name, side_name)
+
+
+@pytest.mark.xfail(strict=True, reason=A_NOSE_CURVATURE)
+def test_a_nose_curvature_is_the_nose_radius(a_fitted):
+    name, source, out, _ = a_fitted
     nose = abs(float(case_section(load_case(out)).pressure.geometry(np.array([0.0]))["curvature"][0]))
-    assert abs(nose * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, nose
+    assert abs(nose * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, (name, nose)
