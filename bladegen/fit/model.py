@@ -47,9 +47,9 @@ CONSTRUCTION_X = 0.2
 SURFACES = ("suction", "pressure")
 MIN_SPEED_RATIO = 0.25
 SIDE = {"suction": 1.0, "pressure": -1.0}
-LN_WIDTH_LIMITS = (math.log(1e-6), math.log(0.1))
-"""Bounds of ln w0 [w0 in b] as a shoulder reads it: 1e-6 b (far below any point spacing) to 0.1 b,
-the case key's range (bladegen.parse.SHOULDER_WIDTH_RANGE)."""
+WIDTH_LIMITS = (1e-6, 0.1)
+"""Bounds of w0 [b] as a fitted shoulder reads it: 1e-6 b (far below any point spacing) to 0.1 b,
+the end of the case key's range (bladegen.parse.SHOULDER_WIDTH_RANGE)."""
 
 
 @dataclass(frozen=True)
@@ -140,10 +140,12 @@ class LeadingEdgeParameters:
         return 0.0 if self.shoulder is None else self.shoulder[side]
 
     def w0(self, side: int) -> float:
-        """The shoulder's width w0 [b] of side 0 or 1; 1 (unused) without a shoulder. ln w0 is read
-        within LN_WIDTH_LIMITS (beyond them the solve sees no change, and w0 stays a number)."""
-        return 1.0 if self.shoulder is None else math.exp(min(max(self.shoulder[2 + side], LN_WIDTH_LIMITS[0]),
-                                                              LN_WIDTH_LIMITS[1]))
+        """The shoulder's width w0 [b] of side 0 or 1; 1 (unused) without a shoulder. exp(ln w0) is read
+        within WIDTH_LIMITS (beyond them the solve sees no change, and w0 stays a number)."""
+        if self.shoulder is None:
+            return 1.0
+        ln_width = min(max(self.shoulder[2 + side], math.log(WIDTH_LIMITS[0]) - 1.0), math.log(WIDTH_LIMITS[1]) + 1.0)
+        return min(max(math.exp(ln_width), WIDTH_LIMITS[0]), WIDTH_LIMITS[1])
 
     def in_case_range(self) -> bool:
         """Whether nu (and the shoulder's mu, delta + mu and w0) of both sides lie in the case keys'

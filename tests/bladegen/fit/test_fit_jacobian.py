@@ -10,6 +10,8 @@ times the third). Each column must agree to 1e-5 of its largest entry.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from fit_blades import exported
@@ -46,12 +48,14 @@ def _central(problem: Problem, x: np.ndarray) -> np.ndarray:
     return np.stack(columns, axis=1)
 
 
-@pytest.mark.parametrize("round_nose", [False, True], ids=["paper nose", "round nose"])
+@pytest.mark.parametrize("nose", ["paper", "round", "shoulder"], ids=["paper nose", "round nose", "shoulder"])
 @pytest.mark.parametrize("fair", [False, True], ids=["distances", "with unfairness rows"])
-def test_jacobian_is_the_residuals_derivative(a1_start, round_nose, fair):
+def test_jacobian_is_the_residuals_derivative(a1_start, nose, fair):
     points, throat, start = a1_start
-    if round_nose:
+    if nose == "round":
         start = start.with_leading_edge(start.leading_edge.round_nose())
+    if nose == "shoulder":  # a shoulder as the A1 circle's fit has one (mu = 0 would leave the ln w0 columns zero)
+        start = start.with_leading_edge(replace(start.leading_edge, shoulder=(-0.05, 0.03, np.log(0.001), np.log(0.004))))
     problem = Problem(points, throat, start, fairness=dict.fromkeys(SURFACES, 0.01) if fair else None)
     x = problem.base[problem.free] + 1e-4 * np.cos(np.arange(problem.free.size))  # off the start, nodes moved
     batched = problem.jacobian(x)
