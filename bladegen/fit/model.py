@@ -13,14 +13,14 @@ P1..Pn (bladegen.surface.Surface). Its parameters:
   a round nose, the coefficient nu of w^(3/2) in the thickness (bladegen.leading_edge; absent:
   the paper's thickness, nu = 0, not fitted) and, for a nose joined to the surfaces with a jump of
   curvature, the shoulder mu w^(5/2) / (w0 + w)^2 (mu and w0, fitted as ln w0 so that w0 stays
-  positive; with nu only).
+  positive; nu then not fitted but the circular nose's, LeadingEdgeParameters.circular_nu).
 
 Only e2 of a construction point (Xc, Yc) is identifiable (any point of the parabola gives the
 same blade); the fit reports the point at Xc = CONSTRUCTION_X, Yc = e1 Xc + e2 Xc^2, the
 paper's Xc of all four Table-1 blades.
 
 The free parameters are packed into one vector for the least-squares solver:
-    [beta_c, delta, e2_s, e2_p, (nu_s, nu_p, with a round nose), (mu_s, mu_p, ln w0_s, ln w0_p, with a
+    [beta_c, delta, e2_s, e2_p, (nu_s, nu_p, with a round nose; or mu_s, mu_p, ln w0_s, ln w0_p, with a
      shoulder), suction free nodes (x, y)...,
      beta_1s, C_1s, beta_rs, pressure free nodes (x, y)..., beta_1p, C_1p, beta_rp].
 """
