@@ -128,13 +128,6 @@ class LeadingEdgeParameters:
         e1 = math.tan(math.radians(self.construction_angle))
         return -(1.0 + e1 * e1) / (2.0 * self.root_thickness)
 
-    def extra_indices(self, side: int) -> list[int]:
-        """Indices in the leading-edge block of side 0's or 1's own nose terms: nu, or the shoulder's
-        mu and ln w0 (none for the paper's leading edge)."""
-        if self.shoulder is not None:
-            return [4 + side, 6 + side]
-        return [] if self.three_halves is None else [4 + side]
-
     def mu(self, side: int) -> float:
         """The shoulder's mu [b^(1/2)] of side 0 (suction) or 1 (pressure); 0 without a shoulder."""
         return 0.0 if self.shoulder is None else self.shoulder[side]
