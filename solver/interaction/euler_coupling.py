@@ -69,7 +69,7 @@ from solver.panel.adapter import contour_turns_counter_clockwise
 from solver.panel.geometry import check_flow
 
 from .errors import InteractionError
-from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_velocity, wall_places
+from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_weights, wall_places
 from .euler_law import InteractionLaw
 from .influence import TrailingEdgeSpeed, source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
@@ -95,7 +95,12 @@ exit Mach 0.8, coarse mesh, the law D/beta: 4 outer steps with 2 orders as with 
 residuals within 15 % of each other, Y 0.02811 against 0.02810, 3-4 Euler iterations a step
 instead of 6-7 (measured). The converged coupling's last Euler solution is then taken 2 orders
 further on the same transpiration (polished), so the flow it reports conserves mass as a 4-order
-solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured)."""
+solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured), where
+its mass balance is not already within POLISH_BALANCE."""
+POLISH_BALANCE = 1e-9
+"""|(outflow - inflow - injected) / inflow| of the converged coupling's last Euler solution below
+which it is not polished: the polish moves the interface residual by less than 1e-3 of itself (A2
+medium at exit Mach 0.8: 1.933e-4 V2 before and after; measured) and takes 7-14 Euler iterations."""
 
 
 @dataclass(frozen=True)
@@ -168,11 +173,14 @@ def identity_edge(r):
 
 
 class EulerSampler:
-    """The Euler solution in the coupling's terms: gamma on the contour and the wake velocity."""
+    """The Euler solution in the coupling's terms: gamma on the contour and the velocity at the
+    wake points ``wake`` (complex, the panel wake's nodes after its first)."""
 
-    def __init__(self, mesh, blade_faces, contour, gas: EdgeGas, v2: float, flow: EulerFlowConditions):
+    def __init__(self, mesh, blade_faces, contour, gas: EdgeGas, v2: float, flow: EulerFlowConditions,
+                 wake: np.ndarray, centres: np.ndarray):
         self.places = wall_places(mesh, blade_faces, contour)
-        self.contour, self.gas, self.v2, self.pitch = contour, gas, v2, float(mesh.pitch)
+        self.wake_weights = wake_weights(wake, centres, float(mesh.pitch))
+        self.contour, self.gas, self.v2 = contour, gas, v2
         self.u2 = gas.q2 * math.sqrt(flow.gamma * flow.gas_constant * flow.T01)
         """Isentropic exit speed [m/s]: the Euler result's velocities over it are ue/u2."""
 
@@ -180,10 +188,9 @@ class EulerSampler:
         return contour_gamma(self.places, result.wall.mach_is, result.u + 1j * result.v, self.contour, self.gas,
                              self.v2)
 
-    def wake(self, result: EulerResult, points: np.ndarray) -> np.ndarray:
+    def wake(self, result: EulerResult) -> np.ndarray:
         """u - i v at the wake points in panel units (the SourcePanels convention)."""
-        velocity = wake_velocity(points, result.cell_centres, result.u + 1j * result.v, self.pitch)
-        return np.conj(velocity) * self.v2 / self.u2
+        return np.conj(self.wake_weights.velocity(result.u + 1j * result.v)) * self.v2 / self.u2
 
     def panels(self, base, gamma: np.ndarray, wake: np.ndarray, sigma: np.ndarray):
         """The panel solution whose inviscid speeds are the Euler ones (gamma, the wake velocity)
@@ -231,13 +238,14 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
     warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start),
                                tolerance_orders=min(WARM_ORDERS, euler_settings.tolerance_orders))
     passage = Passage(mesh, flow, warm)     # the warm solves' face mesh, discretisation and LU factors
-    sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow)
+    sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow, base.wake[1:],
+                           passage.fm.centres)
     n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
               else critical_n(conditions.turbulence_intensity))
     law = InteractionLaw(base, conditions.exit_mach)
     euler, steps, sigma = inviscid, [], np.zeros(contour.nodes.size - 1)
     with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler, base.wake[1:]), sigma)
+        panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler), sigma)
         try:
             s0 = inviscid_stagnation(panels.gamma, contour)
         except ValueError as error:
@@ -269,7 +277,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             # the next step's interaction law about these layers; its speed residual at them is the
             # interface residual (ue_E(m) + D_w m_w - ue, the first stations by Hiemenz's ue ~ xi)
             sigma, speeds = panel_sources(layout, contour, it.mass), (sampler.gamma(euler),
-                                                                      sampler.wake(euler, base.wake[1:]))
+                                                                      sampler.wake(euler))
             law.record(sigma, *speeds)
             panels = sampler.panels(law.base(), *speeds, sigma)
             coupling = Coupling(panels, contour, build_layout(panels, contour, layout.s0), gas, n_crit, te_gap,
@@ -279,8 +287,9 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             steps.append(OuterStep(report.iterations, report.converged, euler.iterations, euler.converged,
                                    mismatch, float(flux @ sampler.places.length)))
             if mismatch < settings.tolerance and report.converged and euler.converged:
-                euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),  # polished: WARM_ORDERS
-                                      boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
+                    euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
+                                          boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
                 break
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
@@ -289,7 +298,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
 
 def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s):
     """The result: the layers' inviscid speed is the inviscid Euler one; the flags and message of the whole coupling."""
-    inviscid_panels = sampler.panels(base, sampler.gamma(inviscid), sampler.wake(inviscid, base.wake[1:]),
+    inviscid_panels = sampler.panels(base, sampler.gamma(inviscid), sampler.wake(inviscid),
                                      np.zeros(contour.nodes.size - 1))
     ue_inv = build_layout(inviscid_panels, contour, layout.s0).ue_inviscid / sampler.v2
     layers = coupled.boundary_layers
@@ -314,10 +323,16 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
     coupled = dataclasses.replace(coupled, boundary_layers=layers, wake=wake, converged=converged,
                                   iterations=len(steps), residual=last.interface_residual, message=message,
                                   wall_s=wall_s)
-    inflow = euler.mass_flow_in
-    rho01 = euler.conditions.p01 / (euler.conditions.gas_constant * euler.conditions.T01)
     fed = next((step for step in reversed(steps) if step.euler_iterations), None)   # the step of the last Euler solve
-    injected = (fed.injected if fed else 0.0) * rho01 * math.sqrt(euler.conditions.gas_constant * euler.conditions.T01)
-    balance = (euler.mass_flow_out - inflow - injected) / inflow
-    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), float(balance), float(injected / inflow),
-                                wall_s)
+    balance, injected = mass_balance(euler, fed.injected if fed else 0.0)
+    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), balance, injected, wall_s)
+
+
+def mass_balance(euler: EulerResult, injected: float) -> tuple[float, float]:
+    """((outflow - inflow - injected) / inflow, injected / inflow) of an Euler solution whose blade
+    injects ``injected`` (non-dimensional, OuterStep.injected)."""
+    c = euler.conditions
+    rho01 = c.p01 / (c.gas_constant * c.T01)
+    fed = injected * rho01 * math.sqrt(c.gas_constant * c.T01)
+    inflow = euler.mass_flow_in
+    return float((euler.mass_flow_out - inflow - fed) / inflow), float(fed / inflow)

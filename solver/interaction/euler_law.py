@@ -32,9 +32,18 @@ panel method's wake-source columns. G is
    in, A2 on the coarse mesh took 12 outer steps at exit Mach 0.85 and did not converge in 12 at
    0.9; left out, 9 and 8, and 4 at 0.8 as before (measured).
 
+A point trailing edge's speed (the Euler flow's there, euler_coupling.EulerSampler.panels) takes
+the same law: its blade-source row t (the panel method's trailing-edge condition,
+solver.interaction.influence.trailing_edge_speed) over beta, corrected by the measured changes
+of the Euler trailing-edge speed (gamma_0 - gamma_n)/2, t = t0 + (Y_te - t0 S) S^+. Left the
+panel method's incompressible row, it was the largest interface residual of every step on A2 at
+exit Mach 0.8 (medium mesh; the trailing-edge stations, falling only 0.35 a step: 4.7e-2, 1.8e-2,
+6.2e-3, 2.0e-3, 7.9e-4 V2, 5 outer steps); with it the shock's stations are (1.9e-2, 1.7e-2,
+2.3e-3, 1.9e-3, 1.9e-4 V2: the same 5 steps, the last residual a quarter; measured).
+
 G_w is not changed: it carries the wake's displacement, which the Euler mesh does not have. At
-convergence (sigma = sigma_k) G drops out, so the coupled solution, ue = ue_E(m) + D_w m_w, is
-the same whatever G; G only sets the path to it.
+convergence (sigma = sigma_k) G and t drop out, so the coupled solution, ue = ue_E(m) + D_w m_w,
+is the same whatever they are; they only set the path to it.
 """
 
 from __future__ import annotations
@@ -63,13 +72,18 @@ class InteractionLaw:
         beta = max(math.sqrt(max(1.0 - exit_mach**2, 0.0)), BETA_MIN)
         self.gamma0 = base.gamma_sigma[:, :self.n] / beta
         self.wake0 = base.wake_sigma[:, :self.n] / beta
+        self.te0 = None if base.trailing_edge is None else base.trailing_edge.speed_sigma[:self.n] / beta
         self.history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-        self.law = self._with(self.gamma0, self.wake0)
+        self.law = self._with(self.gamma0, self.wake0, self.te0)
 
-    def _with(self, gamma_blade: np.ndarray, wake_blade: np.ndarray) -> SourcePanels:
+    def _with(self, gamma_blade: np.ndarray, wake_blade: np.ndarray, te_blade: np.ndarray | None) -> SourcePanels:
         base = self.panels
+        te = base.trailing_edge
+        if te is not None:
+            te = dataclasses.replace(te, speed_sigma=np.concatenate([te_blade, te.speed_sigma[self.n:]]))
         return dataclasses.replace(base, gamma_sigma=np.hstack([gamma_blade, base.gamma_sigma[:, self.n:]]),
-                                   wake_sigma=np.hstack([wake_blade, base.wake_sigma[:, self.n:]]))
+                                   wake_sigma=np.hstack([wake_blade, base.wake_sigma[:, self.n:]]),
+                                   trailing_edge=te)
 
     def base(self) -> SourcePanels:
         """The panel solution with the law's source influence (its gamma and wake velocity the
@@ -78,12 +92,14 @@ class InteractionLaw:
 
     def record(self, sigma: np.ndarray, gamma: np.ndarray, wake: np.ndarray) -> None:
         """One Euler solution: its blade sources sigma (n,), gamma at the contour nodes (n+1,), the
-        velocity u - i v at the wake points (K,); the law is corrected by every change so far."""
+        velocity u - i v at the wake points (K,); the law (and a point trailing edge's row) is
+        corrected by every change so far."""
         self.history.append((np.asarray(sigma, float), np.asarray(gamma, float), np.asarray(wake, complex)))
         if len(self.history) < 2:
             return
         s, g, w = (np.stack([b[i] - a[i] for a, b in zip(self.history[:-1], self.history[1:])], axis=1)
                    for i in range(3))
         inverse = np.linalg.pinv(s, rcond=SECANT_RCOND)
+        te = None if self.te0 is None else self.te0 + (0.5 * (g[0] - g[-1]) - self.te0 @ s) @ inverse
         self.law = self._with(self.gamma0 + (g - self.gamma0 @ s) @ inverse,
-                              self.wake0 + (w - self.wake0 @ s) @ inverse)
+                              self.wake0 + (w - self.wake0 @ s) @ inverse, te)

@@ -105,15 +105,27 @@ def contour_gamma(places: WallPlaces, wall_mach: np.ndarray, cell_velocity: np.n
     return -v2 * np.interp(contour_arc(contour.nodes), places.middle[order], signed[order])
 
 
-def wake_velocity(points: np.ndarray, centres: np.ndarray, velocity: np.ndarray, pitch: float) -> np.ndarray:
-    """The Euler velocity (complex u + i v) at ``points`` (complex): inverse-distance weights of the
-    NEIGHBOURS nearest cell centres of the passage and its periodic images."""
+@dataclass(frozen=True, eq=False)
+class WakeWeights:
+    """The inverse-distance weights of the NEIGHBOURS nearest cell centres (module docstring) of
+    fixed points: ``index`` (K, NEIGHBOURS) into the cells, ``weight`` (K, NEIGHBOURS) summing to 1."""
+
+    index: np.ndarray
+    weight: np.ndarray
+
+    def velocity(self, velocity: np.ndarray) -> np.ndarray:
+        """The Euler velocity (complex u + i v per cell) at the points."""
+        return (self.weight * velocity[self.index]).sum(axis=1)
+
+
+def wake_weights(points: np.ndarray, centres: np.ndarray, pitch: float) -> WakeWeights:
+    """WakeWeights of ``points`` (complex) among the cell ``centres`` (C, 2) of the passage and its
+    periodic images one ``pitch`` up and down (made once: the mesh and the wake line stay; the
+    k-d tree of the 3 C images took 0.015-0.02 s CPU a query on A2 medium, measured under load)."""
     images = np.vstack([centres + [0.0, k * pitch] for k in (-1, 0, 1)])
-    tree = cKDTree(images)
-    distance, index = tree.query(np.c_[points.real, points.imag], k=NEIGHBOURS)
+    distance, index = cKDTree(images).query(np.c_[points.real, points.imag], k=NEIGHBOURS)
     weight = 1.0 / np.maximum(distance, 1e-12)
-    weight /= weight.sum(axis=1, keepdims=True)
-    return (weight * np.tile(velocity, 3)[index]).sum(axis=1)
+    return WakeWeights(index=index % centres.shape[0], weight=weight / weight.sum(axis=1, keepdims=True))
 
 
 def signed_mass(layout: Layout, contour: Contour, mass: np.ndarray):

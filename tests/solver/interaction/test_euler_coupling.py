@@ -245,7 +245,8 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     """InteractionLaw (solver.interaction.euler_law) against a synthetic linear Euler response
     gamma = g0 + E sigma, wake = w0 + F sigma: before any change G is the panel influence over
     beta = 0.6 (exit Mach 0.8); after q changes, G S = Y to round-off, G is G0 across the span of S,
-    and the wake-source columns are the panel method's throughout."""
+    and the wake-source columns are the panel method's throughout; the same for the point trailing
+    edge's row, whose measured speed is (gamma_0 - gamma_n)/2."""
     from solver.interaction.euler_law import InteractionLaw
 
     suction, pressure = _section()
@@ -260,6 +261,9 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     sigmas = [np.zeros(n)] + [rng.normal(size=n) for _ in range(3)]
     law.record(sigmas[0], g0, w0)
     np.testing.assert_allclose(law.base().gamma_sigma[:, :n], base.gamma_sigma[:, :n] / 0.6, rtol=1e-14)
+    assert base.trailing_edge is not None                  # a point trailing edge: its speed's row too
+    np.testing.assert_allclose(law.base().trailing_edge.speed_sigma[:n], base.trailing_edge.speed_sigma[:n] / 0.6,
+                               rtol=1e-14)
     for sigma in sigmas[1:]:
         law.record(sigma, g0 + big_e @ sigma, w0 + big_f @ sigma)
     g = law.base().gamma_sigma[:, :n]
@@ -267,8 +271,12 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     steps = np.diff(np.stack(sigmas, axis=1), axis=1)
     np.testing.assert_allclose(g @ steps, big_e @ steps, rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(w @ steps, big_f @ steps, rtol=1e-10, atol=1e-10)
+    te = law.base().trailing_edge.speed_sigma
+    np.testing.assert_allclose(te[:n] @ steps, 0.5 * (big_e[0] - big_e[-1]) @ steps, rtol=1e-10, atol=1e-10)
+    np.testing.assert_array_equal(te[n:], base.trailing_edge.speed_sigma[n:])
     across = rng.normal(size=n)
     across -= steps @ np.linalg.lstsq(steps, across, rcond=None)[0]      # orthogonal to every change
     np.testing.assert_allclose(g @ across, base.gamma_sigma[:, :n] @ across / 0.6, rtol=1e-9, atol=1e-12)
+    assert te[:n] @ across == pytest.approx(base.trailing_edge.speed_sigma[:n] @ across / 0.6, rel=1e-9, abs=1e-12)
     np.testing.assert_array_equal(law.base().gamma_sigma[:, n:], base.gamma_sigma[:, n:])
     np.testing.assert_array_equal(law.base().wake_sigma[:, n:], base.wake_sigma[:, n:])
