@@ -97,6 +97,15 @@ instead of 6-7 (measured). The converged coupling's last Euler solution is then 
 further on the same transpiration (polished), so the flow it reports conserves mass as a 4-order
 solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured), where
 its mass balance is not already within POLISH_BALANCE."""
+EARLY_NEWTON_TOLERANCE = 1e-4
+EARLY_FACTOR = 10.0
+"""The layers' Newton solution of the first outer step, and of a step after one whose interface
+residual was EARLY_FACTOR times the tolerance or more, stops at EARLY_NEWTON_TOLERANCE (the largest
+relative change of a step; the settings' when that is looser) instead of the settings' 1e-6: its
+layers only set the next transpiration, changed again by the next step (Newton's last steps
+of 1e-4-1e-7 cost 1-2 iterations; A2 medium at exit Mach 0.8: 38 Newton iterations over its 5
+steps instead of 43, the same interface residuals and Y; measured). Such a step does not end the
+coupling: one whose residual meets the tolerance is followed by a step solved to the settings'."""
 POLISH_BALANCE = 1e-9
 """|(outflow - inflow - injected) / inflow| of the converged coupling's last Euler solution below
 which it is not polished: the polish moves the interface residual by less than 1e-3 of itself (A2
@@ -133,6 +142,8 @@ class OuterStep:
     solve), the residual of its own interaction law."""
     injected: float
     """Mass flow through the blade wall into the passage [non-dimensional, rho01 sqrt(R T01) b]."""
+    newton_tolerance: float
+    """The tolerance the layers' Newton solution was converged to (EARLY_NEWTON_TOLERANCE or the settings')."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -254,8 +265,11 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
         layout = coupling.layout
         for _ in range(settings.max_outer):
+            newton_tolerance = settings.interaction.tolerance
+            if not steps or steps[-1].interface_residual >= EARLY_FACTOR * settings.tolerance:
+                newton_tolerance = max(newton_tolerance, EARLY_NEWTON_TOLERANCE)
             report, xi, solved, layers = iterate(coupling, _copy(it), settings.interaction.max_iterations,
-                                                 settings.interaction.tolerance)
+                                                 newton_tolerance)
             # from the previous layers it failed: once more from the march's start (after the first
             # outer step, where the start was another), then from there with steps half as large
             retries = () if report.converged else RETRY_CAPS if steps else RETRY_CAPS[1:]
@@ -268,7 +282,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             it, layout = layers, solved.layout
             if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
                 mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
-                steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0))
+                steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0, newton_tolerance))
                 break
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
@@ -285,8 +299,8 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             coupling.xi(it)
             mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
             steps.append(OuterStep(report.iterations, report.converged, euler.iterations, euler.converged,
-                                   mismatch, float(flux @ sampler.places.length)))
-            if mismatch < settings.tolerance and report.converged and euler.converged:
+                                   mismatch, float(flux @ sampler.places.length), newton_tolerance))
+            if _converged(steps[-1], settings):
                 if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
                     euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
                                           boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
@@ -294,6 +308,12 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
                    time.perf_counter() - start)
+
+
+def _converged(step: OuterStep, settings: EulerCouplingSettings) -> bool:
+    """The test of the module docstring on the outer step just taken."""
+    return (step.interface_residual < settings.tolerance and step.newton_converged and step.euler_converged
+            and step.newton_tolerance <= settings.interaction.tolerance)
 
 
 def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s):
@@ -307,7 +327,7 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
         sides[name] = dataclasses.replace(getattr(layers, name), ue_inviscid_over_u2=ue_inv[layout.branch == b])
     wake = dataclasses.replace(coupled.wake, ue_inviscid_over_u2=ue_inv[layout.branch == WAKE_BRANCH])
     last = steps[-1]
-    converged = last.interface_residual < settings.tolerance and last.newton_converged and last.euler_converged
+    converged = _converged(last, settings)
     if converged:
         message = (f"coupled with the Euler solver in {len(steps)} outer steps (interface residual "
                    f"{last.interface_residual:.1e} V2)")
@@ -317,6 +337,8 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
             why.append(f"the layers' last Newton solution: {coupled.message}")
         if not last.euler_converged:
             why.append(f"the last Euler solve: {euler.reason}")
+        if last.newton_tolerance > settings.interaction.tolerance:
+            why.append(f"the layers' last Newton solution was an early step's (to {last.newton_tolerance:g})")
         message = f"not converged in {len(steps)} outer steps: " + "; ".join(why)
     methods = {**layers.methods, "interaction": "euler, transpiration, quasi-simultaneous (Veldman)"}
     layers = dataclasses.replace(layers, suction=sides["suction"], pressure=sides["pressure"], methods=methods)
