@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from tqdm import tqdm
@@ -272,7 +272,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
                   on_iteration: Callable[[int, int, float], None] | None = None, *,
                   initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
                   passage: Passage | None = None, reference_residual: float | None = None,
-                  late_freeze_orders: float | None = None) -> EulerResult:
+                  late_freeze_orders: float | None = None, tolerance_orders: float | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
     ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
@@ -284,11 +284,14 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
     sequenced solve passes the guessed start's on this mesh, ``sequencing.py``, so that its good
     start converges to the direct solve's criterion); ``late_freeze_orders``: freeze the limiter at
     this drop instead, or at the first rise of the residual once it is past the settings'
-    limiter_freeze_orders (see ``_freeze_limiter``)."""
+    limiter_freeze_orders (see ``_freeze_limiter``); ``tolerance_orders``: the drop this solve stops at
+    instead of the settings' (a warm solve on a Passage, whose settings are fixed)."""
     start = time.perf_counter()
     g = conditions.gamma
     passage = passage or Passage(mesh, conditions, settings)
     passage.begin(mesh, conditions, settings, boundary_conditions)
+    if tolerance_orders is not None:
+        settings = replace(settings, tolerance_orders=tolerance_orders)
     fm, data, stepper = passage.fm, passage.data, passage.stepper
     U = guessed_state(mesh, fm.centres, conditions)
     if initial is not None:

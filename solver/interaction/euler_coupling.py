@@ -43,9 +43,12 @@ panel solution (the edge map of the Newton iteration is then the identity, no Ka
 A trailing edge closed by a dead-air wedge (``separation``) couples as on the panel method (the layers
 end at the separation points; the wedge's wall faces take no flux, euler_transfer).
 Measured (A2, Re 8e5, Tu 1 %, coarse mesh): at exit Mach 0.8, with a supersonic pocket on the
-suction surface (peak 1.037), 4 outer steps; 0.85 (peak 1.094) 9; 0.9 (peak 1.197) 8; at 0.95
-(peak 1.241) the first Newton solution of the layers did not converge in 120 iterations: the
-range bladegen.app.viscous.coupled.SONIC_EDGE_MACH allows is up to 1.2.
+suction surface (peak 1.037), 4 outer steps; 0.85 (peak 1.094) 8 (7 before the trailing-edge
+row of the law, euler_law); 0.9 (peak 1.197) not within the default 12 (18 with max_outer 25, Y
+0.03910; before that row, and with XFOIL's trailing-edge condition, the 9th step's Newton solution
+did not converge in 120 iterations; 8 steps before that condition); at 0.95 (peak 1.241) the first
+Newton solution of the layers did not converge in 120 iterations: the range
+bladegen.app.viscous.coupled.SONIC_EDGE_MACH allows is up to 1.2.
 Not done: a cascade that turns the flow counter-clockwise (InteractionError), a blunt (open)
 trailing edge.
 """
@@ -106,10 +109,12 @@ layers only set the next transpiration, changed again by the next step (Newton's
 of 1e-4-1e-7 cost 1-2 iterations; A2 medium at exit Mach 0.8: 38 Newton iterations over its 5
 steps instead of 43, the same interface residuals and Y; measured). Such a step does not end the
 coupling: one whose residual meets the tolerance is followed by a step solved to the settings'."""
-POLISH_BALANCE = 1e-9
+MIN_WARM_ORDERS = 1.0
+"""The fewest orders of a warm solve after a small interface residual (warm_orders)."""
+POLISH_BALANCE = 1e-8
 """|(outflow - inflow - injected) / inflow| of the converged coupling's last Euler solution below
 which it is not polished: the polish moves the interface residual by less than 1e-3 of itself (A2
-medium at exit Mach 0.8: 1.933e-4 V2 before and after; measured) and takes 7-14 Euler iterations."""
+medium at exit Mach 0.8: 1.933e-4 V2 before and after; measured) and takes 6-14 Euler iterations."""
 
 
 @dataclass(frozen=True)
@@ -287,7 +292,8 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
             euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
-                                  boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                                  boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage,
+                                  tolerance_orders=warm_orders(steps, settings.tolerance))
             # the next step's interaction law about these layers; its speed residual at them is the
             # interface residual (ue_E(m) + D_w m_w - ue, the first stations by Hiemenz's ue ~ xi)
             sigma, speeds = panel_sources(layout, contour, it.mass), (sampler.gamma(euler),
@@ -308,6 +314,19 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
                    time.perf_counter() - start)
+
+
+def warm_orders(steps: list[OuterStep], tolerance: float) -> float:
+    """The residual drop [orders] of the next warm Euler solve: WARM_ORDERS, or after an interface
+    residual r below 10 x the tolerance log10(10 r / tolerance), at least MIN_WARM_ORDERS. The
+    Euler error left, 10^-orders of the step's change of the Euler speed (about r), is then a tenth
+    of the tolerance, as an inexact Newton method's forcing term: 2 orders below a small change
+    only spent iterations on the slow end of the defect correction (A2 medium at exit Mach 0.8:
+    the 5th step's solve took 12 iterations for 2 orders, 6 for 1.34, the interface residual
+    4.3e-4 instead of 1.9e-4 V2, Y 0.030785 against 0.030784; measured)."""
+    if not steps:
+        return WARM_ORDERS
+    return float(np.clip(np.log10(10.0 * steps[-1].interface_residual / tolerance), MIN_WARM_ORDERS, WARM_ORDERS))
 
 
 def _converged(step: OuterStep, settings: EulerCouplingSettings) -> bool:

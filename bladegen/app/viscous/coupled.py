@@ -47,10 +47,11 @@ from bladegen.app.case import Case
 SONIC_EDGE_MACH = 1.2
 """The coupled Euler solution is tried only where every surface's isentropic Mach number stays
 below this [-]: the range measured to converge (solver.interaction.euler_coupling; A2 on the
-coarse mesh: exit Mach 0.8, peak 1.037, 4 outer steps, and on the medium mesh 4; 0.85, peak 1.094,
-9 steps; 0.9, peak 1.197, 8 steps; 0.95, peak 1.241: the first Newton solution of the layers did
-not converge in 120 iterations). Beyond it the layers are marched one way, with a warning that
-says why."""
+coarse mesh: exit Mach 0.8, peak 1.037, 4 outer steps, and on the medium mesh 5; 0.85, peak 1.094,
+8 steps; 0.9, peak 1.197, 8 steps when this was set, not within the default 12 outer steps since
+XFOIL's trailing-edge condition (18 with 25); 0.95, peak 1.241: the first Newton solution of the
+layers did not converge in 120 iterations). Beyond it the layers are marched one way, with a
+warning that says why; a coupling that does not converge gives way to the march too."""
 
 
 def can_couple(section: BladeSection, summary: FlowSummary, euler: tuple | None = None,
