@@ -47,7 +47,9 @@ def main(exit_mach: float = 0.8, level: str = "medium") -> None:
         print(f"  outer step {k}: Newton {step.newton_iterations} iterations, Euler {step.euler_iterations} "
               f"iterations, interface residual {step.interface_residual:.2e} V2")
     euler_its = sum(s.euler_iterations for s in result.steps)
-    print(f"coupling after it: {cou_wall:.2f} s wall, {cou_cpu:.2f} s CPU, {euler_its} Euler iterations; "
+    newton_its = sum(s.newton_iterations for s in result.steps)
+    print(f"coupling after it: {cou_wall:.2f} s wall, {cou_cpu:.2f} s CPU, {euler_its} Euler iterations + "
+          f"{result.polish_iterations} of the polish, {newton_its} Newton iterations; "
           f"converged {result.converged} ({result.coupled.message})")
     print(f"coupled solution in all (inviscid + coupling): {(inv_wall + cou_wall) / inv_wall:.2f} x the inviscid "
           f"solve's wall time, {(inv_cpu + cou_cpu) / inv_cpu:.2f} x its CPU time; the coupling alone "

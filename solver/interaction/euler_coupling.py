@@ -29,13 +29,15 @@ sources' of the wake, D_w m_w, on top of ue_E, the Euler speed sampled along the
 (its direction, the mean of the trailing-edge bisector and the exit flow, is the panel
 coupling's). Each Euler solve after the first starts from the previous Euler solution (warm
 start, WARM_CFL from its first step: the change is small) on the same solve.Passage (face mesh,
-discretisation and LU factors kept), to WARM_ORDERS below its first residual; each Newton
-solution from the previous layers (and, where that fails, once more from the march's start,
+discretisation and LU factors kept), to WARM_ORDERS below its first residual (fewer once the
+interface residual is small, warm_orders); each Newton solution (to EARLY_NEWTON_TOLERANCE in
+the early outer steps) from the previous layers (and, where that fails, once more from the march's start,
 solver.interaction.solve.initial_iterate), the first from the march's start on the Euler speed.
 
 Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
 D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
-interface residual), the last Newton solution and the last Euler solve converged. Otherwise flagged;
+interface residual), the last Newton solution (to the settings' tolerance) and the last Euler
+solve converged. Otherwise flagged;
 a Newton solution of the layers that does not converge ends the iteration at once.
 Units: the layers' speeds and mass defects are in the panel method's units (V1 = 1, m = ue
 delta*); a speed ue/u2 of the Euler wall is V2 ue/u2 there, V2 = cos(alpha1)/cos(alpha2) of the
@@ -165,6 +167,8 @@ class EulerCoupledSolution:
     injected_fraction: float
     """Injected mass flow / inflow."""
     wall_s: float
+    polish_iterations: int
+    """Euler iterations of the last solution's polish (0: not polished, POLISH_BALANCE)."""
 
     @property
     def converged(self) -> bool:
@@ -173,7 +177,9 @@ class EulerCoupledSolution:
     def to_json(self) -> dict:
         return {**self.coupled.to_json(), "method": "euler, transpiration, quasi-simultaneous (Veldman)",
                 "outer_steps": [dataclasses.asdict(s) for s in self.steps],
-                "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations),
+                "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations
+                                        + self.polish_iterations),
+                "polish_iterations": self.polish_iterations,
                 "mass_balance_error": self.mass_balance_error, "injected_fraction": self.injected_fraction,
                 "inviscid_wall_s": self.inviscid.wall_s}
 
@@ -259,7 +265,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
     n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
               else critical_n(conditions.turbulence_intensity))
     law = InteractionLaw(base, conditions.exit_mach)
-    euler, steps, sigma = inviscid, [], np.zeros(contour.nodes.size - 1)
+    euler, steps, sigma, polish = inviscid, [], np.zeros(contour.nodes.size - 1), 0
     with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler), sigma)
         try:
@@ -293,7 +299,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
             euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
                                   boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage,
-                                  tolerance_orders=warm_orders(steps, settings.tolerance))
+                                  tolerance_orders=min(warm_orders(steps, settings.tolerance), warm.tolerance_orders))
             # the next step's interaction law about these layers; its speed residual at them is the
             # interface residual (ue_E(m) + D_w m_w - ue, the first stations by Hiemenz's ue ~ xi)
             sigma, speeds = panel_sources(layout, contour, it.mass), (sampler.gamma(euler),
@@ -310,10 +316,11 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                 if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
                     euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
                                           boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                    polish = euler.iterations
                 break
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
-                   time.perf_counter() - start)
+                   time.perf_counter() - start, polish)
 
 
 def warm_orders(steps: list[OuterStep], tolerance: float) -> float:
@@ -335,7 +342,7 @@ def _converged(step: OuterStep, settings: EulerCouplingSettings) -> bool:
             and step.newton_tolerance <= settings.interaction.tolerance)
 
 
-def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s):
+def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s, polish):
     """The result: the layers' inviscid speed is the inviscid Euler one; the flags and message of the whole coupling."""
     inviscid_panels = sampler.panels(base, sampler.gamma(inviscid), sampler.wake(inviscid),
                                      np.zeros(contour.nodes.size - 1))
@@ -366,7 +373,7 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
                                   wall_s=wall_s)
     fed = next((step for step in reversed(steps) if step.euler_iterations), None)   # the step of the last Euler solve
     balance, injected = mass_balance(euler, fed.injected if fed else 0.0)
-    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), balance, injected, wall_s)
+    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), balance, injected, wall_s, polish)
 
 
 def mass_balance(euler: EulerResult, injected: float) -> tuple[float, float]:

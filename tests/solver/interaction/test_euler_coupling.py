@@ -216,6 +216,8 @@ def test_a2_at_the_papers_exit_mach_couples_and_converges():
     assert result.converged, result.coupled.message
     assert len(result.steps) <= 6 and all(step.newton_converged for step in result.steps)
     assert result.steps[-1].interface_residual < 1e-3 and result.euler.converged
+    assert result.steps[0].newton_tolerance == 1e-4          # an early step's layers, to 1e-4 ...
+    assert result.steps[-1].newton_tolerance == 1e-6         # ... but the answer's to the settings' tolerance
     assert abs(result.mass_balance_error) < 1e-8
     layers = result.coupled.boundary_layers
     assert 0.22 < layers.suction.transition_x < 0.30        # at the recompression behind the pocket
@@ -280,3 +282,17 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     assert te[:n] @ across == pytest.approx(base.trailing_edge.speed_sigma[:n] @ across / 0.6, rel=1e-9, abs=1e-12)
     np.testing.assert_array_equal(law.base().gamma_sigma[:, n:], base.gamma_sigma[:, n:])
     np.testing.assert_array_equal(law.base().wake_sigma[:, n:], base.wake_sigma[:, n:])
+
+
+def test_warm_solves_stop_a_tenth_of_the_tolerance_below_the_last_interface_residual():
+    """warm_orders (solver.interaction.euler_coupling): 2 orders on the first step and while the interface
+    residual r is 10 x the tolerance or more, then log10(10 r / tolerance), never fewer than 1."""
+    from solver.interaction.euler_coupling import OuterStep, warm_orders
+
+    def after(residual):
+        return [OuterStep(5, True, 7, True, residual, 0.01, 1e-6)]
+
+    assert warm_orders([], 1e-3) == 2.0
+    assert warm_orders(after(5e-2), 1e-3) == 2.0
+    assert warm_orders(after(1.86e-3), 1e-3) == pytest.approx(np.log10(18.6), rel=1e-12)
+    assert warm_orders(after(2e-4), 1e-3) == 1.0
