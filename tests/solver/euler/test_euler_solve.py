@@ -127,6 +127,12 @@ def test_a_passage_solves_again_on_its_factors_to_the_same_flow(plate_results):
     assert abs(again.mass_flow_out - fresh.mass_flow_out) < 1e-8 * fresh.mass_flow_out
     with pytest.raises(ValueError, match="another mesh, flow or settings"):
         solve_passage(mesh, CONDITIONS, EulerSettings(progress=False), passage=passage)
+    # tolerance_orders: this solve alone stops at that drop, on the same passage and settings
+    loose = solve_passage(mesh, CONDITIONS, settings, initial=start, boundary_conditions=blowing, passage=passage,
+                          tolerance_orders=1.0)
+    assert loose.converged and loose.reason.startswith("residual dropped")
+    assert 1.0 <= loose.residual_drop < settings.tolerance_orders
+    assert loose.iterations < again.iterations
 
 
 def test_relaxation_caps_the_change_and_keeps_cells_positive():
