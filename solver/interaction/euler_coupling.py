@@ -29,13 +29,15 @@ sources' of the wake, D_w m_w, on top of ue_E, the Euler speed sampled along the
 (its direction, the mean of the trailing-edge bisector and the exit flow, is the panel
 coupling's). Each Euler solve after the first starts from the previous Euler solution (warm
 start, WARM_CFL from its first step: the change is small) on the same solve.Passage (face mesh,
-discretisation and LU factors kept), to WARM_ORDERS below its first residual; each Newton
-solution from the previous layers (and, where that fails, once more from the march's start,
+discretisation and LU factors kept), to WARM_ORDERS below its first residual (fewer once the
+interface residual is small, warm_orders); each Newton solution (to EARLY_NEWTON_TOLERANCE in
+the early outer steps) from the previous layers (and, where that fails, once more from the march's start,
 solver.interaction.solve.initial_iterate), the first from the march's start on the Euler speed.
 
 Converged when the Euler edge speed with the transpiration of the last layers (plus the wake's
 D_w m_w), at every station, differs from the layers' own ue by less than ``tolerance`` x V2 (the
-interface residual), the last Newton solution and the last Euler solve converged. Otherwise flagged;
+interface residual), the last Newton solution (to the settings' tolerance) and the last Euler
+solve converged. Otherwise flagged;
 a Newton solution of the layers that does not converge ends the iteration at once.
 Units: the layers' speeds and mass defects are in the panel method's units (V1 = 1, m = ue
 delta*); a speed ue/u2 of the Euler wall is V2 ue/u2 there, V2 = cos(alpha1)/cos(alpha2) of the
@@ -43,9 +45,12 @@ panel solution (the edge map of the Newton iteration is then the identity, no Ka
 A trailing edge closed by a dead-air wedge (``separation``) couples as on the panel method (the layers
 end at the separation points; the wedge's wall faces take no flux, euler_transfer).
 Measured (A2, Re 8e5, Tu 1 %, coarse mesh): at exit Mach 0.8, with a supersonic pocket on the
-suction surface (peak 1.037), 4 outer steps; 0.85 (peak 1.094) 9; 0.9 (peak 1.197) 8; at 0.95
-(peak 1.241) the first Newton solution of the layers did not converge in 120 iterations: the
-range bladegen.app.viscous.coupled.SONIC_EDGE_MACH allows is up to 1.2.
+suction surface (peak 1.037), 4 outer steps; 0.85 (peak 1.094) 8 (7 before the trailing-edge
+row of the law, euler_law); 0.9 (peak 1.197) not within the default 12 (18 with max_outer 25, Y
+0.03910; before that row, and with XFOIL's trailing-edge condition, the 9th step's Newton solution
+did not converge in 120 iterations; 8 steps before that condition); at 0.95 (peak 1.241) the first
+Newton solution of the layers did not converge in 120 iterations: the range
+bladegen.app.viscous.coupled.SONIC_EDGE_MACH allows is up to 1.2.
 Not done: a cascade that turns the flow counter-clockwise (InteractionError), a blunt (open)
 trailing edge.
 """
@@ -69,7 +74,7 @@ from solver.panel.adapter import contour_turns_counter_clockwise
 from solver.panel.geometry import check_flow
 
 from .errors import InteractionError
-from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_velocity, wall_places
+from .euler_transfer import contour_gamma, face_mass_flux, panel_sources, wake_weights, wall_places
 from .euler_law import InteractionLaw
 from .influence import TrailingEdgeSpeed, source_panels
 from .layout import LOWER, UPPER, build_layout, inviscid_stagnation
@@ -89,7 +94,23 @@ exit Mach 0.8, coarse mesh, the law D/beta: 4 outer steps with 2 orders as with 
 residuals within 15 % of each other, Y 0.02811 against 0.02810, 3-4 Euler iterations a step
 instead of 6-7 (measured). The converged coupling's last Euler solution is then taken 2 orders
 further on the same transpiration (polished), so the flow it reports conserves mass as a 4-order
-solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured)."""
+solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured), where
+its mass balance is not already within POLISH_BALANCE."""
+EARLY_NEWTON_TOLERANCE = 1e-4
+EARLY_FACTOR = 10.0
+"""The layers' Newton solution of the first outer step, and of a step after one whose interface
+residual was EARLY_FACTOR times the tolerance or more, stops at EARLY_NEWTON_TOLERANCE (the largest
+relative change of a step; the settings' when that is looser) instead of the settings' 1e-6: its
+layers only set the next transpiration, changed again by the next step (Newton's last steps
+of 1e-4-1e-7 cost 1-2 iterations; A2 medium at exit Mach 0.8: 38 Newton iterations over its 5
+steps instead of 43, the same interface residuals and Y; measured). Such a step does not end the
+coupling: one whose residual meets the tolerance is followed by a step solved to the settings'."""
+MIN_WARM_ORDERS = 1.0
+"""The fewest orders of a warm solve after a small interface residual (warm_orders)."""
+POLISH_BALANCE = 1e-8
+"""|(outflow - inflow - injected) / inflow| of the converged coupling's last Euler solution below
+which it is not polished: the polish moves the interface residual by less than 1e-3 of itself (A2
+medium at exit Mach 0.8: 1.933e-4 V2 before and after; measured) and takes 6-14 Euler iterations."""
 
 
 @dataclass(frozen=True)
@@ -122,6 +143,8 @@ class OuterStep:
     solve), the residual of its own interaction law."""
     injected: float
     """Mass flow through the blade wall into the passage [non-dimensional, rho01 sqrt(R T01) b]."""
+    newton_tolerance: float
+    """The tolerance the layers' Newton solution was converged to (EARLY_NEWTON_TOLERANCE or the settings')."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,6 +161,8 @@ class EulerCoupledSolution:
     injected_fraction: float
     """Injected mass flow / inflow."""
     wall_s: float
+    polish_iterations: int
+    """Euler iterations of the last solution's polish (0: not polished, POLISH_BALANCE)."""
 
     @property
     def converged(self) -> bool:
@@ -146,7 +171,9 @@ class EulerCoupledSolution:
     def to_json(self) -> dict:
         return {**self.coupled.to_json(), "method": "euler, transpiration, quasi-simultaneous (Veldman)",
                 "outer_steps": [dataclasses.asdict(s) for s in self.steps],
-                "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations),
+                "euler_iterations": int(sum(s.euler_iterations for s in self.steps) + self.inviscid.iterations
+                                        + self.polish_iterations),
+                "polish_iterations": self.polish_iterations,
                 "mass_balance_error": self.mass_balance_error, "injected_fraction": self.injected_fraction,
                 "inviscid_wall_s": self.inviscid.wall_s}
 
@@ -162,11 +189,14 @@ def identity_edge(r):
 
 
 class EulerSampler:
-    """The Euler solution in the coupling's terms: gamma on the contour and the wake velocity."""
+    """The Euler solution in the coupling's terms: gamma on the contour and the velocity at the
+    wake points ``wake`` (complex, the panel wake's nodes after its first)."""
 
-    def __init__(self, mesh, blade_faces, contour, gas: EdgeGas, v2: float, flow: EulerFlowConditions):
+    def __init__(self, mesh, blade_faces, contour, gas: EdgeGas, v2: float, flow: EulerFlowConditions,
+                 wake: np.ndarray, centres: np.ndarray):
         self.places = wall_places(mesh, blade_faces, contour)
-        self.contour, self.gas, self.v2, self.pitch = contour, gas, v2, float(mesh.pitch)
+        self.wake_weights = wake_weights(wake, centres, float(mesh.pitch))
+        self.contour, self.gas, self.v2 = contour, gas, v2
         self.u2 = gas.q2 * math.sqrt(flow.gamma * flow.gas_constant * flow.T01)
         """Isentropic exit speed [m/s]: the Euler result's velocities over it are ue/u2."""
 
@@ -174,10 +204,9 @@ class EulerSampler:
         return contour_gamma(self.places, result.wall.mach_is, result.u + 1j * result.v, self.contour, self.gas,
                              self.v2)
 
-    def wake(self, result: EulerResult, points: np.ndarray) -> np.ndarray:
+    def wake(self, result: EulerResult) -> np.ndarray:
         """u - i v at the wake points in panel units (the SourcePanels convention)."""
-        velocity = wake_velocity(points, result.cell_centres, result.u + 1j * result.v, self.pitch)
-        return np.conj(velocity) * self.v2 / self.u2
+        return np.conj(self.wake_weights.velocity(result.u + 1j * result.v)) * self.v2 / self.u2
 
     def panels(self, base, gamma: np.ndarray, wake: np.ndarray, sigma: np.ndarray):
         """The panel solution whose inviscid speeds are the Euler ones (gamma, the wake velocity)
@@ -225,13 +254,14 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
     warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start),
                                tolerance_orders=min(WARM_ORDERS, euler_settings.tolerance_orders))
     passage = Passage(mesh, flow, warm)     # the warm solves' face mesh, discretisation and LU factors
-    sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow)
+    sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow, base.wake[1:],
+                           passage.fm.centres)
     n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
               else critical_n(conditions.turbulence_intensity))
     law = InteractionLaw(base, conditions.exit_mach)
-    euler, steps, sigma = inviscid, [], np.zeros(contour.nodes.size - 1)
+    euler, steps, sigma, polish = inviscid, [], np.zeros(contour.nodes.size - 1), 0
     with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler, base.wake[1:]), sigma)
+        panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler), sigma)
         try:
             s0 = inviscid_stagnation(panels.gamma, contour)
         except ValueError as error:
@@ -240,23 +270,27 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         it = initial_iterate(coupling, coupling.set_xi(coupling.layout.xi.copy()), conditions.reynolds)
         layout = coupling.layout
         for _ in range(settings.max_outer):
+            newton_tolerance = settings.interaction.tolerance
+            if not steps or steps[-1].interface_residual >= EARLY_FACTOR * settings.tolerance:
+                newton_tolerance = max(newton_tolerance, EARLY_NEWTON_TOLERANCE)
             # from the previous layers; where that fails, from the march's start (newton.RETRY_CAPS)
             report, xi, solved, layers = iterate_with_retry(
                 coupling, _copy(it), lambda c: initial_iterate(c, c.set_xi(c.layout.xi.copy()), conditions.reynolds),
-                settings.interaction.max_iterations, settings.interaction.tolerance, start_is_fresh=not steps)
+                settings.interaction.max_iterations, newton_tolerance, start_is_fresh=not steps)
             it, layout = layers, solved.layout
             if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
                 mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
-                steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0))
+                steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0, newton_tolerance))
                 break
             ue_c, dstar = it.ue / v2, it.mass / it.ue
             flux = face_mass_flux(sampler.places, layout, contour, sampler.euler_mass(ue_c, dstar))
             euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
-                                  boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                                  boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage,
+                                  tolerance_orders=min(warm_orders(steps, settings.tolerance), warm.tolerance_orders))
             # the next step's interaction law about these layers; its speed residual at them is the
             # interface residual (ue_E(m) + D_w m_w - ue, the first stations by Hiemenz's ue ~ xi)
             sigma, speeds = panel_sources(layout, contour, it.mass), (sampler.gamma(euler),
-                                                                      sampler.wake(euler, base.wake[1:]))
+                                                                      sampler.wake(euler))
             law.record(sigma, *speeds)
             panels = sampler.panels(law.base(), *speeds, sigma)
             coupling = Coupling(panels, contour, build_layout(panels, contour, layout.s0), gas, n_crit, te_gap,
@@ -264,19 +298,40 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             coupling.xi(it)
             mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
             steps.append(OuterStep(report.iterations, report.converged, euler.iterations, euler.converged,
-                                   mismatch, float(flux @ sampler.places.length)))
-            if mismatch < settings.tolerance and report.converged and euler.converged:
-                euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),  # polished: WARM_ORDERS
-                                      boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                                   mismatch, float(flux @ sampler.places.length), newton_tolerance))
+            if _converged(steps[-1], settings):
+                if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
+                    euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
+                                          boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                    polish = euler.iterations
                 break
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
-                   time.perf_counter() - start)
+                   time.perf_counter() - start, polish)
 
 
-def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s):
+def warm_orders(steps: list[OuterStep], tolerance: float) -> float:
+    """The residual drop [orders] of the next warm Euler solve: WARM_ORDERS, or after an interface
+    residual r below 10 x the tolerance log10(10 r / tolerance), at least MIN_WARM_ORDERS. The
+    Euler error left, 10^-orders of the step's change of the Euler speed (about r), is then a tenth
+    of the tolerance, as an inexact Newton method's forcing term: 2 orders below a small change
+    only spent iterations on the slow end of the defect correction (A2 medium at exit Mach 0.8:
+    the 5th step's solve took 12 iterations for 2 orders, 6 for 1.34, the interface residual
+    4.3e-4 instead of 1.9e-4 V2, Y 0.030785 against 0.030784; measured)."""
+    if not steps:
+        return WARM_ORDERS
+    return float(np.clip(np.log10(10.0 * steps[-1].interface_residual / tolerance), MIN_WARM_ORDERS, WARM_ORDERS))
+
+
+def _converged(step: OuterStep, settings: EulerCouplingSettings) -> bool:
+    """The test of the module docstring on the outer step just taken."""
+    return (step.interface_residual < settings.tolerance and step.newton_converged and step.euler_converged
+            and step.newton_tolerance <= settings.interaction.tolerance)
+
+
+def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions, wall_s, polish):
     """The result: the layers' inviscid speed is the inviscid Euler one; the flags and message of the whole coupling."""
-    inviscid_panels = sampler.panels(base, sampler.gamma(inviscid), sampler.wake(inviscid, base.wake[1:]),
+    inviscid_panels = sampler.panels(base, sampler.gamma(inviscid), sampler.wake(inviscid),
                                      np.zeros(contour.nodes.size - 1))
     ue_inv = build_layout(inviscid_panels, contour, layout.s0).ue_inviscid / sampler.v2
     layers = coupled.boundary_layers
@@ -285,7 +340,7 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
         sides[name] = dataclasses.replace(getattr(layers, name), ue_inviscid_over_u2=ue_inv[layout.branch == b])
     wake = dataclasses.replace(coupled.wake, ue_inviscid_over_u2=ue_inv[layout.branch == WAKE_BRANCH])
     last = steps[-1]
-    converged = last.interface_residual < settings.tolerance and last.newton_converged and last.euler_converged
+    converged = _converged(last, settings)
     if converged:
         message = (f"coupled with the Euler solver in {len(steps)} outer steps (interface residual "
                    f"{last.interface_residual:.1e} V2)")
@@ -295,16 +350,24 @@ def _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, set
             why.append(f"the layers' last Newton solution: {coupled.message}")
         if not last.euler_converged:
             why.append(f"the last Euler solve: {euler.reason}")
+        if last.newton_tolerance > settings.interaction.tolerance:
+            why.append(f"the layers' last Newton solution was an early step's (to {last.newton_tolerance:g})")
         message = f"not converged in {len(steps)} outer steps: " + "; ".join(why)
     methods = {**layers.methods, "interaction": "euler, transpiration, quasi-simultaneous (Veldman)"}
     layers = dataclasses.replace(layers, suction=sides["suction"], pressure=sides["pressure"], methods=methods)
     coupled = dataclasses.replace(coupled, boundary_layers=layers, wake=wake, converged=converged,
                                   iterations=len(steps), residual=last.interface_residual, message=message,
                                   wall_s=wall_s)
-    inflow = euler.mass_flow_in
-    rho01 = euler.conditions.p01 / (euler.conditions.gas_constant * euler.conditions.T01)
     fed = next((step for step in reversed(steps) if step.euler_iterations), None)   # the step of the last Euler solve
-    injected = (fed.injected if fed else 0.0) * rho01 * math.sqrt(euler.conditions.gas_constant * euler.conditions.T01)
-    balance = (euler.mass_flow_out - inflow - injected) / inflow
-    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), float(balance), float(injected / inflow),
-                                wall_s)
+    balance, injected = mass_balance(euler, fed.injected if fed else 0.0)
+    return EulerCoupledSolution(coupled, euler, inviscid, tuple(steps), balance, injected, wall_s, polish)
+
+
+def mass_balance(euler: EulerResult, injected: float) -> tuple[float, float]:
+    """((outflow - inflow - injected) / inflow, injected / inflow) of an Euler solution whose blade
+    injects ``injected`` (non-dimensional, OuterStep.injected)."""
+    c = euler.conditions
+    rho01 = c.p01 / (c.gas_constant * c.T01)
+    fed = injected * rho01 * math.sqrt(c.gas_constant * c.T01)
+    inflow = euler.mass_flow_in
+    return float((euler.mass_flow_out - inflow - fed) / inflow), float(fed / inflow)

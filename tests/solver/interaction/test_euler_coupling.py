@@ -216,6 +216,8 @@ def test_a2_at_the_papers_exit_mach_couples_and_converges():
     assert result.converged, result.coupled.message
     assert len(result.steps) <= 6 and all(step.newton_converged for step in result.steps)
     assert result.steps[-1].interface_residual < 1e-3 and result.euler.converged
+    assert result.steps[0].newton_tolerance == 1e-4          # an early step's layers, to 1e-4 ...
+    assert result.steps[-1].newton_tolerance == 1e-6         # ... but the answer's to the settings' tolerance
     assert abs(result.mass_balance_error) < 1e-8
     layers = result.coupled.boundary_layers
     assert 0.22 < layers.suction.transition_x < 0.30        # at the recompression behind the pocket
@@ -245,7 +247,8 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     """InteractionLaw (solver.interaction.euler_law) against a synthetic linear Euler response
     gamma = g0 + E sigma, wake = w0 + F sigma: before any change G is the panel influence over
     beta = 0.6 (exit Mach 0.8); after q changes, G S = Y to round-off, G is G0 across the span of S,
-    and the wake-source columns are the panel method's throughout."""
+    and the wake-source columns are the panel method's throughout; the same for the point trailing
+    edge's row, whose measured speed is (gamma_0 - gamma_n)/2."""
     from solver.interaction.euler_law import InteractionLaw
 
     suction, pressure = _section()
@@ -260,6 +263,9 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     sigmas = [np.zeros(n)] + [rng.normal(size=n) for _ in range(3)]
     law.record(sigmas[0], g0, w0)
     np.testing.assert_allclose(law.base().gamma_sigma[:, :n], base.gamma_sigma[:, :n] / 0.6, rtol=1e-14)
+    assert base.trailing_edge is not None                  # a point trailing edge: its speed's row too
+    np.testing.assert_allclose(law.base().trailing_edge.speed_sigma[:n], base.trailing_edge.speed_sigma[:n] / 0.6,
+                               rtol=1e-14)
     for sigma in sigmas[1:]:
         law.record(sigma, g0 + big_e @ sigma, w0 + big_f @ sigma)
     g = law.base().gamma_sigma[:, :n]
@@ -267,8 +273,26 @@ def test_interaction_law_reproduces_every_measured_response_and_keeps_the_wake_c
     steps = np.diff(np.stack(sigmas, axis=1), axis=1)
     np.testing.assert_allclose(g @ steps, big_e @ steps, rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(w @ steps, big_f @ steps, rtol=1e-10, atol=1e-10)
+    te = law.base().trailing_edge.speed_sigma
+    np.testing.assert_allclose(te[:n] @ steps, 0.5 * (big_e[0] - big_e[-1]) @ steps, rtol=1e-10, atol=1e-10)
+    np.testing.assert_array_equal(te[n:], base.trailing_edge.speed_sigma[n:])
     across = rng.normal(size=n)
     across -= steps @ np.linalg.lstsq(steps, across, rcond=None)[0]      # orthogonal to every change
     np.testing.assert_allclose(g @ across, base.gamma_sigma[:, :n] @ across / 0.6, rtol=1e-9, atol=1e-12)
+    assert te[:n] @ across == pytest.approx(base.trailing_edge.speed_sigma[:n] @ across / 0.6, rel=1e-9, abs=1e-12)
     np.testing.assert_array_equal(law.base().gamma_sigma[:, n:], base.gamma_sigma[:, n:])
     np.testing.assert_array_equal(law.base().wake_sigma[:, n:], base.wake_sigma[:, n:])
+
+
+def test_warm_solves_stop_a_tenth_of_the_tolerance_below_the_last_interface_residual():
+    """warm_orders (solver.interaction.euler_coupling): 2 orders on the first step and while the interface
+    residual r is 10 x the tolerance or more, then log10(10 r / tolerance), never fewer than 1."""
+    from solver.interaction.euler_coupling import OuterStep, warm_orders
+
+    def after(residual):
+        return [OuterStep(5, True, 7, True, residual, 0.01, 1e-6)]
+
+    assert warm_orders([], 1e-3) == 2.0
+    assert warm_orders(after(5e-2), 1e-3) == 2.0
+    assert warm_orders(after(1.86e-3), 1e-3) == pytest.approx(np.log10(18.6), rel=1e-12)
+    assert warm_orders(after(2e-4), 1e-3) == 1.0
