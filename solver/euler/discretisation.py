@@ -23,6 +23,7 @@ from .errors import MeshError
 from .fluxes import FLUXES
 from .gradients import GRADIENTS
 from .limiters import LIMITERS
+from .mesh import index_array
 from .state import physical_flux, to_primitive
 
 
@@ -51,8 +52,8 @@ class Discretisation:
         gx, gy = GRADIENTS.get(settings.gradient)(fm)
         pair = (sp.csr_matrix(gx, dtype=complex) + 1j * sp.csr_matrix(gy)).tocsr()  # Gx + i Gy: one pattern
         pair.sort_indices()
-        self.gradient_pattern = (pair.indptr, pair.indices, np.ascontiguousarray(pair.data.real),
-                                 np.ascontiguousarray(pair.data.imag))
+        self.gradient_pattern = (index_array(pair.indptr), index_array(pair.indices),
+                                 np.ascontiguousarray(pair.data.real), np.ascontiguousarray(pair.data.imag))
         length = np.sqrt(fm.areas)
         if settings.limiter_length is not None:
             length = np.full(fm.n_cells, settings.limiter_length)
@@ -68,9 +69,9 @@ class Discretisation:
         order = np.argsort(inc_cell, kind="stable")
         # each cell's face offsets, grouped by cell (offsets of the groups with the total appended)
         self.cell_face_r = np.ascontiguousarray(inc_r[order])
-        self.cell_face_start = np.searchsorted(inc_cell[order], np.arange(fm.n_cells + 1))
-        self.node_start = np.append(fm.node_start, len(fm.node_cells))
-        self.cell_start = np.append(fm.cell_start, len(fm.cell_nodes))
+        self.cell_face_start = index_array(np.searchsorted(inc_cell[order], np.arange(fm.n_cells + 1)))
+        self.node_start = index_array(np.append(fm.node_start, len(fm.node_cells)))
+        self.cell_start = index_array(np.append(fm.cell_start, len(fm.cell_nodes)))
 
     def boundary_data(self, tag, q_in, copies=1):
         """The data of boundary ``tag``'s condition for its inside states q_in, per-face values

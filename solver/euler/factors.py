@@ -139,32 +139,33 @@ def multigrid_solves(precision: str = "single") -> MultigridSolves:
 
 class AutoFactors:
     """PARDISO where MKL loads, else SuperLU; after a PARDISO error, SuperLU for the rest of the
-    solve (the failed matrix is factorised again by SuperLU; ``fallback`` holds the error)."""
+    solve (the failed matrix is factorised again by SuperLU; ``fallback`` holds the error). The
+    matrix is not kept: after a failed solve SuperLU factorises the one PARDISO holds
+    (``PardisoLU.matrix``, its values in the factors' precision, as SuperLU would round them), so
+    no double-precision copy of the matrix lives beside the factors (41 MB on A2 finer)."""
 
     def __init__(self, precision: str = "single"):
         self.precision = precision
         self.factors = pardiso_factors(precision) if pardiso.available() else SuperLUFactors(precision)
-        self.matrix = None
         self.fallback = None
 
-    def _fall_back(self, error):
+    def _fall_back(self, error, matrix):
         self.fallback = str(error)
         warnings.warn(f"{error}; SuperLU takes over for the rest of this solve", RuntimeWarning, stacklevel=3)
         self.factors = SuperLUFactors(self.precision)
-        self.factors.factorise(self.matrix)
+        self.factors.factorise(matrix)
 
     def factorise(self, matrix):
-        self.matrix = matrix
         try:
             self.factors.factorise(matrix)
         except LinearSolverError as error:
-            self._fall_back(error)
+            self._fall_back(error, matrix)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         try:
             return self.factors.solve(b)
         except LinearSolverError as error:
-            self._fall_back(error)
+            self._fall_back(error, self.factors.matrix())
             return self.factors.solve(b)
 
 

@@ -26,6 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import kernels
+from .mesh import index_array
 from .state import physical_flux, to_primitive
 
 STEP = 1.5e-8
@@ -49,7 +50,7 @@ def _block_pattern(block_row, block_col, n_cells):
     blocks are the listed (row, col) pairs, and for every listed pair the index of its block."""
     unique, block_of = np.unique(block_row.astype(np.int64) * n_cells + block_col, return_inverse=True)
     indptr = np.concatenate([[0], np.cumsum(np.bincount(unique // n_cells, minlength=n_cells))])
-    return indptr.astype(np.int32), (unique % n_cells).astype(np.int32), block_of
+    return index_array(indptr), index_array(unique % n_cells), index_array(block_of)
 
 
 class JacobianAssembler:
@@ -68,8 +69,9 @@ class JacobianAssembler:
         # the blocks (o,o), (o,n), (n,o), (n,n) of every interior face; each boundary's (o,o); the diagonal
         self.face_blocks = np.ascontiguousarray(block_of[:4 * n_faces].reshape(4, n_faces).T)
         ends = np.cumsum([4 * n_faces] + [len(b) for b in owners])
-        self.boundary_blocks = {tag: block_of[start:end] for tag, start, end in zip(fm.boundaries, ends[:-1], ends[1:])}
-        self.diagonal_blocks = block_of[ends[-1]:]
+        # copies, not views: the whole block_of would stay alive behind a view
+        self.boundary_blocks = {tag: block_of[start:end].copy() for tag, start, end in zip(fm.boundaries, ends[:-1], ends[1:])}
+        self.diagonal_blocks = block_of[ends[-1]:].copy()
         self.size = 4 * fm.n_cells
 
     def _boundary_blocks(self, tag, U):

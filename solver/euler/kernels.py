@@ -243,9 +243,9 @@ def load():
     from .state import physical_flux, to_conservative, to_primitive
 
     one = np.ones((1, 4))
-    index, start, pattern = np.zeros(1, np.int64), np.array([0, 1], np.int64), np.array([0, 1], np.int32)
+    index, start = np.zeros(1, np.int32), np.array([0, 1], np.int32)  # mesh.INDEX, the solver's index type
     r, grad, out = np.zeros((1, 2)), np.zeros((1, 2, 4)), np.zeros((1, 4))
-    gradients(one, pattern, pattern[:1], np.zeros(1), np.zeros(1), grad)
+    gradients(one, start, index, np.zeros(1), np.zeros(1), grad)
     limiter_values(0, one, grad, index, start, index, start, r, start, np.ones(1), out)
     for second_order in (False, True):
         interior_residual(0, second_order, one, grad, one, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
@@ -253,7 +253,7 @@ def load():
     scatter_add(index, one, out)
     blocks = np.zeros((1, 4, 4))
     interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,
-                      np.zeros((1, 4), np.int64), blocks)
+                      np.zeros((1, 4), np.int32), blocks)
     add_blocks(index, blocks, blocks)
     to_primitive(one, 1.4)
     physical_flux(one, np.ones((1, 2)), 1.4)

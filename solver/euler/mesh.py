@@ -11,6 +11,12 @@ Periodic faces: an upper node is identified with its lower partner ("canonical" 
 carries an offset k = 1 (k = 0 otherwise). Two cell edges with the same canonical node pair form
 one interior face; the neighbour's centre seen from the owner is x_nb + (k_owner - k_nb)(0, pitch),
 so periodic faces are interior faces in every respect (flux and gradient stencil).
+
+Memory: every index array is int32 (``INDEX``; a cell, node or face count beyond 2^31 - 1 is a
+MeshError), and the stencil's periodic shifts are kept as one int8 image number a pair
+(``stencil_image``; ``stencil_shift`` makes the (P, 2) shifts from it when asked). On A2 finer
+(84,624 cells, 1.01 M stencil pairs) the face mesh holds 19 MB instead of 47 MB (the stencil 31
+MB of them).
 """
 
 from __future__ import annotations
@@ -22,6 +28,17 @@ import numpy as np
 from bladegen.polygons import area_and_centroid
 
 from .errors import MeshError
+
+INDEX = np.int32
+"""The integer type of every index array of the face mesh (and of the solver's patterns built on it)."""
+
+
+def index_array(values) -> np.ndarray:
+    """``values`` as an INDEX array; MeshError where a value does not fit."""
+    values = np.asarray(values)
+    if values.size and (values.max() > np.iinfo(INDEX).max or values.min() < np.iinfo(INDEX).min):
+        raise MeshError(f"an index of the mesh ({int(values.max())}) is beyond {np.iinfo(INDEX).max}, the solver's limit")
+    return values.astype(INDEX)
 
 
 @dataclass(frozen=True)
@@ -40,8 +57,8 @@ class FaceMesh:
     """Cell-centred connectivity. Interior faces (incl. periodic) have owner -> neighbour normals.
 
     ``face_shift`` (F, 2): add to the neighbour centre to get its image next to the owner.
-    ``stencil_*``: node-neighbour pairs (cell, other cell, shift of the other's centre), sorted
-    by cell, used by the gradients.
+    ``stencil_*``: node-neighbour pairs (cell, other cell, image of the other: its centre shifted
+    by ``stencil_image`` pitches in y), sorted by cell, used by the gradients.
     ``node_cells`` / ``node_start``: the cells at each canonical node, grouped by node;
     ``cell_nodes`` / ``cell_start``: for each cell its nodes as indices of those groups. An
     extreme over a cell's node groups is the extreme over the cell and its node neighbours (the
@@ -60,13 +77,20 @@ class FaceMesh:
     boundaries: dict
     stencil_cell: np.ndarray
     stencil_other: np.ndarray
-    stencil_shift: np.ndarray
+    stencil_image: np.ndarray
     node_cells: np.ndarray
     node_start: np.ndarray
     cell_nodes: np.ndarray
     cell_start: np.ndarray
     pitch: float
     n_triangles: int
+
+    @property
+    def stencil_shift(self) -> np.ndarray:
+        """(P, 2): add to the stencil's other centre to get its image next to the cell."""
+        shift = np.zeros((len(self.stencil_image), 2))
+        shift[:, 1] = self.stencil_image * self.pitch
+        return shift
 
 
 def _array(mesh, name, dtype, width):
@@ -109,8 +133,8 @@ def _validate(mesh):
     return points, tri, quad, pairs
 
 
-def _stencil(cells_nodes, cell_ids, canon, k, n_nodes, pitch):
-    """All (cell, other, shift) pairs of distinct cells sharing a (canonical) node, unique."""
+def _stencil(cells_nodes, cell_ids, canon, k, n_nodes):
+    """All (cell, other, image) pairs of distinct cells sharing a (canonical) node, unique."""
     node = canon[cells_nodes]
     offset = k[cells_nodes]
     order = np.argsort(node, kind="stable")
@@ -127,9 +151,7 @@ def _stencil(cells_nodes, cell_ids, canon, k, n_nodes, pitch):
     n_cells = int(cell.max()) + 1
     key = np.sort((a * n_cells + b) * 3 + (shift + 1))  # one int64 key per pair, sorted and
     key = key[np.concatenate([[True], key[1:] != key[:-1]])]  # made unique (np.unique axis=0: 10x slower)
-    shift_xy = np.zeros((len(key), 2))
-    shift_xy[:, 1] = (key % 3 - 1) * pitch
-    return key // 3 // n_cells, key // 3 % n_cells, shift_xy
+    return index_array(key // 3 // n_cells), index_array(key // 3 % n_cells), (key % 3 - 1).astype(np.int8)
 
 
 def build_face_mesh(mesh) -> FaceMesh:
@@ -221,23 +243,24 @@ def build_face_mesh(mesh) -> FaceMesh:
         edges = once[face_tag == tag_id]
         b_normal, b_length, b_mid = edge_geometry(edges)
         boundaries[tag] = BoundaryFaces(
-            owner=edge_cell[edges], normal=b_normal, length=b_length, midpoint=b_mid,
-            nodes=np.stack([edge_a[edges], edge_b[edges]], axis=1),
+            owner=index_array(edge_cell[edges]), normal=b_normal, length=b_length, midpoint=b_mid,
+            nodes=index_array(np.stack([edge_a[edges], edge_b[edges]], axis=1)),
         )
 
-    s_cell, s_other, s_shift = _stencil(edge_a, edge_cell, canon, k, n_nodes, pitch)
+    s_cell, s_other, s_image = _stencil(edge_a, edge_cell, canon, k, n_nodes)
     node_of = canon[edge_a]  # canonical node of every cell-node incidence (in cell order)
     by_node = np.argsort(node_of, kind="stable")
     _, node_start, group_of = np.unique(node_of[by_node], return_index=True, return_inverse=True)
-    cell_nodes = np.empty(len(node_of), np.int64)
+    cell_nodes = np.empty(len(node_of), INDEX)
     cell_nodes[by_node] = group_of
     cell_start = np.concatenate([[0], np.cumsum(np.bincount(edge_cell, minlength=n_cells))[:-1]])
     return FaceMesh(
         n_cells=n_cells, centres=centres, areas=areas,
-        face_owner=edge_cell[e_own], face_neighbour=edge_cell[e_nb], face_normal=normal,
+        face_owner=index_array(edge_cell[e_own]), face_neighbour=index_array(edge_cell[e_nb]), face_normal=normal,
         face_length=length, face_midpoint=midpoint, face_shift=shift, boundaries=boundaries,
-        stencil_cell=s_cell, stencil_other=s_other, stencil_shift=s_shift,
-        node_cells=edge_cell[by_node], node_start=node_start, cell_nodes=cell_nodes, cell_start=cell_start,
+        stencil_cell=s_cell, stencil_other=s_other, stencil_image=s_image,
+        node_cells=index_array(edge_cell[by_node]), node_start=index_array(node_start), cell_nodes=cell_nodes,
+        cell_start=index_array(cell_start),
         pitch=pitch,
         n_triangles=n_t,
     )

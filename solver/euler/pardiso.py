@@ -171,17 +171,26 @@ class PardisoLU:
             matrix = sp.csr_matrix(matrix)
         matrix.sort_indices()
         block = matrix.blocksize[0] if matrix.format == "bsr" else 1
+        if self.pattern is not None and (block != self.block or matrix.data.size != len(self.pattern[1]) * block * block):
+            raise LinearSolverError("PARDISO factors: the matrix pattern changed after the analysis")
+        self.values = None  # the last matrix's values go before the new ones are made (20 MB on A2 finer)
         values = np.ascontiguousarray(matrix.data, dtype=self.dtype).ravel()  # BSR: row-major blocks
         if self.pattern is None:
-            self.pattern = (matrix.indptr.astype(np.int32), matrix.indices.astype(np.int32))
+            self.pattern = (matrix.indptr.astype(np.int32, copy=False), matrix.indices.astype(np.int32, copy=False))
             self.block = block
             self.iparm[36] = block if block > 1 else 0
             self._call(PHASE_ANALYSIS, values)
             weakref.finalize(self, _pardiso, self.handle, self.iparm, PHASE_RELEASE, len(self.pattern[0]) - 1)
-        elif block != self.block or len(values) != len(self.pattern[1]) * block * block:
-            raise LinearSolverError("PARDISO factors: the matrix pattern changed after the analysis")
         self._call(PHASE_FACTORISATION, values)
         self.values = values
+
+    def matrix(self):
+        """The factorised matrix (scipy BSR or CSR) from the values PARDISO holds, in its precision."""
+        indptr, indices = self.pattern
+        n = (len(indptr) - 1) * self.block
+        if self.block == 1:
+            return sp.csr_matrix((self.values, indices, indptr), shape=(n, n))
+        return sp.bsr_matrix((self.values.reshape(-1, self.block, self.block), indices, indptr), shape=(n, n))
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         rhs = np.ascontiguousarray(b, dtype=self.dtype)
