@@ -38,7 +38,7 @@ from functools import partial
 
 import numpy as np
 
-from .factors import lu_factors
+from .factors import PRECISIONS, lu_factors
 from .krylov import gmres, norm as two_norm
 from .registry import Registry
 from .state import sound_speed, to_primitive
@@ -177,6 +177,7 @@ class NewtonKrylov(BackwardEuler):
         self.tolerance = 10.0 ** -settings.tolerance_orders
         self.first_norm = None
         self.target = None  # density-residual norm at convergence, from the first step's
+        self.basis_dtype = PRECISIONS[settings.factorisation_precision]  # GMRES's basis: the factors' precision
 
     def restart(self):
         super().restart()
@@ -214,7 +215,7 @@ class NewtonKrylov(BackwardEuler):
             shifted = residual_function((u_flat + e * v).reshape(U.shape)).ravel()
             return diagonal * v + (shifted - r_flat) / e
 
-        dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX)
+        dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX, basis_dtype=self.basis_dtype)
         self.steps_on_factors += 1
         self.krylov_iterations += iterations
         self.failed = relative > rtol

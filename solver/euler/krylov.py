@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .compiled import compiled
+
 
 def norm(x):
     """2-norm of an array by einsum: np.linalg.norm's threaded BLAS dot took 4.8 ms on average
@@ -12,7 +14,23 @@ def norm(x):
     return float(np.sqrt(np.einsum("i,i->", x, x)))
 
 
-def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2):
+@compiled
+def _orthogonalise(basis, k, w, h):
+    """One classical Gram-Schmidt pass of w (float64) against the rows basis[:k] of any float
+    type: h = basis[:k] w, w -= h basis[:k], every product and sum in float64 (no float64 copy of
+    the basis, which numpy's mixed-type products would make)."""
+    n = w.shape[0]
+    for i in range(k):
+        total = 0.0
+        for j in range(n):
+            total += basis[i, j] * w[j]
+        h[i] = total
+    for i in range(k):
+        for j in range(n):
+            w[j] -= h[i] * basis[i, j]
+
+
+def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype=np.float64):
     """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
     Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
     (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
@@ -26,11 +44,20 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2):
     and the products are of the stored (rounded) directions, so the relation A Z_k = V_k+1 H_k
     that GMRES minimises over holds as in double precision; only the preconditioner is applied
     to 7 digits (half the memory of the directions: 81 -> 41 MB for 30 vectors on 85k cells).
+
+    ``basis_dtype`` np.float32 stores the orthonormal basis V in single precision too (the
+    products with it in float64, ``_orthogonalise``): half its memory (84 -> 42 MB for 31 vectors
+    on A2 finer). A stored v_k = fl32(w / h_k+1,k) then carries a relative error of ~6e-8, so the
+    relation A Z_k = V_k+1 H_k and the residual estimate hold to ~1e-7 |rhs|: for tolerances of
+    1e-3 and looser (the Newton steps'), not for deep solves. A single-precision preconditioner
+    (PARDISO's factors) rounds its right-hand side to float32 anyway, so it sees the same v_k.
     Returns (x, iterations, relative residual)."""
     beta = norm(rhs)
-    basis = np.empty((max_iterations + 1, len(rhs)))
+    basis = np.empty((max_iterations + 1, len(rhs)), basis_dtype)
+    single = basis.dtype != np.float64
     directions = np.empty((max_iterations, len(rhs)), np.float32)
     hessenberg = np.zeros((max_iterations + 1, max_iterations))
+    h = np.empty(max_iterations)
     basis[0] = rhs / beta
     e1 = np.zeros(max_iterations + 1)
     e1[0] = beta
@@ -39,9 +66,13 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2):
         directions[k - 1] = precondition(basis[k - 1])
         w = matvec(directions[k - 1].astype(np.float64))
         for _ in range(passes):
-            h = np.einsum("ij,j->i", basis[:k], w)
-            w -= np.einsum("i,ij->j", h, basis[:k])
-            hessenberg[:k, k - 1] += h
+            if single:
+                _orthogonalise(basis, k, w, h)
+                hessenberg[:k, k - 1] += h[:k]
+            else:
+                projection = np.einsum("ij,j->i", basis[:k], w)
+                w -= np.einsum("i,ij->j", projection, basis[:k])
+                hessenberg[:k, k - 1] += projection
         hessenberg[k, k - 1] = norm(w)
         y, *_ = np.linalg.lstsq(hessenberg[: k + 1, :k], e1[: k + 1], rcond=None)
         relative = norm(e1[: k + 1] - hessenberg[: k + 1, :k] @ y) / beta
@@ -52,3 +83,6 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2):
     for weight, direction in zip(y, directions[:k]):  # not one einsum: it would cast all k to float64 at once
         x += weight * direction
     return x, k, relative
+
+
+_orthogonalise(np.zeros((1, 1), np.float32), 1, np.zeros(1), np.zeros(1))  # numba loads it now, not in a solve
