@@ -3,7 +3,7 @@ convergence criterion.
 
     .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer finest]
         [--repeat 5] [--exit-mach 0.8] [--quads] [--flux roe|hllc] [--stepper newton_krylov|backward_euler|backward_euler_direct]
-        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid] [--sequenced]
+        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid] [--sequenced] [--memory]
 
 Options not given keep the solver's defaults (``EulerSettings``).
 
@@ -24,6 +24,14 @@ peak memory are the whole ladder's (the coarser levels' solves included, their m
 iterations / factorisations / solves are the level's own and the ``ladder`` column lists every
 level's. The table also prints the peak above the worker's resident set before the solve (the
 interpreter, numpy, scipy, numba and the solver's kernels), per cell.
+
+``--memory`` (direct solves): the worker traces the solve's allocations (tracemalloc: numpy's
+arrays and Python's, not PARDISO's, which allocates outside) and, after it, prints per level
+what the solve held, in kB a cell: the face mesh, the discretisation, the Jacobian pattern (the
+arrays' bytes), the values PARDISO keeps, PARDISO's own figure for its factors (iparm 16 + 17),
+the Newton GMRES basis and directions as allocated (their pages are touched only as far as the
+iterations go) and the traced peak (everything numpy held at its highest). Tracing slows the
+solve: its times are not the benchmark's.
 """
 
 import argparse
@@ -33,6 +41,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tracemalloc
 import types
 from pathlib import Path
 
@@ -84,25 +93,75 @@ def resident_mb():
     return float("nan")
 
 
-def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
+def held_bytes(value, seen) -> int:
+    """Bytes of the numpy arrays reachable from ``value`` (attributes, dict values, sequences;
+    an array's base counted once)."""
+    if isinstance(value, np.ndarray):
+        base = value if not isinstance(value.base, np.ndarray) else value.base
+        if id(base) in seen:
+            return 0
+        seen.add(id(base))
+        return base.nbytes
+    if isinstance(value, dict):
+        return sum(held_bytes(v, seen) for v in value.values())
+    if isinstance(value, (list, tuple)):
+        return sum(held_bytes(v, seen) for v in value)
+    if hasattr(value, "__dataclass_fields__"):
+        return sum(held_bytes(getattr(value, name), seen) for name in value.__dataclass_fields__)
+    if type(value).__module__.startswith("solver.") and hasattr(value, "__dict__"):
+        return sum(held_bytes(v, seen) for v in vars(value).values())
+    return 0
+
+
+def memory_items(passage, traced_peak):
+    """What a solve on ``passage`` held [MB] by item (see the module's ``--memory``)."""
+    from solver.euler import implicit, pardiso
+
+    seen = set()
+    factors = getattr(passage.stepper.factors, "factors", passage.stepper.factors)  # "auto": the library's
+    cells = passage.fm.n_cells
+    basis = np.dtype(getattr(passage.stepper, "basis_dtype", np.float64)).itemsize
+    items = {"face mesh": held_bytes(passage.fm, seen),
+             "discretisation": held_bytes({k: v for k, v in vars(passage.disc).items() if k != "fm"}, seen),
+             "Jacobian pattern": held_bytes({k: v for k, v in vars(passage.stepper.assembler).items() if k != "disc"}, seen),
+             "values kept for the factors": held_bytes(getattr(factors, "values", None), seen),
+             "Newton GMRES basis + directions (allocated)":
+                 4 * cells * ((implicit.KRYLOV_MAX + 1) * basis + implicit.KRYLOV_MAX * 4),
+             "traced peak (numpy and Python)": traced_peak}
+    if isinstance(factors, pardiso.PardisoLU):
+        items["PARDISO factors (iparm 16 + 17)"] = (int(factors.iparm[15]) + int(factors.iparm[16])) * 1024
+    return {name: value / 2**20 for name, value in items.items()}
+
+
+def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False, memory=False):
     """One solve of the last saved mesh of ``paths`` with the given EulerSettings fields (with
-    ``sequenced``, of all of them, coarse to fine, by grid sequencing); prints its figures as JSON."""
+    ``sequenced``, of all of them, coarse to fine, by grid sequencing); prints its figures as JSON
+    (with ``memory``, and what the solve held by item)."""
     from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
     from solver.euler.sequencing import solve_sequenced
+    from solver.euler.solve import Passage
 
     loaded = [load_mesh(path) for path in paths]
     meshes, (_, inlet_angle, exit_angle) = [m for m, _, _ in loaded], loaded[-1]
     conditions = EulerFlowConditions(inlet_angle, exit_mach, exit_angle_guess_deg=exit_angle)
     settings = EulerSettings(progress=False, **options)
     before_mb = resident_mb()
+    if memory:
+        tracemalloc.start()
     cpu = time.process_time()
     if sequenced:
         ladder = solve_sequenced(meshes, conditions, settings)
         r, levels, wall = ladder.result, ladder.levels, ladder.wall_s
     else:
-        r = solve_passage(meshes[-1], conditions, settings)
+        passage = Passage(meshes[-1], conditions, settings)
+        r = solve_passage(meshes[-1], conditions, settings, passage=passage)
         levels, wall = (r,), r.wall_s
     cpu = time.process_time() - cpu
+    items = {}
+    if memory:
+        traced_peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        items = memory_items(passage, traced_peak)
     print(json.dumps(dict(
         cells=r.cells, converged=all(level.converged for level in levels), reason=r.reason, iterations=r.iterations,
         factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=wall, cpu_s=cpu, threads=r.threads,
@@ -111,7 +170,7 @@ def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
         residual_drop=r.residual_drop, mass_flow_error=r.mass_flow_error,
         exit_angle=r.exit_flow_angle_deg, exit_mach=r.exit_mach, loss=r.loss,
         mixed_out_mach=r.mixed_out_mach, mixed_out_angle=r.mixed_out_angle_deg,
-        max_mach=float(r.wall.mach_is.max()))))
+        max_mach=float(r.wall.mach_is.max()), memory=items)))
 
 
 def scaling_exponent(cells, seconds):
@@ -132,6 +191,8 @@ def main():
     parser.add_argument("--linear-solver")
     parser.add_argument("--sequenced", action="store_true",
                         help="solve each level by grid sequencing from coarse (the whole ladder timed)")
+    parser.add_argument("--memory", action="store_true",
+                        help="trace the solve's allocations and print what it held by item, kB a cell (direct solves)")
     parser.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
     fields = {"flux": args.flux, "stepper": args.stepper, "factorisation_precision": args.precision,
@@ -141,9 +202,11 @@ def main():
 
     if not 0.0 < args.exit_mach <= EXIT_MACH_MAX:
         parser.error(f"--exit-mach {args.exit_mach:g} is not allowed; use 0 < M2is <= {EXIT_MACH_MAX:g}")
+    if args.memory and args.sequenced:
+        parser.error("--memory reports a direct solve's items; leave out --sequenced")
     if args.worker:
-        return worker(args.worker, options, args.exit_mach, args.sequenced)
-    flags = [f"--exit-mach={args.exit_mach}"] + ["--sequenced"] * args.sequenced + [f"--{name}={value}" for name, value in
+        return worker(args.worker, options, args.exit_mach, args.sequenced, args.memory)
+    flags = [f"--exit-mach={args.exit_mach}"] + ["--sequenced"] * args.sequenced + ["--memory"] * args.memory + [f"--{name}={value}" for name, value in
              (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
               ("linear-solver", args.linear_solver)) if value]
     rows, paths = [], {}
@@ -184,6 +247,12 @@ def main():
         print(f"| {row['level']} | {row['cells']} | {row['iterations']} | {row['factorisations']} | "
               f"{row['linear_solves']} | {row['ladder']} | {row['median']:.2f} | {row['min']:.2f} | {row['cpu']:.2f} | "
               f"{row['peak']:.0f} | {row['peak'] * 1024 / row['cells']:.1f} | {above * 1024 / row['cells']:.1f} |")
+    if args.memory:
+        print("\n| level | " + " | ".join(rows[0]["memory"]) + " |")
+        print("|---|" + "---|" * len(rows[0]["memory"]))
+        for row in rows:
+            print(f"| {row['level']} | " + " | ".join(f"{mb:.1f} MB = {mb * 1024 / row['cells']:.2f} kB/cell"
+                                                    for mb in row["memory"].values()) + " |")
     if len(rows) > 1:
         exponent = scaling_exponent([r["cells"] for r in rows], [r["median"] for r in rows])
         cpu_exponent = scaling_exponent([r["cells"] for r in rows], [r["cpu"] for r in rows])

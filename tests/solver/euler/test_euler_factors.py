@@ -130,6 +130,40 @@ def test_auto_falls_back_to_superlu_when_pardiso_fails(monkeypatch):
     assert "error -4" in auto.fallback
 
 
+@needs_mkl
+@pytest.mark.parametrize("precision", ["double", "single"])
+def test_pardiso_gives_back_the_factorised_matrix_in_its_precision(precision):
+    """``PardisoLU.matrix()``: the last factorised matrix from the values PARDISO keeps, rounded
+    to the factors' precision (what SuperLU factorises after a failed solve)."""
+    lu = lu_factors("pardiso", precision)
+    matrix = _matrices()[1]
+    lu.factorise(matrix)
+    dtype = np.float32 if precision == "single" else np.float64
+    back = lu.matrix()
+    assert back.dtype == dtype and back.blocksize == (4, 4)
+    assert np.array_equal(back.toarray(), matrix.toarray().astype(dtype))
+
+
+@needs_mkl
+def test_auto_falls_back_to_superlu_when_a_pardiso_solve_fails(monkeypatch):
+    """A PARDISO error in a solve leaves it to SuperLU, which factorises the matrix PARDISO held
+    (AutoFactors keeps no copy of it) and solves to SuperLU's double-precision bound."""
+
+    def fail(self, b):
+        raise LinearSolverError("PARDISO phase 33 failed: error -4 (zero pivot)")
+
+    auto = AutoFactors("double")
+    matrix = _matrices()[0]
+    auto.factorise(matrix)
+    assert not hasattr(auto, "matrix")
+    monkeypatch.setattr(pardiso.PardisoLU, "solve", fail)
+    b = np.random.default_rng(2).normal(size=matrix.shape[0])
+    with pytest.warns(RuntimeWarning, match="error -4.*SuperLU takes over"):
+        x = auto.solve(b)
+    assert isinstance(auto.factors, SuperLUFactors)
+    assert np.linalg.norm(matrix @ x - b) / np.linalg.norm(b) < 1e-12
+
+
 @pytest.mark.parametrize("name", ["pardiso", "multigrid"])
 def test_mkl_solvers_without_mkl_are_a_clear_error(monkeypatch, name):
     """The linear solvers that need MKL (multigrid: its coarsest level) refuse by name without it."""

@@ -23,6 +23,23 @@ def test_gmres_solves_a_nonsymmetric_system():
     assert rel5 == pytest.approx(np.linalg.norm(A @ x5 - b) / np.linalg.norm(b), rel=1e-8)
 
 
+def test_gmres_with_a_single_precision_basis_solves_to_its_tolerance():
+    """A float32 basis (the Newton steps' with single-precision factors): the same iterations
+    as the float64 basis on a system solved to 1e-4, the reported residual within 1e-6 of the
+    true one (the basis vectors' rounding, ~6e-8 each) and the solution within 1e-6 of the
+    float64 basis's."""
+    rng = np.random.default_rng(5)
+    n = 400
+    A = np.eye(n) * 4 + rng.normal(size=(n, n)) * 0.1
+    b = rng.normal(size=n)
+    jacobi = lambda v: (v / np.diag(A)).astype(np.float32)  # a preconditioner of 7 digits, as PARDISO's
+    x64, k64, rel64 = gmres(lambda v: A @ v, jacobi, b, 1e-4, 60)
+    x32, k32, rel32 = gmres(lambda v: A @ v, jacobi, b, 1e-4, 60, basis_dtype=np.float32)
+    true = np.linalg.norm(A @ x32 - b) / np.linalg.norm(b)
+    assert k32 == k64 and rel32 <= 1e-4 and abs(true - rel32) < 1e-6
+    assert np.abs(x32 - x64).max() < 1e-6 * np.abs(x64).max()
+
+
 @pytest.mark.parametrize("stepper", STEPPERS.names())
 def test_steppers_reach_the_same_flow(stepper):
     """Unlimited second order (a frozen limiter would depend on the path to the freeze) and the

@@ -80,3 +80,28 @@ def test_node_groups_give_the_stencil_extremes(cell):
     np.maximum.at(via_stencil, fm.stencil_cell, q[fm.stencil_other])
     assert np.array_equal(via_nodes, via_stencil)
     assert np.any(fm.stencil_shift[:, 1] != 0)  # the stencil does cross the periodic boundaries
+
+
+def test_index_arrays_are_int32_and_the_stencil_shift_is_its_image_times_the_pitch():
+    """Every index array of the face mesh is int32 (mesh.INDEX); the stencil's shifts, kept as
+    int8 image numbers, are (0, image * pitch), the periodic offset between the two centres: the
+    other's image lies next to the cell (within the stencil's reach, far less than a pitch)."""
+    fm = build_face_mesh(plate_cascade(cell="triangle", wave=0.1, jitter=0.3))
+    indices = [fm.face_owner, fm.face_neighbour, fm.stencil_cell, fm.stencil_other, fm.node_cells, fm.node_start,
+               fm.cell_nodes, fm.cell_start, *(b.owner for b in fm.boundaries.values()),
+               *(b.nodes for b in fm.boundaries.values())]
+    assert all(array.dtype == np.int32 for array in indices)
+    assert fm.stencil_image.dtype == np.int8 and set(np.unique(fm.stencil_image)) == {-1, 0, 1}
+    shift = fm.stencil_shift
+    assert shift.shape == (len(fm.stencil_cell), 2) and not shift[:, 0].any()
+    assert np.array_equal(shift[:, 1], fm.stencil_image * fm.pitch)
+    reach = np.linalg.norm(fm.centres[fm.stencil_other] + shift - fm.centres[fm.stencil_cell], axis=1)
+    assert reach.max() < 0.5 * fm.pitch
+
+
+def test_an_index_beyond_int32_is_a_mesh_error():
+    from solver.euler.mesh import index_array
+
+    assert index_array(np.array([0, 2**31 - 1])).dtype == np.int32
+    with pytest.raises(MeshError, match="index of the mesh \\(2147483648\\) is beyond 2147483647"):
+        index_array(np.array([0, 2**31]))
