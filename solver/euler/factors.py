@@ -78,6 +78,8 @@ def _dtype(precision: str):
 class SuperLUFactors:
     """``factorise(matrix)`` (scipy sparse, any values on the fixed pattern), then ``solve(b)`` (float64)."""
 
+    fixed = True  # a solve is one fixed linear operator (GMRES need not keep its directions)
+
     def __init__(self, precision: str = "single"):
         self.dtype = _dtype(precision)
         self.lu = None
@@ -143,6 +145,8 @@ class AutoFactors:
     matrix is not kept: after a failed solve SuperLU factorises the one PARDISO holds
     (``PardisoLU.matrix``, its values in the factors' precision, as SuperLU would round them), so
     no double-precision copy of the matrix lives beside the factors (41 MB on A2 finer)."""
+
+    fixed = True  # either library's solve is one fixed linear operator
 
     def __init__(self, precision: str = "single"):
         self.precision = precision

@@ -215,7 +215,8 @@ class NewtonKrylov(BackwardEuler):
             shifted = residual_function((u_flat + e * v).reshape(U.shape)).ravel()
             return diagonal * v + (shifted - r_flat) / e
 
-        dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX, basis_dtype=self.basis_dtype)
+        dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX, basis_dtype=self.basis_dtype,
+                                         flexible=not getattr(self.factors, "fixed", False))
         self.steps_on_factors += 1
         self.krylov_iterations += iterations
         self.failed = relative > rtol

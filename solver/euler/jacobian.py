@@ -100,5 +100,6 @@ class JacobianAssembler:
                                   fm.face_normal, fm.face_length, disc.gamma, STEP, self.face_blocks, data)
         for tag in fm.boundaries:
             kernels.add_blocks(self.boundary_blocks[tag], self._boundary_blocks(tag, U), data)
-        data[self.diagonal_blocks] += diagonal[:, None, None] * np.eye(4)[None]
+        for a in range(4):  # V/dt on the diagonal blocks' diagonals (no (C, 4, 4) temporaries: 22 MB on A2 finer)
+            data[self.diagonal_blocks, a, a] += diagonal
         return sp.bsr_matrix((data, self.indices, self.indptr), shape=(self.size, self.size))

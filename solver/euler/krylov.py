@@ -30,7 +30,7 @@ def _orthogonalise(basis, k, w, h):
             w[j] -= h[i] * basis[i, j]
 
 
-def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype=np.float64):
+def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype=np.float64, flexible=True):
     """Right-preconditioned GMRES (no restart) from x0 = 0: minimises |rhs - A M^-1 y| over the
     Krylov space of A M^-1, x = M^-1 y. The preconditioned directions z_k = M^-1 v_k are kept
     (as in flexible GMRES), so that x = sum y_k z_k costs no further preconditioner solve (one
@@ -51,11 +51,15 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     relation A Z_k = V_k+1 H_k and the residual estimate hold to ~1e-7 |rhs|: for tolerances of
     1e-3 and looser (the Newton steps'), not for deep solves. A single-precision preconditioner
     (PARDISO's factors) rounds its right-hand side to float32 anyway, so it sees the same v_k.
+
+    ``flexible`` False, for a preconditioner that is one fixed linear operator (LU factors, not
+    an inner iteration): the directions are not kept and x = M^-1 (V_k y), one more
+    preconditioner solve instead of k stored directions (41 MB for 30 vectors on A2 finer).
     Returns (x, iterations, relative residual)."""
     beta = norm(rhs)
     basis = np.empty((max_iterations + 1, len(rhs)), basis_dtype)
     single = basis.dtype != np.float64
-    directions = np.empty((max_iterations, len(rhs)), np.float32)
+    directions = np.empty((max_iterations, len(rhs)), np.float32) if flexible else None
     hessenberg = np.zeros((max_iterations + 1, max_iterations))
     h = np.empty(max_iterations)
     basis[0] = rhs / beta
@@ -63,8 +67,11 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     e1[0] = beta
     relative, k = 1.0, 0
     for k in range(1, max_iterations + 1):
-        directions[k - 1] = precondition(basis[k - 1])
-        w = matvec(directions[k - 1].astype(np.float64))
+        direction = precondition(basis[k - 1])
+        if flexible:
+            directions[k - 1] = direction
+            direction = directions[k - 1]
+        w = matvec(direction.astype(np.float64))
         for _ in range(passes):
             if single:
                 _orthogonalise(basis, k, w, h)
@@ -80,8 +87,10 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
             break
         basis[k] = w / hessenberg[k, k - 1]
     x = np.zeros(len(rhs))
-    for weight, direction in zip(y, directions[:k]):  # not one einsum: it would cast all k to float64 at once
-        x += weight * direction
+    for weight, vector in zip(y, directions[:k] if flexible else basis[:k]):  # not one einsum: it would cast
+        x += weight * vector                                                   # all k to float64 at once
+    if not flexible:
+        x = np.asarray(precondition(x), dtype=np.float64)
     return x, k, relative
 
 

@@ -144,6 +144,8 @@ class PardisoLU:
     global reproducibility mode (``MKL_CBWR_Set(AUTO)``), which this replaces, gave the same bits
     but took 26-27 ms and 78-108 ms a solve."""
 
+    fixed = True  # a solve is one fixed linear operator (GMRES need not keep its directions)
+
     def __init__(self, dtype=np.float64):
         mkl = library()
         if mkl is None:
