@@ -40,6 +40,25 @@ def test_gmres_with_a_single_precision_basis_solves_to_its_tolerance():
     assert np.abs(x32 - x64).max() < 1e-6 * np.abs(x64).max()
 
 
+def test_gmres_without_directions_for_a_fixed_preconditioner():
+    """flexible=False keeps no directions and makes x = M^-1 V y with one more preconditioner
+    solve: for a fixed linear M the same iterations and the same x as the flexible form (to
+    round-off, 1e-12), and the reported residual is the true one."""
+    rng = np.random.default_rng(6)
+    n = 60
+    A = np.eye(n) * 4 + rng.normal(size=(n, n)) * 0.3
+    b = rng.normal(size=n)
+    calls = []
+    jacobi = lambda v: calls.append(1) or v / np.diag(A)
+    x, k, relative = gmres(lambda v: A @ v, jacobi, b, 1e-10, n)
+    flexible_calls = len(calls)
+    calls.clear()
+    y, m, rel_fixed = gmres(lambda v: A @ v, jacobi, b, 1e-10, n, flexible=False)
+    assert m == k and len(calls) == flexible_calls + 1
+    assert np.abs(y - x).max() < 1e-12 * np.abs(x).max()
+    assert np.linalg.norm(A @ y - b) / np.linalg.norm(b) == pytest.approx(rel_fixed, abs=1e-12)
+
+
 @pytest.mark.parametrize("stepper", STEPPERS.names())
 def test_steppers_reach_the_same_flow(stepper):
     """Unlimited second order (a frozen limiter would depend on the path to the freeze) and the
