@@ -46,7 +46,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     to 7 digits (half the memory of the directions: 81 -> 41 MB for 30 vectors on 85k cells).
 
     ``basis_dtype`` np.float32 stores the orthonormal basis V in single precision too (the
-    products with it in float64, ``_orthogonalise``): half its memory (84 -> 42 MB for 31 vectors
+    products with it in float64, ``_orthogonalise``): half its memory (80 -> 40 MB for 31 vectors
     on A2 finer). A stored v_k = fl32(w / h_k+1,k) then carries a relative error of ~6e-8, so the
     relation A Z_k = V_k+1 H_k and the residual estimate hold to ~1e-7 |rhs|: for tolerances of
     1e-3 and looser (the Newton steps'), not for deep solves. A single-precision preconditioner
@@ -54,7 +54,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
 
     ``flexible`` False, for a preconditioner that is one fixed linear operator (LU factors, not
     an inner iteration): the directions are not kept and x = M^-1 (V_k y), one more
-    preconditioner solve instead of k stored directions (41 MB for 30 vectors on A2 finer).
+    preconditioner solve instead of k stored directions (39 MB for 30 vectors on A2 finer).
     Returns (x, iterations, relative residual)."""
     beta = norm(rhs)
     basis = np.empty((max_iterations + 1, len(rhs)), basis_dtype)

@@ -15,7 +15,7 @@ so periodic faces are interior faces in every respect (flux and gradient stencil
 Memory: every index array is int32 (``INDEX``; a cell, node or face count beyond 2^31 - 1 is a
 MeshError), and the stencil's periodic shifts are kept as one int8 image number a pair
 (``stencil_image``; ``stencil_shift`` makes the (P, 2) shifts from it when asked). On A2 finer
-(84,624 cells, 1.01 M stencil pairs) the face mesh holds 19 MB instead of 47 MB (the stencil 31
+(84,624 cells, 1.01 M stencil pairs) the face mesh holds 21 MB instead of 46 MB (the stencil 31
 MB of them).
 """
 
