@@ -29,8 +29,8 @@ interpreter, numpy, scipy, numba and the solver's kernels), per cell.
 arrays and Python's, not PARDISO's, which allocates outside) and, after it, prints per level
 what the solve held, in kB a cell: the face mesh, the discretisation, the Jacobian pattern (the
 arrays' bytes), the values PARDISO keeps, PARDISO's own figure for its factors (iparm 16 + 17),
-the Newton GMRES basis and directions as allocated (their pages are touched only as far as the
-iterations go) and the traced peak (everything numpy held at its highest). Tracing slows the
+the Newton GMRES basis and directions as allocated (no directions with LU factors; the pages
+are touched only as far as the iterations go) and the traced peak (everything numpy held at its highest). Tracing slows the
 solve: its times are not the benchmark's.
 """
 
@@ -121,12 +121,13 @@ def memory_items(passage, traced_peak):
     factors = getattr(passage.stepper.factors, "factors", passage.stepper.factors)  # "auto": the library's
     cells = passage.fm.n_cells
     basis = np.dtype(getattr(passage.stepper, "basis_dtype", np.float64)).itemsize
+    directions = 0 if getattr(passage.stepper.factors, "fixed", False) else 4  # float32, flexible GMRES only
     items = {"face mesh": held_bytes(passage.fm, seen),
              "discretisation": held_bytes({k: v for k, v in vars(passage.disc).items() if k != "fm"}, seen),
              "Jacobian pattern": held_bytes({k: v for k, v in vars(passage.stepper.assembler).items() if k != "disc"}, seen),
              "values kept for the factors": held_bytes(getattr(factors, "values", None), seen),
-             "Newton GMRES basis + directions (allocated)":
-                 4 * cells * ((implicit.KRYLOV_MAX + 1) * basis + implicit.KRYLOV_MAX * 4),
+             "Newton GMRES basis and directions (allocated)":
+                 4 * cells * ((implicit.KRYLOV_MAX + 1) * basis + implicit.KRYLOV_MAX * directions),
              "traced peak (numpy and Python)": traced_peak}
     if isinstance(factors, pardiso.PardisoLU):
         items["PARDISO factors (iparm 16 + 17)"] = (int(factors.iparm[15]) + int(factors.iparm[16])) * 1024
