@@ -5,11 +5,11 @@ The blades:
   10 decimals), fitted with the default tolerance 1e-4 and the node count left to the fit;
 - for information, the same points with Gaussian noise of 1e-4 b (no fit meets the tolerance:
   the fit stops at the noise floor after trying a fifth node per surface);
-- "real files" (tests/helpers/real_blade.py): B2 and A1 with a circular rounded trailing edge
+- "real files" (tests/helpers/real_blade.py): B2, A1 and A2 with a circular rounded trailing edge
   of radius 0.01 b grafted on, 404 points in millimetres (axial chord 50 mm) rounded to
   0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
-  the fit keeps B2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit) and refuses A1's
-  after one joined solve;
+  the fit keeps B2's and A2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit) and
+  refuses A1's after one joined solve; A2 is the slowest (8 suction nodes, found one at a time);
 - B2 with a circular nose of radius 0.008 b, and with a 2:1 elliptic nose of semi-axes 0.032 b
   (along the nose direction) / 0.016 b, grafted on as well, given to 1e-5 mm: the paper's
   leading edge misses them, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
@@ -105,7 +105,7 @@ def main() -> None:
     if "--real" not in sys.argv[1:]:
         designed()
     with tempfile.TemporaryDirectory() as out:
-        for name in ("B2", "A1"):
+        for name in ("B2", "A1", "A2"):
             source = load_case(REPO / "cases" / name)
             real = load_case(write_real_case(Path(out) / name, case_section(source), source.blade.cascade))
             report(f"{name} real file (404 points, mm, 0.01 mm, rounded trailing edge)", blade_points(real), goal=True)
