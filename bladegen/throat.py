@@ -322,7 +322,11 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     and matched end scale, solved by Newton's method on Phi(A) - A with Phi's Jacobian by forward
     differences (step NEWTON_STEP A, _newton_step): a step that does not lower the change
     |Phi(A) - A| / Phi(A) is replaced by the plain pass A <- Phi(A) from the point before it. Converged when
-    that change is below ``tolerance``; A is then Phi(A), as after a plain pass. A starts from
+    that change is below ``tolerance``; A is then Phi(A), as after a plain pass. The passes are a function of
+    the loop's state (A, the angle, the last change, the point to retreat to): where that state recurs they cycle
+    (measured on the real A2 file's joined fit, An = 0.0017 b: 1152 of 3870 placements cycled with periods of
+    a few passes at changes of 1e-13 .. 4e-12, up to ``max_iterations``), so whole cycles are skipped, the
+    outcome that of all the passes bit for bit. A starts from
     _OffsetPlacement.start, or from ``start`` (A1, An), e.g. a nearby spline's placement (the root is the same to the
     map's round-off). Returns the placement and the foot Q, where the throat is measured from."""
     nodes = np.array(nodes, dtype=float)
@@ -338,7 +342,15 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     else:
         a = (float(start[0]), float(start[1]))
     change, before, retreat = math.inf, math.inf, None  # retreat: Phi of the point before a Newton step
-    for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
+    seen, iteration = {}, 0  # seen: {loop state: the pass it began}
+    while iteration < max_iterations:
+        iteration += 1
+        state = (a, phi, before, retreat)
+        if state in seen:  # the passes cycle (Newton and plain passes at the map's round-off): skip whole cycles
+            period = iteration - seen[state]
+            iteration += (max_iterations - iteration) // period * period
+            seen = {}
+        seen[state] = iteration
         mapped = placement(*a, phi)
         if mapped is None:
             raise ThroatError(f"no point at the throat o = {throat:.6g} from the trailing-edge arc of the blade "
