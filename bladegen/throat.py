@@ -311,7 +311,7 @@ def _wrapped(angle):
 
 def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start_angle, start_curvature,
                              end_angle, end_curvature, tolerance: float = 1e-14, max_iterations: int = 100,
-                             samples: int = 721, start=None) -> tuple[ThroatPlacement, np.ndarray]:
+                             samples: int = 721, start=None, skip_cycles: bool = True) -> tuple[ThroatPlacement, np.ndarray]:
     """Node k on the offset at distance o of the facing blade's trailing-edge arc (one blade, not batched).
 
     The arc is ``ellipse`` (bladegen.trailing_edge.TrailingEdgeEllipse) moved by ``shift`` (the blade
@@ -326,7 +326,7 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     the loop's state (A, the angle, the last change, the point to retreat to): where that state recurs they cycle
     (measured on the real A2 file's joined fit, An = 0.0017 b: 1152 of 3870 placements cycled with periods of
     a few passes at changes of 1e-13 .. 4e-12, up to ``max_iterations``), so whole cycles are skipped, the
-    outcome that of all the passes bit for bit. A starts from
+    outcome that of all the passes bit for bit (``skip_cycles`` False: every pass run). A starts from
     _OffsetPlacement.start, or from ``start`` (A1, An), e.g. a nearby spline's placement (the root is the same to the
     map's round-off). Returns the placement and the foot Q, where the throat is measured from."""
     nodes = np.array(nodes, dtype=float)
@@ -346,7 +346,7 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     while iteration < max_iterations:
         iteration += 1
         state = (a, phi, before, retreat)
-        if state in seen:  # the passes cycle (Newton and plain passes at the map's round-off): skip whole cycles
+        if skip_cycles and state in seen:  # the passes cycle (Newton and plain passes at the map's round-off): skip whole cycles
             period = iteration - seen[state]
             iteration += (max_iterations - iteration) // period * period
             seen = {}

@@ -103,3 +103,38 @@ def test_ramp_polynomial_is_numpy_polynomials_bit_for_bit():
         p = Polynomial([c, 0.0, 3.0 * (c_j - c), -2.0 * (c_j - c)]).integ(2)
         p = p - p(1.0) - p.deriv()(1.0) * Polynomial([-1.0, 1.0])
         assert np.array_equal(np.array(_ramp_polynomial(c, c_j)), np.pad(p.coef, (0, 6 - p.coef.size)))
+
+
+CYCLING = (  # a suction placement of the real A2 file's joined fit (tests/helpers/real_blade.py), An = 0.0017 b,
+    # warm-started: its passes cycle at the map's round-off until max_iterations
+    [[0.09606456390743733, 0.0715728334924676], [0.13162715537317674, 0.07859923658431098],
+     [0.1703534469640279, 0.08034972587332385], [0.22945352483470968, 0.06859993787512664],
+     [0.3343503394422241, 0.002724771996584882], [0.5283729874940298, -0.16331751594488741],
+     [0.8083211283587508, -0.550816350706027], [0.9991596425127481, -0.9310767099605383]],
+    5, ((0.9947237778156925, -0.9447527146154537), (0.490060502430147, -0.8716884213742384), 0.01060336988322972),
+    (0.0, 1.2219053316182555), 0.633471422242092, 14.884525199518423, -2.7661957984680017, -65.28589863766106,
+    -94.30964033251344, (0.03627950924973559, 0.001703498612852886))
+
+
+def test_cycling_passes_are_skipped_bit_for_bit(monkeypatch):
+    """Where the passes cycle, skipping whole cycles gives the placement of running every pass, to the bit,
+    with fewer maps: the cycle is real (more than max_iterations / 2 maps saved)."""
+    import bladegen.throat as throat
+    from bladegen.trailing_edge import TrailingEdgeEllipse
+
+    nodes, k, (tip, axis, radius), shift, o, b1, c1, bn, cn, start = CYCLING
+    ellipse = TrailingEdgeEllipse(np.array(tip), np.array(axis), radius, radius)
+    maps = []
+    call = throat._OffsetPlacement.__call__
+    monkeypatch.setattr(throat._OffsetPlacement, "__call__", lambda self, *a: maps.append(a) or call(self, *a))
+    outcomes = {}
+    for skip in (False, True):
+        maps.clear()
+        placed, foot = place_throat_node_on_arc(np.array(nodes), k, ellipse, shift, o, b1, c1, bn, cn, start=start,
+                                                skip_cycles=skip)
+        outcomes[skip] = (placed, foot, len(maps))
+    (every, foot_every, maps_every), (skipped, foot_skipped, maps_skipped) = outcomes[False], outcomes[True]
+    assert every.iterations == skipped.iterations == 100
+    assert np.array_equal(every.nodes, skipped.nodes) and np.array_equal(every.coefficients, skipped.coefficients)
+    assert (every.a_start, every.a_end) == (skipped.a_start, skipped.a_end) and np.array_equal(foot_every, foot_skipped)
+    assert maps_every - maps_skipped > 50
