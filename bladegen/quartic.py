@@ -151,15 +151,6 @@ def end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_s
     return new_start, matched_end_scale(nodes, start_angle, start_curvature, end_angle, new_start, end_curvature)
 
 
-def starting_scales(nodes: np.ndarray, start) -> tuple[np.ndarray, np.ndarray]:
-    """(A1, An) to start the fixed point from: the end chords, or ``start`` broadcast to the batch."""
-    if start is None:
-        return (np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1),
-                np.linalg.norm(nodes[..., -1, :] - nodes[..., -2, :], axis=-1))
-    shape = nodes.shape[:-2]
-    return tuple(np.broadcast_to(np.asarray(a, dtype=float), shape).copy() for a in start)
-
-
 def fit_quartic(
     nodes,
     start_angle,
@@ -169,18 +160,17 @@ def fit_quartic(
     max_iterations: int = 200,
     raise_on_failure: bool = True,
     end_curvature=None,
-    start=None,
 ) -> QuarticFit:
     """Quartic spline through nodes (..., n, 2) with A = end-segment arc length at both ends.
 
-    Fixed-point iteration A <- length(segment(A)) from the chord lengths (or from ``start`` = (A1, An),
-    e.g. a nearby spline's: the same fixed point in fewer passes), until the change of every
+    Fixed-point iteration A <- length(segment(A)) from the chord lengths, until the change of every
     spline of the batch is below tolerance (relative) or it has diverged (A not finite). Raises
     SplineError if any does not settle; with raise_on_failure=False those are flagged in `valid`.
     With ``end_curvature`` Cn, An is matched to it instead (matched_end_scale).
     """
     nodes = np.asarray(nodes, dtype=float)
-    a_start, a_end = starting_scales(nodes, start)
+    a_start = np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1)
+    a_end = np.linalg.norm(nodes[..., -1, :] - nodes[..., -2, :], axis=-1)
     directions = end_directions(start_angle, end_angle)
     with np.errstate(all="ignore"):  # a diverging set runs to inf / nan and is flagged, not warned about
         for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop

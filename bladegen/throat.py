@@ -31,7 +31,6 @@ import numpy as np
 
 from .errors import ThroatError
 from .quartic import (
-    starting_scales,
     boundary_values,
     end_directions,
     end_scales,
@@ -95,14 +94,12 @@ def place_throat_node(
     max_iterations: int = 200,
     raise_on_failure: bool = True,
     end_curvature=None,
-    start=None,
 ) -> ThroatPlacement:
     """Move node k (0-based, interior) of nodes (..., n, 2) onto the throat circle, perpendicular.
 
     The given node is the starting guess; the root nearest to it is returned. Batched over the
     leading axes; with raise_on_failure=False, sets without a solution are flagged in `valid`.
     ``end_curvature``: the curvature at Pn of a rounded trailing edge (bladegen.quartic.fit_quartic).
-    ``start``: (A1, An) to start the fixed point from instead of the end chords (bladegen.quartic.fit_quartic).
     A circular trailing edge of radius r on the blade above is a throat circle of radius o + r about
     its centre: the shortest distance to the arc is then o along the radius.
     """
@@ -112,7 +109,8 @@ def place_throat_node(
         raise ThroatError(f"throat node index {k + 1} must be an interior node (2..{n - 1})")
     centre = np.asarray(centre, dtype=float)
     guess = np.arctan2(nodes[..., k, 1] - centre[..., 1], nodes[..., k, 0] - centre[..., 0])
-    a_start, a_end = starting_scales(nodes, start)
+    a_start = np.linalg.norm(nodes[..., 1, :] - nodes[..., 0, :], axis=-1)
+    a_end = np.linalg.norm(nodes[..., -1, :] - nodes[..., -2, :], axis=-1)
     angle = guess
     valid = np.ones(guess.shape, dtype=bool)
     directions, fixed = end_directions(start_angle, end_angle), _other_nodes_term(nodes, k)  # fixed in the loop

@@ -285,34 +285,20 @@ class ArcEnd:
 
 
 def build_splines(splines: list[SplineParameters], throat: ThroatCircle | None,
-                  end: ArcEnd | None = None, near: BuiltSpline | None = None) -> list[BuiltSpline]:
+                  end: ArcEnd | None = None) -> list[BuiltSpline]:
     """Solve splines of one surface (same node count and throat node) in one batch; the throat
     node, if any, is moved onto the throat circle by bladegen.throat (the current node is the
     starting guess). With ``end``, each ends on the trailing-edge arc instead (ArcEnd.build, one by
-    one). ``near``: a spline of the same layout whose end-segment lengths A start the fixed point
-    (bladegen.quartic.fit_quartic ``start``: the same splines to the passes' tolerance 1e-14, in
-    fewer passes), from the chords again where that does not settle. Raises ValueError subclasses
-    when any of them has no solution."""
+    one). Raises ValueError subclasses when any of them has no solution."""
     if end is not None:
         return [end.build(spline) for spline in splines]
     nodes = np.stack([spline.nodes for spline in splines])
     angles = np.array([[spline.start_angle, spline.start_curvature, spline.end_angle] for spline in splines]).T
     k = splines[0].throat_index
-    if near is not None and (near.ramp is not None or near.parameters.nodes.shape != splines[0].nodes.shape
-                             or near.parameters.throat_index != k):
-        near = None
-    starts = [None] if near is None else [(near.a_start, near.a_end), None]
-    for start in starts:
-        try:
-            if k is None:
-                solved = fit_quartic(nodes, *angles, start=start)
-            else:
-                solved = place_throat_node(nodes, k, throat.centre, throat.radius, *angles, start=start)
-            break
-        except ValueError:
-            if start is None:
-                raise
-    if k is not None:
+    if k is None:
+        solved = fit_quartic(nodes, *angles)
+    else:
+        solved = place_throat_node(nodes, k, throat.centre, throat.radius, *angles)
         nodes = solved.nodes
     return [BuiltSpline(replace(spline, nodes=nodes[i]), solved.coefficients[i], float(solved.a_start[i]),
                         float(solved.a_end[i])) for i, spline in enumerate(splines)]

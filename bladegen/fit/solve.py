@@ -198,12 +198,10 @@ class Problem:
         except ValueError as exc:
             raise _Failed(str(exc)) from None
 
-    def _splines_of(self, name: str, splines: list[SplineParameters], near: BuiltSpline | None = None) -> list[BuiltSpline]:
-        """The built `splines` of surface `name` (bladegen.fit.model.build_splines, warm-started from `near`);
-        raises _Failed."""
+    def _splines_of(self, name: str, splines: list[SplineParameters]) -> list[BuiltSpline]:
         try:
             with np.errstate(all="ignore"):  # hopeless trial steps overflow; they fail in _surface
-                return build_splines(splines, self.throat, self.ends.get(name), near)
+                return build_splines(splines, self.throat, self.ends.get(name))
         except ValueError as exc:
             raise _Failed(str(exc)) from None
 
@@ -213,9 +211,8 @@ class Problem:
         built = {}
         for name in names:
             key = params.spline(name).key()
-            last = self._last_spline.get(name, (None, None))
-            if last[0] != key:  # moving the leading edge keeps the spline
-                self._last_spline[name] = (key, self._splines_of(name, [params.spline(name)], last[1])[0])
+            if self._last_spline.get(name, (None,))[0] != key:  # moving the leading edge keeps the spline
+                self._last_spline[name] = (key, self._splines_of(name, [params.spline(name)])[0])
             spline = self._last_spline[name][1]
             built[name] = (self._surface(name, params.leading_edge, spline), spline)
         return params, built
@@ -321,7 +318,7 @@ class Problem:
             try:  # one batch for all the columns that move the spline
                 if splines[name].ramp is None:
                     batch = dict(zip(spline_columns, self._splines_of(
-                        name, [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns], splines[name])))
+                        name, [self.template.spline_with_vector(name, vectors[j]) for j in spline_columns])))
             except _Failed:
                 pass
             if any(spline.ramp is not None for spline in batch.values()):
@@ -356,7 +353,7 @@ class Problem:
                 try:
                     moved = self._params(x, j, step)
                     if self.free[j] >= self.n_le:
-                        spline = self._splines_of(name, [moved.spline(name)], splines[name])[0]
+                        spline = self._splines_of(name, [moved.spline(name)])[0]
                         if not np.all(np.isfinite(spline.coefficients)):
                             continue
                         shifted[body] = spline.curve()[1].point(body_t)

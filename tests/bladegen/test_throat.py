@@ -54,26 +54,3 @@ def test_throat_node_must_be_interior():
     with pytest.raises(ThroatError, match="interior node"):
         place_throat_node(nodes, 0, np.array([1.0, 0.15]), 0.5, 4.8, -3.6, -65.0)
 
-
-def test_a_warm_start_settles_on_the_same_spline_in_fewer_passes():
-    """fit_quartic and place_throat_node from a nearby spline's end-segment lengths A (start=, as the fit's
-    evaluations start them, bladegen.fit.model.build_splines): the same spline as from the chords to the
-    passes' tolerance (A to 1e-13 relative, coefficients to 1e-12 b), in fewer passes."""
-    from bladegen.quartic import fit_quartic
-
-    nodes = np.array([[0.1, 0.07], [0.2856, 0.02], [0.5617, -0.2211], [1.0, -1.0]])
-    angles = (4.8, -3.5994, -65.0)
-    cold = fit_quartic(nodes, *angles)
-    near = fit_quartic(nodes + [[0.0, 0.0], [1e-6, -1e-6], [0.0, 0.0], [0.0, 0.0]], *angles)
-    warm = fit_quartic(nodes, *angles, start=(near.a_start, near.a_end))
-    assert warm.iterations < cold.iterations
-    assert abs(warm.a_start / cold.a_start - 1.0) < 1e-13 and abs(warm.a_end / cold.a_end - 1.0) < 1e-13
-    assert np.max(np.abs(warm.coefficients - cold.coefficients)) < 1e-12
-    centre, o = np.array([1.0, 0.1547]), 0.45
-    cold = place_throat_node(nodes, 2, centre, o, *angles)
-    near = place_throat_node(nodes + [[0.0, 0.0], [1e-6, -1e-6], [0.0, 0.0], [0.0, 0.0]], 2, centre, o, *angles)
-    warm = place_throat_node(nodes, 2, centre, o, *angles, start=(near.a_start, near.a_end))
-    assert warm.iterations < cold.iterations
-    assert abs(warm.a_start / cold.a_start - 1.0) < 1e-13 and abs(warm.a_end / cold.a_end - 1.0) < 1e-13
-    assert np.max(np.abs(warm.nodes - cold.nodes)) < 1e-12
-    assert np.max(np.abs(warm.coefficients - cold.coefficients)) < 1e-12
