@@ -309,7 +309,8 @@ def _wrapped(angle):
 
 def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start_angle, start_curvature,
                              end_angle, end_curvature, tolerance: float = 1e-14, max_iterations: int = 100,
-                             samples: int = 721, start=None, skip_cycles: bool = True) -> tuple[ThroatPlacement, np.ndarray]:
+                             samples: int = 721, start=None,
+                             skip_cycles: bool = True) -> tuple[ThroatPlacement, np.ndarray]:
     """Node k on the offset at distance o of the facing blade's trailing-edge arc (one blade, not batched).
 
     The arc is ``ellipse`` (bladegen.trailing_edge.TrailingEdgeEllipse) moved by ``shift`` (the blade
@@ -344,7 +345,7 @@ def place_throat_node_on_arc(nodes, k: int, ellipse, shift, throat: float, start
     while iteration < max_iterations:
         iteration += 1
         state = (a, phi, before, retreat)
-        if skip_cycles and state in seen:  # the passes cycle (Newton and plain passes at the map's round-off): skip whole cycles
+        if skip_cycles and state in seen:  # the passes cycle (at the map's round-off): whole cycles skipped
             period = iteration - seen[state]
             iteration += (max_iterations - iteration) // period * period
             seen = {}
