@@ -53,3 +53,4 @@ def test_throat_node_must_be_interior():
     nodes = np.array([[0.1, 0.07], [0.5, -0.2], [1.0, -1.0]])
     with pytest.raises(ThroatError, match="interior node"):
         place_throat_node(nodes, 0, np.array([1.0, 0.15]), 0.5, 4.8, -3.6, -65.0)
+
