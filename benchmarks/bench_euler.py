@@ -3,7 +3,7 @@ convergence criterion.
 
     .venv/bin/python benchmarks/bench_euler.py [case_dir] [--levels coarse medium fine finer finest]
         [--repeat 5] [--exit-mach 0.8] [--quads] [--flux roe|hllc] [--stepper newton_krylov|backward_euler|backward_euler_direct]
-        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid] [--sequenced]
+        [--precision single|double] [--linear-solver auto|pardiso|superlu|ilu0|multigrid] [--direct]
 
 Options not given keep the solver's defaults (``EulerSettings``).
 
@@ -18,12 +18,15 @@ of a least-squares fit wall ~ cells^b of the medians. Levels: the pipeline's
 finer (100 / 200 / 400 / 800 clustered points per surface) and finest (1600 points, ~295k cells,
 not in the default ladder). Blade surfaces come from the pipeline (``bladegen.app.run.pipeline``).
 
-``--sequenced``: every level is solved by grid sequencing (``solver.euler.sequencing``) up the
-ladder coarse, medium, ... to it, each level from the last one's solution; the time, CPU and
-peak memory are the whole ladder's (the coarser levels' solves included, their meshing not),
-iterations / factorisations / solves are the level's own and the ``ladder`` column lists every
-level's. The table also prints the peak above the worker's resident set before the solve (the
-interpreter, numpy, scipy, numba and the solver's kernels), per cell.
+Each level is solved as the application solves it (``bladegen.app.run.sequencing.solve_levels``):
+coarse directly, medium and finer by grid sequencing (``solver.euler.sequencing``) up the ladder
+start, medium, ... to it, each level from the last one's solution, the start solved to
+``seed_settings``' orders; the time, CPU and peak memory are then the whole ladder's (the
+ladder's solves included, its meshing not), iterations / factorisations / solves are the level's
+own and the ``ladder`` column lists every level's. ``--direct``: every level solved directly from
+the guessed start (the route of every level before issue 25's sequencing of medium). The table
+also prints the peak above the worker's resident set before the solve (the interpreter, numpy,
+scipy, numba and the solver's kernels), per cell.
 """
 
 import argparse
@@ -40,7 +43,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from meshing.sizing import LEVELS, blade_points  # noqa: E402 - after sys.path.insert
+from bladegen.app.run.sequencing import solve_levels  # noqa: E402 - after sys.path.insert
+from meshing.sizing import LEVELS, blade_points  # noqa: E402
 
 MEDIUM_POINTS = 200
 """Blade points per surface on the medium level (the case default [mesh] surface_points)."""
@@ -54,12 +58,13 @@ def build(case_dir, level, quads=False):
     """(blade section, PassageMesh) of a case at a benchmark level (quad-dominant if ``quads``)."""
     from bladegen.app.case import load_case
     from bladegen.app.run.pipeline import case_section, passage_spec
-    from bladegen.points import cluster
+    from bladegen.points import MIN_CLUSTERED_POINTS, cluster
     from meshing.passage_mesh import build_passage_mesh
 
     case = load_case(case_dir)
     surfaces = case_section(case)
-    points = {s.name: cluster(s, blade_points(level, MEDIUM_POINTS)) for s in surfaces.surfaces()}
+    points = {s.name: cluster(s, max(blade_points(level, MEDIUM_POINTS), MIN_CLUSTERED_POINTS))
+              for s in surfaces.surfaces()}
     return surfaces, build_passage_mesh(passage_spec(case, surfaces, points), level, quads=quads)
 
 
@@ -84,11 +89,12 @@ def resident_mb():
     return float("nan")
 
 
-def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
-    """One solve of the last saved mesh of ``paths`` with the given EulerSettings fields (with
-    ``sequenced``, of all of them, coarse to fine, by grid sequencing); prints its figures as JSON."""
+def worker(paths, options, exit_mach=EXIT_MACH):
+    """One solve of the last saved mesh of ``paths`` with the given EulerSettings fields (with more
+    than one, of all of them, coarse to fine, by grid sequencing from the first, solved to
+    ``seed_settings``); prints its figures as JSON."""
     from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
-    from solver.euler.sequencing import solve_sequenced
+    from solver.euler.sequencing import seed_settings, solve_sequenced
 
     loaded = [load_mesh(path) for path in paths]
     meshes, (_, inlet_angle, exit_angle) = [m for m, _, _ in loaded], loaded[-1]
@@ -96,8 +102,8 @@ def worker(paths, options, exit_mach=EXIT_MACH, sequenced=False):
     settings = EulerSettings(progress=False, **options)
     before_mb = resident_mb()
     cpu = time.process_time()
-    if sequenced:
-        ladder = solve_sequenced(meshes, conditions, settings)
+    if len(meshes) > 1:
+        ladder = solve_sequenced(meshes, conditions, settings, first_settings=seed_settings(settings))
         r, levels, wall = ladder.result, ladder.levels, ladder.wall_s
     else:
         r = solve_passage(meshes[-1], conditions, settings)
@@ -130,8 +136,9 @@ def main():
     parser.add_argument("--stepper")
     parser.add_argument("--precision")
     parser.add_argument("--linear-solver")
-    parser.add_argument("--sequenced", action="store_true",
-                        help="solve each level by grid sequencing from coarse (the whole ladder timed)")
+    parser.add_argument("--direct", action="store_true",
+                        help="solve every level directly (default: as the application does, medium and finer "
+                             "by grid sequencing from the ladder's start, the whole ladder timed)")
     parser.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
     fields = {"flux": args.flux, "stepper": args.stepper, "factorisation_precision": args.precision,
@@ -142,15 +149,14 @@ def main():
     if not 0.0 < args.exit_mach <= EXIT_MACH_MAX:
         parser.error(f"--exit-mach {args.exit_mach:g} is not allowed; use 0 < M2is <= {EXIT_MACH_MAX:g}")
     if args.worker:
-        return worker(args.worker, options, args.exit_mach, args.sequenced)
-    flags = [f"--exit-mach={args.exit_mach}"] + ["--sequenced"] * args.sequenced + [f"--{name}={value}" for name, value in
+        return worker(args.worker, options, args.exit_mach)
+    flags = [f"--exit-mach={args.exit_mach}"] + [f"--{name}={value}" for name, value in
              (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
               ("linear-solver", args.linear_solver)) if value]
     rows, paths = [], {}
-    ladder = list(LEVELS)
     with tempfile.TemporaryDirectory() as tmp:
         for level in args.levels:
-            needed = ladder[:ladder.index(level) + 1] if args.sequenced else [level]
+            needed = [level] if args.direct else list(solve_levels("euler", level))
             for name in needed:
                 if name not in paths:
                     surfaces, mesh = build(args.case, name, args.quads)
@@ -175,7 +181,8 @@ def main():
                   f"{', '.join(f'{cpu:.2f}' for cpu in cpus)} s, threads {threads}",
                   flush=True)
     print(f"\n{Path(args.case).name}, exit M {args.exit_mach:.2f}, {'quad-dominant' if args.quads else 'triangle'} meshes, "
-          f"settings {options or 'default'}{', grid sequencing' * args.sequenced}, {args.repeat} runs a level")
+          f"settings {options or 'default'}, {'direct solves' if args.direct else 'the application route'}, "
+          f"{args.repeat} runs a level")
     print("| level | cells | iterations | factorisations | linear solves | ladder (it/LU/solves) | wall median [s] "
           "| wall min [s] | CPU median [s] | peak [MB] | peak [kB/cell] | peak above start [kB/cell] |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")

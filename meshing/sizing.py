@@ -49,6 +49,14 @@ LEVELS = {
 }
 """The refinement levels, coarsest first. finer's cap keeps the doubling of cells from fine;
 finest's (2.75 times smaller) gives 3.5 times finer's cells, the ~300k cells of a final check."""
+START_LEVEL = "start"
+"""The first mesh of a grid-sequencing ladder (not a level a case chooses): a quarter of medium's
+blade points and cells up to 0.07 pitch (A2: 7,274 cells against coarse's 13,218). A ladder to
+medium from it was the cheapest of the starts tried (A2 at exit Mach 0.8 and 1.1): half the
+points with caps of 0.07-0.1 pitch left 10-12k cells (the blade's spacing sets them), 0.2 of the
+points or caps of 0.1 pitch left starts that did not converge at exit Mach 1.1."""
+LADDER_LEVELS = {START_LEVEL: Sizing(size_max=0.07, points_factor=0.25), **LEVELS}
+"""Every mesh a solve may be given: the start of a ladder and LEVELS, coarsest first."""
 TRAILING_EDGE_UPSTREAM = 0.35
 """The trailing-edge region starts this far upstream of the trailing edge [b] (the pressure-side
 shock reaches the neighbour's suction side about there on the paper's blades)..."""
@@ -85,8 +93,8 @@ def blade_points(level, medium_points):
 
 
 def sizing(level):
-    """Sizing of a named level (a key of LEVELS: `coarse` ... `finest`)."""
+    """Sizing of a named level (a key of LADDER_LEVELS: `start`, `coarse` ... `finest`)."""
     try:
-        return LEVELS[level]
+        return LADDER_LEVELS[level]
     except (KeyError, TypeError):
         raise MeshingError(f"level = {level!r}: choose one of {', '.join(LEVELS)}") from None

@@ -48,6 +48,23 @@ down) by 7.0e-6 from the first and 8.1e-6 from the second; frozen at 5, by 1.4e-
 the direct solve's answer with the same frozen limiter."""
 
 
+SEED_TOLERANCE_ORDERS = 4.0
+"""The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
+the settings' 8: the next level's start is set by the difference of the two meshes'
+discretisations (its residual 1.5 orders below its guessed start's from a 7,274-cell start on A2
+medium, converged to 4 or to 8.7 orders alike); at 3 the medium level needed a fourth Newton step."""
+SEED_MAX_ITERATIONS = 60
+"""The first level's iterations at most (``seed_settings``): a start that stalls costs no more;
+the next level is then solved directly (see ``solve_sequenced``)."""
+
+
+def seed_settings(settings: EulerSettings) -> EulerSettings:
+    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS and
+    SEED_MAX_ITERATIONS where the settings ask for more."""
+    return dataclasses.replace(settings, tolerance_orders=min(settings.tolerance_orders, SEED_TOLERANCE_ORDERS),
+                               max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS))
+
+
 @dataclass(frozen=True)
 class SequencedResult:
     """The finest level's result and every level's (coarse to fine); ``wall_s`` the whole
@@ -84,10 +101,11 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
                     first_settings: EulerSettings | None = None, cfl_start: float = SEQUENCED_CFL_START,
                     on_level=None) -> SequencedResult:
     """Solve ``meshes`` (coarse to fine) in turn, each from the last one's solution (see the module).
-    ``first_settings``: the first (coarsest) level's settings (default ``settings``); the others
-    take ``settings`` with ``cfl_start``. ``on_level(index, result)`` is called after each level.
-    A level that does not converge still starts the next; ``SequencedResult.converged`` says
-    whether all did."""
+    ``first_settings``: the first (coarsest) level's settings (default ``settings``; a ladder's
+    start: ``seed_settings``); the others take ``settings`` with ``cfl_start``. ``on_level(index,
+    result)`` is called after each level. A level after one that did not converge is solved
+    directly (from the guessed start, with ``settings``: the direct solve's path and answer);
+    ``SequencedResult.converged`` says whether all levels did."""
     if not meshes:
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()
@@ -96,9 +114,12 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
     late_freeze = max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS)
     results, previous, U = [], None, None
     for index, mesh in enumerate(meshes):
-        level_settings = (first_settings or settings) if index == 0 else later
+        direct = previous is None or not results[-1].converged
+        if direct:
+            previous = U = None
+        level_settings = (first_settings or settings) if index == 0 else settings if direct else later
         passage = Passage(mesh, conditions, level_settings)
-        if previous is None:
+        if direct:
             result = solve_passage(mesh, conditions, level_settings, passage=passage)
         else:
             initial = transferred_state(previous, U, passage)

@@ -21,7 +21,7 @@ import numpy as np
 
 from bladegen.analysis import analyse, crossings, enclosed_area, neighbour_crossings
 from bladegen.errors import CaseError
-from bladegen.points import SurfacePoints, cluster
+from bladegen.points import MIN_CLUSTERED_POINTS, SurfacePoints, cluster
 from bladegen.section import BladeSection
 from bladegen.section_builder import build_section
 from meshing.passage import PassageSpec
@@ -119,9 +119,10 @@ def require_passage(case: Case, section: BladeSection) -> None:
 
 def surface_points(case: Case, section: BladeSection, level: str) -> dict[str, SurfacePoints]:
     """The curvature-clustered points of both surfaces at ``level`` (one set per design and level),
-    for a blade that bounds a passage (require_passage)."""
+    for a blade that bounds a passage (require_passage); at least MIN_CLUSTERED_POINTS (the
+    levels a case chooses give that; a ladder's start, a quarter of medium's, may not)."""
     require_passage(case, section)
-    count = blade_points(level, case.mesh.surface_points)
+    count = max(blade_points(level, case.mesh.surface_points), MIN_CLUSTERED_POINTS)
     return {s.name: cluster(s, count) for s in section.surfaces()}
 
 

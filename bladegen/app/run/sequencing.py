@@ -1,13 +1,15 @@
-"""The final-check levels: an Euler solve on a level finer than medium by grid sequencing.
+"""The Euler solve of a level finer than coarse, by grid sequencing.
 
-A level finer than ``LAST_DIRECT_LEVEL`` (fine, finer, finest: 43k / 85k / 295k cells on A2) is
-solved up the ladder of the levels from coarse to it (``solve_levels``), each mesh from the last
-one's solution (``solver.euler.sequencing.solve_sequenced``): the finer levels then take 3-5
-iterations and 1-2 factorisations where a direct solve takes 20-44 and 6-26, and stop at the
-same 10^-tolerance_orders r0 of their own mesh as a direct solve (README "Transonic exits").
-The pipeline builds the coarser meshes (this module knows no mesher); the answer is the last
-level's, with every level's cells, iterations and factorisations (``LevelSolve``) in its
-summary's details (``SEQUENCED_KEY``, in summary.json).
+A level finer than ``LAST_DIRECT_LEVEL`` (medium, fine, finer, finest: 24k / 43k / 85k / 295k
+cells on A2) is solved up a ladder (``solve_levels``): the ladder's start
+(``meshing.sizing.START_LEVEL``, 7k cells on A2), then medium and every level up to it, each
+mesh from the last one's solution (``solver.euler.sequencing.solve_sequenced``): the levels above
+the start then take 3-5 iterations and 1-2 factorisations where a direct solve takes 20-49 and
+6-29, and stop at the same 10^-tolerance_orders r0 of their own mesh as a direct solve (README
+"Transonic exits"); the start is solved only to ``SEED_TOLERANCE_ORDERS``. The pipeline builds
+the ladder's meshes (this module knows no mesher); the answer is the last level's, with every
+level's cells, iterations and factorisations (``LevelSolve``) in its summary's details
+(``SEQUENCED_KEY``, in summary.json).
 """
 
 from __future__ import annotations
@@ -16,25 +18,28 @@ import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from meshing.sizing import LEVELS
+from meshing.sizing import LEVELS, START_LEVEL
 from solver.interface import FlowProblem, FlowSolution, Progress, SolveProgress
 
 SEQUENCED_SOLVERS = ("euler",)
 """The solvers whose fine levels are solved by grid sequencing."""
-LAST_DIRECT_LEVEL = "medium"
-"""The finest level solved directly; every finer one is sequenced from coarse."""
+LAST_DIRECT_LEVEL = "coarse"
+"""The finest level solved directly; every finer one is sequenced from the ladder's start
+(medium directly: 21 iterations, 6 factorisations, 42 solves at exit Mach 0.8; its ladder 17 / 6 /
+19 on the start and 3 / 1 / 23 on medium, about 0.6 of the CPU time; see README "Solver speed")."""
 SEQUENCED_KEY = "sequenced_levels"
 """The details entry listing the levels of a sequenced solve (LevelSolve.to_json, coarse to fine)."""
 
 
 def solve_levels(solver_name: str, level: str) -> tuple[str, ...]:
     """The levels solved for an answer at ``level``, coarse to fine: (level,) for a direct solve;
-    coarse ... level for a sequenced solver on a level finer than LAST_DIRECT_LEVEL."""
+    START_LEVEL, then the levels after LAST_DIRECT_LEVEL up to ``level`` for a sequenced solver
+    on a level finer than LAST_DIRECT_LEVEL."""
     names = tuple(LEVELS)
     if solver_name not in SEQUENCED_SOLVERS or level not in names or \
             names.index(level) <= names.index(LAST_DIRECT_LEVEL):
         return (level,)
-    return names[:names.index(level) + 1]
+    return (START_LEVEL, *names[names.index(LAST_DIRECT_LEVEL) + 1:names.index(level) + 1])
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,7 @@ def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Seque
     callable given a SolveProgress after each level (the ladder's iterations so far, the last
     level's residual)."""
     from solver.euler.adapter import flow_conditions, summary, surface_flows
-    from solver.euler.sequencing import solve_sequenced
+    from solver.euler.sequencing import seed_settings, solve_sequenced
 
     conditions = flow_conditions(problem)
     done = []
@@ -78,7 +83,8 @@ def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Seque
         done.append(int(result.iterations))
         progress(SolveProgress(sum(done), settings.max_iterations, float(10.0 ** -result.residual_drop)))
 
-    ladder = solve_sequenced(list(meshes), conditions, dataclasses.replace(settings, progress=progress is True),
+    settings = dataclasses.replace(settings, progress=progress is True)
+    ladder = solve_sequenced(list(meshes), conditions, settings, first_settings=seed_settings(settings),
                              on_level=on_level if callable(progress) else None)
     steps = [LevelSolve(level, int(r.cells), int(r.iterations), int(r.factorisations), bool(r.converged),
                         float(r.wall_s)).to_json() for level, r in zip(levels, ladder.levels, strict=True)]
