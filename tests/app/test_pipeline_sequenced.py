@@ -1,8 +1,9 @@
-"""The final-check levels (issue 25): a level finer than medium is solved by grid sequencing
-through the coarser levels (bladegen.app.run.sequencing), in ``evaluate`` and ``bladegen run``.
+"""Grid sequencing in the application (issue 25): a level finer than coarse is solved by grid
+sequencing from the ladder's start through medium and the levels up to it
+(bladegen.app.run.sequencing), in ``evaluate`` and ``bladegen run``.
 
-The real run is A2 at ``fine`` (coarse -> medium -> fine): its surface Mach numbers must equal a
-direct solve of the same fine mesh to RMS 1e-5. Both stop at 10^-8 r0 of the fine mesh; what
+The real runs are A2 at ``medium`` (start -> medium) and at ``fine`` (start -> medium -> fine):
+their surface Mach numbers must equal a direct solve of the same mesh (fine: to RMS 1e-5). Both stop at 10^-8 r0 of the fine mesh; what
 separates them is the frozen limiter's path (the sequenced level freezes it at 5 orders, the
 direct solve at 3), measured at 0.8e-6 RMS on fine (README "Transonic exits"), so 1e-5 is
 that with a margin, and far below the 1e-3-1e-2 that a mesh level changes them by.
@@ -10,6 +11,7 @@ that with a margin, and far below the 1e-3-1e-2 that a mesh level changes them b
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -21,19 +23,34 @@ from bladegen.app.cli import EXIT_OK, main
 from bladegen.app.review.compare import read_columns
 from bladegen.app.run import pipeline, reuse, sequencing
 from bladegen.app.run.sequencing import SEQUENCED_KEY, solve_levels
-from meshing.sizing import LEVELS, blade_points
+from bladegen.points import MIN_CLUSTERED_POINTS
+from meshing.sizing import LEVELS, START_LEVEL, blade_points
 
 
-def test_levels_finer_than_medium_climb_the_ladder_from_coarse():
+def test_levels_finer_than_coarse_climb_the_ladder_from_its_start():
     assert tuple(LEVELS) == ("coarse", "medium", "fine", "finer", "finest")
-    assert solve_levels("euler", "finer") == ("coarse", "medium", "fine", "finer")
-    assert solve_levels("euler", "finest") == tuple(LEVELS)
-    assert solve_levels("euler", "medium") == ("medium",) and solve_levels("euler", "coarse") == ("coarse",)
+    assert solve_levels("euler", "finer") == (START_LEVEL, "medium", "fine", "finer")
+    assert solve_levels("euler", "finest") == (START_LEVEL, *tuple(LEVELS)[1:])
+    assert solve_levels("euler", "medium") == (START_LEVEL, "medium") and solve_levels("euler", "coarse") == ("coarse",)
     assert solve_levels("panel", "finest") == ("finest",)  # no mesh, nothing to sequence
+    assert START_LEVEL not in LEVELS  # not a level a case chooses
 
 
 def test_points_double_per_level():
     assert [blade_points(level, 200) for level in LEVELS] == [100, 200, 400, 800, 1600]
+    assert blade_points(START_LEVEL, 200) == 50
+
+
+def test_the_ladders_start_has_enough_points_for_the_fewest_surface_points():
+    """A case's fewest surface points (70) would give the start 18 a surface: it gets the
+    clustering's fewest (MIN_CLUSTERED_POINTS) instead of an error."""
+    case = case_module.load_case(CASES / "A2")
+    section = pipeline.case_section(case)
+    few = dataclasses.replace(case, mesh=dataclasses.replace(case.mesh, surface_points=case_module.MIN_SURFACE_POINTS))
+    points = pipeline.surface_points(few, section, START_LEVEL)
+    assert blade_points(START_LEVEL, case_module.MIN_SURFACE_POINTS) < MIN_CLUSTERED_POINTS
+    assert {name: p.xy.shape[0] for name, p in points.items()} == {"suction": MIN_CLUSTERED_POINTS,
+                                                                   "pressure": MIN_CLUSTERED_POINTS}
 
 
 def test_the_ladder_is_part_of_the_solve_key(monkeypatch):
@@ -47,7 +64,7 @@ def test_the_ladder_is_part_of_the_solve_key(monkeypatch):
 
 
 def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypatch):
-    """Without gmsh or a solve: the meshes handed to solve_ladder are coarse, medium, fine and
+    """Without gmsh or a solve: the meshes handed to solve_ladder are the start, medium, fine and
     finer, each built from its own level's surface points, in that order."""
     case = case_module.load_case(CASES / "A2")
     meshed, calls = [], []
@@ -63,9 +80,9 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
     monkeypatch.setattr(pipeline, "solve_ladder", ladder)
     solved = pipeline.evaluate(case, "euler", "finer", mesher=mesher)
     assert solved.solution == "the sequenced solution"
-    assert meshed == [("finer", 800, "tri"), ("coarse", 100, "tri"), ("medium", 200, "tri"), ("fine", 400, "tri")]
-    assert calls == [(("mesh coarse", "mesh medium", "mesh fine", "mesh finer"),
-                      ("coarse", "medium", "fine", "finer"), 800)]
+    assert meshed == [("finer", 800, "tri"), (START_LEVEL, 50, "tri"), ("medium", 200, "tri"), ("fine", 400, "tri")]
+    assert calls == [((f"mesh {START_LEVEL}", "mesh medium", "mesh fine", "mesh finer"),
+                      (START_LEVEL, "medium", "fine", "finer"), 800)]
 
 
 def a2_without_viscous(tmp_path):
@@ -82,10 +99,11 @@ def test_bladegen_run_at_finer_climbs_the_ladder(tmp_path):
     assert main(["--quiet", "run", str(directory), "--level", "finer", "--no-plots", "--out", str(out)]) == EXIT_OK
     summary = json.loads((out / "A2" / "summary.json").read_text())
     ladder = summary["details"][SEQUENCED_KEY]
-    assert [step["level"] for step in ladder] == ["coarse", "medium", "fine", "finer"]
+    assert [step["level"] for step in ladder] == [START_LEVEL, "medium", "fine", "finer"]
     assert summary["level"] == "finer" and summary["converged"] is True and summary["residual_drop"] >= 8.0
     cells = [step["cells"] for step in ladder]
-    assert all(1.6 < b / a < 2.2 for a, b in zip(cells, cells[1:])) and cells[-1] == summary["cells"]  # ~doubling
+    assert all(1.6 < b / a < 2.2 for a, b in zip(cells[1:], cells[2:])) and cells[-1] == summary["cells"]  # ~doubling
+    assert 2.5 < cells[1] / cells[0] < 4.0  # the start: a quarter of medium's points
     assert abs(summary["mass_flow_error"]) < 1e-6 and abs(summary["exit_mach"] - 0.8) < 0.02
 
 
@@ -98,7 +116,7 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
     out = tmp_path / "out" / "A2"
     summary = json.loads((out / "summary.json").read_text())
     ladder = summary["details"][SEQUENCED_KEY]
-    assert [step["level"] for step in ladder] == ["coarse", "medium", "fine"]
+    assert [step["level"] for step in ladder] == [START_LEVEL, "medium", "fine"]
     assert all(step["converged"] for step in ladder) and summary["converged"] is True
     cells = [step["cells"] for step in ladder]
     assert cells == sorted(cells) and cells[-1] == summary["cells"] and summary["level"] == "fine"
@@ -140,3 +158,30 @@ def test_the_report_states_the_ladder_in_one_row():
     row = _detail(SEQUENCED_KEY, steps)
     assert row.label == "levels solved by grid sequencing (iterations / factorisations)"
     assert row.value == "coarse 13,218 cells 20 / 6, medium 23,548 cells 4 / 1 (not converged)"
+
+
+@pytest.mark.slow  # two meshes, the ladder and a direct medium solve: ~15 s on 2 loaded cores
+def test_run_at_medium_is_sequenced_from_the_start_and_equals_the_direct_solve(tmp_path):
+    """The default level: start -> medium, in fewer medium iterations and factorisations than the
+    direct solve of the same mesh, whose answer it is to the frozen limiter's path (surface Mach
+    RMS measured 1.4e-6; 1e-5 as on fine), with the mass balance of a converged solve."""
+    directory = a2_without_viscous(tmp_path)
+    out = tmp_path / "out"
+    assert main(["--quiet", "run", str(directory), "--solver", "euler", "--no-plots", "--out", str(out)]) == EXIT_OK
+    summary = json.loads((out / "A2" / "summary.json").read_text())
+    ladder = summary["details"][SEQUENCED_KEY]
+    assert summary["level"] == "medium" and [step["level"] for step in ladder] == [START_LEVEL, "medium"]
+    assert all(step["converged"] for step in ladder) and summary["converged"] is True
+    assert abs(summary["mass_flow_error"]) < 1e-8
+
+    case = case_module.load_case(directory)
+    section = pipeline.case_section(case)
+    points = pipeline.surface_points(case, section, "medium")
+    direct = pipeline.solve(case, section, points, "euler", pipeline.load_mesh(out / "A2" / "passage_mesh.npz"))
+    assert direct.summary.converged and SEQUENCED_KEY not in direct.summary.details
+    assert ladder[-1]["iterations"] < direct.summary.iterations
+    assert ladder[-1]["factorisations"] < direct.summary.details["factorisations"]
+    surface = read_columns(out / "A2" / "surface.csv")
+    for side in ("suction", "pressure"):
+        rms = float(np.sqrt(np.mean((surface[side]["mach_is"] - direct.surfaces[side].mach_is) ** 2)))
+        assert rms < 1e-5, (side, rms)

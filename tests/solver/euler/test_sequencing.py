@@ -8,7 +8,8 @@ from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
 from solver.euler.mesh import build_face_mesh
-from solver.euler.sequencing import SEQUENCED_FREEZE_ORDERS, solve_sequenced
+from solver.euler.sequencing import (SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS, SEQUENCED_FREEZE_ORDERS,
+                                     seed_settings, solve_sequenced)
 from solver.euler.transfer import cell_transfer
 
 PITCH = 0.8
@@ -88,6 +89,33 @@ def test_a_sequenced_solve_is_the_direct_solve():
     assert abs(last.mass_flow_in - direct.mass_flow_in) < 1e-6 * direct.mass_flow_in
 
 
+def test_a_level_after_one_that_did_not_converge_is_solved_directly():
+    """A first level stopped after 3 iterations (not converged) starts nothing: the next level is
+    the direct solve of its mesh, bit for bit (the same iterations, surface Mach numbers)."""
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    direct = solve_passage(fine, conditions, settings)
+    sequenced = solve_sequenced([coarse, fine], conditions, settings,
+                                first_settings=EulerSettings(limiter="none", progress=False, linear_solver="superlu",
+                                                             max_iterations=3))
+    first, last = sequenced.levels
+    assert not first.converged and first.iterations == 3 and not sequenced.converged
+    assert last.converged and last.iterations == direct.iterations
+    assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
+
+
+def test_seed_settings_ask_for_a_start_not_an_answer():
+    """The ladder's first level: SEED_TOLERANCE_ORDERS and SEED_MAX_ITERATIONS where the settings
+    ask for more, the settings' own where they ask for less; nothing else changes."""
+    seed = seed_settings(EulerSettings(progress=False))
+    assert (seed.tolerance_orders, seed.max_iterations) == (SEED_TOLERANCE_ORDERS, SEED_MAX_ITERATIONS)
+    assert seed.tolerance_orders < EulerSettings().tolerance_orders and seed.cfl_start == EulerSettings().cfl_start
+    loose = seed_settings(EulerSettings(progress=False, tolerance_orders=3.0, max_iterations=20))
+    assert (loose.tolerance_orders, loose.max_iterations) == (3.0, 20)
+
+
 def test_no_meshes_is_a_clear_error():
     with pytest.raises(ValueError, match="give at least one mesh"):
         solve_sequenced([], EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6))
@@ -95,7 +123,7 @@ def test_no_meshes_is_a_clear_error():
 
 @pytest.fixture(scope="module")
 def a2_meshes():
-    """A2's coarse and medium passages as the pipeline builds them."""
+    """A2's ladder start and medium passages as the pipeline builds them."""
     from bladegen.app.case import load_case
     from bladegen.app.run.pipeline import case_section, passage_spec
     from bladegen.points import cluster
@@ -104,7 +132,7 @@ def a2_meshes():
     case = load_case("cases/A2")
     section = case_section(case)
     meshes = {}
-    for level, points in (("coarse", 100), ("medium", 200)):
+    for level, points in (("start", 50), ("medium", 200)):
         spec = passage_spec(case, section, {s.name: cluster(s, points) for s in section.surfaces()})
         meshes[level] = build_passage_mesh(spec, level)
     return section, meshes
@@ -113,23 +141,25 @@ def a2_meshes():
 @pytest.mark.slow
 @pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
 def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
-    """A2 at exit Mach 0.8, default settings: coarse, then medium from it. The coarse level is the
-    direct coarse solve (the same path); the medium level is the direct medium solve with its
-    limiter frozen where the sequenced level freezes it (SEQUENCED_FREEZE_ORDERS) to RMS 1e-6 in
-    surface Mach number (measured 1.8e-8), and no farther from today's direct solve (frozen at 3
-    orders) than that one is (both ~1.4e-6: the frozen limiter's path), in fewer iterations."""
+    """A2 at exit Mach 0.8, default settings, the application's route: the ladder's start (7,274
+    cells) to SEED_TOLERANCE_ORDERS, then medium from it. The medium level is the direct medium
+    solve with its limiter frozen where the sequenced level freezes it (SEQUENCED_FREEZE_ORDERS)
+    to RMS 1e-6 in surface Mach number, and no farther from today's direct solve (frozen at 3
+    orders) than that one is (both ~1.4e-6: the frozen limiter's path), in fewer iterations and
+    factorisations; its mass balance is the direct solve's to 1e-8 (both converge to 8 orders)."""
     section, meshes = a2_meshes
     conditions = EulerFlowConditions(section.inlet_angle, 0.8, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
-    coarse = solve_passage(meshes["coarse"], conditions, settings)
     medium = solve_passage(meshes["medium"], conditions, settings)
     frozen_alike = solve_passage(meshes["medium"], conditions,
                                  EulerSettings(progress=False, limiter_freeze_orders=SEQUENCED_FREEZE_ORDERS))
-    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions, settings)
+    sequenced = solve_sequenced([meshes["start"], meshes["medium"]], conditions, settings,
+                                first_settings=seed_settings(settings))
     assert sequenced.converged, [r.reason for r in sequenced.levels]
     first, last = sequenced.levels
-    assert _rms(first.wall.mach_is, coarse.wall.mach_is) == 0.0
+    assert first.residual_drop >= SEED_TOLERANCE_ORDERS and first.residual_drop < settings.tolerance_orders
     assert _rms(last.wall.mach_is, frozen_alike.wall.mach_is) < 1e-6
+    assert abs(last.mass_flow_error - medium.mass_flow_error) < 1e-8
     assert _rms(last.wall.mach_is, medium.wall.mach_is) <= 1.05 * _rms(frozen_alike.wall.mach_is, medium.wall.mach_is)
     assert last.iterations < medium.iterations and last.factorisations < medium.factorisations
 
@@ -153,14 +183,16 @@ def test_a_transferred_level_freezes_its_limiter_late_or_when_the_residual_rises
 @pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
 def test_sequenced_a2_medium_at_a_transonic_exit_converges(a2_meshes):
     """A2 at exit Mach 1.1 (shocks; the limiter frozen at the residual's first rise past 3
-    orders): the sequenced medium level converges in fewer factorisations than the direct solve,
-    to its exit angle within 1e-3 deg and its loss within 1e-4 (measured 1.3e-4 deg and 1e-5:
-    the frozen limiter's path at the shocks)."""
+    orders), the application's route (start, then medium): the sequenced medium level converges
+    in fewer factorisations than the direct solve, to its exit angle within 1e-3 deg and its loss
+    within 1e-4 (measured 1.8e-4 deg and 1.4e-6: the frozen limiter's path at the shocks; the
+    grid levels coarse, medium, fine differ by 3-4e-3 deg)."""
     section, meshes = a2_meshes
     conditions = EulerFlowConditions(section.inlet_angle, 1.1, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
     direct = solve_passage(meshes["medium"], conditions, settings)
-    sequenced = solve_sequenced([meshes["coarse"], meshes["medium"]], conditions, settings)
+    sequenced = solve_sequenced([meshes["start"], meshes["medium"]], conditions, settings,
+                                first_settings=seed_settings(settings))
     last = sequenced.result
     assert sequenced.converged and last.reason.startswith("residual dropped"), last.reason
     assert last.factorisations < direct.factorisations and last.iterations < direct.iterations
