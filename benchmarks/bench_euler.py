@@ -110,7 +110,7 @@ def worker(paths, options, exit_mach=EXIT_MACH):
         levels, wall = (r,), r.wall_s
     cpu = time.process_time() - cpu
     print(json.dumps(dict(
-        cells=r.cells, converged=all(level.converged for level in levels), reason=r.reason, iterations=r.iterations,
+        cells=r.cells, converged=r.converged, reason=r.reason, iterations=r.iterations,
         factorisations=r.factorisations, linear_solves=r.linear_solves, wall_s=wall, cpu_s=cpu, threads=r.threads,
         ladder=" + ".join(f"{x.iterations}/{x.factorisations}/{x.linear_solves}" for x in levels),
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, before_mb=before_mb,

@@ -53,15 +53,22 @@ SEED_TOLERANCE_ORDERS = 4.0
 the settings' 8: the next level's start is set by the difference of the two meshes'
 discretisations (its residual 1.5 orders below its guessed start's from a 7,274-cell start on A2
 medium, converged to 4 or to 8.7 orders alike); at 3 the medium level needed a fourth Newton step."""
+SEED_FREEZE_ORDERS = 2.0
+"""The first level's limiter is frozen at this drop (``seed_settings``), where the settings freeze
+it later: only its state is wanted, and on the 7,274-cell start of A2 an unfrozen limiter
+stalled the residual below the settings' 3 orders at transonic exits (2.7 orders at exit Mach
+1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged at 0.8 / 1.0 / 1.1 /
+1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
 SEED_MAX_ITERATIONS = 60
 """The first level's iterations at most (``seed_settings``): a start that stalls costs no more;
 the next level is then solved directly (see ``solve_sequenced``)."""
 
 
 def seed_settings(settings: EulerSettings) -> EulerSettings:
-    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS and
-    SEED_MAX_ITERATIONS where the settings ask for more."""
+    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS,
+    SEED_FREEZE_ORDERS and SEED_MAX_ITERATIONS where the settings ask for more."""
     return dataclasses.replace(settings, tolerance_orders=min(settings.tolerance_orders, SEED_TOLERANCE_ORDERS),
+                               limiter_freeze_orders=min(settings.limiter_freeze_orders, SEED_FREEZE_ORDERS),
                                max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS))
 
 
@@ -76,7 +83,9 @@ class SequencedResult:
 
     @property
     def converged(self) -> bool:
-        return all(level.converged for level in self.levels)
+        """Whether the answer (the last level) converged: a level that did not converge starts no
+        other (the next is solved directly), so the levels the answer climbed all did."""
+        return self.result.converged
 
 
 def transferred_state(source: Passage, U: np.ndarray, target: Passage) -> np.ndarray:
@@ -105,7 +114,7 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
     start: ``seed_settings``); the others take ``settings`` with ``cfl_start``. ``on_level(index,
     result)`` is called after each level. A level after one that did not converge is solved
     directly (from the guessed start, with ``settings``: the direct solve's path and answer);
-    ``SequencedResult.converged`` says whether all levels did."""
+    ``SequencedResult.converged`` says whether the last level did."""
     if not meshes:
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()

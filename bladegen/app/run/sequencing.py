@@ -68,9 +68,10 @@ def ladder_text(steps: Sequence[dict]) -> str:
 def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Sequence[str],
                  progress: Progress = False) -> FlowSolution:
     """The Euler solution on ``meshes[-1]`` by grid sequencing through ``meshes`` (the passage at
-    ``levels``, coarse to fine) with the case's EulerSettings; its summary's wall time is the whole
-    ladder's, ``converged`` the last level's (a coarser level that did not converge still starts
-    the next; its entry under SEQUENCED_KEY says so). ``progress``: each level's bar (True), or a
+    ``levels``, coarse to fine) with the case's EulerSettings (the first level with
+    ``seed_settings``); its summary's wall time is the whole ladder's, ``converged`` the last
+    level's (the level after one that did not converge is solved directly; the entry under
+    SEQUENCED_KEY of the one that did not says so). ``progress``: each level's bar (True), or a
     callable given a SolveProgress after each level (the ladder's iterations so far, the last
     level's residual)."""
     from solver.euler.adapter import flow_conditions, summary, surface_flows

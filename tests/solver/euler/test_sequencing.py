@@ -8,7 +8,8 @@ from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
 from solver.euler.mesh import build_face_mesh
-from solver.euler.sequencing import (SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS, SEQUENCED_FREEZE_ORDERS,
+from solver.euler.sequencing import (SEED_FREEZE_ORDERS, SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS,
+                                     SEQUENCED_FREEZE_ORDERS,
                                      seed_settings, solve_sequenced)
 from solver.euler.transfer import cell_transfer
 
@@ -91,7 +92,8 @@ def test_a_sequenced_solve_is_the_direct_solve():
 
 def test_a_level_after_one_that_did_not_converge_is_solved_directly():
     """A first level stopped after 3 iterations (not converged) starts nothing: the next level is
-    the direct solve of its mesh, bit for bit (the same iterations, surface Mach numbers)."""
+    the direct solve of its mesh, bit for bit (the same iterations, surface Mach numbers), and the
+    answer counts as converged."""
     coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
     fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
     conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
@@ -101,7 +103,7 @@ def test_a_level_after_one_that_did_not_converge_is_solved_directly():
                                 first_settings=EulerSettings(limiter="none", progress=False, linear_solver="superlu",
                                                              max_iterations=3))
     first, last = sequenced.levels
-    assert not first.converged and first.iterations == 3 and not sequenced.converged
+    assert not first.converged and first.iterations == 3 and sequenced.converged
     assert last.converged and last.iterations == direct.iterations
     assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
 
@@ -111,9 +113,11 @@ def test_seed_settings_ask_for_a_start_not_an_answer():
     ask for more, the settings' own where they ask for less; nothing else changes."""
     seed = seed_settings(EulerSettings(progress=False))
     assert (seed.tolerance_orders, seed.max_iterations) == (SEED_TOLERANCE_ORDERS, SEED_MAX_ITERATIONS)
+    assert seed.limiter_freeze_orders == SEED_FREEZE_ORDERS < EulerSettings().limiter_freeze_orders
     assert seed.tolerance_orders < EulerSettings().tolerance_orders and seed.cfl_start == EulerSettings().cfl_start
-    loose = seed_settings(EulerSettings(progress=False, tolerance_orders=3.0, max_iterations=20))
-    assert (loose.tolerance_orders, loose.max_iterations) == (3.0, 20)
+    loose = seed_settings(EulerSettings(progress=False, tolerance_orders=3.0, max_iterations=20,
+                                        limiter_freeze_orders=1.0))
+    assert (loose.tolerance_orders, loose.max_iterations, loose.limiter_freeze_orders) == (3.0, 20, 1.0)
 
 
 def test_no_meshes_is_a_clear_error():
