@@ -12,11 +12,15 @@ still smooth, though (the difference of two second-order discretisations), and I
 removes it as slowly as the guessed start's, so the LU factors (PARDISO) stay the linear solver
 that wins.
 
-Convergence on every level is the direct solve's: the drops are measured from the residual of the
-guessed start on that level's mesh (``solve_passage(reference_residual=...)``, one residual
-evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a direct solve of
-its mesh, and reaches the same discrete solution (to the convergence level and the frozen
-limiter's path).
+Convergence on every level after the first is the direct solve's: the drops are measured from
+the residual of the guessed start on that level's mesh (``solve_passage(reference_residual=...)``,
+one residual evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a
+direct solve of its mesh, and reaches the same discrete solution (to the convergence level and
+the frozen limiter's path). The first level only seeds the next: the application solves it with
+``seed_settings`` (4 orders, the limiter frozen at 2), on a mesh coarser than any level a case
+chooses (``meshing.sizing.START_LEVEL``), which makes medium's ladder cheaper than medium's direct
+solve (A2 at exit Mach 0.8: 17 iterations, 6 factorisations on the 7,274-cell start, 5 / 2 on
+medium, against 21 / 6 with 42 solves on medium alone).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ A level finer than ``LAST_DIRECT_LEVEL`` (medium, fine, finer, finest: 24k / 43k
 cells on A2) is solved up a ladder (``solve_levels``): the ladder's start
 (``meshing.sizing.START_LEVEL``, 7k cells on A2), then medium and every level up to it, each
 mesh from the last one's solution (``solver.euler.sequencing.solve_sequenced``): the levels above
-the start then take 3-5 iterations and 1-2 factorisations where a direct solve takes 20-49 and
+the start then take 3-16 iterations and 1-4 factorisations where a direct solve takes 20-49 and
 6-29, and stop at the same 10^-tolerance_orders r0 of their own mesh as a direct solve (README
 "Transonic exits"); the start is solved only to ``SEED_TOLERANCE_ORDERS``. The pipeline builds
 the ladder's meshes (this module knows no mesher); the answer is the last level's, with every
@@ -25,8 +25,8 @@ SEQUENCED_SOLVERS = ("euler",)
 """The solvers whose fine levels are solved by grid sequencing."""
 LAST_DIRECT_LEVEL = "coarse"
 """The finest level solved directly; every finer one is sequenced from the ladder's start
-(medium directly: 21 iterations, 6 factorisations, 42 solves at exit Mach 0.8; its ladder 17 / 6 /
-19 on the start and 3 / 1 / 23 on medium, about 0.6 of the CPU time; see README "Solver speed")."""
+(A2 medium directly: 21 iterations, 6 factorisations, 42 solves at exit Mach 0.8; its ladder 17
+/ 6 / 19 on the start and 5 / 2 / 22 on medium, 0.6-0.8 of the CPU time; see README "Solver speed")."""
 SEQUENCED_KEY = "sequenced_levels"
 """The details entry listing the levels of a sequenced solve (LevelSolve.to_json, coarse to fine)."""
 
