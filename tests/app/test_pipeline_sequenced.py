@@ -25,6 +25,7 @@ from bladegen.app.run import pipeline, reuse, sequencing
 from bladegen.app.run.sequencing import SEQUENCED_KEY, solve_levels
 from bladegen.points import MIN_CLUSTERED_POINTS
 from meshing.sizing import LEVELS, START_LEVEL, blade_points
+from solver.euler.sequencing import SEED_TOLERANCE_ORDERS
 
 
 def test_levels_finer_than_coarse_climb_the_ladder_from_its_start():
@@ -141,7 +142,8 @@ def test_run_at_fine_is_sequenced_and_equals_the_direct_solve(tmp_path):
     iterations = np.cumsum([step["iterations"] for step in ladder])
     assert [(p.iteration, p.max_iterations) for p in steps] == [(int(n), case.solver.settings_for("euler").max_iterations)
                                                                 for n in iterations]
-    assert all(0.0 < p.residual < 1e-7 for p in steps)  # each level converged to 8 orders below its r0
+    assert 0.0 < steps[0].residual < 10.0 ** -SEED_TOLERANCE_ORDERS  # the start: seed_settings' orders
+    assert all(0.0 < p.residual < 1e-7 for p in steps[1:])  # each level converged to 8 orders below its r0
     for side in ("suction", "pressure"):  # evaluate (in memory) gives the run's answer
         np.testing.assert_allclose(evaluated.surfaces[side].mach_is, surface[side]["mach_is"], rtol=0, atol=1e-8)
 
