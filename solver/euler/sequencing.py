@@ -17,9 +17,9 @@ the residual of the guessed start on that level's mesh (``solve_passage(referenc
 one residual evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a
 direct solve of its mesh, and reaches the same discrete solution (to the convergence level and
 the frozen limiter's path). The first level only seeds the next: the application solves it with
-``seed_settings`` (4 orders, the limiter frozen at 2), on a mesh coarser than any level a case
+``seed_settings`` (3 orders, the limiter frozen at 2), on a mesh coarser than any level a case
 chooses (``meshing.sizing.START_LEVEL``), which makes medium's ladder cheaper than medium's direct
-solve (A2 at exit Mach 0.8: 17 iterations, 6 factorisations on the 7,274-cell start, 5 / 2 on
+solve (A2 at exit Mach 0.8: 15 iterations, 5 factorisations on the 7,274-cell start, 5 / 2 on
 medium, against 21 / 6 with 42 solves on medium alone).
 """
 
@@ -52,11 +52,13 @@ down) by 7.0e-6 from the first and 8.1e-6 from the second; frozen at 5, by 1.4e-
 the direct solve's answer with the same frozen limiter."""
 
 
-SEED_TOLERANCE_ORDERS = 4.0
+SEED_TOLERANCE_ORDERS = 3.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
-discretisations (its residual 1.5 orders below its guessed start's from a 7,274-cell start on A2
-medium, converged to 4 or to 8.7 orders alike); at 3 the medium level needed a fourth Newton step."""
+discretisations (its residual 1.5 orders below its guessed start's on A2 medium from the 7,274-cell
+start, converged to 3, 4 or 8.7 orders alike). A2 medium, start + medium, to 3 / 4 orders: at exit
+Mach 0.8 15 / 5 / 15 + 5 / 2 / 22 against 17 / 6 / 19 + 5 / 2 / 22 (iterations / factorisations /
+solves), the same answer; at 1.1 27 / 14 / 27 + 14 / 4 / 25 against 30 / 15 / 31 + 18 / 4 / 28."""
 SEED_FREEZE_ORDERS = 2.0
 """The first level's limiter is frozen at this drop (``seed_settings``), where the settings freeze
 it later: only its state is wanted, and on the 7,274-cell start of A2 an unfrozen limiter
