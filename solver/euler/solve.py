@@ -290,10 +290,11 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
     passage = passage or Passage(mesh, conditions, settings)
     passage.begin(mesh, conditions, settings, boundary_conditions)
     fm, data, stepper = passage.fm, passage.data, passage.stepper
-    U = guessed_state(mesh, fm.centres, conditions)
-    if initial is not None:
-        if np.shape(initial) != U.shape:
-            raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {U.shape}")
+    if initial is None:
+        U = guessed_state(mesh, fm.centres, conditions)
+    elif np.shape(initial) != (fm.n_cells, 4):
+        raise ValueError(f"initial has shape {np.shape(initial)}; the mesh needs {(fm.n_cells, 4)}")
+    else:
         U = np.array(initial, dtype=float)
 
     with cores.using(passage.threads):

@@ -202,3 +202,11 @@ def test_sequenced_a2_medium_at_a_transonic_exit_converges(a2_meshes):
     assert last.factorisations < direct.factorisations and last.iterations < direct.iterations
     assert abs(last.exit_flow_angle_deg - direct.exit_flow_angle_deg) < 1e-3
     assert abs(last.loss - direct.loss) < 1e-4
+
+
+def test_a_start_of_the_wrong_shape_is_a_clear_error():
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    cells = len(mesh.triangles) + len(mesh.quads)
+    with pytest.raises(ValueError, match=rf"initial has shape \(3, 4\); the mesh needs \({cells}, 4\)"):
+        solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6),
+                      EulerSettings(progress=False, linear_solver="superlu"), initial=np.zeros((3, 4)))
