@@ -56,15 +56,15 @@ SEED_TOLERANCE_ORDERS = 3.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
 discretisations (its residual 1.5 orders below its guessed start's on A2 medium from the 7,274-cell
-start, converged to 3, 4 or 8.7 orders alike). A2 medium, start + medium, to 3 / 4 orders: at exit
+start, converged to 4 or 8.7 orders alike). A2 medium, start + medium, to 3 / 4 orders: at exit
 Mach 0.8 15 / 5 / 15 + 5 / 2 / 22 against 17 / 6 / 19 + 5 / 2 / 22 (iterations / factorisations /
 solves), the same answer; at 1.1 27 / 14 / 27 + 14 / 4 / 25 against 30 / 15 / 31 + 18 / 4 / 28."""
 SEED_FREEZE_ORDERS = 2.0
 """The first level's limiter is frozen at this drop (``seed_settings``), where the settings freeze
 it later: only its state is wanted, and on the 7,274-cell start of A2 an unfrozen limiter
 stalled the residual below the settings' 3 orders at transonic exits (2.7 orders at exit Mach
-1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged at 0.8 / 1.0 / 1.1 /
-1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
+1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged (to 4 orders) at 0.8
+/ 1.0 / 1.1 / 1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
 SEED_MAX_ITERATIONS = 60
 """The first level's iterations at most (``seed_settings``): a start that stalls costs no more;
 the next level is then solved directly (see ``solve_sequenced``)."""
