@@ -12,11 +12,15 @@ still smooth, though (the difference of two second-order discretisations), and I
 removes it as slowly as the guessed start's, so the LU factors (PARDISO) stay the linear solver
 that wins.
 
-Convergence on every level is the direct solve's: the drops are measured from the residual of the
-guessed start on that level's mesh (``solve_passage(reference_residual=...)``, one residual
-evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a direct solve of
-its mesh, and reaches the same discrete solution (to the convergence level and the frozen
-limiter's path).
+Convergence on every level after the first is the direct solve's: the drops are measured from
+the residual of the guessed start on that level's mesh (``solve_passage(reference_residual=...)``,
+one residual evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a
+direct solve of its mesh, and reaches the same discrete solution (to the convergence level and
+the frozen limiter's path). The first level only seeds the next: the application solves it with
+``seed_settings`` (3 orders, the limiter frozen at 2), on a mesh coarser than any level a case
+chooses (``meshing.sizing.START_LEVEL``), which makes medium's ladder cheaper than medium's direct
+solve (A2 at exit Mach 0.8: 15 iterations, 5 factorisations on the 7,274-cell start, 5 / 2 on
+medium, against 21 / 6 with 42 solves on medium alone).
 """
 
 from __future__ import annotations
@@ -48,6 +52,32 @@ down) by 7.0e-6 from the first and 8.1e-6 from the second; frozen at 5, by 1.4e-
 the direct solve's answer with the same frozen limiter."""
 
 
+SEED_TOLERANCE_ORDERS = 3.0
+"""The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
+the settings' 8: the next level's start is set by the difference of the two meshes'
+discretisations (its residual 1.5 orders below its guessed start's on A2 medium from the 7,274-cell
+start, converged to 4 or 8.7 orders alike). A2 medium, start + medium, to 3 / 4 orders: at exit
+Mach 0.8 15 / 5 / 15 + 5 / 2 / 22 against 17 / 6 / 19 + 5 / 2 / 22 (iterations / factorisations /
+solves), the same answer; at 1.1 27 / 14 / 27 + 14 / 4 / 25 against 30 / 15 / 31 + 18 / 4 / 28."""
+SEED_FREEZE_ORDERS = 2.0
+"""The first level's limiter is frozen at this drop (``seed_settings``), where the settings freeze
+it later: only its state is wanted, and on the 7,274-cell start of A2 an unfrozen limiter
+stalled the residual below the settings' 3 orders at transonic exits (2.7 orders at exit Mach
+1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged (to 4 orders) at 0.8
+/ 1.0 / 1.1 / 1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
+SEED_MAX_ITERATIONS = 60
+"""The first level's iterations at most (``seed_settings``): a start that stalls costs no more;
+the next level is then solved directly (see ``solve_sequenced``)."""
+
+
+def seed_settings(settings: EulerSettings) -> EulerSettings:
+    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS,
+    SEED_FREEZE_ORDERS and SEED_MAX_ITERATIONS where the settings ask for more."""
+    return dataclasses.replace(settings, tolerance_orders=min(settings.tolerance_orders, SEED_TOLERANCE_ORDERS),
+                               limiter_freeze_orders=min(settings.limiter_freeze_orders, SEED_FREEZE_ORDERS),
+                               max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS))
+
+
 @dataclass(frozen=True)
 class SequencedResult:
     """The finest level's result and every level's (coarse to fine); ``wall_s`` the whole
@@ -59,7 +89,9 @@ class SequencedResult:
 
     @property
     def converged(self) -> bool:
-        return all(level.converged for level in self.levels)
+        """Whether the answer (the last level) converged: a level that did not converge starts no
+        other (the next is solved directly), so the levels the answer climbed all did."""
+        return self.result.converged
 
 
 def transferred_state(source: Passage, U: np.ndarray, target: Passage) -> np.ndarray:
@@ -84,10 +116,11 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
                     first_settings: EulerSettings | None = None, cfl_start: float = SEQUENCED_CFL_START,
                     on_level=None) -> SequencedResult:
     """Solve ``meshes`` (coarse to fine) in turn, each from the last one's solution (see the module).
-    ``first_settings``: the first (coarsest) level's settings (default ``settings``); the others
-    take ``settings`` with ``cfl_start``. ``on_level(index, result)`` is called after each level.
-    A level that does not converge still starts the next; ``SequencedResult.converged`` says
-    whether all did."""
+    ``first_settings``: the first (coarsest) level's settings (default ``settings``; a ladder's
+    start: ``seed_settings``); the others take ``settings`` with ``cfl_start``. ``on_level(index,
+    result)`` is called after each level. A level after one that did not converge is solved
+    directly (from the guessed start, with ``settings``: the direct solve's path and answer);
+    ``SequencedResult.converged`` says whether the last level did."""
     if not meshes:
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()
@@ -96,9 +129,12 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
     late_freeze = max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS)
     results, previous, U = [], None, None
     for index, mesh in enumerate(meshes):
-        level_settings = (first_settings or settings) if index == 0 else later
+        direct = previous is None or not results[-1].converged
+        if direct:
+            previous = U = None
+        level_settings = (first_settings or settings) if index == 0 else settings if direct else later
         passage = Passage(mesh, conditions, level_settings)
-        if previous is None:
+        if direct:
             result = solve_passage(mesh, conditions, level_settings, passage=passage)
         else:
             initial = transferred_state(previous, U, passage)
