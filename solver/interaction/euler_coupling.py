@@ -46,7 +46,7 @@ A trailing edge closed by a dead-air wedge (``separation``) couples as on the pa
 end at the separation points; the wedge's wall faces take no flux, euler_transfer).
 Measured (A2, Re 8e5, Tu 1 %, coarse mesh): at exit Mach 0.8, with a supersonic pocket on the
 suction surface (peak 1.037), 4 outer steps; 0.85 (peak 1.094) 8 (7 before the trailing-edge
-row of the law, euler_law); 0.9 (peak 1.197) not within the default 12 (18 with max_outer 25, Y
+row of the law, euler_law); 0.9 (peak 1.197) 18 (the default max_outer 25: not within 12, Y
 0.03910; before that row, and with XFOIL's trailing-edge condition, the 9th step's Newton solution
 did not converge in 120 iterations; 8 steps before that condition); at 0.95 (peak 1.241) the first
 Newton solution of the layers did not converge in 120 iterations: the range
@@ -118,7 +118,9 @@ class EulerCouplingSettings:
     """Settings of the outer iteration; ``interaction`` those of the layers' Newton solutions."""
 
     interaction: InteractionSettings = InteractionSettings()
-    max_outer: int = 12
+    max_outer: int = 25
+    """Outer steps at most: A2 coarse at exit Mach 0.9 (peak 1.197, within SONIC_EDGE_MACH) takes 18
+    (module docstring); 12 left it flagged."""
     tolerance: float = 1e-3
     """Interface residual [V2] (module docstring)."""
 
