@@ -34,6 +34,12 @@ SAMPLES_PER_SURFACE = 1600
 MIN_SAMPLES_PER_PART = 8
 CROSSING_SAMPLES = 1600
 """Polyline points per surface for the crossing test (all pairs of segments: O(N M))."""
+ROUND_OFF_ZERO = 1e-9
+"""A sign-changing quantity whose |value| at the sampled range's first or last point is below this
+fraction of its largest |value| over the range counts as zero there (no sign, so no change into it): the
+slope of curvature at a surface's G2 join to its trailing-edge arc through a curvature ramp is zero by
+construction (bladegen.trailing_edge.CurvatureRamp; 3.9e-10 1/b^2 against at most 3.9e5 on the real B2
+file's fitted pressure surface, 1e-15 relative), its sign there round-off, and the range ends at the join."""
 
 
 def per_part(surface: BladeSurface, total: int, least: int = MIN_SAMPLES_PER_PART) -> int:
@@ -46,8 +52,12 @@ def located(surface: BladeSurface, tau: float) -> Location:
 
 
 def sign_changes(surface: BladeSurface, quantity: str, tau: np.ndarray) -> tuple[Location, ...]:
-    """Locations where `quantity` changes sign along tau, refined by Brent's method."""
-    values = surface.geometry(tau)[quantity]
+    """Locations where `quantity` changes sign along tau, refined by Brent's method; an end value within
+    round-off of zero (ROUND_OFF_ZERO) counts as zero."""
+    values = np.array(surface.geometry(tau)[quantity], dtype=float)
+    ends = [0, -1]
+    if values.size:
+        values[ends] = np.where(np.abs(values[ends]) < ROUND_OFF_ZERO * np.max(np.abs(values)), 0.0, values[ends])
     found = []
     for i in np.nonzero(sign_change_indices(values))[0]:
         root = bracketed_root(lambda t: surface.geometry(np.array([t]))[quantity][0], tau[i], tau[i + 1], xtol=1e-13)

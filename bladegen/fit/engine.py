@@ -25,7 +25,8 @@
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
    itself with both splines ending G2 on the fitted circle as the written case builds them
    (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
-   throat node at o from the blade above's arc), so the deviations reported are the written blade's.
+   throat node at o from the blade above's arc), so the deviations reported are the written blade's;
+   where that solve leaves a surface too far off, solved again surface by surface, the leading edge held.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
@@ -227,8 +228,10 @@ with the fair fit's weight."""
 JOINED_RMS_RATIO = 1.25
 """The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
 many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.11 and
-1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF); B2 with a circular nose of radius 0.008 b and 1e-5 mm decimals 140 (4 suction nodes: the
-last segment, from the throat node at x = 0.67 to the join, cannot bend to the arc)."""
+1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF), the real
+A1 file 1.042 and 1.008 (surfaces solved one by one: joined_fit); B2 with a circular nose of radius 0.008 b
+and 1e-5 mm decimals 140 (4 suction nodes: the last segment, from the throat node at x = 0.67 to the join,
+cannot bend to the arc)."""
 
 
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
@@ -238,33 +241,36 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
     surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
     angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
     whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
-    quartered, up to JOINED_RETRIES times; the rounding refused when a surface's RMS distance is more
-    than JOINED_RMS_RATIO times the fair fit's, at once: the weight is no cure for that (real A1 file:
-    suction 1.39418e-4, 1.39402e-4, 1.39466e-4 b, 2.36 times the fair fit's, pressure 3.8065e-4,
-    3.8064e-4, 3.8068e-4 b, 6.6 times, with the weights as fitted, quartered and quartered again; 7 s of
-    a 15 s fit at load 7)."""
+    quartered, up to JOINED_RETRIES times. Where a surface's RMS distance is then more than
+    JOINED_RMS_RATIO times the fair fit's, the same from the fair fit with the surfaces solved one by
+    one (_solved_per_surface); the rounding refused when that too leaves a surface beyond the ratio."""
     params = fair.parameters
     note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
         return fair, note
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
-    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
-    weights = {name: fairing[name].weight for name in SURFACES}
-    for _ in range(JOINED_RETRIES + 1):
-        try:
-            joined = solve(data, throat, params, fairness={n: math.sqrt(w) for n, w in weights.items()}, ends=ends)
-        except ValueError as error:
-            return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
-                          f"rounding is left out and the surfaces end where it begins")
-        rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
-        worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
-        broken = [name for name in SURFACES if weights[name] > 0.0
-                  and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
-        if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
+    for per_surface in (False, True):
+        ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
+        weights = {name: fairing[name].weight for name in SURFACES}
+        for _ in range(JOINED_RETRIES + 1):
+            fairness = {n: math.sqrt(w) for n, w in weights.items()}
+            try:
+                joined = (_solved_per_surface if per_surface else solve)(data, throat, params, fairness=fairness,
+                                                                        ends=ends)
+            except ValueError as error:
+                return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
+                              f"rounding is left out and the surfaces end where it begins")
+            rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
+            worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
+            broken = [name for name in SURFACES if weights[name] > 0.0
+                      and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
+            if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
+                break
+            for name in broken:
+                weights[name] *= 0.25
+        if not worse:
             break
-        for name in broken:
-            weights[name] *= 0.25
     if worse:
         name = worse[0]
         return fair, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
@@ -272,6 +278,28 @@ def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, 
                       f"times: too few nodes to bend the last segment to the arc); the rounding is left out "
                       f"and the surfaces end where it begins")
     return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
+
+
+def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict) -> Solution:
+    """The joined solve (bladegen.fit.solve with ``ends``) of each surface alone, suction then pressure,
+    over its spline parameters but P1, the leading edge (and with it both P1) held; then both surfaces
+    evaluated at the result. With the leading edge held the two surfaces share no parameter (the arc
+    the throat node is placed from is laid once, from the fair fit), so this is the joint problem over
+    those parameters, with the surfaces' trial steps no longer failing each other: in one solve a step
+    that builds no blade on one surface fails both (bladegen.fit.solve.FAILED_RESIDUAL), and the trust
+    region shrinks for both. Measured on the real A1 file, from the fair fit (8 / 4 nodes): its pressure
+    P1 lies on its construction parabola (leading-edge thickness zero, 2.5e-8 b), so every step that moves
+    it or the leading edge the way the linear model asks fails (already at 1e-4 of the Gauss-Newton
+    step); the suction's matched end scale An falls from 6.9e-3 b to 2.6e-3 b within 3 % of that step
+    (its end angle turned by 3.7 deg: it would need a curvature ramp, which a throat node on the arc
+    does not have) and is gone by 5 %. The joint solve so stopped (xtol) at 2.36 / 6.6 times the
+    wedge-ended fit's RMS distances; this one ends at 1.042 / 1.008 (75 and 7 evaluations; the one
+    Gauss-Newton step from the start predicts 1.008 / 1.002)."""
+    for name in SURFACES:
+        free = params.block(name)[2:]  # P1 (the first free node, bladegen.fit.model) held
+        params = solve({name: data[name]}, throat, params, free=free, fairness={name: fairness[name]},
+                       ends={name: ends[name]}).parameters
+    return solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=0)
 
 
 def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, rounding: RoundingFit,

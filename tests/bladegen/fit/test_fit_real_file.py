@@ -33,13 +33,18 @@ CHECKS = {"suction_convex", "pressure_at_most_one_inflection", "suction_slope_of
           "surfaces_do_not_cross", "positive_thickness"}
 
 
-@pytest.fixture(scope="module")
-def b2_real(paper_cases, paper_blades, tmp_path_factory):
+def _fitted_file(name: str, paper_cases, paper_blades, tmp_path_factory):
+    """(file's case, fitted case, fit.json) of the real file of paper blade ``name``, fitted by `bladegen fit`."""
     root = tmp_path_factory.mktemp("real")
-    source = write_real_case(root / "B2_real", paper_blades["B2"], paper_cases["B2"].blade.cascade)
-    out = root / "B2_fitted"
+    source = write_real_case(root / f"{name}_real", paper_blades[name], paper_cases[name].blade.cascade)
+    out = root / f"{name}_fitted"
     assert main(["--quiet", "fit", str(source), "--out", str(out)]) == EXIT_OK
     return source, out, json.loads((out / "fit" / "fit.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def b2_real(paper_cases, paper_blades, tmp_path_factory):
+    return _fitted_file("B2", paper_cases, paper_blades, tmp_path_factory)
 
 
 def test_the_file_is_a_real_one(b2_real):
@@ -115,7 +120,24 @@ def test_the_rounding_is_kept_as_fitted(b2_real):
     throat is the data's from the blade above's circle (the placed node at o from its arc, to 1e-12) and
     each spline meets the arc G2 (position 1e-12 b, direction 1e-9 rad, curvature 1e-6 relative).
     Measured before the fit solved the joined blade: the written suction surface 2.1e-3 b off."""
-    source, out, report = b2_real
+    _assert_rounding_kept(*b2_real)
+
+
+def test_the_real_a1_file_keeps_its_rounding(paper_cases, paper_blades, tmp_path_factory):
+    """The real A1 file (8 / 4 nodes): its rounding kept as for B2 (test above), each surface's RMS distance
+    within JOINED_RMS_RATIO of the wedge-ended fair fit's. Measured before the joined fit fell back to
+    solving the surfaces one by one (bladegen.fit.engine._solved_per_surface): refused at 2.36 / 6.6 times;
+    after: 1.042 / 1.008, RMS 6.17e-5 / 5.85e-5 b."""
+    source, out, report = _fitted_file("A1", paper_cases, paper_blades, tmp_path_factory)
+    _assert_rounding_kept(source, out, report)
+    for name in ("suction", "pressure"):
+        surface = report["surfaces"][name]
+        assert surface["rms_deviation"] < 1.25 * ROUNDING  # the file's scatter, as B2 (measured 1.07 / 1.01)
+        assert surface["fairing"]["rms_after"] <= surface["fairing"]["rms_bound"]
+
+
+def _assert_rounding_kept(source, out, report) -> None:
+    """The checks of test_the_rounding_is_kept_as_fitted on one fitted file."""
     te = report["trailing_edge"]
     fitted = case_section(load_case(out))
     for name in ("suction", "pressure"):
