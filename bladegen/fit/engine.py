@@ -26,7 +26,9 @@
    itself with both splines ending G2 on the fitted circle as the written case builds them
    (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
    throat node at o from the blade above's arc), so the deviations reported are the written blade's;
-   where that solve leaves a surface too far off, solved again surface by surface, the leading edge held.
+   where that solve leaves a surface too far off or less fair, solved again surface by surface, the
+   leading edge held; a solve that one Gauss-Newton step predicts too far off is not run, and a
+   rounding whose points are no circle within their scatter is left out at once.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
@@ -37,6 +39,7 @@ import math
 
 import numpy as np
 
+from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
 from bladegen.blade import spline_to_arc
 from bladegen.quartic import SplineError
@@ -52,7 +55,7 @@ from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import Solution, solve
+from .solve import Solution, gauss_newton_costs, solve
 from .strategy import fit_leading_edges, fit_splines
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -178,7 +181,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     rounding, rounding_throat = kept_rounding(points, data)
     rounding_note = None
     if rounding is not None:
-        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch)
+        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch,
+                                             max(floors.values()))
         if rounding_note is not None:
             rounding, rounding_throat = None, None
         else:
@@ -234,50 +238,122 @@ and 1e-5 mm decimals 140 (4 suction nodes: the last segment, from the throat nod
 cannot bend to the arc)."""
 
 
+JOINED_PREDICTED_RATIO = 3.0
+"""A joined solve (joint, or surface by surface) is not run where one Gauss-Newton step from its start
+(bladegen.fit.solve.gauss_newton_costs, the linear model of that solve) predicts a surface's RMS distance
+above this many times the wedge-ended fair fit's: the solves ended near or above their prediction.
+Measured (predicted / solved): the real B2 file joint 1.59 / 1.09 (suction) and 1.03 / 1.00, the real A1
+file joint 1.008 / 2.36 and 1.002 / 6.6 (its steps fail: _solved_per_surface), per surface 1.012 / 1.042 and
+1.047 / 1.008; B2 with a circular nose of radius 0.008 b (1e-5 mm) joint 6.7 / 12.3 (suction; 12 s of a
+20 s fit), per surface 19.2."""
+
+
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
-               rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
-    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
-    fit's parameters and weights (bladegen.fit.fair) solved again with every evaluation building the
-    surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
-    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
-    whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
-    quartered, up to JOINED_RETRIES times. Where a surface's RMS distance is then more than
-    JOINED_RMS_RATIO times the fair fit's, the same from the fair fit with the surfaces solved one by
-    one (_solved_per_surface); the rounding refused when that too leaves a surface beyond the ratio."""
+               rounding_throat: float, pitch: float, scatter: float) -> tuple[Solution, str | None]:
+    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not).
+
+    The rounding is refused at once where its points are no circle within the points' ``scatter`` [b]
+    (RoundingFit.not_a_circle) or a surface cannot end G2 on it (rounding_refusal). Else the fair fit's
+    parameters and weights (bladegen.fit.fair) are solved again with every evaluation building the
+    surfaces as the written case does (bladegen.fit.model.ArcEnd): jointly, and where that is not kept
+    surface by surface (_solved_per_surface); _joined_attempt says when one is kept. The rounding is
+    refused when neither is."""
     params = fair.parameters
-    note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
+    note = rounding.not_a_circle(scatter) or rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
         return fair, note
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
+    why = []  # why the joint and the per-surface solve are not kept
     for per_surface in (False, True):
         ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
-        weights = {name: fairing[name].weight for name in SURFACES}
-        for _ in range(JOINED_RETRIES + 1):
-            fairness = {n: math.sqrt(w) for n, w in weights.items()}
+        try:
+            joined, why_not = _joined_attempt(data, throat, fair, fairing, ends, per_surface)
+        except ValueError as error:
+            return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
+                          f"rounding is left out and the surfaces end where it begins")
+        if joined is not None:
             try:
-                joined = (_solved_per_surface if per_surface else solve)(data, throat, params, fairness=fairness,
-                                                                        ends=ends)
-            except ValueError as error:
-                return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
-                              f"rounding is left out and the surfaces end where it begins")
-            rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
-            worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
-            broken = [name for name in SURFACES if weights[name] > 0.0
-                      and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
-            if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
-                break
-            for name in broken:
-                weights[name] *= 0.25
-        if not worse:
+                laid = _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch)
+            except ValueError as error:  # the written case would not build
+                why_not = f"the fit ending on the fitted circle cannot be laid as the case builds it ({error})"
+            else:
+                why_not = _unfairer(laid, fair)
+                if why_not is None:
+                    return laid, None
+        why.append(why_not)
+    return fair, (f"solved jointly: {why[0]}; surface by surface: {why[1]}; the rounding is left out and the "
+                  f"surfaces end where it begins")
+
+
+def _joined_attempt(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, ends: dict,
+                    per_surface: bool) -> tuple[Solution | None, str | None]:
+    """(the joined solve, None) or (None, why not): ``fair``'s parameters solved with the surfaces ending on
+    the arcs ``ends`` (bladegen.fit.model.ArcEnd: the joins moving with the end angles, the throat node at o
+    from the blade above's arc), jointly or ``per_surface``; a surface whose RMS distance then exceeds the
+    fairing's bound solved again with its weight quartered, up to JOINED_RETRIES times. Not run where one
+    Gauss-Newton step from the start predicts a surface's RMS distance above JOINED_PREDICTED_RATIO times
+    the fair fit's; not kept where a surface's RMS distance ends above JOINED_RMS_RATIO times it (joined_fit
+    then checks its fairness, _unfairer). ValueError where the start builds no blade."""
+    params = fair.parameters
+    weights = {name: fairing[name].weight for name in SURFACES}
+    predicted = _predicted_rms(data, throat, params, {n: math.sqrt(w) for n, w in weights.items()}, ends, per_surface)
+    hopeless = [name for name in SURFACES if predicted[name] > JOINED_PREDICTED_RATIO * fairing[name].rms_after]
+    if hopeless:
+        name = hopeless[0]
+        return None, (f"ending the {name} spline on the fitted circle, one Gauss-Newton step predicts its RMS "
+                      f"distance {predicted[name]:.2g} b against {fairing[name].rms_after:.2g} b wedge-ended (more "
+                      f"than {JOINED_PREDICTED_RATIO:g} times: too few nodes to bend the last segment to the arc)")
+    for _ in range(JOINED_RETRIES + 1):
+        fairness = {n: math.sqrt(w) for n, w in weights.items()}
+        joined = (_solved_per_surface if per_surface else solve)(data, throat, params, fairness=fairness, ends=ends)
+        rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
+        worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
+        if worse:  # refused: a lower weight does not bring the RMS back within the ratio
+            name = worse[0]
+            return None, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
+                          f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
+                          f"times: too few nodes to bend the last segment to the arc)")
+        broken = [name for name in SURFACES if weights[name] > 0.0
+                  and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
+        if not broken:
             break
-    if worse:
-        name = worse[0]
-        return fair, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
-                      f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
-                      f"times: too few nodes to bend the last segment to the arc); the rounding is left out "
-                      f"and the surfaces end where it begins")
-    return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
+        for name in broken:
+            weights[name] *= 0.25
+    return joined, None
+
+
+def _predicted_rms(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict,
+                   per_surface: bool) -> dict[str, float]:
+    """{surface: RMS distance [b]} that one Gauss-Newton step from ``params`` predicts for the joined solve,
+    joint or (``per_surface``) as _solved_per_surface solves it; ValueError where the start builds no blade."""
+    if not per_surface:
+        costs = gauss_newton_costs(data, throat, params, fairness=fairness, ends=ends)
+    else:
+        costs = {name: gauss_newton_costs({name: data[name]}, throat, params, free=params.block(name)[2:],
+                                          fairness={name: fairness[name]}, ends={name: ends[name]})[name]
+                 for name in SURFACES}
+    return {name: math.sqrt(costs[name] / data[name].shape[0]) for name in SURFACES}
+
+
+def _unfairer(joined: Solution, fair: Solution) -> str | None:
+    """Why the joined surfaces are less fair than the wedge-ended fair fit's, or None: a surface whose slope
+    of curvature (bladegen.analysis, from P1 to the join) changes sign more often upstream of its last
+    segment than the fair fit's does over the whole surface, or more than once more in all. The last
+    segment climbs to the arc's curvature -+1/r (by the matched end scale, or through a curvature ramp whose
+    start B turns a concave surface to the convex arc), and a surface whose curvature was easing towards
+    its wedge turns its slope of curvature there once: the real B2 file's pressure side at B (x = 0.986),
+    the real A1 file's suction side at x = 0.968 in its last segment (0.847..0.999; 5 against 4 changes)."""
+    for name in SURFACES:
+        wedge = paper_sign_changes(fair.surfaces[name])
+        changes = surface_report(joined.surfaces[name], {}).slope_of_curvature_sign_changes
+        last = float(joined.parameters.spline(name).nodes[-2, 0])
+        upstream = sum(change.x < last for change in changes)
+        if upstream > wedge or len(changes) > wedge + 1:
+            return (f"ending the {name} spline on the fitted circle makes its slope of curvature change sign "
+                    f"{len(changes)} times from P1 to the join, {upstream} of them upstream of its last segment "
+                    f"(x < {last:.3f}), against the wedge-ended fit's {wedge}")
+    return None
 
 
 def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict) -> Solution:

@@ -375,12 +375,14 @@ def _off_curve(curve: PiecewiseCurve, t: np.ndarray, eta: np.ndarray) -> np.ndar
     return curve.point(t) + eta[:, None] * normal
 
 
-def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, params: BladeParameters) -> dict[str, float]:
-    """{surface: sum of squared distances [b^2]} after one Gauss-Newton step over all parameters
-    from `params`: |e + J d|^2 per surface, d the least-squares step (columns scaled to unit
-    norm, as the solver scales them), the linear model's prediction of a solve from there.
-    Raises ValueError if `params` builds no blade."""
-    problem = Problem(points, throat, params)
+def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, params: BladeParameters,
+                       free: np.ndarray | None = None, fairness: dict | None = None,
+                       ends: dict | None = None) -> dict[str, float]:
+    """{surface: sum of squared distances [b^2]} after one Gauss-Newton step over the parameters `free`
+    (default all) from `params`: |e + J d|^2 per surface, d the least-squares step (columns scaled to unit
+    norm, as the solver scales them; with `fairness` and `ends` the rows of solve's problem), the linear
+    model's prediction of a solve from there. Raises ValueError if `params` builds no blade."""
+    problem = Problem(points, throat, params, free, fairness=fairness, ends=ends)
     x = problem.base[problem.free]
     try:
         problem.evaluate(x)

@@ -24,6 +24,14 @@ from .interpolation import PointCurve
 
 ROUNDING_SHARE = 0.25  # the rounding must end within this share of each surface's points
 SAMPLES_PER_INTERVAL = 8
+CIRCLE_SIGNIFICANCE = 0.01
+"""A rounding is taken for a circle unless its residuals would arise by the points' scatter alone with
+less than this probability (RoundingFit.not_a_circle). Measured (chi-square N RMS^2 / sigma^2 with N - 3
+degrees of freedom, sigma the larger surface's scatter, bladegen.fit.scatter): the real A1, A2 and B2
+files of tests/helpers/real_blade.py (a circle of r = 0.01 b, 0.01 mm decimals) 8.0, 10.7 (p = 0.43,
+0.30: 11 and 12 points), B2 with a round nose (1e-5 mm) 1.9 (p = 0.98); the Kiock blade's trailing edge
+(../shared/validation/kiock: 7 points of a cut hand-smoothed by the digitiser, r = 0.030 b, RMS 5.1e-4 b
+against the scatter 1.4e-4 b) 90.7 with 4 degrees of freedom, p = 1e-18: no circle."""
 
 
 def rounding_start(suction: np.ndarray, pressure: np.ndarray) -> tuple[int, int]:
@@ -82,6 +90,26 @@ class RoundingFit:
         d = [np.array([np.cos(np.radians(a)), np.sin(np.radians(a))]) for a in (suction_angle, pressure_angle)]
         e = (d[0] + d[1]) / np.linalg.norm(d[0] + d[1])
         return self.centre + self.radius * e
+
+    def not_a_circle(self, scatter: float) -> str | None:
+        """Why the rounding's points are no circle, or None: the chi-square test of its residuals against
+        the points' scatter sigma = ``scatter`` [b], X = N RMS^2 / sigma^2 with N - 3 degrees of freedom
+        (the circle's centre and radius fitted), refused where X exceeds its 1 - CIRCLE_SIGNIFICANCE
+        quantile; with 3 points every circle fits them (no test)."""
+        from scipy.stats import chi2
+
+        freedom = self.points - 3
+        if freedom < 1 or scatter <= 0.0:
+            return None
+        statistic = self.points * self.rms**2 / scatter**2
+        limit = float(chi2.ppf(1.0 - CIRCLE_SIGNIFICANCE, freedom))
+        if statistic <= limit:
+            return None
+        return (f"the rounding's {self.points} points lie {self.rms:.2g} b RMS (at most {self.max_deviation:.2g} b) "
+                f"from their fitted circle of radius {self.radius:.3g} b, {self.rms / scatter:.2g} times the points' "
+                f"scatter {scatter:.2g} b (chi-square {statistic:.3g} above {limit:.3g}, its "
+                f"{1.0 - CIRCLE_SIGNIFICANCE:.0%} point with {freedom} degrees of freedom): no circle; the rounding "
+                f"is left out and the surfaces end where it begins")
 
     def report(self) -> dict:
         return {"shape": "circle", "thickness": self.thickness, "centre": self.centre.tolist(),

@@ -65,11 +65,14 @@ def test_round_nose_fitted_within_the_tolerance(fitted):
         surface = report["surfaces"][name]
         assert surface["tolerance_met"] and surface["max_deviation"] <= TOLERANCE, (kind, name, surface["max_deviation"])
         assert surface["points_excluded_trailing_edge"] > 0  # the rounded trailing edge is left out
-    # the fit with 4 suction nodes cannot end on the fitted circle: the joined re-solve's RMS is far above the
-    # wedge-ended fit's (measured 2.5e-3 and 1.4e-3 b against 1.8e-5 and 1.7e-5; bladegen.fit.engine.
-    # JOINED_RMS_RATIO), so the rounding is refused and the note says why
+    # the fit with 4 suction nodes cannot end on the fitted circle: one Gauss-Newton step from the joined
+    # solve's start predicts a suction RMS far above the wedge-ended fit's (measured on the circle file 3.4e-4
+    # b, 19 times 1.8e-5 solved surface by surface; the joint solve, 6.7 times predicted, had ended at 12 times:
+    # bladegen.fit.engine.JOINED_PREDICTED_RATIO), so the rounding is refused without a joined solve and the
+    # note says why
     te = report["trailing_edge"]
     assert te["kept"] is False and "wedge-ended" in te["note"] and "suction" in te["note"]
+    assert te["note"].count("one Gauss-Newton step predicts") == 2  # neither joined solve was run
     # the paper's thickness cannot follow these noses: nu is fitted
     assert all(report["surfaces"][name]["three_halves_thickness"] is not None for name in ("suction", "pressure"))
 
