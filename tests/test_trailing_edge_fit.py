@@ -78,3 +78,32 @@ def test_a_rounding_the_surface_cannot_reach_is_left_out():
     note = rounding_refusal(RoundingFit(ellipse.centre, 0.01, 0.0, 0.0, 10), surfaces)
     assert note is not None and note.startswith("the pressure spline cannot end G2")
     assert "not downstream of the last node" in note and "left out" in note
+
+
+@pytest.mark.parametrize("sigma", [1e-5, 6e-5, 2e-4])
+def test_a_circle_sampled_with_scatter_is_a_circle(sigma):
+    """12 points on a quarter of a circle of r = 0.01 b with Gaussian scatter sigma normal to it: the chi-square
+    test of their circle's residuals against sigma keeps it (measured: the statistic 1.3, 7.9 and 8.5 for these
+    seeds against its 99 % point 21.7; 99 of 100 other seeds kept at sigma = 6e-5, as the 1 % level says)."""
+    angle = np.linspace(-0.8, 0.8, 12)
+    normal = np.column_stack([np.cos(angle), np.sin(angle)])
+    offset = sigma * np.random.default_rng(int(sigma * 1e6)).standard_normal(12)
+    points = np.array([0.99, -0.6]) + (0.01 + offset)[:, None] * normal
+    rounding = fit_rounding(points[:7], points[6:][::-1])
+    assert rounding.radius == pytest.approx(0.01, rel=0.05)  # measured 0.4-3.2 % off: a short arc
+    assert rounding.not_a_circle(sigma) is None
+
+
+def test_a_rounding_that_is_no_circle_is_left_out():
+    """A cut of 7 points that a circle follows only to 5 times their scatter (the Kiock blade's trailing edge,
+    tests/bladegen/fit/test_fit_kiock.py, 3.6 times): its residuals are not the points' scatter, the rounding
+    is refused and the note gives the numbers; with 3 points every circle fits them, so no test."""
+    angle = np.linspace(-1.2, 1.2, 7)
+    wobble = 5e-4 * np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
+    points = np.array([0.97, -0.6]) + (0.03 + wobble)[:, None] * np.column_stack([np.cos(angle), np.sin(angle)])
+    rounding = fit_rounding(points[:4], points[3:][::-1])
+    sigma = rounding.rms / 5.0
+    note = rounding.not_a_circle(sigma)
+    assert note is not None and "no circle" in note and "left out" in note and "7 points" in note
+    assert rounding.not_a_circle(rounding.rms) is None  # at the scatter's own size it is a circle
+    assert fit_rounding(points[:2], points[1:3][::-1]).not_a_circle(1e-9) is None

@@ -43,7 +43,13 @@ def test_fit_reaches_the_points_floor(kiock):
 
 
 def test_trailing_edge_region_left_out(kiock):
+    """The trailing edge's 7 points (a cut the digitiser smoothed by hand) lie 5.1e-4 b RMS from their
+    circle, 3.6 times the points' scatter: no circle (bladegen.fit.trailing_edge.RoundingFit.not_a_circle),
+    so the fit leaves it out at once. (Kept by the per-surface joined solve, as branch fit-a1te did, its
+    pressure surface had 8 slope-of-curvature sign changes from P1 to the join against the wedge-ended
+    fit's 4, three of them new waves at x = 0.75-0.86.)"""
     points, result = kiock
+    assert result.rounding is None and "no circle" in result.rounding_note
     for name, start in zip(("suction", "pressure"), points.trailing_edge_start):
         surface = result.surface(name)
         assert np.array_equal(surface.nodes[-1], getattr(points, name)[start])
