@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from bladegen.analysis import ROUND_OFF_ZERO
 from bladegen.leading_edge import LeadingEdgeSide
 from bladegen.parse import THREE_HALVES_RANGE
 from bladegen.polycurve import PiecewiseCurve
@@ -362,9 +363,13 @@ def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def slope_sign_changes(surface, per_part: int = 200) -> int:
     """Sign changes of the slope of curvature dC/ds along a surface (its parts sampled
-    `per_part` times each), the origin left out: the nose is a singular point of dC/ds."""
+    `per_part` times each), the origin left out: the nose is a singular point of dC/ds. A |dC/ds|
+    within round-off of zero (bladegen.analysis.ROUND_OFF_ZERO of the largest) has no sign: on a
+    trailing-edge arc dC/ds is zero, and its round-off signs (|dC/ds| <= 5e-13 1/b^2) had counted 79 of
+    the 85 changes of the Kiock fit's suction surface with its rounding kept, 70-74 per surface of
+    A2_round_te and B2_round_te."""
     slope = surface.geometry(surface.sample_parameters(per_part)[1:])["dcurvature_ds"]
-    signs = np.sign(slope[slope != 0.0])
+    signs = np.sign(slope[np.abs(slope) > ROUND_OFF_ZERO * np.max(np.abs(slope))])
     return int(np.sum(signs[1:] != signs[:-1]))
 
 

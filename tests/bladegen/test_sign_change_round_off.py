@@ -46,3 +46,25 @@ def test_the_ramps_zero_slope_at_the_join_has_no_sign():
     # a value above round-off, opposite to the ramp's last samples, is a change and is counted
     beyond = _LastValue(surface, join, -np.sign(slopes[-2]) * 1e-6 * scale)
     assert len(sign_changes(beyond, "dcurvature_ds", tau)) == counted + 1
+
+
+def test_the_arcs_zero_slope_has_no_sign_in_the_fits_count():
+    """bladegen.fit.model.slope_sign_changes (the fit's whole-surface count, test_fit_kiock's) on the designed
+    round trailing edges: the arc's dC/ds is zero, its round-off (measured at most 4.9e-12 1/b^2 against a
+    largest |dC/ds| of 2.6e5-1.3e6) has no sign, so the arc adds no change to the count (it had added 64-70 per
+    surface); a wave of dC/ds well above round-off on the arc still would."""
+    from bladegen.fit.model import slope_sign_changes
+
+    for name in ("A2_round_te", "B2_round_te"):
+        for side in ("suction", "pressure"):
+            surface = case_section(load_case(CASES / name)).designed_surface(side)
+            tau = surface.sample_parameters(200)[1:]
+            slopes = surface.geometry(tau)["dcurvature_ds"]
+            on_arc = tau > surface.parts - 1
+            assert np.max(np.abs(slopes[on_arc])) < 1e-11 < ROUND_OFF_ZERO * np.max(np.abs(slopes))
+            before = np.sign(slopes[~on_arc & (np.abs(slopes) > ROUND_OFF_ZERO * np.max(np.abs(slopes)))])
+            assert slope_sign_changes(surface) == int(np.sum(before[1:] != before[:-1]))
+            middle = float(tau[on_arc][len(tau[on_arc]) // 2])  # a dC/ds opposite to the last sign before the arc
+            waved = _LastValue(surface, middle, -before[-1] * 1e-3 * np.max(np.abs(slopes)))
+            waved.sample_parameters = surface.sample_parameters
+            assert slope_sign_changes(waved) == slope_sign_changes(surface) + 1
