@@ -8,11 +8,12 @@ The blades:
 - "real files" (tests/helpers/real_blade.py): B2 and A1 with a circular rounded trailing edge
   of radius 0.01 b grafted on, 404 points in millimetres (axial chord 50 mm) rounded to
   0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
-  the fit keeps B2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit) and refuses A1's
-  after one joined solve;
+  the fit keeps B2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit) and A1's (the joint
+  solve refused, then the surfaces solved one by one);
 - B2 with a circular nose of radius 0.008 b, and with a 2:1 elliptic nose of semi-axes 0.032 b
   (along the nose direction) / 0.016 b, grafted on as well, given to 1e-5 mm: the paper's
-  leading edge misses them, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge).
+  leading edge misses them, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge); their
+  rounding is refused before any joined solve (a Gauss-Newton step predicts the misfit).
 Prints the median wall and CPU time of REPEATS runs and the fit figures, the slope-of-curvature
 sign changes after P1 of the points, of the least-squares fit and of the fair fit. Goal
 (issue 24): at most 10 s for a 400-point real blade on 2 cores.

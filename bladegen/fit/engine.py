@@ -232,7 +232,8 @@ with the fair fit's weight."""
 JOINED_RMS_RATIO = 1.25
 """The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
 many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.11 and
-1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF), the real
+1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF; refused for
+its fairness, _unfairer: 8 suction sign changes against 5), the real
 A1 file 1.042 and 1.008 (surfaces solved one by one: joined_fit); B2 with a circular nose of radius 0.008 b
 and 1e-5 mm decimals 140 (4 suction nodes: the last segment, from the throat node at x = 0.67 to the join,
 cannot bend to the arc)."""

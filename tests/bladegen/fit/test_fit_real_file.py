@@ -134,6 +134,11 @@ def test_the_real_a1_file_keeps_its_rounding(paper_cases, paper_blades, tmp_path
         surface = report["surfaces"][name]
         assert surface["rms_deviation"] < 1.25 * ROUNDING  # the file's scatter, as B2 (measured 1.07 / 1.01)
         assert surface["fairing"]["rms_after"] <= surface["fairing"]["rms_bound"]
+        # no less fair than the wedge-ended fit but for the last segment's climb to the arc's curvature
+        # (bladegen.fit.engine._unfairer; measured 5 / 3 against the least-squares 4 / 3, the suction's fifth
+        # at x = 0.968 in its last segment)
+        signs = surface["slope_of_curvature_sign_changes"]
+        assert signs["fit"] <= signs["plain_fit"] + 1
 
 
 def _assert_rounding_kept(source, out, report) -> None:
