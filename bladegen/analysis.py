@@ -39,7 +39,9 @@ ROUND_OFF_ZERO = 1e-9
 fraction of its largest |value| over the range counts as zero there (no sign, so no change into it): the
 slope of curvature at a surface's G2 join to its trailing-edge arc through a curvature ramp is zero by
 construction (bladegen.trailing_edge.CurvatureRamp; 3.9e-10 1/b^2 against at most 3.9e5 on the real B2
-file's fitted pressure surface, 1e-15 relative), its sign there round-off, and the range ends at the join."""
+file's fitted pressure surface, 1e-15 relative), its sign there round-off, and the range ends at the join.
+The fit's whole-surface count (bladegen.fit.model.slope_sign_changes) gives any such value no sign: on a
+trailing-edge arc dC/ds is zero throughout."""
 
 
 def per_part(surface: BladeSurface, total: int, least: int = MIN_SAMPLES_PER_PART) -> int:
