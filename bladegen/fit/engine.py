@@ -35,6 +35,7 @@ the parametric case text. Deterministic: no random starts, fixed grids and order
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -298,7 +299,8 @@ def _joined_attempt(data: dict, throat: ThroatCircle, fair: Solution, fairing: d
     then checks its fairness, _unfairer). ValueError where the start builds no blade."""
     params = fair.parameters
     weights = {name: fairing[name].weight for name in SURFACES}
-    predicted = _predicted_rms(data, throat, params, {n: math.sqrt(w) for n, w in weights.items()}, ends, per_surface)
+    cold = {name: dataclasses.replace(end, last={}) for name, end in ends.items()}  # the solve's warm starts untouched
+    predicted = _predicted_rms(data, throat, params, {n: math.sqrt(w) for n, w in weights.items()}, cold, per_surface)
     hopeless = [name for name in SURFACES if predicted[name] > JOINED_PREDICTED_RATIO * fairing[name].rms_after]
     if hopeless:
         name = hopeless[0]
@@ -386,8 +388,6 @@ def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, roundin
     on them that the sign-change count would otherwise see (measured on the real B2 file: one change at
     the pressure join, where dC/ds is zero on both sides). The throat node placed from the chords (ArcEnd
     warm=False), as bladegen.blade places it in the written case."""
-    import dataclasses
-
     params = joined.parameters
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
@@ -400,8 +400,6 @@ def joined_fairing(fairing, joined: Solution, name: str, count: int):
     """``fairing`` (bladegen.fit.fair.Fairing) with the joined fit's RMS distance and unfairness U after it,
     U over the quartic segments but the last, which climbs to the arc's curvature by design (as the
     solve leaves it out, bladegen.fit.solve.Problem._unfairness)."""
-    import dataclasses
-
     quartics = joined.parameters.spline(name).nodes.shape[0] - 1
     return dataclasses.replace(fairing, rms_after=float(np.sqrt(joined.cost(name) / count)),
                                unfairness_after=unfairness(joined.surfaces[name].spline.a[:quartics - 1, :5]))
