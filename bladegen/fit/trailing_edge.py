@@ -28,8 +28,8 @@ CIRCLE_SIGNIFICANCE = 0.01
 """A rounding is taken for a circle unless its residuals would arise by the points' scatter alone with
 less than this probability (RoundingFit.not_a_circle). Measured (chi-square N RMS^2 / sigma^2 with N - 3
 degrees of freedom, sigma the larger surface's scatter, bladegen.fit.scatter): the real A1, A2 and B2
-files of tests/helpers/real_blade.py (a circle of r = 0.01 b, 0.01 mm decimals) 8.0, 10.7 (p = 0.43,
-0.30: 11 and 12 points), B2 with a round nose (1e-5 mm) 1.9 (p = 0.98); the Kiock blade's trailing edge
+files of tests/helpers/real_blade.py (a circle of r = 0.01 b, 0.01 mm decimals) 8.0, 12.9, 10.7 (p = 0.43,
+0.23, 0.30: 11, 13 and 12 points), B2 with a circular and an elliptic nose (1e-5 mm) 1.9 and 2.7 (p = 0.98, 0.95); the Kiock blade's trailing edge
 (../shared/validation/kiock: 7 points of a cut hand-smoothed by the digitiser, r = 0.030 b, RMS 5.1e-4 b
 against the scatter 1.4e-4 b) 90.7 with 4 degrees of freedom, p = 1e-18: no circle."""
 
