@@ -246,8 +246,8 @@ JOINED_PREDICTED_RATIO = 3.0
 above this many times the wedge-ended fair fit's: the solves ended near or above their prediction.
 Measured (predicted / solved): the real B2 file joint 1.59 / 1.09 (suction) and 1.03 / 1.00, the real A1
 file joint 1.008 / 2.36 and 1.002 / 6.6 (its steps fail: _solved_per_surface), per surface 1.012 / 1.042 and
-1.047 / 1.008; B2 with a circular nose of radius 0.008 b (1e-5 mm) joint 6.7 / 12.3 (suction; 12 s of a
-20 s fit), per surface 19.2."""
+1.047 / 1.008; B2 with a circular nose of radius 0.008 b (1e-5 mm) joint 6.7 / 12.3 (suction), per surface
+19.2 (the fit 24.7 s CPU with both solves run, 6.8 s without, side by side at load 13)."""
 
 
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
