@@ -31,17 +31,22 @@
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
    itself with both splines ending G2 on the fitted circle as the written case builds them
    (bladegen.fit.model.ArcEnd: the join for the end angle, the curvature ramp where needed, the
-   throat node at o from the blade above's arc), so the deviations reported are the written blade's.
+   throat node at o from the blade above's arc), so the deviations reported are the written blade's;
+   where that solve leaves a surface too far off or less fair, solved again surface by surface, the
+   leading edge held; a solve that one Gauss-Newton step predicts too far off is not run, and a
+   rounding whose points are no circle within their scatter is left out at once.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
+from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
 from bladegen.blade import spline_to_arc
 from bladegen.quartic import SplineError
@@ -57,7 +62,7 @@ from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import Solution, solve
+from .solve import Solution, gauss_newton_costs, solve
 from .strategy import fit_leading_edges, fit_splines
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -217,7 +222,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     rounding, rounding_throat = kept_rounding(points, data)
     rounding_note = None
     if rounding is not None:
-        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch)
+        solution, rounding_note = joined_fit(data, throat, solution, fairing, rounding, rounding_throat, points.pitch,
+                                             max(floors.values()))
         if rounding_note is not None:
             rounding, rounding_throat = None, None
         else:
@@ -269,51 +275,152 @@ with the fair fit's weight."""
 JOINED_RMS_RATIO = 1.25
 """The joined fit replaces the wedge-ended fair fit only with each surface's RMS distance within this
 many times the latter's. Measured: the real B2 file 1.09 (suction) and 1.00, the real A2 file 1.11 and
-1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF); B2 with a circular nose of radius 0.008 b and 1e-5 mm decimals 140 (4 suction nodes: the
-last segment, from the throat node at x = 0.67 to the join, cannot bend to the arc)."""
+1.09 (1.20 and 1.11 while round-off failed some throat placements, bladegen.throat.ROUND_OFF; refused for
+its fairness, _unfairer: 8 suction sign changes against 5), the real
+A1 file 1.042 and 1.008 (surfaces solved one by one: joined_fit); B2 with a circular nose of radius 0.008 b
+and 1e-5 mm decimals 140 (4 suction nodes: the last segment, from the throat node at x = 0.67 to the join,
+cannot bend to the arc)."""
+
+
+JOINED_PREDICTED_RATIO = 3.0
+"""A joined solve (joint, or surface by surface) is not run where one Gauss-Newton step from its start
+(bladegen.fit.solve.gauss_newton_costs, the linear model of that solve) predicts a surface's RMS distance
+above this many times the wedge-ended fair fit's: the solves ended near or above their prediction.
+Measured (predicted / solved): the real B2 file joint 1.59 / 1.09 (suction) and 1.03 / 1.00, the real A1
+file joint 1.008 / 2.36 and 1.002 / 6.6 (its steps fail: _solved_per_surface), per surface 1.012 / 1.042 and
+1.047 / 1.008; B2 with a circular nose of radius 0.008 b (1e-5 mm) joint 6.7 / 12.3 (suction), per surface
+19.2 (the fit 24.7 s CPU with both solves run, 6.8 s without, side by side at load 13)."""
 
 
 def joined_fit(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, rounding: RoundingFit,
-               rounding_throat: float, pitch: float) -> tuple[Solution, str | None]:
-    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not): the fair
-    fit's parameters and weights (bladegen.fit.fair) solved again with every evaluation building the
-    surfaces as the written case does (bladegen.fit.model.ArcEnd), the joins moving with the end
-    angles and the throat node placed from the blade above's arc at o = ``rounding_throat``; a surface
-    whose RMS distance then exceeds the fairing's bound (bladegen.fit.fair) solved again with its weight
-    quartered, up to JOINED_RETRIES times; the rounding refused when a surface's RMS distance is more
-    than JOINED_RMS_RATIO times the fair fit's, at once: the weight is no cure for that (real A1 file:
-    suction 1.39418e-4, 1.39402e-4, 1.39466e-4 b, 2.36 times the fair fit's, pressure 3.8065e-4,
-    3.8064e-4, 3.8068e-4 b, 6.6 times, with the weights as fitted, quartered and quartered again; 7 s of
-    a 15 s fit at load 7)."""
+               rounding_throat: float, pitch: float, scatter: float) -> tuple[Solution, str | None]:
+    """(the fit with both splines ending on the fitted circle, None), or (``fair``, why not).
+
+    The rounding is refused at once where its points are no circle within the points' ``scatter`` [b]
+    (RoundingFit.not_a_circle) or a surface cannot end G2 on it (rounding_refusal). Else the fair fit's
+    parameters and weights (bladegen.fit.fair) are solved again with every evaluation building the
+    surfaces as the written case does (bladegen.fit.model.ArcEnd): jointly, and where that is not kept
+    surface by surface (_solved_per_surface); _joined_attempt says when one is kept. The rounding is
+    refused when neither is."""
     params = fair.parameters
-    note = rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
+    note = rounding.not_a_circle(scatter) or rounding_refusal(rounding, {name: params.spline(name) for name in SURFACES})
     if note is not None:
         return fair, note
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
-    ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
-    weights = {name: fairing[name].weight for name in SURFACES}
-    for _ in range(JOINED_RETRIES + 1):
+    why = []  # why the joint and the per-surface solve are not kept
+    for per_surface in (False, True):
+        ends = {name: ArcEnd(ellipse, name, float(rounding_throat), float(pitch)) for name in SURFACES}
         try:
-            joined = solve(data, throat, params, fairness={n: math.sqrt(w) for n, w in weights.items()}, ends=ends)
+            joined, why_not = _joined_attempt(data, throat, fair, fairing, ends, per_surface)
         except ValueError as error:
             return fair, (f"the fit's surfaces cannot be started ending G2 on the fitted circle ({error}); the "
                           f"rounding is left out and the surfaces end where it begins")
+        if joined is not None:
+            try:
+                laid = _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch)
+            except ValueError as error:  # the written case would not build
+                why_not = f"the fit ending on the fitted circle cannot be laid as the case builds it ({error})"
+            else:
+                why_not = _unfairer(laid, fair)
+                if why_not is None:
+                    return laid, None
+        why.append(why_not)
+    return fair, (f"solved jointly: {why[0]}; surface by surface: {why[1]}; the rounding is left out and the "
+                  f"surfaces end where it begins")
+
+
+def _joined_attempt(data: dict, throat: ThroatCircle, fair: Solution, fairing: dict, ends: dict,
+                    per_surface: bool) -> tuple[Solution | None, str | None]:
+    """(the joined solve, None) or (None, why not): ``fair``'s parameters solved with the surfaces ending on
+    the arcs ``ends`` (bladegen.fit.model.ArcEnd: the joins moving with the end angles, the throat node at o
+    from the blade above's arc), jointly or ``per_surface``; a surface whose RMS distance then exceeds the
+    fairing's bound solved again with its weight quartered, up to JOINED_RETRIES times. Not run where one
+    Gauss-Newton step from the start predicts a surface's RMS distance above JOINED_PREDICTED_RATIO times
+    the fair fit's; not kept where a surface's RMS distance ends above JOINED_RMS_RATIO times it (joined_fit
+    then checks its fairness, _unfairer). ValueError where the start builds no blade."""
+    params = fair.parameters
+    weights = {name: fairing[name].weight for name in SURFACES}
+    cold = {name: dataclasses.replace(end, last={}) for name, end in ends.items()}  # the solve's warm starts untouched
+    predicted = _predicted_rms(data, throat, params, {n: math.sqrt(w) for n, w in weights.items()}, cold, per_surface)
+    hopeless = [name for name in SURFACES if predicted[name] > JOINED_PREDICTED_RATIO * fairing[name].rms_after]
+    if hopeless:
+        name = hopeless[0]
+        return None, (f"ending the {name} spline on the fitted circle, one Gauss-Newton step predicts its RMS "
+                      f"distance {predicted[name]:.2g} b against {fairing[name].rms_after:.2g} b wedge-ended (more "
+                      f"than {JOINED_PREDICTED_RATIO:g} times: too few nodes to bend the last segment to the arc)")
+    for _ in range(JOINED_RETRIES + 1):
+        fairness = {n: math.sqrt(w) for n, w in weights.items()}
+        joined = (_solved_per_surface if per_surface else solve)(data, throat, params, fairness=fairness, ends=ends)
         rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
         worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
+        if worse:  # refused: a lower weight does not bring the RMS back within the ratio
+            name = worse[0]
+            return None, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
+                          f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
+                          f"times: too few nodes to bend the last segment to the arc)")
         broken = [name for name in SURFACES if weights[name] > 0.0
                   and joined.cost(name) > data[name].shape[0] * fairing[name].rms_bound ** 2]
-        if not broken or worse:  # done, or refused: a lower weight does not bring the RMS back within the ratio
+        if not broken:
             break
         for name in broken:
             weights[name] *= 0.25
-    if worse:
-        name = worse[0]
-        return fair, (f"ending the {name} spline on the fitted circle takes its RMS distance to {rms[name]:.2g} b "
-                      f"against {fairing[name].rms_after:.2g} b wedge-ended (more than {JOINED_RMS_RATIO:g} "
-                      f"times: too few nodes to bend the last segment to the arc); the rounding is left out "
-                      f"and the surfaces end where it begins")
-    return _laid_as_written(data, throat, joined, rounding, rounding_throat, pitch), None
+    return joined, None
+
+
+def _predicted_rms(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict,
+                   per_surface: bool) -> dict[str, float]:
+    """{surface: RMS distance [b]} that one Gauss-Newton step from ``params`` predicts for the joined solve,
+    joint or (``per_surface``) as _solved_per_surface solves it; ValueError where the start builds no blade."""
+    if not per_surface:
+        costs = gauss_newton_costs(data, throat, params, fairness=fairness, ends=ends)
+    else:
+        costs = {name: gauss_newton_costs({name: data[name]}, throat, params, free=params.block(name)[2:],
+                                          fairness={name: fairness[name]}, ends={name: ends[name]})[name]
+                 for name in SURFACES}
+    return {name: math.sqrt(costs[name] / data[name].shape[0]) for name in SURFACES}
+
+
+def _unfairer(joined: Solution, fair: Solution) -> str | None:
+    """Why the joined surfaces are less fair than the wedge-ended fair fit's, or None: a surface whose slope
+    of curvature (bladegen.analysis, from P1 to the join) changes sign more often upstream of its last
+    segment than the fair fit's does over the whole surface, or more than once more in all. The last
+    segment climbs to the arc's curvature -+1/r (by the matched end scale, or through a curvature ramp whose
+    start B turns a concave surface to the convex arc), and a surface whose curvature was easing towards
+    its wedge turns its slope of curvature there once: the real B2 file's pressure side at B (x = 0.986),
+    the real A1 file's suction side at x = 0.968 in its last segment (0.847..0.999; 5 against 4 changes)."""
+    for name in SURFACES:
+        wedge = paper_sign_changes(fair.surfaces[name])
+        changes = surface_report(joined.surfaces[name], {}).slope_of_curvature_sign_changes
+        last = float(joined.parameters.spline(name).nodes[-2, 0])
+        upstream = sum(change.x < last for change in changes)
+        if upstream > wedge or len(changes) > wedge + 1:
+            return (f"ending the {name} spline on the fitted circle makes its slope of curvature change sign "
+                    f"{len(changes)} times from P1 to the join, {upstream} of them upstream of its last segment "
+                    f"(x < {last:.3f}), against the wedge-ended fit's {wedge}")
+    return None
+
+
+def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict) -> Solution:
+    """The joined solve (bladegen.fit.solve with ``ends``) of each surface alone, suction then pressure,
+    over its spline parameters but P1, the leading edge (and with it both P1) held; then both surfaces
+    evaluated at the result. With the leading edge held the two surfaces share no parameter (the arc
+    the throat node is placed from is laid once, from the fair fit), so this is the joint problem over
+    those parameters, with the surfaces' trial steps no longer failing each other: in one solve a step
+    that builds no blade on one surface fails both (bladegen.fit.solve.FAILED_RESIDUAL), and the trust
+    region shrinks for both. Measured on the real A1 file, from the fair fit (8 / 4 nodes): its pressure
+    P1 lies on its construction parabola (leading-edge thickness zero, 2.5e-8 b), so every step that moves
+    it or the leading edge the way the linear model asks fails (already at 1e-4 of the Gauss-Newton
+    step); the suction's matched end scale An falls from 6.9e-3 b to 2.6e-3 b within 3 % of that step
+    (its end angle turned by 3.7 deg: it would need a curvature ramp, which a throat node on the arc
+    does not have) and is gone by 5 %. The joint solve so stopped (xtol) at 2.36 / 6.6 times the
+    wedge-ended fit's RMS distances; this one ends at 1.042 / 1.008 (75 and 7 evaluations; the one
+    Gauss-Newton step from the start predicts 1.008 / 1.002)."""
+    for name in SURFACES:
+        free = params.block(name)[2:]  # P1 (the first free node, bladegen.fit.model) held
+        params = solve({name: data[name]}, throat, params, free=free, fairness={name: fairness[name]},
+                       ends={name: ends[name]}).parameters
+    return solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=0)
 
 
 def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, rounding: RoundingFit,
@@ -323,8 +430,6 @@ def _laid_as_written(data: dict, throat: ThroatCircle, joined: Solution, roundin
     on them that the sign-change count would otherwise see (measured on the real B2 file: one change at
     the pressure join, where dC/ds is zero on both sides). The throat node placed from the chords (ArcEnd
     warm=False), as bladegen.blade places it in the written case."""
-    import dataclasses
-
     params = joined.parameters
     angles = params.suction.end_angle, params.pressure.end_angle
     ellipse = TrailingEdgeEllipse.build(rounding.tip(*angles), rounding.thickness, 1.0, *angles, "fit")
@@ -337,8 +442,6 @@ def joined_fairing(fairing, joined: Solution, name: str, count: int):
     """``fairing`` (bladegen.fit.fair.Fairing) with the joined fit's RMS distance and unfairness U after it,
     U over the quartic segments but the last, which climbs to the arc's curvature by design (as the
     solve leaves it out, bladegen.fit.solve.Problem._unfairness)."""
-    import dataclasses
-
     quartics = joined.parameters.spline(name).nodes.shape[0] - 1
     return dataclasses.replace(fairing, rms_after=float(np.sqrt(joined.cost(name) / count)),
                                unfairness_after=unfairness(joined.surfaces[name].spline.a[:quartics - 1, :5]))
