@@ -25,7 +25,11 @@
    of step 5 solved again with the shoulder mu w^(5/2) / (w0 + w)^2 free on both sides and nu the
    circular nose's (bladegen.fit.model.LeadingEdgeParameters.circular_nu), from each of
    SHOULDER_STARTS; the lowest misfit kept if it lowers the BIC (mu and w0 two more parameters per
-   surface, less nu's if that was fitted) and its keys lie in the case's ranges.
+   surface, less nu's if that was fitted), its keys lie in the case's ranges and it brings both
+   surfaces within the tolerance. (Without that last condition the real A2 file, the paper's nose
+   rounded to 0.01 mm, took a shoulder of width 1e-6 b on both sides that lowered the BIC by fitting
+   the rounding's scatter at the front, still 1.96e-4 b off, and its trailing-edge rounding was then
+   refused: measured after the merge of branch nose-jump.)
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
@@ -160,7 +164,9 @@ def _shouldered(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Sol
     best = min(trials, key=lambda trial: sum(trial.cost(name) for name in SURFACES))
     extra = (best.parameters.leading_edge.size - solution.parameters.leading_edge.size) // 2  # per surface
     gain = sum(bic(solution, name) - bic(best, name) - extra * np.log(data[name].shape[0]) for name in SURFACES)
-    return best if gain > 0.0 else None
+    if gain <= 0.0 or any(deviations(best, name)[0] > tolerance for name in SURFACES):
+        return None  # kept only where it does what it is for: a nose with a jump fitted within the tolerance
+    return best
 
 
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
@@ -382,23 +388,39 @@ def _predicted_rms(data: dict, throat: ThroatCircle, params, fairness: dict, end
 
 
 def _unfairer(joined: Solution, fair: Solution) -> str | None:
-    """Why the joined surfaces are less fair than the wedge-ended fair fit's, or None: a surface whose slope
-    of curvature (bladegen.analysis, from P1 to the join) changes sign more often upstream of its last
-    segment than the fair fit's does over the whole surface, or more than once more in all. The last
-    segment climbs to the arc's curvature -+1/r (by the matched end scale, or through a curvature ramp whose
-    start B turns a concave surface to the convex arc), and a surface whose curvature was easing towards
-    its wedge turns its slope of curvature there once: the real B2 file's pressure side at B (x = 0.986),
-    the real A1 file's suction side at x = 0.968 in its last segment (0.847..0.999; 5 against 4 changes)."""
+    """Why the joined surfaces are less fair than the wedge-ended fair fit's, or None: a surface less fair
+    by both measures, the paper's and the fit's own. The paper's: its slope of curvature (bladegen.analysis,
+    from P1 to the join) changes sign more often upstream of its last segment than the fair fit's does over
+    the whole surface, or more than once more in all. The fit's own: its unfairness U = int (dC/ds)^2 ds
+    (bladegen.fit.fairness.unfairness, the measure the fair fit minimises) over the quartic segments but
+    the last above the wedge-ended fit's over the same segments (_upstream_unfairness). The last segment climbs to the arc's
+    curvature -+1/r (by the matched end scale, or through a curvature ramp whose start B turns a concave
+    surface to the convex arc), and a surface whose curvature was easing towards its wedge turns its slope
+    of curvature there once: the real B2 file's pressure side at B (x = 0.986), the real A1 file's suction
+    side at x = 0.968 in its last segment (0.847..0.999; 5 against 4 changes). Both measures because they
+    disagree: the real A2 file's joined suction side changes sign 8 times (7 upstream) against the wedge
+    fit's 5, a wave of dC/ds at x = 0.167-0.173, yet its U is the lower, and its Euler surface Mach number
+    the smoother (5.6 / 16.7 times the file's, against 3.8 / 13.5 with the rounding left out, and the exit
+    angle 0.02 deg from the file's against 0.61 deg)."""
     for name in SURFACES:
         wedge = paper_sign_changes(fair.surfaces[name])
         changes = surface_report(joined.surfaces[name], {}).slope_of_curvature_sign_changes
         last = float(joined.parameters.spline(name).nodes[-2, 0])
         upstream = sum(change.x < last for change in changes)
-        if upstream > wedge or len(changes) > wedge + 1:
+        smoothness = {fit: _upstream_unfairness(solution, name) for fit, solution in (("joined", joined), ("wedge", fair))}
+        if (upstream > wedge or len(changes) > wedge + 1) and smoothness["joined"] > smoothness["wedge"]:
             return (f"ending the {name} spline on the fitted circle makes its slope of curvature change sign "
                     f"{len(changes)} times from P1 to the join, {upstream} of them upstream of its last segment "
-                    f"(x < {last:.3f}), against the wedge-ended fit's {wedge}")
+                    f"(x < {last:.3f}), against the wedge-ended fit's {wedge}, and its unfairness int (dC/ds)^2 ds "
+                    f"{smoothness['joined']:.4g} against {smoothness['wedge']:.4g}")
     return None
+
+
+def _upstream_unfairness(solution: Solution, name: str) -> float:
+    """U = int (dC/ds)^2 ds of ``solution``'s ``name`` surface over its quartic segments but the last
+    (bladegen.fit.fairness.unfairness; the last segment of a joined fit climbs to the arc's curvature)."""
+    quartics = solution.parameters.spline(name).nodes.shape[0] - 1
+    return unfairness(solution.surfaces[name].spline.a[:quartics - 1, :5])
 
 
 def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict, ends: dict) -> Solution:
