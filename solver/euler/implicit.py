@@ -51,6 +51,13 @@ KRYLOV_RTOL = 0.1
 KRYLOV_RTOL_MIN = 1e-3
 KRYLOV_RTOL_LAST = 0.5
 KRYLOV_MAX = 30
+DIRECTIONS_CELLS = 50_000
+"""Below this many cells the Newton GMRES keeps its preconditioned directions even with fixed LU
+factors (krylov.gmres flexible): they cost 4 x 4 x KRYLOV_MAX bytes a cell (0.47 kB, float32) and save
+one solve a Newton step. Measured on A2 medium at exit Mach 0.8 (23,548 cells, idle, medians of 5):
+the ladder 1.12-1.20 s wall in four sets with them (one more at 1.36-1.45) against 1.17-1.26 s in four
+without (22 against 25 solves), for 11 MB;
+on finer (84,624 cells) and up the memory matters more (39 MB on finer, 135 MB on finest)."""
 FD_STEP = 1e-7
 NEWTON_ORDERS = 2.75
 NEWTON_DISSIPATION = 0.75
@@ -216,7 +223,7 @@ class NewtonKrylov(BackwardEuler):
             return diagonal * v + (shifted - r_flat) / e
 
         dU, iterations, relative = gmres(product, self._solve, -r_flat, rtol, KRYLOV_MAX, basis_dtype=self.basis_dtype,
-                                         flexible=not getattr(self.factors, "fixed", False))
+                                         flexible=not getattr(self.factors, "fixed", False) or U.shape[0] < DIRECTIONS_CELLS)
         self.steps_on_factors += 1
         self.krylov_iterations += iterations
         self.failed = relative > rtol
