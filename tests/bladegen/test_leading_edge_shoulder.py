@@ -9,28 +9,22 @@ B-spline stays within LEADING_EDGE_TOLERANCE = 1e-11 chords of it.
 
 from __future__ import annotations
 
-import copy
-import tomllib
 
 import numpy as np
 import pytest
 from helpers import CASES
+from helpers.leading_edge_checks import a1_blade, a1_case_data, assert_contact_at_p1_and_nose, assert_derivatives_agree
 
 from bladegen.app.case import parse_case
-from bladegen.blade import build_spline_blade
 from bladegen.bspline import LEADING_EDGE_TOLERANCE
 from bladegen.errors import CaseError
 from bladegen.leading_edge import LeadingEdgeSide
-from bladegen.polycurve import curvature_terms
 
 SHOULDER = {"suction": (-0.04, 0.002), "pressure": (0.03, 0.01)}  # (mu [b^(1/2)], w0 [b]): thinner / fuller after the nose
-P1_TOLERANCE = 1e-9  # as tests/bladegen/test_leading_edge.py: the 4x4 solve's round-off, with margin
 
 
 def a1_with(shoulder: dict | None, nu: float | None = None) -> dict:
-    with (CASES / "A1" / "case.toml").open("rb") as file:
-        data = tomllib.load(file)
-    data = copy.deepcopy(data)
+    data = a1_case_data()
     for side, (mu, w0) in (shoulder or {}).items():
         data["leading_edge"][side].update(shoulder_thickness=mu, shoulder_width=w0)
         if nu is not None:
@@ -38,20 +32,16 @@ def a1_with(shoulder: dict | None, nu: float | None = None) -> dict:
     return data
 
 
-def blade(data: dict):
-    return build_spline_blade(parse_case(data, "cases/A1/case.toml", CASES / "A1").blade, "A1")
-
-
 @pytest.fixture(scope="module")
 def shouldered():
-    return blade(a1_with(SHOULDER, nu=-3.5))
+    return a1_blade(a1_with(SHOULDER, nu=-3.5))
 
 
 def test_no_shoulder_is_the_papers_leading_edge_exactly():
     data = a1_with(None)
     for side in ("suction", "pressure"):
         data["leading_edge"][side]["shoulder_thickness"] = 0.0
-    paper, zero = blade(a1_with(None)), blade(data)
+    paper, zero = a1_blade(a1_with(None)), a1_blade(data)
     u = np.linspace(0.0, 1.0, 257)
     for a, b in zip(paper.surfaces(), zero.surfaces()):
         assert a.leading_edge.mu == 0.0 and np.array_equal(a.leading_edge.c, b.leading_edge.c)
@@ -85,19 +75,9 @@ def test_a_shoulder_needs_its_width():
 
 def test_third_order_contact_at_p1_and_the_nose_curvature(shouldered, paper_cases):
     le_spec = paper_cases["A1"].blade.leading_edge
-    beta = np.radians(le_spec.construction_angle)
     for surface, side in zip(shouldered.surfaces(), (le_spec.suction, le_spec.pressure)):
         assert (surface.leading_edge.mu, surface.leading_edge.w0) == SHOULDER[surface.name]
-        le = surface.leading_edge.derivatives(np.array(1.0), 3)
-        sp = [surface.spline.derivative(np.array(0.0), k) for k in range(4)]
-        c_le, dc_le, v_le = curvature_terms(le[1], le[2], le[3])
-        c_sp, dc_sp, v_sp = curvature_terms(sp[1], sp[2], sp[3])
-        assert np.linalg.norm(le[0] - sp[0]) < 1e-14
-        assert abs(le[1][0] * sp[1][1] - le[1][1] * sp[1][0]) / (np.linalg.norm(le[1]) * np.linalg.norm(sp[1])) < 1e-13
-        assert abs(c_le - c_sp) <= P1_TOLERANCE * abs(c_sp)
-        assert abs(dc_le / v_le - dc_sp / v_sp) <= P1_TOLERANCE * max(1.0, abs(dc_sp / v_sp))
-        nose = abs(surface.geometry(np.array([0.0]))["curvature"][0])
-        assert nose == pytest.approx(2.0 / (side.root_thickness**2 * np.cos(beta)), rel=1e-12)
+        assert_contact_at_p1_and_nose(surface, side.root_thickness, le_spec.construction_angle)
 
 
 def test_the_thickness_and_its_root_beyond_the_shoulder(shouldered):
@@ -114,36 +94,12 @@ def test_the_thickness_and_its_root_beyond_the_shoulder(shouldered):
         assert abs(term - (le.mu * np.sqrt(far) - 2.0 * le.mu * le.w0 / np.sqrt(far))) <= 3.0 * abs(le.mu) * np.sqrt(far) / 400.0**2
 
 
-def _curve_from_thickness(le):
-    """u -> P(u) = (w, p(w)) + T(w) N(w), w = w1 u^2, from le.thickness directly."""
-    e1, e2 = le.parabola.e1, le.parabola.e2
-
-    def curve(u):
-        w = le.w1 * u**2
-        slope = e1 + 2.0 * e2 * w
-        normal = le.side * np.stack([-slope, np.ones_like(w)], axis=-1) / np.sqrt(1.0 + slope**2)[..., None]
-        return np.stack([w, e1 * w + e2 * w**2], axis=-1) + le.thickness(w)[..., None] * normal
-
-    return curve
-
-
 def test_closed_form_derivatives_agree_with_the_curve(shouldered):
     """Fourth-order central differences (step h = 1e-4 in u, below the shoulder's scale sqrt(w0 / w1),
     0.14 on the suction side: truncation O(h^4), round-off about 1e-16 / h^k for the k-th, 1e-4 for the third)."""
     u = np.linspace(0.02, 0.98, 49)
     h = 1e-4
-    for surface in shouldered.surfaces():
-        le = surface.leading_edge
-        curve = _curve_from_thickness(le)
-        closed = le.derivatives(u, 3)
-        assert np.allclose(closed[0], curve(u), rtol=0.0, atol=1e-15)
-        f = {k: curve(u + k * h) for k in range(-3, 4)}
-        first = (f[-2] - 8 * f[-1] + 8 * f[1] - f[2]) / (12 * h)
-        second = (-f[-2] + 16 * f[-1] - 30 * f[0] + 16 * f[1] - f[2]) / (12 * h**2)
-        third = (f[-3] - 8 * f[-2] + 13 * f[-1] - 13 * f[1] + 8 * f[2] - f[3]) / (8 * h**3)
-        for k, estimate, tolerance in ((1, first, 1e-10), (2, second, 1e-6), (3, third, 1e-3)):
-            scale = np.max(np.abs(closed[k]))
-            assert np.max(np.abs(closed[k] - estimate)) < tolerance * scale, (surface.name, k)
+    assert_derivatives_agree(shouldered.surfaces(), u, h, (1e-10, 1e-6, 1e-3))
 
 
 def test_batch_builds_the_sides_one_by_one_builds(shouldered, paper_cases):
