@@ -49,8 +49,6 @@ import scipy.sparse.linalg as spla
 
 from . import pardiso
 from .errors import EulerInputError, LinearSolverError
-from .incomplete import IncompleteFactors
-from .multigrid import MultigridSolves
 from .ordering import nested_dissection
 from .registry import Registry
 
@@ -123,17 +121,24 @@ def pardiso_factors(precision: str = "single") -> pardiso.PardisoLU:
 
 
 @LU_SOLVERS.register("ilu0")
-def incomplete_factors(precision: str = "single") -> IncompleteFactors:
+def incomplete_factors(precision: str = "single"):
     """Block ILU(0)-GMRES solves (``incomplete.py``; the factors are single precision, the
-    ``precision`` setting does not apply; numba, no MKL)."""
+    ``precision`` setting does not apply; numba, no MKL). Imported here, when chosen: its GMRES
+    (``krylov.py``) is compiled by numba, which a case that only names a solver must not load
+    (tests/app/test_startup_imports.py)."""
+    from .incomplete import IncompleteFactors
+
     _dtype(precision)
     return IncompleteFactors()
 
 
 @LU_SOLVERS.register("multigrid")
-def multigrid_solves(precision: str = "single") -> MultigridSolves:
+def multigrid_solves(precision: str = "single"):
     """Agglomeration-multigrid-GMRES solves (``multigrid.py``; smoothers single precision, the
-    ``precision`` setting does not apply); EulerInputError where MKL is not installed."""
+    ``precision`` setting does not apply); EulerInputError where MKL is not installed. Imported
+    when chosen, as incomplete_factors."""
+    from .multigrid import MultigridSolves
+
     _dtype(precision)
     _require_mkl("multigrid", pardiso.available())
     return MultigridSolves()

@@ -240,6 +240,7 @@ def load():
     """Call every kernel once on a one-cell, one-face problem of the solver's array types, so that
     numba initialises itself and loads (or, with an empty cache, compiles) them when this module is
     imported rather than in the first solve: A2 medium's solve timed without that fixed cost."""
+    from . import gram_schmidt  # noqa: F401 - the single-precision GMRES basis's pass, loaded on import
     from .state import physical_flux, to_conservative, to_primitive
 
     one = np.ones((1, 4))

@@ -4,30 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .compiled import compiled
-
 
 def norm(x):
     """2-norm of an array by einsum: np.linalg.norm's threaded BLAS dot took 4.8 ms on average
     for 94,200 values on a busy 2-core machine (0.58 s of an 8.2 s solve), einsum ~0.03 ms."""
     x = np.ravel(x)
     return float(np.sqrt(np.einsum("i,i->", x, x)))
-
-
-@compiled
-def _orthogonalise(basis, k, w, h):
-    """One classical Gram-Schmidt pass of w (float64) against the rows basis[:k] of any float
-    type: h = basis[:k] w, w -= h basis[:k], every product and sum in float64 (no float64 copy of
-    the basis, which numpy's mixed-type products would make)."""
-    n = w.shape[0]
-    for i in range(k):
-        total = 0.0
-        for j in range(n):
-            total += basis[i, j] * w[j]
-        h[i] = total
-    for i in range(k):
-        for j in range(n):
-            w[j] -= h[i] * basis[i, j]
 
 
 def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype=np.float64, flexible=True):
@@ -46,7 +28,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     to 7 digits (half the memory of the directions: 81 -> 41 MB for 30 vectors on 85k cells).
 
     ``basis_dtype`` np.float32 stores the orthonormal basis V in single precision too (the
-    products with it in float64, ``_orthogonalise``): half its memory (80 -> 40 MB for 31 vectors
+    products with it in float64, ``gram_schmidt.orthogonalise``): half its memory (80 -> 40 MB for 31 vectors
     on A2 finer). A stored v_k = fl32(w / h_k+1,k) then carries a relative error of ~6e-8, so the
     relation A Z_k = V_k+1 H_k and the residual estimate hold to ~1e-7 |rhs|: for tolerances of
     1e-3 and looser (the Newton steps'), not for deep solves. A single-precision preconditioner
@@ -59,6 +41,8 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     beta = norm(rhs)
     basis = np.empty((max_iterations + 1, len(rhs)), basis_dtype)
     single = basis.dtype != np.float64
+    if single:
+        from .gram_schmidt import orthogonalise  # numba, loaded only for a single-precision basis
     directions = np.empty((max_iterations, len(rhs)), np.float32) if flexible else None
     hessenberg = np.zeros((max_iterations + 1, max_iterations))
     h = np.empty(max_iterations)
@@ -74,7 +58,7 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
         w = matvec(direction.astype(np.float64))
         for _ in range(passes):
             if single:
-                _orthogonalise(basis, k, w, h)
+                orthogonalise(basis, k, w, h)
                 hessenberg[:k, k - 1] += h[:k]
             else:
                 projection = np.einsum("ij,j->i", basis[:k], w)
@@ -94,4 +78,3 @@ def gmres(matvec, precondition, rhs, rtol, max_iterations, passes=2, basis_dtype
     return x, k, relative
 
 
-_orthogonalise(np.zeros((1, 1), np.float32), 1, np.zeros(1), np.zeros(1))  # numba loads it now, not in a solve
