@@ -53,7 +53,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from bladegen.app.run.sequencing import solve_levels  # noqa: E402 - after sys.path.insert
-from meshing.sizing import LEVELS, blade_points  # noqa: E402
+from meshing.sizing import LEVELS, blade_points  # noqa: E402 - after sys.path.insert
 
 MEDIUM_POINTS = 200
 """Blade points per surface on the medium level (the case default [mesh] surface_points)."""
