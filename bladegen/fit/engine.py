@@ -464,9 +464,8 @@ def joined_fairing(fairing, joined: Solution, name: str, count: int):
     """``fairing`` (bladegen.fit.fair.Fairing) with the joined fit's RMS distance and unfairness U after it,
     U over the quartic segments but the last, which climbs to the arc's curvature by design (as the
     solve leaves it out, bladegen.fit.solve.Problem._unfairness)."""
-    quartics = joined.parameters.spline(name).nodes.shape[0] - 1
     return dataclasses.replace(fairing, rms_after=float(np.sqrt(joined.cost(name) / count)),
-                               unfairness_after=unfairness(joined.surfaces[name].spline.a[:quartics - 1, :5]))
+                               unfairness_after=_upstream_unfairness(joined, name))
 
 
 def rounding_refusal(rounding: RoundingFit, surfaces: dict) -> str | None:
