@@ -86,6 +86,10 @@ class SequencedResult:
     result: EulerResult
     levels: tuple[EulerResult, ...]
     wall_s: float
+    passage: Passage | None = None
+    """The last level's Passage with its LU factors, kept for solves of that mesh to follow
+    (``keep_passage``; a coupled boundary layer's warm solves, solver.interaction.euler_coupling:
+    its face mesh, discretisation and first factorisation saved); None when not asked for (freed)."""
 
     @property
     def converged(self) -> bool:
@@ -114,13 +118,14 @@ def reference_residual(passage: Passage, settings: EulerSettings) -> float:
 
 def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSettings = EulerSettings(), *,
                     first_settings: EulerSettings | None = None, cfl_start: float = SEQUENCED_CFL_START,
-                    on_level=None) -> SequencedResult:
+                    on_level=None, keep_passage: bool = False) -> SequencedResult:
     """Solve ``meshes`` (coarse to fine) in turn, each from the last one's solution (see the module).
     ``first_settings``: the first (coarsest) level's settings (default ``settings``; a ladder's
     start: ``seed_settings``); the others take ``settings`` with ``cfl_start``. ``on_level(index,
     result)`` is called after each level. A level after one that did not converge is solved
     directly (from the guessed start, with ``settings``: the direct solve's path and answer);
-    ``SequencedResult.converged`` says whether the last level did."""
+    ``SequencedResult.converged`` says whether the last level did. ``keep_passage``: hand back the
+    last level's Passage (``SequencedResult.passage``), else freed with its factors."""
     if not meshes:
         raise ValueError("solve_sequenced: give at least one mesh (coarse to fine)")
     start = time.perf_counter()
@@ -145,7 +150,10 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
         results.append(result)
         if on_level is not None:
             on_level(index, result)
+        if index == len(meshes) - 1:
+            break
         U = state_from_result(result)
         passage.stepper = None  # the factors are not needed for the transfer: free them first
         previous = passage
-    return SequencedResult(result=results[-1], levels=tuple(results), wall_s=time.perf_counter() - start)
+    return SequencedResult(result=results[-1], levels=tuple(results), wall_s=time.perf_counter() - start,
+                           passage=passage if keep_passage else None)

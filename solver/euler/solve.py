@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from tqdm import tqdm
@@ -169,6 +169,12 @@ def _relaxation(U, dU, gamma, cap=MAX_RELATIVE_CHANGE):
     return 0.0
 
 
+ITERATION_CONTROLS = ("cfl_start", "cfl_max", "cfl_growth", "max_iterations", "limiter_freeze_orders",
+                      "output_tolerance", "output_window", "progress")
+"""The EulerSettings a Passage's face mesh, discretisation and stepper do not read (``Passage.adopt``;
+the stepper reads ``tolerance_orders``: NewtonKrylov's last-step target)."""
+
+
 class Passage:
     """What a solve builds from the mesh, the flow and the settings alone: the face mesh, the
     discretisation and the pseudo-time stepper with its LU factors. ``solve_passage(...,
@@ -195,6 +201,18 @@ class Passage:
         self.stepper = STEPPERS.get(settings.stepper)(self.disc, JacobianAssembler(self.disc), settings)
         self.solves = 0
         self.threads = cores.threads_since(since)  # the cores left free while this single thread built the rest
+
+    def adopt(self, settings: EulerSettings) -> None:
+        """Solve with ``settings`` from now on, keeping the pieces and the LU factors: they may differ
+        from the passage's own only in the controls of the iteration that no piece reads
+        (ITERATION_CONTROLS; a coupled solve's warm start after the inviscid solve that built the
+        passage, solver.euler.sequencing's ``keep_passage``). ValueError naming the fields otherwise."""
+        built = [f.name for f in fields(EulerSettings) if f.name not in ITERATION_CONTROLS
+                 and getattr(settings, f.name) != getattr(self.settings, f.name)]
+        if built:
+            raise ValueError(f"passage: settings {', '.join(built)} differ from the ones it was built with; only "
+                             f"{', '.join(ITERATION_CONTROLS)} may change")
+        self.settings = settings
 
     def begin(self, mesh, conditions: EulerFlowConditions, settings: EulerSettings, boundary_conditions: dict | None):
         """Set up the next solve (ValueError for another mesh, flow or settings than the passage's)."""

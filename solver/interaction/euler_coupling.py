@@ -233,10 +233,14 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                         settings: EulerCouplingSettings | None = None,
                         euler_settings: EulerSettings = EulerSettings(progress=False),
                         inviscid: EulerResult | None = None,
-                        separation: tuple[float, float] | None = None) -> EulerCoupledSolution:
+                        separation: tuple[float, float] | None = None,
+                        passage: Passage | None = None) -> EulerCoupledSolution:
     """The coupled solution (module docstring) on the passage ``mesh`` (axial chords, blade
     ``surface_nodes``); ``inviscid``: the inviscid Euler solution of the same mesh and flow when it
-    is at hand; ``separation``: a closed trailing edge's separation points (solver.interaction.solve_coupled's).
+    is at hand; ``separation``: a closed trailing edge's separation points (solver.interaction.solve_coupled's);
+    ``passage``: the Passage that inviscid solution was solved on, with its LU factors (solver.euler.
+    sequencing's ``keep_passage``), for the warm solves (Passage.adopt: ValueError if it was built for
+    another mesh, flow or discretisation), instead of a new one.
     Raises InteractionError for input it cannot take; a coupling that does not converge
     is returned flagged."""
     start = time.perf_counter()
@@ -253,9 +257,10 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
         inviscid = solve_passage(mesh, flow, euler_settings)
     gas = EdgeGas(conditions)
     v2 = float(np.cos(np.radians(flow.inlet_angle_deg)) / np.cos(np.radians(base.exit_angle_deg)))
-    warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start),
-                               tolerance_orders=min(WARM_ORDERS, euler_settings.tolerance_orders))
-    passage = Passage(mesh, flow, warm)     # the warm solves' face mesh, discretisation and LU factors
+    # the warm solves stop at warm_orders (each solve's tolerance_orders; the settings' stay those
+    # the passage's stepper was built with)
+    warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start))
+    passage = _warm_passage(passage, mesh, flow, warm)
     sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow, base.wake[1:],
                            passage.fm.centres)
     n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
@@ -304,12 +309,24 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             if _converged(steps[-1], settings):
                 if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
                     euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
-                                          boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage)
+                                          boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage,
+                                          tolerance_orders=min(WARM_ORDERS, warm.tolerance_orders))
                     polish = euler.iterations
                 break
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,
                    time.perf_counter() - start, polish)
+
+
+def _warm_passage(passage: Passage | None, mesh, flow: EulerFlowConditions, warm: EulerSettings) -> Passage:
+    """The warm solves' face mesh, discretisation and LU factors: ``passage`` (the inviscid solve's)
+    taking the warm settings, or new ones (ValueError for a passage of another mesh or flow)."""
+    if passage is None:
+        return Passage(mesh, flow, warm)
+    if passage.mesh is not mesh or passage.conditions != flow:
+        raise ValueError("solve_euler_coupled: the passage given was built for another mesh or flow than this one's")
+    passage.adopt(warm)
+    return passage
 
 
 def warm_orders(steps: list[OuterStep], tolerance: float) -> float:
