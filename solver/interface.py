@@ -182,6 +182,9 @@ class FlowSolution:
     """The solver's own result object (EulerResult, PanelResult), for its writers."""
     mesh: Any = None
     """The mesh it was solved on, if any."""
+    passage: Any = None
+    """The Euler solver's Passage of that mesh with its LU factors, when kept for the coupled boundary
+    layer's warm solves (bladegen.app.run.sequencing.solve_ladder's ``keep_passage``); else None."""
 
 
 @dataclass(frozen=True)

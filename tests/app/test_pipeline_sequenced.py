@@ -66,7 +66,8 @@ def test_the_ladder_is_part_of_the_solve_key(monkeypatch):
 
 def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypatch):
     """Without gmsh or a solve: the meshes handed to solve_ladder are the start, medium, fine and
-    finer, each built from its own level's surface points, in that order."""
+    finer, each built from its own level's surface points, in that order; the last level's Passage
+    is not kept (no coupled Euler solution follows an evaluation: its LU factors are freed)."""
     case = case_module.load_case(CASES / "A2")
     meshed, calls = [], []
 
@@ -74,8 +75,8 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
         meshed.append((level, spec.suction.shape[0], elements))
         return f"mesh {level}", None
 
-    def ladder(problem, settings, meshes, levels, progress):
-        calls.append((tuple(meshes), tuple(levels), problem.suction.xy.shape[0]))
+    def ladder(problem, settings, meshes, levels, progress, keep_passage=False):
+        calls.append((tuple(meshes), tuple(levels), problem.suction.xy.shape[0], keep_passage))
         return "the sequenced solution"
 
     monkeypatch.setattr(pipeline, "solve_ladder", ladder)
@@ -83,7 +84,7 @@ def test_evaluate_at_finer_meshes_each_level_and_sequences_through_them(monkeypa
     assert solved.solution == "the sequenced solution"
     assert meshed == [("finer", 800, "tri"), (START_LEVEL, 50, "tri"), ("medium", 200, "tri"), ("fine", 400, "tri")]
     assert calls == [((f"mesh {START_LEVEL}", "mesh medium", "mesh fine", "mesh finer"),
-                      (START_LEVEL, "medium", "fine", "finer"), 800)]
+                      (START_LEVEL, "medium", "fine", "finer"), 800, False)]
 
 
 def a2_without_viscous(tmp_path):

@@ -208,17 +208,19 @@ def coarser_meshes(case: Case, section: BladeSection, solver_name: str, level: s
 
 def solve(case: Case, section: BladeSection, points: dict[str, SurfacePoints], solver_name: str,
           mesh: PassageMesh | None = None, progress: Progress = False, coarser: tuple = (),
-          level: str | None = None) -> FlowSolution:
+          level: str | None = None, keep_passage: bool = False) -> FlowSolution:
     """The flow solution of the named solver (with its settings from the case); ``progress``: a
     progress bar (True) or a callable given each iteration's SolveProgress (each level's, a
     sequenced solve). With ``coarser`` meshes (coarser_meshes at ``level``), the solve on ``mesh`` is
-    sequenced through them (sequencing.solve_ladder). A flow condition the solver has no answer
+    sequenced through them (sequencing.solve_ladder; ``keep_passage``: its last Passage kept in the
+    solution, for a coupled Euler solution to follow). A flow condition the solver has no answer
     for (the panel method at a sonic exit) is a CaseError naming it."""
     solver = SOLVERS.get(solver_name)
     try:
         problem, settings = flow_problem(case, section, points), case.solver.settings_for(solver_name)
         if coarser:
-            return solve_ladder(problem, settings, (*coarser, mesh), solve_levels(solver_name, level), progress)
+            return solve_ladder(problem, settings, (*coarser, mesh), solve_levels(solver_name, level), progress,
+                                keep_passage=keep_passage)
         return solver.solve(problem, settings, mesh, progress)
     except FlowInputError as error:
         raise CaseError(f"{case.source}: [flow] {error.field} = {error.value!r}: {error.allowed}") from None
@@ -256,12 +258,13 @@ def summary_data(case: Case, section: BladeSection, solution: FlowSolution, leve
 
 def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoints], upstream: StageResult,
                 solver_name: str, level: str, mesh: PassageMesh | None, out_dir: Path, progress: bool = True,
-                plots: Plots = ALL_PLOTS, elements: str | None = None) -> tuple[RunSummary, StageResult, FlowSolution | None]:
+                plots: Plots = ALL_PLOTS, elements: str | None = None,
+                keep_passage: bool = False) -> tuple[RunSummary, StageResult, FlowSolution | None]:
     """Solve the flow; reuse the stored solution when nothing it depends on changed. The files a
     different solver left in ``out_dir`` are removed (they would describe another answer). A level
     finer than medium meshes the coarser levels of ``elements`` and is solved by sequencing
-    through them (bladegen.app.run.sequencing). Returns the summary, the stage result and the
-    solution (None when the stored one was reused)."""
+    through them (bladegen.app.run.sequencing; ``keep_passage`` as solve's). Returns the summary,
+    the stage result and the solution (None when the stored one was reused)."""
     import json
 
     start = time.perf_counter()
@@ -274,7 +277,7 @@ def solve_stage(case: Case, section: BladeSection, points: dict[str, SurfacePoin
         summary = RunSummary.from_json(json.loads((out_dir / "summary.json").read_text()))
         return summary, StageResult(stage_name, key.digest, True, time.perf_counter() - start), None
     coarser = () if mesh is None else coarser_meshes(case, section, solver_name, level, elements or case.mesh.elements)
-    solution = solve(case, section, points, solver_name, mesh, progress, coarser, level)
+    solution = solve(case, section, points, solver_name, mesh, progress, coarser, level, keep_passage)
     summary = summary_data(case, section, solution, level)
     with staged_outputs(out_dir) as stage:
         write_surface_csv(solution.surfaces, stage / "surface.csv")
@@ -345,8 +348,9 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
         done.append(meshed)
         upstream = meshed
     announce(f"solve ({solver_name})")
+    couples = case.viscous is not None and case.viscous.interaction  # the coupled Euler solution reuses the Passage
     summary, solved, solution = solve_stage(case, section, points, upstream, solver_name, level, mesh, out_dir,
-                                            progress, plots, elements)
+                                            progress, plots, elements, keep_passage=couples)
     done.append(solved)
     from bladegen.app.viscous.stage import clear_boundary_layer, viscous_stage  # the boundary layer's solver
 
@@ -355,7 +359,8 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
     else:
         announce("boundary layer")
         fresh = None if solution is None else (solution.surfaces, summary)
-        euler = None if mesh is None else (mesh, None if solution is None else solution.result)
+        euler = None if mesh is None else (mesh, None, None) if solution is None else (mesh, solution.result,
+                                                                                        solution.passage)
         layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh, euler=euler)
         summary = RunSummary.from_json(layers)
         done.append(layered)

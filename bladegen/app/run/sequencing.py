@@ -66,14 +66,15 @@ def ladder_text(steps: Sequence[dict]) -> str:
 
 
 def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Sequence[str],
-                 progress: Progress = False) -> FlowSolution:
+                 progress: Progress = False, keep_passage: bool = False) -> FlowSolution:
     """The Euler solution on ``meshes[-1]`` by grid sequencing through ``meshes`` (the passage at
     ``levels``, coarse to fine) with the case's EulerSettings (the first level with
     ``seed_settings``); its summary's wall time is the whole ladder's, ``converged`` the last
     level's (the level after one that did not converge is solved directly; the entry under
     SEQUENCED_KEY of the one that did not says so). ``progress``: each level's bar (True), or a
     callable given a SolveProgress after each level (the ladder's iterations so far, the last
-    level's residual)."""
+    level's residual). ``keep_passage``: the last level's Passage and LU factors in the solution
+    (FlowSolution.passage), for a coupled boundary layer's warm solves; else freed."""
     from solver.euler.adapter import flow_conditions, summary, surface_flows
     from solver.euler.sequencing import seed_settings, solve_sequenced
 
@@ -86,11 +87,11 @@ def solve_ladder(problem: FlowProblem, settings, meshes: Sequence, levels: Seque
 
     settings = dataclasses.replace(settings, progress=progress is True)
     ladder = solve_sequenced(list(meshes), conditions, settings, first_settings=seed_settings(settings),
-                             on_level=on_level if callable(progress) else None)
+                             on_level=on_level if callable(progress) else None, keep_passage=keep_passage)
     steps = [LevelSolve(level, int(r.cells), int(r.iterations), int(r.factorisations), bool(r.converged),
                         float(r.wall_s)).to_json() for level, r in zip(levels, ladder.levels, strict=True)]
     mesh, result = meshes[-1], ladder.result
     flow = summary(result)
     flow = dataclasses.replace(flow, wall_s=float(ladder.wall_s), details={**flow.details, SEQUENCED_KEY: steps})
-    return FlowSolution(flow, surface_flows(mesh, result, problem), result, mesh)
+    return FlowSolution(flow, surface_flows(mesh, result, problem), result, mesh, ladder.passage)
 

@@ -57,7 +57,7 @@ warning that says why; a coupling that does not converge gives way to the march 
 def can_couple(section: BladeSection, summary: FlowSummary, euler: tuple | None = None,
                surfaces: Mapping[str, SurfaceFlow] | None = None) -> str | None:
     """None when the coupled solution applies, else why not (``euler``: the Euler case's (mesh,
-    result); ``surfaces``: its surface flow, whose peak Mach number must stay below SONIC_EDGE_MACH)."""
+    result, passage); ``surfaces``: its surface flow, whose peak Mach number must stay below SONIC_EDGE_MACH)."""
     if summary.solver == "euler" and euler is None:
         return ("the coupled Euler solution needs the case's mesh (`bladegen run`; `bladegen bl` reads the stored "
                 "solution only): the boundary layers are marched one way on it")
@@ -151,12 +151,13 @@ def coupled_solution(case: Case, section: BladeSection, surfaces: Mapping[str, S
 
 def euler_coupled_solution(case: Case, section: BladeSection, euler: tuple, conditions: ViscousConditions,
                            n_crit: float | None, ends: Mapping[str, float | None]) -> CoupledSolution:
-    """The coupled Euler solution on ``euler`` = (mesh, the inviscid EulerResult or None), in the
-    case's flow and Euler settings (``ends`` as coupled_solution's); CaseError when it cannot be made."""
+    """The coupled Euler solution on ``euler`` = (mesh, the inviscid EulerResult or None, the Passage
+    it was solved on or None), in the case's flow and Euler settings (``ends`` as coupled_solution's);
+    CaseError when it cannot be made."""
     from solver.euler import EulerFlowConditions
     from solver.interaction.euler_coupling import EulerCouplingSettings, solve_euler_coupled
 
-    mesh, inviscid = euler
+    mesh, inviscid, passage = euler
     f = case.flow
     flow = EulerFlowConditions(inlet_angle_deg=section.inlet_angle, exit_mach_is=f.exit_mach, p01=f.total_pressure,
                                T01=f.total_temperature, gamma=f.gamma, gas_constant=f.gas_constant,
@@ -164,6 +165,6 @@ def euler_coupled_solution(case: Case, section: BladeSection, euler: tuple, cond
     settings = dataclasses.replace(case.solver.settings_for("euler"), progress=False)
     try:
         return solve_euler_coupled(mesh, flow, conditions, EulerCouplingSettings(InteractionSettings(n_crit=n_crit)),
-                                   settings, inviscid, layer_base(section, ends)).coupled
+                                   settings, inviscid, layer_base(section, ends), passage).coupled
     except (InteractionError, ValueError) as error:
         raise CaseError(f"{case.source}: [viscous]: the coupled Euler solution cannot be made: {error}") from None

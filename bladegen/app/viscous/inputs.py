@@ -263,7 +263,7 @@ def distributions(case: Case, section: BladeSection, surfaces: Mapping[str, Surf
 def boundary_layers(case: Case, section: BladeSection, surfaces: Mapping[str, SurfaceFlow], summary: FlowSummary,
                     spec: ViscousSpec | None = None, euler: tuple | None = None) -> ViscousResult:
     """March both surfaces of a flow solution (``spec``: the case's [viscous] unless given), or
-    couple them (``euler``: an Euler case's (mesh, inviscid result or None), which it couples on);
+    couple them (``euler``: an Euler case's (mesh, inviscid result or None, its Passage or None), which it couples on);
     a coupled Euler solution that does not converge gives way to the one-way march on the Euler
     solution, with a warning that says so (a coupled panel solution that does not converge stays,
     flagged); raises CaseError when the solution cannot carry a boundary layer."""

@@ -138,7 +138,7 @@ def viscous_stage(case: Case, section: BladeSection, solve: StageResult, out_dir
     (EdgeVelocityUndefined) gives no boundary layers: summary.json says why (SKIPPED_KEY, a
     warning), unless ``strict`` (`bladegen bl`), which raises. ``fresh``: the surfaces and summary
     of the solve that just ran (else the stored solution is read); ``euler``: an Euler case's (mesh,
-    inviscid result or None), for the coupled Euler solution.
+    inviscid result or None, its Passage or None), for the coupled Euler solution.
     Returns summary.json's content (with the boundary-layer keys) and the stage result."""
     start = time.perf_counter()
     key = reuse.viscous_key(case, solve.digest)

@@ -135,6 +135,31 @@ def test_a_passage_solves_again_on_its_factors_to_the_same_flow(plate_results):
     assert loose.iterations < again.iterations
 
 
+def test_a_passage_adopts_other_iteration_controls_but_not_another_discretisation():
+    """Passage.adopt: settings that differ only in ITERATION_CONTROLS (a warm solve's CFL start,
+    iterations, progress) are taken, and the solves on it then use them; a field its pieces were
+    built from (the flux, the stepper's tolerance) is refused, named in the error."""
+    from dataclasses import replace
+
+    from solver.euler.solve import ITERATION_CONTROLS, Passage
+
+    mesh = plate_cascade(n_up=4, n_blade=8, n_down=4, ny=4)
+    built = EulerSettings(progress=False)
+    passage = Passage(mesh, CONDITIONS, built)
+    warm = replace(built, cfl_start=1e4, max_iterations=3, limiter_freeze_orders=5.0)
+    passage.adopt(warm)
+    assert passage.settings == warm
+    result = solve_passage(mesh, CONDITIONS, warm, passage=passage)
+    assert result.iterations == 3 and not result.converged
+    with pytest.raises(ValueError, match="another mesh, flow or settings"):
+        solve_passage(mesh, CONDITIONS, built, passage=passage)
+    for field, value in (("flux", "hllc"), ("tolerance_orders", 2.0)):
+        assert field not in ITERATION_CONTROLS
+        with pytest.raises(ValueError, match=f"settings {field} differ"):
+            passage.adopt(replace(warm, **{field: value}))
+    assert passage.settings == warm
+
+
 def test_relaxation_caps_the_change_and_keeps_cells_positive():
     """_relaxation: an update that changes one cell's rho and p by -30 % is scaled to the cap
     (0.2 -> 2/3, 0.5 -> none); one that would make the cell negative (dU = -2 U) is scaled by the

@@ -108,6 +108,27 @@ def test_a_level_after_one_that_did_not_converge_is_solved_directly():
     assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
 
 
+def test_the_last_levels_passage_is_handed_back_only_when_asked():
+    """keep_passage: the finest level's Passage (its mesh, its LU factors) in SequencedResult.passage,
+    on which a solve of that mesh from the answer converges at once on those factors (none made);
+    without it None (freed with its factors)."""
+    from solver.euler.solve import state_from_result
+
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    assert solve_sequenced([coarse, fine], conditions, settings).passage is None
+    kept = solve_sequenced([coarse, fine], conditions, settings, keep_passage=True)
+    passage = kept.passage
+    assert passage is not None and passage.mesh is fine and passage.fm.n_cells == kept.result.cells
+    assert passage.stepper is not None and passage.stepper.cfl_factorised is not None
+    again = solve_passage(fine, conditions, passage.settings, initial=state_from_result(kept.result),
+                          passage=passage, reference_residual=kept.result.residual_history[0])
+    assert again.converged and again.factorisations == 0
+    assert _rms(again.wall.mach_is, kept.result.wall.mach_is) < 1e-8
+
+
 def test_seed_settings_ask_for_a_start_not_an_answer():
     """The ladder's first level: SEED_TOLERANCE_ORDERS and SEED_MAX_ITERATIONS where the settings
     ask for more, the settings' own where they ask for less; nothing else changes."""

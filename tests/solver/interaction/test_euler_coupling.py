@@ -2,6 +2,7 @@
 the transpiration wall, the transfer between the Euler wall and the coupled stations, and the
 coupled solution of A2 against the coupled panel method at a low exit Mach number."""
 
+import dataclasses
 import types
 
 import numpy as np
@@ -172,15 +173,16 @@ def test_bladegen_run_couples_an_euler_case(a2_coarse_low_mach):
     case = parse_case(data, "cases/A2/case.toml", folder)
     run = evaluate(case, "euler", "coarse")
     result = boundary_layers(case, run.section, run.solution.surfaces, run.solution.summary,
-                             euler=(run.mesh, run.solution.result))
+                             euler=(run.mesh, run.solution.result, run.solution.passage))
     assert result.method == "coupled (euler)"
     assert result.converged, result.coupled.message
     y_app = result.solution.profile_loss.total_pressure_loss
     assert y_app == pytest.approx(euler.coupled.boundary_layers.profile_loss.total_pressure_loss, rel=1e-6)
 
 
-def _euler_case(name: str, exit_mach: float):
-    """(mesh, flow, inviscid solution, conditions at Re 8e5, Tu 1 %) of a paper blade on the coarse mesh."""
+def _euler_case(name: str, exit_mach: float, keep_passage: bool = False):
+    """(mesh, flow, inviscid solution, conditions at Re 8e5, Tu 1 %, the Passage it was solved on if
+    ``keep_passage`` else None) of a paper blade on the coarse mesh."""
     from pathlib import Path
 
     from bladegen.app.case import load_case
@@ -188,17 +190,18 @@ def _euler_case(name: str, exit_mach: float):
     from bladegen.points import cluster
     from meshing.passage_mesh import build_passage_mesh
     from solver.boundary_layer import ViscousConditions
-    from solver.euler import EulerSettings, EulerFlowConditions, solve_passage
+    from solver.euler import EulerSettings, EulerFlowConditions, solve_sequenced
 
     case = load_case(Path(__file__).resolve().parents[3] / "cases" / name)
     section = case_section(case)
     mesh = build_passage_mesh(passage_spec(case, section, {s.name: cluster(s, 100) for s in section.surfaces()}),
                               "coarse")
     flow = EulerFlowConditions(section.inlet_angle, exit_mach, exit_angle_guess_deg=section.exit_angle)
-    inviscid = solve_passage(mesh, flow, EulerSettings(progress=False))
+    solved = solve_sequenced([mesh], flow, EulerSettings(progress=False), keep_passage=keep_passage)  # a direct solve
+    inviscid = solved.result
     conditions = ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=exit_mach, pitch=float(mesh.pitch),
                                    exit_angle=inviscid.exit_flow_angle_deg)
-    return mesh, flow, inviscid, conditions
+    return mesh, flow, inviscid, conditions, solved.passage
 
 
 @pytest.mark.slow
@@ -210,7 +213,7 @@ def test_a2_at_the_papers_exit_mach_couples_and_converges():
     factor of the turbulent stations behind transition on the floor)."""
     from solver.interaction.euler_coupling import solve_euler_coupled
 
-    mesh, flow, inviscid, conditions = _euler_case("A2", 0.8)
+    mesh, flow, inviscid, conditions, passage = _euler_case("A2", 0.8, keep_passage=True)
     assert 1.0 < float(np.max(inviscid.wall.mach_is)) < 1.1
     result = solve_euler_coupled(mesh, flow, conditions, inviscid=inviscid)
     assert result.converged, result.coupled.message
@@ -222,6 +225,17 @@ def test_a2_at_the_papers_exit_mach_couples_and_converges():
     layers = result.coupled.boundary_layers
     assert 0.22 < layers.suction.transition_x < 0.30        # at the recompression behind the pocket
     assert 0.01 < layers.profile_loss.total_pressure_loss < 0.05
+    # on the inviscid solve's Passage and LU factors (the application's route): the same answer to
+    # well within what the 1e-3 V2 interface tolerance moves it (~1.5 % in Y: test_the_low_mach_answer_is_mains)
+    reused = solve_euler_coupled(mesh, flow, conditions, inviscid=inviscid, passage=passage)
+    assert reused.converged, reused.coupled.message
+    assert abs(reused.mass_balance_error) < 1e-8
+    again = reused.coupled.boundary_layers
+    assert again.profile_loss.total_pressure_loss == pytest.approx(layers.profile_loss.total_pressure_loss, rel=1e-3)
+    assert again.suction.transition_x == pytest.approx(layers.suction.transition_x, abs=1e-3)
+    with pytest.raises(ValueError, match="another mesh or flow"):
+        solve_euler_coupled(mesh, dataclasses.replace(flow, exit_mach_is=0.7), conditions, inviscid=inviscid,
+                            passage=passage)
 
 
 @pytest.mark.slow
@@ -234,7 +248,7 @@ def test_a1_at_the_papers_exit_mach():
     steps, 9.1e-4 V2 (measured)."""
     from solver.interaction.euler_coupling import solve_euler_coupled
 
-    mesh, flow, inviscid, conditions = _euler_case("A1", 0.8)
+    mesh, flow, inviscid, conditions, _ = _euler_case("A1", 0.8)
     result = solve_euler_coupled(mesh, flow, conditions, inviscid=inviscid)
     assert result.converged, result.coupled.message
     assert len(result.steps) <= 4
