@@ -252,7 +252,8 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                                "above); this one turns it counter-clockwise")
     check_flow(flow.inlet_angle_deg, float(mesh.pitch), None, conditions.gamma)
     contour, te_gap = blade_contour(suction, pressure, settings.interaction.panel_points, separation)
-    base = source_panels(contour, flow.inlet_angle_deg, float(mesh.pitch), settings.interaction.wake_points)
+    with single_threaded():     # its dense solves, as every other dense solve of the coupling
+        base = source_panels(contour, flow.inlet_angle_deg, float(mesh.pitch), settings.interaction.wake_points)
     if inviscid is None:
         inviscid = solve_passage(mesh, flow, euler_settings)
     gas = EdgeGas(conditions)
