@@ -252,23 +252,23 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                                "above); this one turns it counter-clockwise")
     check_flow(flow.inlet_angle_deg, float(mesh.pitch), None, conditions.gamma)
     contour, te_gap = blade_contour(suction, pressure, settings.interaction.panel_points, separation)
-    with single_threaded():     # its dense solves, as every other dense solve of the coupling
-        base = source_panels(contour, flow.inlet_angle_deg, float(mesh.pitch), settings.interaction.wake_points)
     if inviscid is None:
         inviscid = solve_passage(mesh, flow, euler_settings)
-    gas = EdgeGas(conditions)
-    v2 = float(np.cos(np.radians(flow.inlet_angle_deg)) / np.cos(np.radians(base.exit_angle_deg)))
-    # the warm solves stop at warm_orders (each solve's tolerance_orders; the settings' stay those
-    # the passage's stepper was built with)
-    warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start))
-    passage = _warm_passage(passage, mesh, flow, warm)
-    sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow, base.wake[1:],
-                           passage.fm.centres)
-    n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
-              else critical_n(conditions.turbulence_intensity))
-    law = InteractionLaw(base, conditions.exit_mach)
-    euler, steps, sigma, polish = inviscid, [], np.zeros(contour.nodes.size - 1), 0
+    # one BLAS thread for the dense solves (D's, Newton's: solver.interaction.solve.single_threaded)
     with single_threaded(), np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        base = source_panels(contour, flow.inlet_angle_deg, float(mesh.pitch), settings.interaction.wake_points)
+        gas = EdgeGas(conditions)
+        v2 = float(np.cos(np.radians(flow.inlet_angle_deg)) / np.cos(np.radians(base.exit_angle_deg)))
+        # the warm solves stop at warm_orders (each solve's tolerance_orders; the settings' stay those
+        # the passage's stepper was built with)
+        warm = dataclasses.replace(euler_settings, cfl_start=max(WARM_CFL, euler_settings.cfl_start))
+        passage = _warm_passage(passage, mesh, flow, warm)
+        sampler = EulerSampler(mesh, passage.fm.boundaries["blade"], contour, gas, v2, flow, base.wake[1:],
+                               passage.fm.centres)
+        n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
+                  else critical_n(conditions.turbulence_intensity))
+        law = InteractionLaw(base, conditions.exit_mach)
+        euler, steps, sigma, polish = inviscid, [], np.zeros(contour.nodes.size - 1), 0
         panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler), sigma)
         try:
             s0 = inviscid_stagnation(panels.gamma, contour)
