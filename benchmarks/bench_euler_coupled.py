@@ -9,10 +9,10 @@ the given one, Re 8e5, Tu 1 %, medium mesh (200 points a surface, as the pipelin
 inviscid solve is the application's (bladegen.app.run.sequencing.solve_levels: medium by grid
 sequencing from meshing.sizing.START_LEVEL, its meshing not timed), or with ``--direct`` a direct
 solve of the level's mesh. The coupling's warm solves take the inviscid solve's Passage and LU
-factors (solver.euler.sequencing's ``keep_passage``), or with ``--fresh`` build their own. Prints the inviscid solve (wall and CPU time, iterations), the coupling
-after it (wall and CPU time; per outer step the Newton iterations of the layers, the Euler
-iterations of the warm-started solve and the interface residual), the ratios to the inviscid
-solve, the mass balance and the profile loss. One run: time it on an idle machine.
+factors (solver.euler.sequencing's ``keep_passage``), or with ``--fresh`` build their own. Prints
+the inviscid solve (wall and CPU time, iterations), the coupling after it (wall and CPU time; per
+outer step the Newton iterations of the layers, the Euler iterations of the warm-started solve and
+the interface residual), the ratios to the inviscid solve, the mass balance and the profile loss. One run: time it on an idle machine.
 """
 
 import sys

@@ -29,7 +29,7 @@ sources' of the wake, D_w m_w, on top of ue_E, the Euler speed sampled along the
 (its direction, the mean of the trailing-edge bisector and the exit flow, is the panel
 coupling's). Each Euler solve after the first starts from the previous Euler solution (warm
 start, WARM_CFL from its first step: the change is small) on the same solve.Passage (face mesh,
-discretisation and LU factors kept), to WARM_ORDERS below its first residual (fewer once the
+discretisation and LU factors kept: the inviscid solve's own where it is handed over), to WARM_ORDERS below its first residual (fewer once the
 interface residual is small, warm_orders); each Newton solution (to EARLY_NEWTON_TOLERANCE in
 the early outer steps) from the previous layers (and, where that fails, once more from the march's start,
 solver.interaction.solve.initial_iterate), the first from the march's start on the Euler speed.

@@ -359,8 +359,9 @@ def run_case(case: Case, out_dir: Path, solver_name: str | None = None, level: s
     else:
         announce("boundary layer")
         fresh = None if solution is None else (solution.surfaces, summary)
-        euler = None if mesh is None else (mesh, None, None) if solution is None else (mesh, solution.result,
-                                                                                        solution.passage)
+        euler = None  # an Euler case's (mesh, the solve that just ran, its Passage kept for the coupling)
+        if mesh is not None:
+            euler = (mesh, None, None) if solution is None else (mesh, solution.result, solution.passage)
         layers, layered = viscous_stage(case, section, solved, out_dir, plots, fresh=fresh, euler=euler)
         summary = RunSummary.from_json(layers)
         done.append(layered)
