@@ -68,8 +68,16 @@ class EulerSettings:
     """Length L in eps^2 = (K L)^3 [axial chords]; None: the local cell size sqrt(area). A fixed
     L keeps the limiter off at the smooth extrema near the leading edge, where cells are ~1e-4
     (A2 coarse, exit M 0.5: limited cells 135 with local size, 50 with L = 0.02, min phi 0.82)."""
-    limiter_freeze_orders: float = 3.0
-    """Freeze the limiter once the residual has dropped this many orders [-]."""
+    limiter_freeze_orders: float = 5.0
+    """Freeze the limiter once the residual has dropped this many orders (or at a rise of the
+    residual past ``solve.LIMITER_RISE_ORDERS``) [-]. The frozen limiter fixes the discrete
+    solution, so it must be frozen where the state has stopped moving it: frozen at 3 orders (the
+    default before issue 25's sequencing) the answer depended on the path to 3 orders (A2 medium
+    at exit Mach 0.8: the direct solve frozen at 3.09 orders and the sequenced level at 4.16 differ
+    by 1.0e-6 RMS in surface Mach number, the direct solve at 3.09 and at 5.25 by 1.4e-6); frozen
+    at 5 or more, a direct solve (at 5.25 orders) and a sequenced one (at 6.36) agree to 3.8e-8,
+    the direct solve frozen at 5 and 6 to 1e-8 (B1 1.9e-8, A1 4.0e-8), for the same iterations,
+    factorisations and solves (A1 one solve more)."""
     gradient: str = "least_squares"
     """Gradient reconstruction scheme ('least_squares')."""
     second_order: bool = True

@@ -15,11 +15,13 @@ that wins.
 Convergence on every level after the first is the direct solve's: the drops are measured from
 the residual of the guessed start on that level's mesh (``solve_passage(reference_residual=...)``,
 one residual evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a
-direct solve of its mesh, and reaches the same discrete solution (to the convergence level and
-the frozen limiter's path). The first level only seeds the next: the application solves it with
-``seed_settings`` (3 orders, the limiter frozen at 2), on a mesh coarser than any level a case
+direct solve of its mesh, freezes the limiter by the same rule (``solve._freeze_limiter``: past
+5 orders, where the state no longer moves it) and reaches the same discrete solution (A2, B1, A1,
+B2 medium at exit Mach 0.8: surface Mach numbers 1.9-4.0e-8 RMS from the direct solve's). The
+first level only seeds the next: the application solves it with ``seed_settings`` (3 orders,
+the limiter frozen at 2, the CFL number growing 4-fold), on a mesh coarser than any level a case
 chooses (``meshing.sizing.START_LEVEL``), which makes medium's ladder cheaper than medium's direct
-solve (A2 at exit Mach 0.8: 15 iterations, 5 factorisations on the 7,274-cell start, 5 / 2 on
+solve (A2 at exit Mach 0.8: 12 iterations, 5 factorisations on the 7,274-cell start, 5 / 2 on
 medium, against 21 / 6 with 42 solves on medium alone).
 """
 
@@ -39,19 +41,6 @@ from .transfer import cell_transfer
 
 SEQUENCED_CFL_START = 1e4
 """CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
-SEQUENCED_FREEZE_ORDERS = 5.0
-"""The limiter is frozen on the transferred levels once the residual is this far below r0 (or the
-settings' limiter_freeze_orders if more), or once the residual rises past the settings'
-limiter_freeze_orders (``solve._freeze_limiter``: with shocks an unfrozen limiter stalls the
-residual at 3-4 orders; A2 medium at exit Mach 1.1 then converges in 5 iterations, 1
-factorisation). The frozen limiter fixes the discrete solution, and the
-state it is frozen at depends on the path: A2 medium at exit Mach 0.8, a direct solve frozen at 3
-orders (the default) and one frozen at 4 differ by 1.4e-6 RMS in surface Mach number; the
-sequenced level frozen at 3 orders (the state after its first Newton step from a start 2.8 orders
-down) by 7.0e-6 from the first and 8.1e-6 from the second; frozen at 5, by 1.4e-6 and 1.8e-8:
-the direct solve's answer with the same frozen limiter."""
-
-
 SEED_TOLERANCE_ORDERS = 3.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
@@ -65,6 +54,15 @@ it later: only its state is wanted, and on the 7,274-cell start of A2 an unfroze
 stalled the residual below the settings' 3 orders at transonic exits (2.7 orders at exit Mach
 1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged (to 4 orders) at 0.8
 / 1.0 / 1.1 / 1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
+SEED_CFL_GROWTH = 4.0
+"""The first level's CFL growth per iteration (``seed_settings``; the settings' 2 where they ask for
+more): its ramp is the whole of its cost (the unfrozen limiter stalls it at 1.5-2 orders for 5-6
+iterations at the settings' 2). A2 / B1 / A1 / B2 at exit Mach 0.8, start + medium (iterations /
+factorisations / solves): 12 / 5 / 13 + 5 / 2 / 22, 12 / 4 / 12 + 5 / 2 / 23, 11 / 5 / 12 + 5 / 2 / 24,
+11 / 5 / 11 + 5 / 2 / 24 against 15 / 5 / 15 + 5 / 2 / 22, 15 / 5 / 15 + 5 / 2 / 23, 14 / 5 / 14 + 5 / 2 /
+23, 15 / 5 / 15 + 5 / 2 / 23; A2 at 1.0 / 1.1 / 1.2: 19 / 8 / 22 + 8 / 3 / 21, 24 / 14 / 26 + 16 / 4 / 25,
+28 / 22 / 29 + 11 / 4 / 25 against 22 / 10 / 24 + 10 / 3 / 24, 27 / 14 / 27 + 14 / 4 / 25, 32 / 20 / 32 +
+11 / 4 / 25. 3 grew it 13 / 6 / 13 on A2 at 0.8; a start at CFL 30-300 took 15-19 iterations."""
 SEED_MAX_ITERATIONS = 60
 """The first level's iterations at most (``seed_settings``): a start that stalls costs no more;
 the next level is then solved directly (see ``solve_sequenced``)."""
@@ -72,10 +70,12 @@ the next level is then solved directly (see ``solve_sequenced``)."""
 
 def seed_settings(settings: EulerSettings) -> EulerSettings:
     """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS,
-    SEED_FREEZE_ORDERS and SEED_MAX_ITERATIONS where the settings ask for more."""
+    SEED_FREEZE_ORDERS and SEED_MAX_ITERATIONS where the settings ask for more, SEED_CFL_GROWTH
+    where they ask for less."""
     return dataclasses.replace(settings, tolerance_orders=min(settings.tolerance_orders, SEED_TOLERANCE_ORDERS),
                                limiter_freeze_orders=min(settings.limiter_freeze_orders, SEED_FREEZE_ORDERS),
-                               max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS))
+                               max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS),
+                               cfl_growth=max(settings.cfl_growth, SEED_CFL_GROWTH))
 
 
 @dataclass(frozen=True)
@@ -126,7 +126,6 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
     start = time.perf_counter()
     later = dataclasses.replace(settings, cfl_start=max(cfl_start, settings.cfl_start),
                                 cfl_max=max(settings.cfl_max, cfl_start))
-    late_freeze = max(settings.limiter_freeze_orders, SEQUENCED_FREEZE_ORDERS)
     results, previous, U = [], None, None
     for index, mesh in enumerate(meshes):
         direct = previous is None or not results[-1].converged
@@ -140,8 +139,7 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
             initial = transferred_state(previous, U, passage)
             previous = U = None  # the coarser level's face mesh and discretisation: freed before this solve
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
-                                   reference_residual=reference_residual(passage, level_settings),
-                                   late_freeze_orders=late_freeze)
+                                   reference_residual=reference_residual(passage, level_settings))
         results.append(result)
         if on_level is not None:
             on_level(index, result)

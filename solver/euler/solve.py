@@ -79,15 +79,20 @@ def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
     return relax < 1.0 and drop >= START_ORDERS and stepper.lag is not None and stepper.lag >= RETAKE_LAG
 
 
-def _freeze_limiter(drop, history, settings, late_freeze_orders) -> bool:
-    """Whether to freeze the limiter now: once the drop reaches ``settings.limiter_freeze_orders``;
-    with ``late_freeze_orders`` (a sequenced level, ``sequencing.py``) once it reaches that, or
-    once the residual rose at a drop past the settings' (where an unfrozen limiter stalls it: A2
-    medium at exit Mach 1.1 from the coarse solution stayed at 3-4 orders for 120 iterations)."""
-    if late_freeze_orders is None:
-        return drop >= settings.limiter_freeze_orders
+LIMITER_RISE_ORDERS = 3.0
+"""Past this drop a rise of the residual freezes the limiter before ``limiter_freeze_orders``
+(see ``_freeze_limiter``)."""
+
+
+def _freeze_limiter(drop, history, settings) -> bool:
+    """Whether to freeze the limiter now: once the drop reaches ``settings.limiter_freeze_orders``,
+    or once the residual rose at a drop of LIMITER_RISE_ORDERS or more (with shocks an unfrozen
+    limiter stalls the residual at 3-4 orders: A2 medium at exit Mach 1.1 from the coarse solution
+    stayed there for 120 iterations). The same rule on every path (a direct solve, a sequenced
+    level): the frozen limiter fixes the discrete solution, so it is frozen where the state no
+    longer moves it (see ``EulerSettings.limiter_freeze_orders``)."""
     rose = len(history) > 1 and history[-1] > history[-2]
-    return drop >= late_freeze_orders or (rose and drop >= settings.limiter_freeze_orders)
+    return drop >= settings.limiter_freeze_orders or (rose and drop >= LIMITER_RISE_ORDERS)
 
 
 @dataclass(frozen=True)
@@ -206,7 +211,7 @@ class Passage:
         self.solves += 1
 
 
-def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, reference_residual, late_freeze_orders):
+def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, reference_residual):
     """The pseudo-time iteration from U to the stopping test (``solve_passage``'s arguments): (U, its
     evaluation, converged, reason, iterations, residual history, the reference residual r0)."""
     fm, disc, stepper, g = passage.fm, passage.disc, passage.stepper, passage.conditions.gamma
@@ -246,7 +251,7 @@ def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, referen
             break
         if iteration == settings.max_iterations:
             break
-        if settings.second_order and phi is None and _freeze_limiter(drop, history, settings, late_freeze_orders):
+        if settings.second_order and phi is None and _freeze_limiter(drop, history, settings):
             phi = evaluation.phi
         if iteration:
             trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
@@ -272,7 +277,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
                   on_iteration: Callable[[int, int, float], None] | None = None, *,
                   initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
                   passage: Passage | None = None, reference_residual: float | None = None,
-                  late_freeze_orders: float | None = None, tolerance_orders: float | None = None) -> EulerResult:
+                  tolerance_orders: float | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
     ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
@@ -282,9 +287,8 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
     ``reference_residual``: the density-residual RMS r0 that the drops (convergence, limiter freeze,
     the stepper's Newton entry and target) are measured from, instead of the first residual's (a
     sequenced solve passes the guessed start's on this mesh, ``sequencing.py``, so that its good
-    start converges to the direct solve's criterion); ``late_freeze_orders``: freeze the limiter at
-    this drop instead, or at the first rise of the residual once it is past the settings'
-    limiter_freeze_orders (see ``_freeze_limiter``); ``tolerance_orders``: the drop this solve stops at
+    start converges to the direct solve's criterion and freezes the limiter where it does, see
+    ``_freeze_limiter``); ``tolerance_orders``: the drop this solve stops at
     instead of the settings' (a warm solve on a Passage, whose settings are fixed)."""
     start = time.perf_counter()
     g = conditions.gamma
@@ -302,7 +306,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
 
     with cores.using(passage.threads):
         U, evaluation, converged, reason, iteration, history, reference_residual = _iterate(
-            U, passage, settings, on_iteration, reference_residual, late_freeze_orders)
+            U, passage, settings, on_iteration, reference_residual)
     axial = postprocess.outlet_axial_mach(evaluation, g, fm.boundaries["outlet"].normal)
     if axial >= AXIAL_MACH_MAX:
         converged = False

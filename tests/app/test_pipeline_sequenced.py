@@ -3,10 +3,11 @@ sequencing from the ladder's start through medium and the levels up to it
 (bladegen.app.run.sequencing), in ``evaluate`` and ``bladegen run``.
 
 The real runs are A2 at ``medium`` (start -> medium) and at ``fine`` (start -> medium -> fine):
-their surface Mach numbers must equal a direct solve of the same mesh (fine: to RMS 1e-5). Both stop at 10^-8 r0 of the fine mesh; what
-separates them is the frozen limiter's path (the sequenced level freezes it at 5 orders, the
-direct solve at 3), measured at 0.8e-6 RMS on fine (README "Transonic exits"), so 1e-5 is
-that with a margin, and far below the 1e-3-1e-2 that a mesh level changes them by.
+their surface Mach numbers must equal a direct solve of the same mesh (fine: to RMS 1e-5). Both stop at 10^-8 r0 of the fine mesh
+and freeze the limiter by one rule (past 5 orders; medium 1.9-4.0e-8 RMS apart on A2, B1, A1,
+B2); when the direct solve froze it at 3 orders they were 0.8e-6 RMS apart on fine (README
+"Transonic exits"), so 1e-5 holds with a margin, far below the 1e-3-1e-2 that a mesh level
+changes them by.
 """
 
 from __future__ import annotations

@@ -8,8 +8,7 @@ from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
 from solver.euler.mesh import build_face_mesh
-from solver.euler.sequencing import (SEED_FREEZE_ORDERS, SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS,
-                                     SEQUENCED_FREEZE_ORDERS,
+from solver.euler.sequencing import (SEED_CFL_GROWTH, SEED_FREEZE_ORDERS, SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS,
                                      seed_settings, solve_sequenced)
 from solver.euler.transfer import cell_transfer
 
@@ -110,14 +109,17 @@ def test_a_level_after_one_that_did_not_converge_is_solved_directly():
 
 def test_seed_settings_ask_for_a_start_not_an_answer():
     """The ladder's first level: SEED_TOLERANCE_ORDERS and SEED_MAX_ITERATIONS where the settings
-    ask for more, the settings' own where they ask for less; nothing else changes."""
+    ask for more, the settings' own where they ask for less, SEED_CFL_GROWTH where they ask for
+    less; nothing else changes."""
     seed = seed_settings(EulerSettings(progress=False))
     assert (seed.tolerance_orders, seed.max_iterations) == (SEED_TOLERANCE_ORDERS, SEED_MAX_ITERATIONS)
     assert seed.limiter_freeze_orders == SEED_FREEZE_ORDERS < EulerSettings().limiter_freeze_orders
     assert seed.tolerance_orders < EulerSettings().tolerance_orders and seed.cfl_start == EulerSettings().cfl_start
+    assert seed.cfl_growth == SEED_CFL_GROWTH > EulerSettings().cfl_growth
     loose = seed_settings(EulerSettings(progress=False, tolerance_orders=3.0, max_iterations=20,
-                                        limiter_freeze_orders=1.0))
+                                        limiter_freeze_orders=1.0, cfl_growth=5.0))
     assert (loose.tolerance_orders, loose.max_iterations, loose.limiter_freeze_orders) == (3.0, 20, 1.0)
+    assert loose.cfl_growth == 5.0
 
 
 def test_no_meshes_is_a_clear_error():
@@ -147,40 +149,41 @@ def a2_meshes():
 def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
     """A2 at exit Mach 0.8, default settings, the application's route: the ladder's start (7,274
     cells) to SEED_TOLERANCE_ORDERS, then medium from it. The medium level is the direct medium
-    solve with its limiter frozen where the sequenced level freezes it (SEQUENCED_FREEZE_ORDERS)
-    to RMS 1e-6 in surface Mach number, and no farther from today's direct solve (frozen at 3
-    orders) than that one is (both ~1.4e-6: the frozen limiter's path), in fewer iterations and
-    factorisations; its mass balance is the direct solve's to 1e-8 (both converge to 8 orders)."""
+    solve to RMS 1e-7 in surface Mach number (measured 3.8e-8: both freeze the limiter past 5
+    orders, the direct solve at 5.25, the sequenced level at 6.36, and both converge to 8 orders;
+    issue 25's floor is 1e-6), its exit angle to 1e-6 deg and its mass balance to 1e-8, in fewer
+    iterations and factorisations."""
     section, meshes = a2_meshes
     conditions = EulerFlowConditions(section.inlet_angle, 0.8, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
     medium = solve_passage(meshes["medium"], conditions, settings)
-    frozen_alike = solve_passage(meshes["medium"], conditions,
-                                 EulerSettings(progress=False, limiter_freeze_orders=SEQUENCED_FREEZE_ORDERS))
     sequenced = solve_sequenced([meshes["start"], meshes["medium"]], conditions, settings,
                                 first_settings=seed_settings(settings))
-    assert sequenced.converged, [r.reason for r in sequenced.levels]
+    assert sequenced.converged and medium.converged, [r.reason for r in sequenced.levels]
     first, last = sequenced.levels
     assert first.residual_drop >= SEED_TOLERANCE_ORDERS and first.residual_drop < settings.tolerance_orders
-    assert _rms(last.wall.mach_is, frozen_alike.wall.mach_is) < 1e-6
+    assert _rms(last.wall.mach_is, medium.wall.mach_is) < 1e-7
+    assert abs(last.exit_flow_angle_deg - medium.exit_flow_angle_deg) < 1e-6
     assert abs(last.mass_flow_error - medium.mass_flow_error) < 1e-8
-    assert _rms(last.wall.mach_is, medium.wall.mach_is) <= 1.05 * _rms(frozen_alike.wall.mach_is, medium.wall.mach_is)
     assert last.iterations < medium.iterations and last.factorisations < medium.factorisations
 
 
-def test_a_transferred_level_freezes_its_limiter_late_or_when_the_residual_rises():
-    """solve._freeze_limiter: the direct rule (3 orders) without late_freeze_orders; with it, at
-    that drop, or at a rise of the residual past the settings' 3 orders, never before them."""
-    from solver.euler.solve import _freeze_limiter
+def test_the_limiter_freezes_late_or_when_the_residual_rises():
+    """solve._freeze_limiter, on every path: at the settings' limiter_freeze_orders (5 by
+    default), or at a rise of the residual past LIMITER_RISE_ORDERS (3), never before them; a
+    seed's earlier freeze (2 orders) is the settings'."""
+    from solver.euler.solve import LIMITER_RISE_ORDERS, _freeze_limiter
 
     settings = EulerSettings(progress=False)
+    assert settings.limiter_freeze_orders == 5.0 and LIMITER_RISE_ORDERS == 3.0
     falling, rising = [1.0, 0.5], [0.5, 1.0]
-    assert _freeze_limiter(3.2, falling, settings, None) and not _freeze_limiter(2.9, rising, settings, None)
-    assert not _freeze_limiter(3.5, falling, settings, 5.0)
-    assert _freeze_limiter(3.5, rising, settings, 5.0)
-    assert not _freeze_limiter(2.5, rising, settings, 5.0)
-    assert _freeze_limiter(5.1, falling, settings, 5.0)
-    assert not _freeze_limiter(3.5, [0.5], settings, 5.0)  # the first residual has nothing to rise from
+    assert not _freeze_limiter(3.5, falling, settings) and not _freeze_limiter(4.9, falling, settings)
+    assert _freeze_limiter(3.5, rising, settings)
+    assert not _freeze_limiter(2.9, rising, settings)
+    assert _freeze_limiter(5.0, falling, settings)
+    assert not _freeze_limiter(3.5, [0.5], settings)  # the first residual has nothing to rise from
+    seed = seed_settings(settings)
+    assert _freeze_limiter(2.0, falling, seed) and not _freeze_limiter(1.9, rising, seed)
 
 
 @pytest.mark.slow
