@@ -88,6 +88,7 @@ class BackwardEuler:
         self.steps_on_factors = 0  # steps taken with the current factors
         self.lag = None  # a backward-Euler step's: steps taken on its factors before it (0: made for it)
         self.solves = 0
+        self.dissipation = 1.0  # the upwind dissipation of the factors' J1 (NewtonKrylov.measure_from)
 
     def restart(self):
         """Begin another solve (solve.Passage) with these factors: the residual history and the
@@ -107,7 +108,8 @@ class BackwardEuler:
             return rate > 1.0
         return cfl > REFACTOR_CFL_GROWTH * self.cfl_factorised or rate > REFACTOR_RATE
 
-    def _factorise(self, U, cfl, dissipation=1.0):
+    def _factorise(self, U, cfl, dissipation=None):
+        dissipation = self.dissipation if dissipation is None else dissipation
         self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation))
         self.cfl_factorised = cfl
         self.factorisations += 1
@@ -158,7 +160,8 @@ class NewtonKrylov(BackwardEuler):
     its value at the convergence tolerance (``tolerance_orders`` below the first).
 
     Factors: renewed when GMRES missed its tolerance or the residual rose, and at the first
-    Newton step unless they were made at the step before, so that the preconditioner is J1 at
+    Newton step unless they were made at the step before (or for a transferred start, see
+    ``measure_from``), so that the preconditioner is J1 at
     the state Newton starts from (A2 at exit Mach 0.8: on the finer level, 84,632 cells, whose
     factors were two steps old, 67 instead of 128 preconditioned solves and 29.6 instead of
     38.9 s; on fine 59 instead of 74 solves for one more factorisation, the same time; coarse and
@@ -185,20 +188,31 @@ class NewtonKrylov(BackwardEuler):
         self.first_norm = None
         self.target = None  # density-residual norm at convergence, from the first step's
         self.basis_dtype = PRECISIONS[settings.factorisation_precision]  # GMRES's basis: the factors' precision
+        self.transferred = False  # measured from a better start than the guess (measure_from)
 
     def restart(self):
         super().restart()
         self.failed, self.krylov_iterations, self.last_full_norm = False, 0, None
         self.first_norm = self.target = None
+        self.dissipation, self.transferred = 1.0, False
+
+    def _measure(self, norm):
+        self.first_norm, self.target = norm, self.tolerance * norm
 
     def measure_from(self, norm):
-        """The Newton entry (NEWTON_ORDERS) and the last step's target measured from ``norm``."""
-        self.first_norm, self.target = norm, self.tolerance * norm
+        """The Newton entry (NEWTON_ORDERS) and the last step's target measured from ``norm``, for a
+        start better than the guess (a transferred solution, ``sequencing.py``): its backward-Euler
+        steps are few, at a CFL number past NEWTON_CFL, so its factors are made as the Newton phase's
+        (NEWTON_DISSIPATION) from the first and the Newton entry keeps them (A2 medium at exit Mach
+        0.8 from the ladder's start: 5 iterations, 1 factorisation, 22 solves against 5 / 2 / 22,
+        surface Mach numbers 4.0e-8 RMS from before)."""
+        self._measure(norm)
+        self.dissipation, self.transferred = NEWTON_DISSIPATION, True
 
     def step(self, U, residual, cfl, residual_function):
         norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self.first_norm is None:
-            self.measure_from(norm)
+            self._measure(norm)
         if (self.cfl_factorised is None or self.cfl_factorised < NEWTON_CFL or cfl < NEWTON_CFL
                 or norm > self.first_norm * 10.0 ** -NEWTON_ORDERS):
             self.last_full_norm = None
@@ -206,7 +220,7 @@ class NewtonKrylov(BackwardEuler):
         self.lag = None  # a Newton step
         full_norm = two_norm(residual)
         entering = self.last_full_norm is None
-        if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1):
+        if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1 and not self.transferred):
             self._factorise(U, cfl, NEWTON_DISSIPATION)
         rtol = KRYLOV_RTOL
         if self.last_full_norm is not None:
