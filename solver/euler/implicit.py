@@ -209,6 +209,15 @@ class NewtonKrylov(BackwardEuler):
         self._measure(norm)
         self.dissipation, self.transferred = NEWTON_DISSIPATION, True
 
+    def _factorise(self, U, cfl, dissipation=None):
+        """As BackwardEuler's; factors renewed after a transferred start's first ones end its
+        exception (``measure_from``): J1 with the full dissipation in the ramp, the Newton entry's
+        rule (with NEWTON_DISSIPATION kept through the ramp A2 medium at exit Mach 1.2 stalled at
+        2.5 orders, 200 iterations)."""
+        if self.transferred and self.factorisations:
+            self.dissipation, self.transferred = 1.0, False
+        super()._factorise(U, cfl, dissipation)
+
     def step(self, U, residual, cfl, residual_function):
         norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self.first_norm is None:
