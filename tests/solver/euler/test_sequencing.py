@@ -152,7 +152,7 @@ def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
     solve to RMS 1e-7 in surface Mach number (measured 3.8e-8: both freeze the limiter past 5
     orders, the direct solve at 5.25, the sequenced level at 6.36, and both converge to 8 orders;
     issue 25's floor is 1e-6), its exit angle to 1e-6 deg and its mass balance to 1e-8, in fewer
-    iterations and factorisations."""
+    iterations and one factorisation (made as the Newton phase's, ``NewtonKrylov.measure_from``)."""
     section, meshes = a2_meshes
     conditions = EulerFlowConditions(section.inlet_angle, 0.8, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
@@ -165,7 +165,7 @@ def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
     assert _rms(last.wall.mach_is, medium.wall.mach_is) < 1e-7
     assert abs(last.exit_flow_angle_deg - medium.exit_flow_angle_deg) < 1e-6
     assert abs(last.mass_flow_error - medium.mass_flow_error) < 1e-8
-    assert last.iterations < medium.iterations and last.factorisations < medium.factorisations
+    assert last.iterations < medium.iterations and last.factorisations == 1 < medium.factorisations
 
 
 def test_the_limiter_freezes_late_or_when_the_residual_rises():
@@ -188,14 +188,16 @@ def test_the_limiter_freezes_late_or_when_the_residual_rises():
 
 @pytest.mark.slow
 @pytest.mark.skipif(not pardiso.available(), reason="MKL (the fast extra) is not installed")
-def test_sequenced_a2_medium_at_a_transonic_exit_converges(a2_meshes):
-    """A2 at exit Mach 1.1 (shocks; the limiter frozen at the residual's first rise past 3
+@pytest.mark.parametrize("exit_mach", [1.1, 1.2])
+def test_sequenced_a2_medium_at_a_transonic_exit_converges(a2_meshes, exit_mach):
+    """A2 at exit Mach 1.1 and 1.2 (shocks; the limiter frozen at the residual's first rise past 3
     orders), the application's route (start, then medium): the sequenced medium level converges
     in fewer factorisations than the direct solve, to its exit angle within 1e-3 deg and its loss
-    within 1e-4 (measured 1.8e-4 deg and 1.4e-6: the frozen limiter's path at the shocks; the
-    grid levels coarse, medium, fine differ by 3-4e-3 deg)."""
+    within 1e-4 (measured at 1.1 1.1e-5 deg and 1e-7, at 1.2 6.6e-5 deg and 1.1e-6: the frozen
+    limiter's path at the shocks; the grid levels coarse, medium, fine differ by 3-4e-3 deg). At 1.2
+    the transferred level's factors made with NEWTON_DISSIPATION through its ramp stalled it."""
     section, meshes = a2_meshes
-    conditions = EulerFlowConditions(section.inlet_angle, 1.1, exit_angle_guess_deg=section.exit_angle)
+    conditions = EulerFlowConditions(section.inlet_angle, exit_mach, exit_angle_guess_deg=section.exit_angle)
     settings = EulerSettings(progress=False)
     direct = solve_passage(meshes["medium"], conditions, settings)
     sequenced = solve_sequenced([meshes["start"], meshes["medium"]], conditions, settings,
