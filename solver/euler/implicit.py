@@ -229,7 +229,8 @@ class NewtonKrylov(BackwardEuler):
         self.lag = None  # a Newton step
         full_norm = two_norm(residual)
         entering = self.last_full_norm is None
-        if self.failed or norm > self.last_norm or (entering and self.steps_on_factors > 1 and not self.transferred):
+        stale_at_entry = entering and self.steps_on_factors > 1 and not self.transferred
+        if self.failed or norm > self.last_norm or stale_at_entry:
             self._factorise(U, cfl, NEWTON_DISSIPATION)
         rtol = KRYLOV_RTOL
         if self.last_full_norm is not None:

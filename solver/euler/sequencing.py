@@ -17,11 +17,11 @@ the residual of the guessed start on that level's mesh (``solve_passage(referenc
 one residual evaluation), so a sequenced level stops at the same 10^-tolerance_orders r0 as a
 direct solve of its mesh, freezes the limiter by the same rule (``solve._freeze_limiter``: past
 5 orders, where the state no longer moves it) and reaches the same discrete solution (A2, B1, A1,
-B2 medium at exit Mach 0.8: surface Mach numbers 1.9-4.0e-8 RMS from the direct solve's). The
-first level only seeds the next: the application solves it with ``seed_settings`` (3 orders,
-the limiter frozen at 2, the CFL number growing 4-fold), on a mesh coarser than any level a case
+B2 medium at exit Mach 0.8: surface Mach numbers 1.2-4.0e-8 RMS from the direct solve's). The
+first level only seeds the next: the application solves it with ``seed_settings`` (2 orders,
+the CFL number growing 4-fold), on a mesh coarser than any level a case
 chooses (``meshing.sizing.START_LEVEL``), which makes medium's ladder cheaper than medium's direct
-solve (A2 at exit Mach 0.8: 12 iterations, 5 factorisations on the 7,274-cell start, 5 / 2 on
+solve (A2 at exit Mach 0.8: 9 iterations, 4 factorisations on the 7,274-cell start, 6 / 1 on
 medium, against 21 / 6 with 42 solves on medium alone).
 """
 
@@ -41,19 +41,22 @@ from .transfer import cell_transfer
 
 SEQUENCED_CFL_START = 1e4
 """CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
-SEED_TOLERANCE_ORDERS = 3.0
+SEED_TOLERANCE_ORDERS = 2.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
 discretisations (its residual 1.5 orders below its guessed start's on A2 medium from the 7,274-cell
-start, converged to 4 or 8.7 orders alike). A2 medium, start + medium, to 3 / 4 orders: at exit
-Mach 0.8 15 / 5 / 15 + 5 / 2 / 22 against 17 / 6 / 19 + 5 / 2 / 22 (iterations / factorisations /
-solves), the same answer; at 1.1 27 / 14 / 27 + 14 / 4 / 25 against 30 / 15 / 31 + 18 / 4 / 28."""
-SEED_FREEZE_ORDERS = 2.0
-"""The first level's limiter is frozen at this drop (``seed_settings``), where the settings freeze
-it later: only its state is wanted, and on the 7,274-cell start of A2 an unfrozen limiter
-stalled the residual below the settings' 3 orders at transonic exits (2.7 orders at exit Mach
-1.0, 2.4 at 1.2: not converged in 200 iterations); frozen at 2 it converged (to 4 orders) at 0.8
-/ 1.0 / 1.1 / 1.2 in 17 / 22 / 30 / 33 iterations (6 / 10 / 15 / 20 factorisations)."""
+start, converged to 2, 4 or 8.7 orders alike). Start + medium (iterations / factorisations /
+solves), the seed to 2 / 3 orders with SEED_CFL_GROWTH: at exit Mach 0.8 A2 9 / 4 / 9 + 6 / 1 / 22
+against 12 / 5 / 13 + 5 / 1 / 22, B1 10 / 4 / 10 + 6 / 1 / 22 against 12 / 4 / 12 + 5 / 1 / 23, A1 8 / 4 / 8 +
+6 / 1 / 23 against 11 / 5 / 12 + 5 / 1 / 24, B2 9 / 5 / 9 + 6 / 1 / 23 against 11 / 5 / 11 + 6 / 1 / 23; A2 at 1.0
+15 / 7 / 17 + 9 / 2 / 22 against 19 / 8 / 22 + 9 / 2 / 23, 1.1 22 / 14 / 24 + 16 / 4 / 26 against 24 / 14 / 26 + 13
+/ 4 / 25 (the one loss), 1.2 26 / 21 / 26 + 11 / 4 / 24 against 28 / 22 / 29 + 11 / 4 / 24; the answers the
+same (surface Mach 1.2-4.0e-8 RMS from the direct solves at 0.8). 2.5 orders: A2 at 0.8 10 / 4 / 10 +
+6 / 1 / 22. Before SEED_CFL_GROWTH, to 3 / 4 orders: 15 / 5 / 15 + 5 / 2 / 22 against 17 / 6 / 19 + 5 / 2 / 22
+at 0.8, 27 / 14 / 27 + 14 / 4 / 25 against 30 / 15 / 31 + 18 / 4 / 28 at 1.1. The seed stops before its
+limiter freezes (past 5 orders): to 3 orders it was frozen at 2, because unfrozen it stalled at
+transonic exits on the 7,274-cell start (2.7 orders at exit Mach 1.0, 2.4 at 1.2, in 200
+iterations); 2 orders it reaches unfrozen at 0.8-1.2."""
 SEED_CFL_GROWTH = 4.0
 """The first level's CFL growth per iteration (``seed_settings``; the settings' 2 where they ask for
 more): its ramp is the whole of its cost (the unfrozen limiter stalls it at 1.5-2 orders for 5-6
@@ -69,11 +72,9 @@ the next level is then solved directly (see ``solve_sequenced``)."""
 
 
 def seed_settings(settings: EulerSettings) -> EulerSettings:
-    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS,
-    SEED_FREEZE_ORDERS and SEED_MAX_ITERATIONS where the settings ask for more, SEED_CFL_GROWTH
-    where they ask for less."""
+    """``settings`` for a ladder's first level, a start for the next: SEED_TOLERANCE_ORDERS and
+    SEED_MAX_ITERATIONS where the settings ask for more, SEED_CFL_GROWTH where they ask for less."""
     return dataclasses.replace(settings, tolerance_orders=min(settings.tolerance_orders, SEED_TOLERANCE_ORDERS),
-                               limiter_freeze_orders=min(settings.limiter_freeze_orders, SEED_FREEZE_ORDERS),
                                max_iterations=min(settings.max_iterations, SEED_MAX_ITERATIONS),
                                cfl_growth=max(settings.cfl_growth, SEED_CFL_GROWTH))
 

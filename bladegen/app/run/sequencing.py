@@ -25,8 +25,8 @@ SEQUENCED_SOLVERS = ("euler",)
 """The solvers whose fine levels are solved by grid sequencing."""
 LAST_DIRECT_LEVEL = "coarse"
 """The finest level solved directly; every finer one is sequenced from the ladder's start
-(A2 medium directly: 21 iterations, 6 factorisations, 42 solves at exit Mach 0.8; its ladder 12
-/ 5 / 13 on the start and 5 / 1 / 22 on medium, 0.5-0.7 of the CPU time; see README "Solver speed")."""
+(A2 medium directly: 21 iterations, 6 factorisations, 42 solves at exit Mach 0.8; its ladder 9
+/ 4 / 9 on the start and 6 / 1 / 22 on medium, 0.5-0.7 of the CPU time; see README "Solver speed")."""
 SEQUENCED_KEY = "sequenced_levels"
 """The details entry listing the levels of a sequenced solve (LevelSolve.to_json, coarse to fine)."""
 

@@ -8,7 +8,7 @@ from helpers.synthetic_passages import plate_cascade
 
 from solver.euler import EulerFlowConditions, EulerSettings, pardiso, solve_passage
 from solver.euler.mesh import build_face_mesh
-from solver.euler.sequencing import (SEED_CFL_GROWTH, SEED_FREEZE_ORDERS, SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS,
+from solver.euler.sequencing import (SEED_CFL_GROWTH, SEED_MAX_ITERATIONS, SEED_TOLERANCE_ORDERS,
                                      seed_settings, solve_sequenced)
 from solver.euler.transfer import cell_transfer
 
@@ -113,12 +113,11 @@ def test_seed_settings_ask_for_a_start_not_an_answer():
     less; nothing else changes."""
     seed = seed_settings(EulerSettings(progress=False))
     assert (seed.tolerance_orders, seed.max_iterations) == (SEED_TOLERANCE_ORDERS, SEED_MAX_ITERATIONS)
-    assert seed.limiter_freeze_orders == SEED_FREEZE_ORDERS < EulerSettings().limiter_freeze_orders
+    assert seed.limiter_freeze_orders == EulerSettings().limiter_freeze_orders > seed.tolerance_orders
     assert seed.tolerance_orders < EulerSettings().tolerance_orders and seed.cfl_start == EulerSettings().cfl_start
     assert seed.cfl_growth == SEED_CFL_GROWTH > EulerSettings().cfl_growth
-    loose = seed_settings(EulerSettings(progress=False, tolerance_orders=3.0, max_iterations=20,
-                                        limiter_freeze_orders=1.0, cfl_growth=5.0))
-    assert (loose.tolerance_orders, loose.max_iterations, loose.limiter_freeze_orders) == (3.0, 20, 1.0)
+    loose = seed_settings(EulerSettings(progress=False, tolerance_orders=1.5, max_iterations=20, cfl_growth=5.0))
+    assert (loose.tolerance_orders, loose.max_iterations) == (1.5, 20)
     assert loose.cfl_growth == 5.0
 
 
@@ -149,8 +148,8 @@ def a2_meshes():
 def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
     """A2 at exit Mach 0.8, default settings, the application's route: the ladder's start (7,274
     cells) to SEED_TOLERANCE_ORDERS, then medium from it. The medium level is the direct medium
-    solve to RMS 1e-7 in surface Mach number (measured 3.8e-8: both freeze the limiter past 5
-    orders, the direct solve at 5.25, the sequenced level at 6.36, and both converge to 8 orders;
+    solve to RMS 1e-7 in surface Mach number (measured 1.7e-8: both freeze the limiter past 5
+    orders, the direct solve at 5.25, the sequenced level after a Newton step, and both converge to 8 orders;
     issue 25's floor is 1e-6), its exit angle to 1e-6 deg and its mass balance to 1e-8, in fewer
     iterations and one factorisation (made as the Newton phase's, ``NewtonKrylov.measure_from``)."""
     section, meshes = a2_meshes
@@ -170,8 +169,7 @@ def test_sequenced_a2_medium_is_the_direct_solve(a2_meshes):
 
 def test_the_limiter_freezes_late_or_when_the_residual_rises():
     """solve._freeze_limiter, on every path: at the settings' limiter_freeze_orders (5 by
-    default), or at a rise of the residual past LIMITER_RISE_ORDERS (3), never before them; a
-    seed's earlier freeze (2 orders) is the settings'."""
+    default), or at a rise of the residual past LIMITER_RISE_ORDERS (3), never before them."""
     from solver.euler.solve import LIMITER_RISE_ORDERS, _freeze_limiter
 
     settings = EulerSettings(progress=False)
@@ -182,8 +180,6 @@ def test_the_limiter_freezes_late_or_when_the_residual_rises():
     assert not _freeze_limiter(2.9, rising, settings)
     assert _freeze_limiter(5.0, falling, settings)
     assert not _freeze_limiter(3.5, [0.5], settings)  # the first residual has nothing to rise from
-    seed = seed_settings(settings)
-    assert _freeze_limiter(2.0, falling, seed) and not _freeze_limiter(1.9, rising, seed)
 
 
 @pytest.mark.slow
