@@ -58,8 +58,8 @@ limiter freezes (past 5 orders): to 3 orders it was frozen at 2, because unfroze
 transonic exits on the 7,274-cell start (2.7 orders at exit Mach 1.0, 2.4 at 1.2, in 200
 iterations); 2 orders it reaches unfrozen at 0.8-1.2."""
 SEED_CFL_GROWTH = 4.0
-"""The first level's CFL growth per iteration (``seed_settings``; the settings' 2 where they ask for
-more): its ramp is the whole of its cost (the unfrozen limiter stalls it at 1.5-2 orders for 5-6
+"""The first level's CFL growth per iteration (``seed_settings``; the settings' own where they ask
+for more): its ramp is the whole of its cost (the unfrozen limiter stalls it at 1.5-2 orders for 5-6
 iterations at the settings' 2). A2 / B1 / A1 / B2 at exit Mach 0.8, start + medium (iterations /
 factorisations / solves): 12 / 5 / 13 + 5 / 2 / 22, 12 / 4 / 12 + 5 / 2 / 23, 11 / 5 / 12 + 5 / 2 / 24,
 11 / 5 / 11 + 5 / 2 / 24 against 15 / 5 / 15 + 5 / 2 / 22, 15 / 5 / 15 + 5 / 2 / 23, 14 / 5 / 14 + 5 / 2 /
