@@ -45,23 +45,34 @@ class EdgeGas:
         self.inv_gm1 = 1.0 / (g - 1.0)
         self.q_max = math.sqrt(1.0 / self.gm1h)                # vacuum speed / a0
 
+    @property
+    def constants(self) -> tuple[float, float, float, float, float, float]:
+        """(q2, (g-1)/2, T2/T0, T0, Re, 1/(g-1)): what edge_state reads."""
+        return self.q2, self.gm1h, self.t2, self.t0, self.reynolds, self.inv_gm1
+
     def state(self, ue):
         """(Me^2, re_u) at edge velocity ue = Ue/U2 (re_u in 1/b); a float or an array of stations
         (complex for complex-step derivatives, closures/select.py)."""
-        q = ue * self.q2
-        tr = maximum(1.0 - self.gm1h * q * q, 1e-6)
-        msq = q * q / tr
-        t_ratio = tr / self.t2
-        rho_ratio = t_ratio ** self.inv_gm1
-        t = self.t0 * tr
-        t2 = self.t0 * self.t2
-        mu_ratio = t_ratio ** 1.5 * (t2 + SUTHERLAND_K) / (t + SUTHERLAND_K)
-        return msq, self.reynolds * rho_ratio * ue / mu_ratio
+        return edge_state(ue, *self.constants)
 
     def velocity_from_mach(self, mach: np.ndarray) -> np.ndarray:
         """ue/u2 from the isentropic Mach number: (M/sqrt(1+(g-1)/2 M^2)) / q2."""
         mach = np.asarray(mach, dtype=float)
         return mach / np.sqrt(1.0 + self.gm1h * mach * mach) / self.q2
+
+
+def edge_state(ue, q2: float, gm1h: float, t2: float, t0: float, reynolds: float, inv_gm1: float):
+    """(Me^2, re_u) at ue = Ue/U2 (module docstring) for the constants of EdgeGas.constants; written
+    for floats and arrays alike, and compiled as it is by solver.interaction.compiled_jacobian."""
+    q = ue * q2
+    tr = maximum(1.0 - gm1h * q * q, 1e-6)
+    msq = q * q / tr
+    t_ratio = tr / t2
+    rho_ratio = t_ratio ** inv_gm1
+    t = t0 * tr
+    t2_abs = t0 * t2
+    mu_ratio = t_ratio ** 1.5 * (t2_abs + SUTHERLAND_K) / (t + SUTHERLAND_K)
+    return msq, reynolds * rho_ratio * ue / mu_ratio
 
 
 @dataclass(frozen=True, eq=False)

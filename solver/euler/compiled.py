@@ -42,14 +42,17 @@ SOURCES = ("compiled.py", "block_ilu.py", "gram_schmidt.py", "state_functions.py
 CACHES = (HERE / "__pycache__", HERE / "fluxes" / "__pycache__")
 
 
-def _drop_stale_caches():
-    digest = hashlib.sha256(b"".join((HERE / name).read_bytes() for name in SOURCES)).hexdigest()
-    stamp = CACHES[0] / "compiled-sources.sha256"
+def drop_stale_caches(sources, folders, pattern: str = "*.nb[ic]", stamp_name: str = "compiled-sources.sha256"):
+    """Delete numba's cached files ``pattern`` in ``folders`` unless the digest of the files
+    ``sources`` is the one stamped (``stamp_name`` in the first folder) when they were compiled;
+    stamp the new digest. The compiled Jacobian of solver.interaction uses it for its own sources."""
+    digest = hashlib.sha256(b"".join(Path(name).read_bytes() for name in sources)).hexdigest()
+    stamp = Path(folders[0]) / stamp_name
     try:
         if stamp.is_file() and stamp.read_text() == digest:
             return
-        for folder in CACHES:
-            for cached in folder.glob("*.nb[ic]"):
+        for folder in folders:
+            for cached in Path(folder).glob(pattern):
                 cached.unlink(missing_ok=True)
         stamp.parent.mkdir(exist_ok=True)
         stamp.write_text(digest)
@@ -57,7 +60,7 @@ def _drop_stale_caches():
         pass
 
 
-_drop_stale_caches()
+drop_stale_caches([HERE / name for name in SOURCES], CACHES)
 compiled = partial(njit, cache=True, error_model="numpy")
 compiled_parallel = partial(njit, cache=True, error_model="numpy", parallel=True)
-__all__ = ["compiled", "compiled_parallel", "prange"]
+__all__ = ["compiled", "compiled_parallel", "drop_stale_caches", "prange"]

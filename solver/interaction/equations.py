@@ -228,9 +228,9 @@ def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     and those of its upstream station from ``upstream`` (the same stations for the residual
     itself; the complex-step Jacobian perturbs one set or the other, solver.interaction.newton);
     both carry the laminar stations' envelope rates (with_rates). The junction rows read ``own``
-    only. c3 is the stations' s. The momentum and energy equations of every interval (the
-    similarity stations', the transition intervals' two parts) are evaluated together, and so
-    are the shear-lag equations."""
+    only. c3 is the stations' s. The momentum and energy equations of every other interval and the
+    similarity stations are evaluated together, and so are the shear-lag equations; the transition
+    intervals' rows are transition_rows'."""
     lay, kind = frozen.layout, frozen.kind
     n = kind.size
     batch = np.broadcast_shapes(np.shape(own.theta), np.shape(upstream.theta))[:-1]
@@ -255,18 +255,7 @@ def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     xlog = [np.log(own.xi[..., plain] / upstream.xi[..., prev[~tr]]), np.ones(first.size)]  # ue ~ xi at the similarity stations
     lag_a, lag_b = [(upstream, prev[lag])], [(own, rows[lag])]
     wake = kind[rows[lag]] == WAKE
-    lag_factor, wall_term = [np.where(wake, DLCON, 1.0)], [np.where(wake, 0.0, GCCON)]
-    i_tr = rows[tr]
-    if i_tr.size:
-        a, b = upstream.take(prev[tr]), own.take(i_tr)
-        at_te = (i_tr == lay.trailing_edges[0]) | (i_tr == lay.trailing_edges[1])
-        _, t_lam, t_turb = transition_start(a, b, a.s, frozen.n_crit, frozen.gas, at_te, a.rate)
-        a_parts += [(a, None), (t_turb, None)]
-        b_parts += [(t_lam, None), (b, None)]
-        xlog += [np.log(t_lam.xi / a.xi), np.log(b.xi / t_turb.xi)]
-        lag_a, lag_b = lag_a + [(t_turb, None)], lag_b + [(b, None)]
-        lag_factor, wall_term = lag_factor + [np.ones(i_tr.size)], wall_term + [np.full(i_tr.size, GCCON)]
-
+    lag_factor, wall_term = np.where(wake, DLCON, 1.0), np.where(wake, 0.0, GCCON)
     a, b = _joined(a_parts, MOMENTUM_FIELDS, batch), _joined(b_parts, MOMENTUM_FIELDS, batch)
     similarity = slice(plain.size, plain.size + first.size)
     ulog = np.log(b.ue / a.ue)
@@ -275,15 +264,13 @@ def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     mom, ke = momentum_energy(a, b, ulog=ulog, xlog=xlog)
     r[..., plain, 0], r[..., plain, 1] = mom[..., :plain.size], ke[..., :plain.size]
     r[..., first, 0] = mom[..., similarity]
-    if i_tr.size:
-        k = plain.size + first.size
-        part = slice(k, k + i_tr.size), slice(k + i_tr.size, k + 2 * i_tr.size)
-        r[..., i_tr, 0] = mom[..., part[0]] + mom[..., part[1]]
-        r[..., i_tr, 1] = ke[..., part[0]] + ke[..., part[1]]
     a, b = _joined(lag_a, LAG_FIELDS, batch), _joined(lag_b, LAG_FIELDS, batch)
-    shear = shear_lag(a, b, lag_factor=np.concatenate(lag_factor), wall_term=np.concatenate(wall_term))
-    r[..., rows[lag], 2] = shear[..., :np.count_nonzero(lag)]
-    r[..., i_tr, 2] = shear[..., np.count_nonzero(lag):]
+    r[..., rows[lag], 2] = shear_lag(a, b, lag_factor=lag_factor, wall_term=wall_term)
+    i_tr = rows[tr]
+    if i_tr.size:
+        at_te = (i_tr == lay.trailing_edges[0]) | (i_tr == lay.trailing_edges[1])
+        r[..., i_tr, 0], r[..., i_tr, 1], r[..., i_tr, 2] = transition_rows(frozen, upstream.take(prev[tr]),
+                                                                            own.take(i_tr), at_te)
 
     w0 = lay.wake_start
     lo, up = lay.trailing_edges
@@ -293,6 +280,23 @@ def station_rows(frozen: Frozen, own: Stations, upstream: Stations):
     r[..., w0, 2] = (c3[..., w0] * (theta[..., lo] + theta[..., up]) - c3[..., lo] * theta[..., lo]
                      - c3[..., up] * theta[..., up])
     return r
+
+
+def transition_rows(frozen: Frozen, a: Stations, b: Stations, at_te):
+    """(momentum, energy, shear lag) residuals of the transition intervals a -> b (module
+    docstring): the laminar equations a -> t plus the turbulent ones t -> b, and the shear lag
+    t -> b, t at the transition point (transition_start; ``at_te``: b is a trailing edge). a and b
+    carry the envelope rates (with_rates)."""
+    _, t_lam, t_turb = transition_start(a, b, a.s, frozen.n_crit, frozen.gas, at_te, a.rate)
+    batch = np.broadcast_shapes(np.shape(a.theta), np.shape(b.theta))[:-1]
+    first, second = _joined([(a, None), (t_turb, None)], MOMENTUM_FIELDS, batch), _joined([(t_lam, None), (b, None)],
+                                                                                          MOMENTUM_FIELDS, batch)
+    k = np.shape(at_te)[-1]
+    xlog = np.concatenate([np.broadcast_to(v, batch + (k,)) for v in (np.log(t_lam.xi / a.xi), np.log(b.xi / t_turb.xi))],
+                          axis=-1)
+    mom, ke = momentum_energy(first, second, ulog=np.log(second.ue / first.ue), xlog=xlog)
+    shear = shear_lag(t_turb, b, lag_factor=1.0, wall_term=GCCON)
+    return mom[..., :k] + mom[..., k:], ke[..., :k] + ke[..., k:], shear
 
 
 def junction_derivatives(frozen: Frozen, c3, theta):

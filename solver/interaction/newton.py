@@ -34,16 +34,14 @@ from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
 from .block_system import NewtonSystem
-from .equations import Frozen, junction_derivatives, station_rows, with_rates
+from .compiled_jacobian import jacobian as compiled_jacobian
+from .equations import Frozen, junction_derivatives
 from .layout import WAKE as WAKE_BRANCH
 from .layout import build_layout, contour_arc, placement
-from .stations import LAMINAR, TURBULENT, WAKE, Stations, evaluate
+from .stations import LAMINAR, TURBULENT, WAKE, evaluate
 
 STEP = 1e-30
 """Complex-step size of the Jacobian."""
-OWN_COPIES = np.array([0, 1, 2, 3, 4, 4, 4, 4])
-UPSTREAM_COPIES = np.array([4, 4, 4, 4, 0, 1, 2, 3])
-"""The closure copies (Coupling.jacobian) the rows' own and upstream stations read."""
 MAX_CHANGE = 0.5
 """Largest relative change of theta, delta*, ue or S in one scaled step (halved on a cycle, below)."""
 CYCLE_PERIODS = 4
@@ -227,21 +225,12 @@ class Coupling:
         it.c3[stations] = CTRCON * np.exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
 
     def jacobian(self, frozen, c3, theta, dstar, ue_c):
-        """(R (N,3), dR/d(own station) (N,3,4), dR/d(upstream station) (N,3,4)) by complex step in
-        one vectorised evaluation: the closures of every station in 5 copies, copy q < 4 with the
-        station's variable q perturbed and copy 4 unperturbed, then the rows
-        (equations.station_rows) in 8 copies, the own stations perturbed (upstream unperturbed)
-        and the other way round."""
-        values = np.stack([c3, theta, dstar, ue_c]).astype(complex)
-        copies = values[None] + 1j * STEP * np.eye(5, 4)[:, :, None]
-        st = with_rates(evaluate(frozen.xi, copies[:, 1], copies[:, 2], copies[:, 3], copies[:, 0], frozen.kind,
-                                 self.gas), frozen.kind)
-        fields = st.__dict__
-        own = Stations(**{k: v[OWN_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})
-        upstream = Stations(**{k: v[UPSTREAM_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})
-        r = station_rows(frozen, own, upstream)
-        d = r.imag / STEP
-        return r[0].real, d[:4].transpose(1, 2, 0), d[4:].transpose(1, 2, 0)
+        """(R (N,3), dR/d(own station) (N,3,4), dR/d(upstream station) (N,3,4)) by complex step: the
+        closures of every station in 5 copies, copy q < 4 with the station's variable q perturbed
+        and copy 4 unperturbed, then the rows (equations.station_rows) in 8 copies, the own stations
+        perturbed (upstream unperturbed) and the other way round; compiled station by station
+        (solver.interaction.compiled_jacobian)."""
+        return compiled_jacobian(frozen, c3, theta, dstar, ue_c, STEP)
 
     def assemble(self, frozen, it: Iterate):
         """The Newton system (block_system.NewtonSystem) in the unknowns (c3, theta, m) of each

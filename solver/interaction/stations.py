@@ -40,29 +40,37 @@ class Stations:
 def evaluate(xi, theta, delta_star, ue, s, kind, gas: EdgeGas) -> Stations:
     """All closure quantities; kind per station: LAMINAR, TURBULENT or WAKE (the last axis of the
     state arrays, which may have leading axes)."""
-    wake = kind == WAKE
     msq, re_u = gas.state(ue)
+    values = closures(theta, delta_star, ue, s, msq, re_u, kind == WAKE, kind == LAMINAR, gas.gamma)
+    return Stations(xi=xi, theta=theta, ue=ue, s=s, msq=msq, delta_star=delta_star, **dict(zip(CLOSURE_FIELDS, values)))
+
+
+CLOSURE_FIELDS = ("hk", "h", "rt", "hs", "hc", "cf", "di", "us", "cq", "delta")
+"""What closures() returns, in order."""
+
+
+def closures(theta, delta_star, ue, s, msq, re_u, wake, lam, gamma: float):
+    """CLOSURE_FIELDS of stations (arrays, ``wake`` and ``lam`` boolean masks) or of one station
+    (scalars, ``wake`` and ``lam`` bools) at edge state (Me^2, re_u) (EdgeGas.state); written for
+    both, and compiled as it is for one station by solver.interaction.compiled_jacobian."""
     rt = re_u * theta
     h = delta_star / theta
     hk = compressible.kinematic_from_shape(h, msq)
-    hk = maximum(hk, np.where(wake, HK_MIN_WAKE, HK_MIN))
+    hk = maximum(hk, where(wake, HK_MIN_WAKE, HK_MIN))
     hc = compressible.density_shape(hk, msq)
     hs_l = laminar.kinetic_energy_shape(hk)
     cf_l = laminar.skin_friction_rt(hk) / rt
     di_l = laminar.dissipation_rt(hk) / rt
     hs_t = turbulent.kinetic_energy_shape(hk, rt, msq)
-    cf_t = where(wake, 0.0 * hk, turbulent.skin_friction(hk, rt, msq, gas.gamma))
+    cf_t = where(wake, 0.0 * hk, turbulent.skin_friction(hk, rt, msq, gamma))
     us_raw = 0.5 * hs_t * (1.0 - (hk - 1.0) / (turbulent.GBCON * h))
     us = where(wake, minimum(us_raw, 0.99995), where(real(us_raw) > 0.95, 0.98 + 0.0 * us_raw, us_raw))
     outer = turbulent.outer_dissipation(hk, rt, hs_t, us, cf_t, s)
     di_wake = 2.0 * maximum(outer, 2.0 * 1.10 * (1.0 - 1.0 / hk) ** 2 / (hk * hs_l * rt))
     di_t = where(wake, di_wake, maximum(outer, di_l))
-    cq = turbulent.equilibrium_shear(hk, rt, hs_t, us, h, wall_term=np.where(wake, 0.0, turbulent.GCCON))
+    cq = turbulent.equilibrium_shear(hk, rt, hs_t, us, h, where(wake, 0.0, turbulent.GCCON))
     delta = turbulent.layer_thickness(theta, hk, delta_star)
-    lam = kind == LAMINAR
-    return Stations(xi=xi, theta=theta, hk=hk, ue=ue, s=s, h=h, msq=msq, rt=rt, hs=where(lam, hs_l, hs_t), hc=hc,
-                    cf=where(lam, cf_l, cf_t), di=where(lam, di_l, di_t), us=us, cq=cq, delta=delta,
-                    delta_star=delta_star)
+    return hk, h, rt, where(lam, hs_l, hs_t), hc, where(lam, cf_l, cf_t), where(lam, di_l, di_t), us, cq, delta
 
 
 def with_shear(st: Stations, s) -> Stations:
