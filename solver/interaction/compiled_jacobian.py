@@ -12,8 +12,9 @@ edge state (edge.edge_state), the envelope rates (transition.en) and the interva
 (boundary_layer.interval) are compiled from their own source, which is written for floats and
 arrays alike through closures/select.py; here select's functions get numba implementations for
 one number (real or complex): where/maximum/minimum choose by real parts, exp/log/sqrt/tanh are
-cmath's or math's. The rows of the transition intervals (a root for the transition point per
-interval, equations.transition_rows) stay with numpy, on the copies of their two stations only.
+cmath's or math's. The transition intervals' few lines of logic (the secant root on the real parts,
+its Newton step with the copies, the interpolated states) are written again here for one interval
+(_root, _at, _transition_rows), each naming the numpy function it mirrors.
 
 numba caches the compiled code on disk but checks only this file; the digest of every source it
 compiles from (SOURCES) drops that cache when one of them changed (solver.euler.compiled).
@@ -34,11 +35,12 @@ from solver.boundary_layer import edge as edge_module
 from solver.boundary_layer import interval
 from solver.boundary_layer.closures import compressible, laminar, select, turbulent
 from solver.boundary_layer.transition import en
+from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 from solver.euler.compiled import compiled, drop_stale_caches
 
-from . import stations
-from .equations import DLCON, HIEMENZ_HK, Frozen, transition_rows
-from .stations import LAMINAR, TURBULENT, WAKE, Stations
+from . import equations, stations
+from .equations import DLCON, HIEMENZ_HK, NEWTON_W, STEP_W, W_MAX, W_TOLERANCE, Frozen
+from .stations import LAMINAR, TURBULENT, WAKE
 
 SOLVER = Path(__file__).resolve().parents[1]
 SOURCES = ("interaction/compiled_jacobian.py", "interaction/stations.py", "interaction/equations.py",
@@ -89,12 +91,15 @@ for _function in (select.maximum, select.minimum, compressible.kinematic_from_sh
                   turbulent.kinetic_energy_shape, turbulent.skin_friction, turbulent.outer_dissipation,
                   turbulent.equilibrium_shear, turbulent.layer_thickness, stations.closures, edge_module.edge_state,
                   en._ramp, en.critical_log_re_theta, en._attached, en.envelope_rate, en.interval_rate,
-                  interval._upwind, interval.momentum_energy, interval.shear_lag):
+                  interval._upwind, interval.momentum_energy, interval.shear_lag, equations._laminar_at,
+                  equations.transition_gap):
     register_jitable(_function)
 
 Edge = namedtuple("Edge", ["xi"])
 Point = namedtuple("Point", ("edge", "xi") + FIELDS)
 """One station copy as the interval equations read it (``a.edge.xi``, ``a.theta``, ...)."""
+Gas = namedtuple("Gas", ["constants"])
+"""The edge gas as equations.transition_gap reads it (EdgeGas.constants)."""
 _IMAG = complex(0.0, 1.0)
 
 
@@ -128,21 +133,85 @@ def _point(values, copy, i, xi):
                  v[12], v[13], v[14], v[15])
 
 
+@register_jitable
+def _real_point(values, copy, i, xi):
+    """The real parts of one station copy (a Point of floats)."""
+    v = values[copy, i]
+    return Point(Edge(xi[i]), xi[i], v[0].real, v[1].real, v[2].real, v[3].real, v[4].real, v[5].real, v[6].real,
+                 v[7].real, v[8].real, v[9].real, v[10].real, v[11].real, v[12].real, v[13].real, v[14].real,
+                 v[15].real)
+
+
+@register_jitable
+def _root(a, b, n_crit, gas):
+    """w of the transition point on the real parts a, b of an interval (equations._real_root for one
+    interval: the secant iteration from the linear-in-N guess)."""
+    rate = en.interval_rate(a.rate, en.envelope_rate(b.hk, b.theta, b.rt), a.s, n_crit, a.theta, b.theta, n_crit)
+    slope = max(rate * (b.xi - a.xi), 1e-12)
+    w_old = min(max((n_crit - a.s) / slope, 0.0), 1.0)
+    f_old = equations.transition_gap(a, b, a.s, n_crit, gas, w_old, a.rate)
+    w_k = w_old
+    for _ in range(NEWTON_W):
+        w_k = min(max(w_old - f_old / slope, 0.0), 1.0)
+        if abs(w_k - w_old) < W_TOLERANCE:
+            break
+        f_k = equations.transition_gap(a, b, a.s, n_crit, gas, w_k, a.rate)
+        if f_k != f_old:
+            slope = max((f_k - f_old) / (w_k - w_old), 1e-12)
+        w_old, f_old = w_k, f_k
+    return w_k
+
+
+@register_jitable
+def _at(a, b, w, lam, gamma, gas):
+    """The state at fraction w of the interval a -> b with the laminar (``lam``) or the turbulent
+    closures and S = 0 (equations._at for one interval)."""
+    theta = a.theta + w * (b.theta - a.theta)
+    xi = a.xi + w * (b.xi - a.xi)
+    dstar = a.delta_star + w * (b.delta_star - a.delta_star)
+    ue = a.ue + w * (b.ue - a.ue)
+    s = 0.0 * theta
+    c = gas.constants
+    msq, re_u = edge_module.edge_state(ue, c[0], c[1], c[2], c[3], c[4], c[5])
+    hk, h, rt, hs, hc, cf, di, us, cq, delta = stations.closures(theta, dstar, ue, s, msq, re_u, False, lam, gamma)
+    return Point(Edge(xi), xi, theta, hk, ue, s, h, msq, rt, hs, hc, cf, di, us, cq, delta, dstar, 0.0 * theta)
+
+
+@register_jitable
+def _transition_rows(a, b, w, slope, at_te, n_crit, gamma, gas):
+    """(momentum, energy, shear lag) of the transition interval a -> b of one copy, given the root
+    w on the real parts and df/dw there (equations.transition_rows for one interval)."""
+    f = equations.transition_gap(a, b, a.s, n_crit, gas, w, a.rate)    # one Newton step: w's derivatives
+    wc = complex(w) - _IMAG * (f.imag / slope) if 0.0 < w < 1.0 else complex(w)
+    if at_te:
+        wc = select.minimum(wc, W_MAX)
+    lam, probe = _at(a, b, wc, True, gamma, gas), _at(a, b, wc, False, gamma, gas)
+    s_t = CTRCON * select.exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
+    di = select.maximum(turbulent.outer_dissipation(probe.hk, probe.rt, probe.hs, probe.us, probe.cf, s_t),
+                        laminar.dissipation_rt(probe.hk) / probe.rt)
+    turb = Point(probe.edge, probe.xi, probe.theta, probe.hk, probe.ue, s_t, probe.h, probe.msq, probe.rt, probe.hs,
+                 probe.hc, probe.cf, di, probe.us, probe.cq, probe.delta, probe.delta_star, probe.rate)
+    mom_l, ke_l = interval.momentum_energy(a, lam, select.log(lam.ue / a.ue), select.log(lam.xi / a.xi))
+    mom_t, ke_t = interval.momentum_energy(turb, b, select.log(b.ue / turb.ue), select.log(b.xi / turb.xi))
+    return mom_l + mom_t, ke_l + ke_t, interval.shear_lag(turb, b, 1.0, turbulent.GCCON)
+
+
 @compiled
-def _rows(values, xi, kind, previous, first, w0, lo, up, n_crit, te_gap, step, own_copies, upstream_copies,
-          residual, own, upstream):
+def _rows(values, xi, kind, previous, first, w0, lo, up, n_crit, te_gap, gamma, gas, step, own_copies,
+          upstream_copies, residual, own, upstream):
     """Fill residual (N, 3) and its derivatives by the own (N, 3, 4) and the upstream station's
-    (c3, theta, delta*, ue) (N, 3, 4) from the closure copies ``values`` (_closure_copies), for the
-    similarity stations (``first``), the junction row w0 (whose derivatives the caller takes by
-    hand) and every interval but the transition intervals (equations.station_rows; skipped here)."""
+    (c3, theta, delta*, ue) (N, 3, 4) from the closure copies ``values`` (_closure_copies):
+    equations.station_rows, the junction row w0 included (whose derivatives the caller takes by
+    hand), in 8 copies (OWN_COPIES, UPSTREAM_COPIES)."""
     n = kind.size
     similarity = complex(1.0)
     for i in range(n):
         p = previous[i]
-        if p >= 0 and kind[i] == TURBULENT and kind[p] == LAMINAR:
-            continue
-        if p < 0 and i != first[0] and i != first[1] and i != w0:
-            continue
+        transition = p >= 0 and kind[i] == TURBULENT and kind[p] == LAMINAR
+        w = 0.0
+        if transition:
+            w = _root(_real_point(values, upstream_copies[0], p, xi), _real_point(values, own_copies[0], i, xi),
+                      n_crit, gas)
         for c in range(8):
             b = _point(values, own_copies[c], i, xi)
             if i == w0:
@@ -154,6 +223,12 @@ def _rows(values, xi, kind, previous, first, w0, lo, up, n_crit, te_gap, step, o
                 r0 = interval.momentum_energy(b, b, similarity, 1.0)[0]
                 r1 = b.hk - HIEMENZ_HK
                 r2 = b.s
+            elif transition:
+                ra, rb = _real_point(values, upstream_copies[c], p, xi), _real_point(values, own_copies[c], i, xi)
+                f = equations.transition_gap(ra, rb, ra.s, n_crit, gas, w + _IMAG * STEP_W, ra.rate)
+                slope = max(f.imag / STEP_W, 1e-12)
+                r0, r1, r2 = _transition_rows(_point(values, upstream_copies[c], p, xi), b, w, slope, i == lo or i == up,
+                                              n_crit, gamma, gas)
             else:
                 a = _point(values, upstream_copies[c], p, xi)
                 r0, r1 = interval.momentum_energy(a, b, select.log(b.ue / a.ue), math.log(xi[i] / xi[p]))
@@ -173,29 +248,15 @@ def _rows(values, xi, kind, previous, first, w0, lo, up, n_crit, te_gap, step, o
 def jacobian(frozen: Frozen, c3, theta, dstar, ue_c, step: float):
     """(R (N, 3), dR/d(own station) (N, 3, 4), dR/d(upstream station) (N, 3, 4)) by complex step of
     size ``step`` (module docstring; solver.interaction.newton.Coupling.jacobian)."""
-    lay, kind = frozen.layout, frozen.kind
+    lay, kind = frozen.layout, frozen.kind.astype(np.int64)
     xi = np.ascontiguousarray(frozen.xi, dtype=float)
     gas = frozen.gas
-    values = _closure_copies(xi, *(np.ascontiguousarray(v, dtype=float) for v in (c3, theta, dstar, ue_c)),
-                             kind.astype(np.int64), step, gas.gamma, *gas.constants)
+    values = _closure_copies(xi, *(np.ascontiguousarray(v, dtype=float) for v in (c3, theta, dstar, ue_c)), kind, step,
+                             gas.gamma, *gas.constants)
     n = kind.size
     residual, own, upstream = np.zeros((n, 3)), np.zeros((n, 3, 4)), np.zeros((n, 3, 4))
     lo, up = lay.trailing_edges
-    previous = lay.previous.astype(np.int64)
-    _rows(values, xi, kind.astype(np.int64), previous, lay.first.astype(np.int64), lay.wake_start, lo, up,
-          frozen.n_crit, frozen.te_gap, step, np.array(OWN_COPIES), np.array(UPSTREAM_COPIES), residual, own, upstream)
-    rows = np.flatnonzero(previous >= 0)
-    i_tr = rows[(kind[rows] == TURBULENT) & (kind[previous[rows]] == LAMINAR)]
-    if i_tr.size:
-        p_tr = previous[i_tr]
-
-        def copies(order, index):
-            fields = values[np.array(order)][:, index, :]
-            return Stations(xi=xi[index], **{name: fields[..., k] for k, name in enumerate(FIELDS)})
-        a, b = copies(UPSTREAM_COPIES, p_tr), copies(OWN_COPIES, i_tr)
-        at_te = (i_tr == lo) | (i_tr == up)
-        r = np.stack(transition_rows(frozen, a, b, at_te), axis=-1)       # (8, K, 3)
-        residual[i_tr] = r[0].real
-        d = r.imag / step
-        own[i_tr], upstream[i_tr] = d[:4].transpose(1, 2, 0), d[4:].transpose(1, 2, 0)
+    _rows(values, xi, kind, lay.previous.astype(np.int64), lay.first.astype(np.int64), lay.wake_start, lo, up,
+          frozen.n_crit, frozen.te_gap, gas.gamma, Gas(gas.constants), step, np.array(OWN_COPIES),
+          np.array(UPSTREAM_COPIES), residual, own, upstream)
     return residual, own, upstream

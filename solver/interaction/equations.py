@@ -36,7 +36,7 @@ import numpy as np
 from solver.boundary_layer.closures.compressible import kinematic_from_shape
 from solver.boundary_layer.closures.select import exp, maximum, minimum, where
 from solver.boundary_layer.closures.turbulent import GCCON
-from solver.boundary_layer.edge import EdgeGas
+from solver.boundary_layer.edge import EdgeGas, edge_state
 from solver.boundary_layer.interval import momentum_energy, shear_lag
 from solver.boundary_layer.laminar.two_equation import similarity
 from solver.boundary_layer.transition.en import envelope_rate, interval_rate
@@ -96,7 +96,7 @@ def _laminar_at(a: Stations, b: Stations, w, gas: EdgeGas):
     def at(u, v):
         return u + w * (v - u)
     theta = at(a.theta, b.theta)
-    msq, re_u = gas.state(at(a.ue, b.ue))
+    msq, re_u = edge_state(at(a.ue, b.ue), *gas.constants)
     hk = maximum(kinematic_from_shape(at(a.delta_star, b.delta_star) / theta, msq), HK_MIN)
     return hk, theta, re_u * theta
 
