@@ -39,6 +39,25 @@ REFINEMENTS = 2
 before the dense solve is used."""
 
 
+class Buffers:
+    """Arrays kept from one Newton step to the next for their memory, not their values: the dense
+    J (3N x N) and the forward substitution's (3N x N+1) arrays are about 0.9 MB each, and a fresh
+    one every step is fresh pages from the system, their page faults on first touch costing more
+    than the arithmetic (alpha 4 NACA 0012 under load 14, a step's assembly 1.8 -> 1.4 ms and its
+    solve 2.0 -> 1.0 ms with glibc's allocator kept from returning memory, measured). One set per
+    Newton solution (newton.Coupling): an array taken is valid until the same name is taken again."""
+
+    def __init__(self):
+        self._arrays: dict[str, np.ndarray] = {}
+
+    def take(self, name: str, shape: tuple[int, ...]) -> np.ndarray:
+        """The array ``name`` of ``shape`` (uninitialised: the last user's values)."""
+        array = self._arrays.get(name)
+        if array is None or array.shape != shape:
+            array = self._arrays[name] = np.empty(shape)
+        return array
+
+
 @dataclass(frozen=True, eq=False)
 class NewtonSystem:
     """M = L + J D S (module docstring); L by its blocks."""
@@ -53,6 +72,8 @@ class NewtonSystem:
     """J (3N, N)."""
     influence: np.ndarray
     """D (N, N)."""
+    buffers: Buffers | None = None
+    """Where solve() keeps its large arrays (Buffers); None: fresh ones."""
 
     def finite(self) -> bool:
         return bool(np.all(np.isfinite(self.diagonal)) and np.all(np.isfinite(self.lower))
@@ -84,12 +105,22 @@ class NewtonSystem:
         scaled = np.ascontiguousarray(np.matmul(inverse[self.rows[order]], self.lower[order]))
         return inverse, self.rows[order].astype(np.int64), self.cols[order].astype(np.int64), scaled
 
+    def _joined(self, b: np.ndarray) -> np.ndarray:
+        """[b, J] (3N, N + 1), in ``buffers`` when given."""
+        if self.buffers is None:
+            return np.hstack([b[:, None], self.speed])
+        joined = self.buffers.take("joined", (b.size, self.speed.shape[1] + 1))
+        joined[:, 0], joined[:, 1:] = b, self.speed
+        return joined
+
     def _forward(self, factors, b: np.ndarray) -> np.ndarray:
         """L^-1 b for b (3N, M): each station's rows scaled by the inverse of its diagonal block,
         then forward substitution block by block in row order (every block's column is an
         earlier station; ``_substitute``)."""
         inverse, rows, cols, scaled = factors
-        z = np.ascontiguousarray(np.matmul(inverse, b.reshape(inverse.shape[0], 3, -1)))
+        b3 = b.reshape(inverse.shape[0], 3, -1)
+        out = None if self.buffers is None or b3.shape[2] == 1 else self.buffers.take("forward", b3.shape)
+        z = np.ascontiguousarray(np.matmul(inverse, b3, out=out))
         _substitute(z, rows, cols, scaled)
         return z.reshape(b.shape)
 
@@ -104,7 +135,7 @@ class NewtonSystem:
             factors = self._factors()
         except np.linalg.LinAlgError:                # a diagonal block of L singular
             return np.linalg.solve(self.dense(), b)
-        az = self._forward(factors, np.hstack([b[:, None], self.speed]))
+        az = self._forward(factors, self._joined(b))
         a, z = az[:, 0], az[:, 1:]
         coupled = lu_factor(np.eye(n) + self.influence @ z[2::3])
         x = a - z @ lu_solve(coupled, self.influence @ a[2::3])

@@ -33,7 +33,7 @@ import numpy as np
 from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
-from .block_system import NewtonSystem
+from .block_system import Buffers, NewtonSystem
 from .compiled_jacobian import jacobian as compiled_jacobian
 from .equations import Frozen, junction_derivatives
 from .layout import WAKE as WAKE_BRANCH
@@ -113,6 +113,8 @@ class Coupling:
         self.panels, self.contour = panels, contour
         self.layout, self.gas, self.n_crit, self.te_gap = layout, gas, n_crit, te_gap
         self.edge_speed = edge_speed
+        self.buffers = Buffers()
+        """The Newton systems' large arrays (block_system.Buffers)."""
         """ue_c(ue/V2) and its derivative: the edge velocity the closures see (compressibility)."""
         self.v2 = v2
         self.moved = 0
@@ -253,10 +255,11 @@ class Coupling:
         u, m = ue[where], it.mass[where]
         local = np.concatenate([blocks[:, :, :2], blocks[:, :, 2:3] / u[:, None, None]], axis=2)
         speed_blocks = blocks[:, :, 3] * due_c[where][:, None] - blocks[:, :, 2] * (m / u**2)[:, None]
-        speed = np.zeros((n, 3, n))
+        speed = self.buffers.take("speed", (n, 3, n))
+        speed.fill(0.0)
         speed[stations, :, stations] = speed_blocks[:n]
         np.add.at(speed, (rows, slice(None), cols), speed_blocks[n:])
-        system = NewtonSystem(local[:n], local[n:], rows, cols, speed.reshape(3 * n, n), self.influence)
+        system = NewtonSystem(local[:n], local[n:], rows, cols, speed.reshape(3 * n, n), self.influence, self.buffers)
         r_ue = self.speed_residual(it)
         r = r.reshape(-1)
         return system, r, r - system.speed @ r_ue, r_ue, ue, dstar
