@@ -9,8 +9,6 @@ DILW), doubled (two shear layers), and the G-beta locus without the wall term.
 
 from __future__ import annotations
 
-import numpy as np
-
 from solver.boundary_layer.closures import compressible, laminar, turbulent
 from solver.boundary_layer.closures.select import maximum, minimum, real, where
 from solver.boundary_layer.edge import EdgeGas
