@@ -55,7 +55,7 @@ from solver.boundary_layer.edge import EdgeGas
 from solver.boundary_layer.inputs import ViscousConditions
 from solver.boundary_layer.laminar.thwaites import shear_and_shape
 from solver.boundary_layer.transition.en import critical_n, envelope_rate
-from solver.panel.compressible import surface_mach
+from solver.panel.compressible import corrected_pressure
 from solver.panel.geometry import check_flow
 
 from .errors import InteractionError
@@ -85,10 +85,10 @@ def edge_speed_map(conditions: ViscousConditions):
 
     def apply(r):
         r = np.asarray(r, dtype=float)
-        mach, _ = surface_mach(r, m2, g)
-        if not np.all(np.isfinite(mach)):
+        defined = corrected_pressure(r, m2, g)[1]     # where surface_mach is finite
+        if not np.all(defined):
             raise InteractionError(
-                f"exit_mach={m2!r}: the Karman-Tsien edge velocity is undefined at {int((~np.isfinite(mach)).sum())} "
+                f"exit_mach={m2!r}: the Karman-Tsien edge velocity is undefined at {int((~defined).sum())} "
                 f"station(s) (speed ratio V/V2 up to {float(np.max(r)):.3f}); lower the exit Mach number")
         denominator = 1.0 - lam * r * r
         return r * (1.0 - lam) / denominator, (1.0 - lam) * (1.0 + lam * r * r) / denominator**2

@@ -69,6 +69,18 @@ def karman_tsien(cp_incompressible, mach_ref):
     return cp / (beta + mach_ref**2 / (1.0 + beta) * 0.5 * cp)
 
 
+def corrected_pressure(v_over_v2, exit_mach: float, gamma: float = 1.4):
+    """(p/p2 of the Karman-Tsien corrected Cp about the exit state, where it is defined): defined
+    where the correction's denominator and p are positive. surface_mach is finite exactly there
+    (p/p0 > 0 gives a finite isentropic Mach number; a non-finite speed ratio is undefined)."""
+    ratio = np.asarray(v_over_v2, dtype=float)
+    cp2 = 1.0 - ratio**2
+    beta = np.sqrt(1.0 - exit_mach**2)
+    denominator = beta + exit_mach**2 / (1.0 + beta) * 0.5 * cp2
+    p_over_p2 = 1.0 + 0.5 * gamma * exit_mach**2 * karman_tsien(cp2, exit_mach)
+    return p_over_p2, (denominator > 0.0) & (p_over_p2 > 0.0)
+
+
 def surface_mach(v_over_v2, exit_mach: float, gamma: float = 1.4):
     """Isentropic surface Mach from the Karman-Tsien correction about the exit state.
 
@@ -77,11 +89,7 @@ def surface_mach(v_over_v2, exit_mach: float, gamma: float = 1.4):
     > MACH_LIMIT, and where it is clipped to 0 although exit_mach * v_over_v2 > CLIP_MACH.
     """
     ratio = np.asarray(v_over_v2, dtype=float)
-    cp2 = 1.0 - ratio**2
-    beta = np.sqrt(1.0 - exit_mach**2)
-    denominator = beta + exit_mach**2 / (1.0 + beta) * 0.5 * cp2
-    p_over_p2 = 1.0 + 0.5 * gamma * exit_mach**2 * karman_tsien(cp2, exit_mach)
-    defined = (denominator > 0.0) & (p_over_p2 > 0.0)
+    p_over_p2, defined = corrected_pressure(ratio, exit_mach, gamma)
     p_over_p0 = np.where(defined, p_over_p2, 1.0) / total_to_static_pressure_ratio(exit_mach, gamma)
     mach = np.where(defined, isentropic_mach(p_over_p0, gamma), np.nan)
     clipped = (p_over_p0 > 1.0) & (exit_mach * ratio > CLIP_MACH)

@@ -6,6 +6,7 @@ import pytest
 from solver.gas import total_to_static_pressure_ratio, total_to_static_temperature_ratio
 from solver.panel import PanelInputError, solve_cascade
 from solver.panel.compressible import (
+    corrected_pressure,
     inlet_mach_from_exit,
     karman_tsien,
     mass_flow_function,
@@ -73,3 +74,15 @@ def test_solve_with_exit_mach_warns_where_out_of_range():
     flagged = high.suction.mach_is > 0.9
     first = high.suction.x[np.flatnonzero(flagged)[0]]
     assert f"x = {first:.3f}.." in high.warnings[0]
+
+
+@pytest.mark.parametrize("exit_mach", [0.01, 0.3, 0.6, 0.8, 0.95])
+def test_corrected_pressure_is_defined_exactly_where_surface_mach_is_finite(exit_mach):
+    """The coupled solver's range check (corrected_pressure's mask) against surface_mach's finite
+    Mach numbers, over speed ratios from 0 to far beyond the correction's limit, and inf and NaN."""
+    ratio = np.concatenate([np.linspace(0.0, 50.0, 20001), np.geomspace(1e-12, 1e12, 2001), [np.inf, -np.inf, np.nan]])
+    with np.errstate(all="ignore"):
+        mach, _ = surface_mach(ratio, exit_mach)
+        _, defined = corrected_pressure(ratio, exit_mach)
+    assert np.array_equal(defined, np.isfinite(mach))
+    assert not defined.all()                 # the range covers the undefined side too
