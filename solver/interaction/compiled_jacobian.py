@@ -3,11 +3,13 @@
 The same arithmetic as the vectorised numpy evaluation it replaces (solver.interaction.newton:
 the closures of every station in 5 copies, copy q < 4 with the station's variable q perturbed by
 i STEP and copy 4 unperturbed, then the rows with either their own or their upstream station's
-closures perturbed), but station by station in compiled loops: that evaluation made about a
-thousand numpy calls on arrays of 5 x 191 numbers per Newton step, and their overhead, not the
-arithmetic, was its time (alpha 4 NACA 0012: 3.3-3.6 ms of a 6-7 ms step, measured).
+closures perturbed), but station by station in compiled loops. That evaluation made about a
+thousand numpy calls on arrays of 5 x 191 numbers per Newton step (alpha 4 NACA 0012: 3.3-3.6 ms
+of a 6-7 ms step); compiled, the Jacobian takes 1.2 ms (CPU, load 12-18, measured): the closures
+about as long as numpy's (0.7 ms, mostly complex powers: their arithmetic), the rows and the
+transition intervals 0.4 instead of 2.6 ms (numpy's call overhead).
 
-Nothing is written twice: the closures (solver.boundary_layer.closures, stations.closures), the
+The formulas are not written twice: the closures (solver.boundary_layer.closures, stations.closures), the
 edge state (edge.edge_state), the envelope rates (transition.en) and the interval equations
 (boundary_layer.interval) are compiled from their own source, which is written for floats and
 arrays alike through closures/select.py; here select's functions get numba implementations for

@@ -9,7 +9,7 @@ with delta* = m / ue. The matrix is block lower triangular (each station's rows 
 its upstream station) plus J_u D, and is solved through that structure (block_system).
 
 Jacobian: the residual's derivatives with respect to each station's (c3, theta, delta*, ue) by
-complex step (closures/select.py) in one vectorised evaluation (Coupling.jacobian): the closures
+complex step (closures/select.py) in one compiled evaluation (Coupling.jacobian, compiled_jacobian): the closures
 of every station with each variable perturbed, then the rows with either their own or their
 upstream station's closures perturbed (a row depends on those two only); the rows joining the
 trailing edges are differentiated by hand. The chain rule to the unknowns (c3, theta, m):

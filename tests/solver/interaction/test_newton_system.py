@@ -1,5 +1,5 @@
 """The coupled Newton iteration's linear algebra (solver.interaction.block_system) and its
-vectorised complex-step Jacobian (solver.interaction.newton.Coupling.jacobian), each against an
+complex-step Jacobian (solver.interaction.newton.Coupling.jacobian, compiled), each against an
 independent computation of the same numbers: the dense matrix solved by LAPACK, and the
 residual's complex step one colour and one variable at a time (the method before the
 vectorised one), on mid-iteration states of NACA 0012 (laminar, transition, turbulent and wake
