@@ -7,7 +7,7 @@ closures perturbed), but station by station in compiled loops. That evaluation m
 thousand numpy calls on arrays of 5 x 191 numbers per Newton step (alpha 4 NACA 0012: 3.3-3.6 ms
 of a 6-7 ms step); compiled, the Jacobian takes 1.2 ms (CPU, load 12-18, measured): the closures
 about as long as numpy's (0.7 ms, mostly complex powers: their arithmetic), the rows and the
-transition intervals 0.4 instead of 2.6 ms (numpy's call overhead).
+transition intervals (with the envelope rates) about 0.4 instead of 2.1 ms (numpy's call overhead).
 
 The formulas are not written twice: the closures (solver.boundary_layer.closures, stations.closures), the
 edge state (edge.edge_state), the envelope rates (transition.en) and the interval equations
