@@ -9,7 +9,7 @@ with delta* = m / ue. The matrix is block lower triangular (each station's rows 
 its upstream station) plus J_u D, and is solved through that structure (block_system).
 
 Jacobian: the residual's derivatives with respect to each station's (c3, theta, delta*, ue) by
-complex step (closures/select.py) in one vectorised evaluation (Coupling.jacobian): the closures
+complex step (closures/select.py) in one compiled evaluation (Coupling.jacobian, compiled_jacobian): the closures
 of every station with each variable perturbed, then the rows with either their own or their
 upstream station's closures perturbed (a row depends on those two only); the rows joining the
 trailing edges are differentiated by hand. The chain rule to the unknowns (c3, theta, m):
@@ -33,17 +33,15 @@ import numpy as np
 from solver.boundary_layer.transition.en import envelope_rate, interval_rate
 from solver.boundary_layer.turbulent.lag_entrainment import CTRCEX, CTRCON
 
-from .block_system import NewtonSystem
-from .equations import Frozen, junction_derivatives, station_rows, with_rates
+from .block_system import Buffers, NewtonSystem
+from .compiled_jacobian import jacobian as compiled_jacobian
+from .equations import Frozen, junction_derivatives
 from .layout import WAKE as WAKE_BRANCH
 from .layout import build_layout, contour_arc, placement
-from .stations import LAMINAR, TURBULENT, WAKE, Stations, evaluate
+from .stations import LAMINAR, TURBULENT, WAKE, evaluate
 
 STEP = 1e-30
 """Complex-step size of the Jacobian."""
-OWN_COPIES = np.array([0, 1, 2, 3, 4, 4, 4, 4])
-UPSTREAM_COPIES = np.array([4, 4, 4, 4, 0, 1, 2, 3])
-"""The closure copies (Coupling.jacobian) the rows' own and upstream stations read."""
 MAX_CHANGE = 0.5
 """Largest relative change of theta, delta*, ue or S in one scaled step (halved on a cycle, below)."""
 CYCLE_PERIODS = 4
@@ -115,6 +113,8 @@ class Coupling:
         self.panels, self.contour = panels, contour
         self.layout, self.gas, self.n_crit, self.te_gap = layout, gas, n_crit, te_gap
         self.edge_speed = edge_speed
+        self.buffers = Buffers()
+        """The Newton systems' large arrays (block_system.Buffers)."""
         """ue_c(ue/V2) and its derivative: the edge velocity the closures see (compressibility)."""
         self.v2 = v2
         self.moved = 0
@@ -227,21 +227,12 @@ class Coupling:
         it.c3[stations] = CTRCON * np.exp(-CTRCEX / (probe.hk - 1.0)) * probe.cq
 
     def jacobian(self, frozen, c3, theta, dstar, ue_c):
-        """(R (N,3), dR/d(own station) (N,3,4), dR/d(upstream station) (N,3,4)) by complex step in
-        one vectorised evaluation: the closures of every station in 5 copies, copy q < 4 with the
-        station's variable q perturbed and copy 4 unperturbed, then the rows
-        (equations.station_rows) in 8 copies, the own stations perturbed (upstream unperturbed)
-        and the other way round."""
-        values = np.stack([c3, theta, dstar, ue_c]).astype(complex)
-        copies = values[None] + 1j * STEP * np.eye(5, 4)[:, :, None]
-        st = with_rates(evaluate(frozen.xi, copies[:, 1], copies[:, 2], copies[:, 3], copies[:, 0], frozen.kind,
-                                 self.gas), frozen.kind)
-        fields = st.__dict__
-        own = Stations(**{k: v[OWN_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})
-        upstream = Stations(**{k: v[UPSTREAM_COPIES] if np.ndim(v) > 1 else v for k, v in fields.items()})
-        r = station_rows(frozen, own, upstream)
-        d = r.imag / STEP
-        return r[0].real, d[:4].transpose(1, 2, 0), d[4:].transpose(1, 2, 0)
+        """(R (N,3), dR/d(own station) (N,3,4), dR/d(upstream station) (N,3,4)) by complex step: the
+        closures of every station in 5 copies, copy q < 4 with the station's variable q perturbed
+        and copy 4 unperturbed, then the rows (equations.station_rows) in 8 copies, the own stations
+        perturbed (upstream unperturbed) and the other way round; compiled station by station
+        (solver.interaction.compiled_jacobian)."""
+        return compiled_jacobian(frozen, c3, theta, dstar, ue_c, STEP)
 
     def assemble(self, frozen, it: Iterate):
         """The Newton system (block_system.NewtonSystem) in the unknowns (c3, theta, m) of each
@@ -264,10 +255,11 @@ class Coupling:
         u, m = ue[where], it.mass[where]
         local = np.concatenate([blocks[:, :, :2], blocks[:, :, 2:3] / u[:, None, None]], axis=2)
         speed_blocks = blocks[:, :, 3] * due_c[where][:, None] - blocks[:, :, 2] * (m / u**2)[:, None]
-        speed = np.zeros((n, 3, n))
+        speed = self.buffers.take("speed", (n, 3, n))
+        speed.fill(0.0)
         speed[stations, :, stations] = speed_blocks[:n]
         np.add.at(speed, (rows, slice(None), cols), speed_blocks[n:])
-        system = NewtonSystem(local[:n], local[n:], rows, cols, speed.reshape(3 * n, n), self.influence)
+        system = NewtonSystem(local[:n], local[n:], rows, cols, speed.reshape(3 * n, n), self.influence, self.buffers)
         r_ue = self.speed_residual(it)
         r = r.reshape(-1)
         return system, r, r - system.speed @ r_ue, r_ue, ue, dstar
