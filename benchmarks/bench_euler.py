@@ -209,10 +209,10 @@ def main():
 
     if not 0.0 < args.exit_mach <= EXIT_MACH_MAX:
         parser.error(f"--exit-mach {args.exit_mach:g} is not allowed; use 0 < M2is <= {EXIT_MACH_MAX:g}")
-    if args.memory and not args.direct:
-        parser.error("--memory reports a direct solve's items; add --direct")
     if args.worker:
         return worker(args.worker, options, args.exit_mach, args.memory)
+    if args.memory and not args.direct:
+        parser.error("--memory reports a direct solve's items; add --direct")
     flags = [f"--exit-mach={args.exit_mach}"] + ["--memory"] * args.memory + [f"--{name}={value}" for name, value in
              (("flux", args.flux), ("stepper", args.stepper), ("precision", args.precision),
               ("linear-solver", args.linear_solver)) if value]

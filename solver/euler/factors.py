@@ -45,11 +45,9 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import pardiso
 from .errors import EulerInputError, LinearSolverError
-from .ordering import nested_dissection
 from .registry import Registry
 
 PRECISIONS = {"single": np.float32, "double": np.float64}
@@ -80,11 +78,19 @@ class SuperLUFactors:
 
     def __init__(self, precision: str = "single"):
         self.dtype = _dtype(precision)
+        self.matrix_dtype = self.dtype  # the values the matrix is assembled in (jacobian.py): the factors' own
         self.lu = None
         self.order = None  # symmetric permutation of the unknowns, None before the first factorisation
         self.permuted = False  # whether self.lu factorises the permuted matrix
 
     def factorise(self, matrix):
+        """scipy.sparse.linalg and pymetis (the ordering) imported here, not by a process that
+        factorises with PARDISO only: 2 MB less resident after importing the solver (162 -> 160 MB;
+        numba imports scipy.linalg anyway)."""
+        import scipy.sparse.linalg as spla
+
+        from .ordering import nested_dissection
+
         self.lu = None  # free the old factors first: two sets at once added ~85 MB (A2 medium)
         matrix = sp.csc_matrix(matrix, dtype=self.dtype)
         if self.order is None:
@@ -156,6 +162,7 @@ class AutoFactors:
     def __init__(self, precision: str = "single"):
         self.precision = precision
         self.factors = pardiso_factors(precision) if pardiso.available() else SuperLUFactors(precision)
+        self.matrix_dtype = self.factors.matrix_dtype  # either library's: the precision's
         self.fallback = None
 
     def _fall_back(self, error, matrix):

@@ -108,7 +108,8 @@ class BackwardEuler:
         return cfl > REFACTOR_CFL_GROWTH * self.cfl_factorised or rate > REFACTOR_RATE
 
     def _factorise(self, U, cfl, dissipation=1.0):
-        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation))
+        matrix_dtype = getattr(self.factors, "matrix_dtype", np.float64)  # float32 for single-precision LU factors
+        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation, matrix_dtype))
         self.cfl_factorised = cfl
         self.factorisations += 1
         self.steps_on_factors = 0

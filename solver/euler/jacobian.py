@@ -90,12 +90,14 @@ class JacobianAssembler:
         blocks = forward_blocks(lambda u: boundary_flux(u, normal4, data4), Ub, boundary_flux(Ub, normal, data))
         return blocks * faces.length[:, None, None]
 
-    def matrix(self, U, diagonal, dissipation=1.0):
+    def matrix(self, U, diagonal, dissipation=1.0, dtype=np.float64):
         """Block-CSR matrix (4x4 blocks) diag(diagonal) (x) I4 + dR1/dU; ``diagonal`` (C,) = V_i / dt_i;
-        ``dissipation``: sigma of the interior flux (see above)."""
+        ``dissipation``: sigma of the interior flux (see above). ``dtype``: the values' type; float32
+        for single-precision factors, which would round them anyway (the blocks are differenced in
+        float64 and summed onto the float32 values: 8 bytes a value less, 41 MB on A2 finer)."""
         disc, fm = self.disc, self.disc.fm
         U = np.ascontiguousarray(U, dtype=np.float64)
-        data = np.zeros((len(self.indices), 4, 4))
+        data = np.zeros((len(self.indices), 4, 4), dtype)
         kernels.interior_jacobian(disc.flux.code, float(dissipation), U, fm.face_owner, fm.face_neighbour,
                                   fm.face_normal, fm.face_length, disc.gamma, STEP, self.face_blocks, data)
         for tag in fm.boundaries:

@@ -252,10 +252,11 @@ def load():
         interior_residual(0, second_order, one, grad, one, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
         boundary_states(second_order, one, grad, one, index, r, out)
     scatter_add(index, one, out)
-    blocks = np.zeros((1, 4, 4))
-    interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,
-                      np.zeros((1, 4), np.int32), blocks)
-    add_blocks(index, blocks, blocks)
+    for dtype in (np.float64, np.float32):  # the Jacobian's values in either precision (jacobian.py)
+        blocks = np.zeros((1, 4, 4), dtype)
+        interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,
+                          np.zeros((1, 4), np.int32), blocks)
+        add_blocks(index, np.zeros((1, 4, 4)), blocks)
     to_primitive(one, 1.4)
     physical_flux(one, np.ones((1, 2)), 1.4)
 

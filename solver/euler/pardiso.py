@@ -151,6 +151,7 @@ class PardisoLU:
         if mkl is None:
             raise LinearSolverError("MKL PARDISO is not available (install the 'fast' extra: the mkl wheel)")
         self.dtype = np.dtype(dtype)
+        self.matrix_dtype = self.dtype  # assembled in the factors' precision, factorised without a copy
         self.handle = np.zeros(64, np.int64)  # pt: PARDISO's internal pointers, zero before the first call
         self.iparm = np.zeros(64, np.int32)
         mkl.pardisoinit(self.handle.ctypes.data_as(ctypes.c_void_p), ctypes.byref(ctypes.c_int32(MATRIX_TYPE)),

@@ -142,3 +142,38 @@ def test_renew_makes_the_next_step_factorise_and_lag_counts_the_steps_on_the_fac
     renewed = stepper.step(U, residual, 10.0, None)
     assert (stepper.factorisations, stepper.lag) == (1, 0)
     assert np.abs(renewed - first).max() < 1e-12 * np.abs(first).max()
+
+
+@pytest.mark.parametrize("linear_solver", ["auto", "superlu"])
+def test_single_precision_factors_get_the_jacobian_assembled_in_single_precision(linear_solver):
+    """The factors name the precision the matrix is assembled in: float32 for single-precision LU
+    factors, whose values then need no float64 copy; those values are the float64 assembly's to
+    float32 accumulation error (each block value the sum of at most a few face contributions,
+    summed in float32: a few ulps, 1e-6 of the largest |value| bounds it with margin), and PARDISO
+    factorises them without a copy (and solves to a backward error below 1e-4, single precision
+    without refinement). Double-precision factors get the float64 matrix, unchanged."""
+    from solver.euler.initial import initial_state
+    from solver.euler.solve import Passage
+
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    for precision, dtype in (("single", np.float32), ("double", np.float64)):
+        passage = Passage(mesh, conditions, EulerSettings(linear_solver=linear_solver,
+                                                          factorisation_precision=precision, progress=False))
+        assert passage.stepper.factors.matrix_dtype == dtype
+    assembler, factors = passage.stepper.assembler, passage.stepper.factors
+    U = initial_state(passage.fm.centres, 0.0, 0.0, 0.6, 1.4)
+    U = U * (1.0 + 0.05 * np.sin(np.arange(U.size)).reshape(U.shape))  # not uniform: every block non-zero
+    diagonal = np.linspace(1.0, 2.0, passage.fm.n_cells)
+    double = assembler.matrix(U, diagonal, 0.75)
+    single = assembler.matrix(U, diagonal, 0.75, np.float32)
+    assert double.dtype == np.float64 and single.dtype == np.float32
+    assert np.array_equal(single.indices, double.indices) and np.array_equal(single.indptr, double.indptr)
+    assert np.abs(single.data - double.data).max() < 1e-6 * np.abs(double.data).max()
+    if pardiso.available():
+        lu = pardiso.PardisoLU(np.float32)
+        lu.factorise(single)
+        assert np.shares_memory(lu.values, single.data)
+        b = np.cos(np.arange(double.shape[0]))
+        x = lu.solve(b)
+        assert np.linalg.norm(double @ x - b) < 1e-4 * np.linalg.norm(b)
