@@ -110,7 +110,8 @@ class BackwardEuler:
 
     def _factorise(self, U, cfl, dissipation=None):
         dissipation = self.dissipation if dissipation is None else dissipation
-        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation))
+        matrix_dtype = getattr(self.factors, "matrix_dtype", np.float64)  # float32 for single-precision LU factors
+        self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation, matrix_dtype))
         self.cfl_factorised = cfl
         self.factorisations += 1
         self.steps_on_factors = 0
