@@ -30,6 +30,19 @@
    rounded to 0.01 mm, took a shoulder of width 1e-6 b on both sides that lowered the BIC by fitting
    the rounding's scatter at the front, still 1.96e-4 b off, and its trailing-edge rounding was then
    refused: measured after the merge of branch nose-jump.)
+   Where the points show a nose circle (bladegen.fit.nose: the longest run round the front that is
+   a circle within their scatter), the nose is then held to it: from the free shoulder fit, solved
+   again with the construction line through the circle's centre and delta giving its radius
+   (bladegen.fit.model.LeadingEdgeParameters.with_held_nose; beta_c and delta no longer free), each
+   side's shoulder started from the free fit's or from HELD_SHOULDER_MU at half the x of the side's
+   first point off the circle; the lowest misfit of these kept on the same conditions, the free fit
+   only where none meets them. Why: a side with no point on the circle but the leading edge itself
+   (A1's suction side leaves the circle 0.0003 b behind the front) does not fix the nose, and the free
+   fit turned the construction line 3-4 deg off the circle's centre and made up for it with a shoulder
+   of w0 at its lower bound 1e-6 b: the nose curvature 28 % below the circle's on A1 and a suction
+   curvature spike to -1017 1/b within 1e-4 b of the front; held, the suction curvature falls
+   monotonically from the circle's (measured: validation/fit_nose_curvature.py, README "Fitting an
+   existing blade").
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
@@ -62,6 +75,7 @@ from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, ArcEnd, ThroatCircle
+from .nose import NoseCircle, nose_circle
 from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
@@ -89,6 +103,11 @@ circular nose of radius 0.008 b (tests/bladegen/fit/test_fit_round_nose.py), fro
 fit: both end in the same minimum (misfit 2.887e-7 b^2, the suction w0 at its lower bound); of
 other starts (0.0005, 0.0005), (0.002, 0.002), (0.0005, 0.008) b some stay at the start, P1 of the
 pressure side then on its construction parabola (the edge of the blades that build)."""
+HELD_SHOULDER_MU = 0.05
+"""[b^(1/2)] the starting mu of a held-nose shoulder that begins where the points leave the circle
+(a surface flatter than the nose lies outside the circle: mu > 0). Measured on A1 with a circular
+nose of radius 0.008 b, the suction side: from mu = 0.05 the solve ends at mu = 0.16, w0 = 0.0036 b,
+9.1e-5 b at most, the curvature falling monotonically from the circle's; from 0.02 at w0 = 0.1 b, 2.2e-4 b off."""
 
 
 def _node_counts(nodes, points: dict[str, np.ndarray]) -> tuple[int, int]:
@@ -150,23 +169,62 @@ def _shouldered(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Sol
     if not any(deviations(solution, name)[0] > tolerance and _nose_misfit(solution, name, floors[name])
                for name in SURFACES):
         return None
+    trials = _solved(data, throat, [solution.parameters.with_leading_edge(solution.parameters.leading_edge.with_shoulder(widths))
+                                    for widths in SHOULDER_STARTS])
+    if not trials:
+        return None
+    best = min(trials, key=_misfit)
+    circle = nose_circle(data["suction"], data["pressure"], max(floors.values()))
+    if circle is not None:  # the nose held to the points' circle, where a shoulder then meets the tolerance
+        held = [trial for trial in _solved(data, throat, _held_starts(best.parameters, circle, data))
+                if _shoulder_keeps(solution, trial, data, tolerance)]
+        if held:
+            return min(held, key=_misfit)
+    return best if _shoulder_keeps(solution, best, data, tolerance) else None
+
+
+def _misfit(solution: Solution) -> float:
+    return sum(solution.cost(name) for name in SURFACES)
+
+
+def _solved(data: dict[str, np.ndarray], throat: ThroatCircle, starts: list) -> list[Solution]:
+    """The solves from `starts` that build a blade whose leading-edge keys lie in the case's ranges;
+    a held nose's beta_c and delta are left out of the solve (their columns would be zero)."""
     trials = []
-    for widths in SHOULDER_STARTS:
-        start = solution.parameters.with_leading_edge(solution.parameters.leading_edge.with_shoulder(widths))
+    for start in starts:
+        free = None if start.leading_edge.held_nose is None else np.arange(2, start.vector().size)
         try:
-            trial = solve(data, throat, start)
+            trial = solve(data, throat, start, free=free)
         except ValueError:
             continue
         if trial.parameters.leading_edge.in_case_range():
             trials.append(trial)
-    if not trials:
-        return None
-    best = min(trials, key=lambda trial: sum(trial.cost(name) for name in SURFACES))
-    extra = (best.parameters.leading_edge.size - solution.parameters.leading_edge.size) // 2  # per surface
-    gain = sum(bic(solution, name) - bic(best, name) - extra * np.log(data[name].shape[0]) for name in SURFACES)
-    if gain <= 0.0 or any(deviations(best, name)[0] > tolerance for name in SURFACES):
-        return None  # kept only where it does what it is for: a nose with a jump fitted within the tolerance
-    return best
+    return trials
+
+
+def _held_starts(shouldered, circle: NoseCircle, data: dict[str, np.ndarray]) -> list:
+    """The starts of the held-nose shoulder fits (module text, step 5a) from the free shoulder fit's
+    parameters `shouldered`: per side its own shoulder or HELD_SHOULDER_MU from the width where the
+    points leave the circle (half the x of the side's first point off it)."""
+    le = shouldered.leading_edge
+    own = [(le.shoulder[k], le.shoulder[2 + k]) for k in (0, 1)]
+    leaving = [(HELD_SHOULDER_MU, math.log(0.5 * float(data[name][min(count + 1, data[name].shape[0] - 1), 0])))
+               for name, count in zip(SURFACES, circle.on_circle)]
+    keep_x = tuple(float(shouldered.spline(name).nodes[0, 0]) for name in SURFACES)
+    starts = []
+    for suction, pressure in ((own[0], own[1]), (leaving[0], leaving[1]), (leaving[0], own[1]), (own[0], leaving[1])):
+        shoulder = (suction[0], pressure[0], suction[1], pressure[1])
+        starts.append(shouldered.with_leading_edge(le.with_held_nose(circle.circle.radius, circle.direction, shoulder,
+                                                                     keep_x)))
+    return starts
+
+
+def _shoulder_keeps(solution: Solution, shouldered: Solution, data: dict[str, np.ndarray], tolerance: float) -> bool:
+    """The shoulder fit does what it is for: it lowers the BIC (its extra free parameters counted per
+    surface) and brings both surfaces within the tolerance."""
+    extra = (shouldered.parameters.leading_edge.free_size - solution.parameters.leading_edge.free_size) / 2
+    gain = sum(bic(solution, name) - bic(shouldered, name) - extra * np.log(data[name].shape[0]) for name in SURFACES)
+    return gain > 0.0 and all(deviations(shouldered, name)[0] <= tolerance for name in SURFACES)
 
 
 def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:

@@ -108,6 +108,15 @@ class LeadingEdgeParameters:
     shoulder: tuple[float, float, float, float] | None = None
     """(mu_s, mu_p [b^(1/2)], ln w0_s, ln w0_p [w0 in b]) of the shoulder mu w^(5/2) / (w0 + w)^2 in T(w),
     fitted; nu is then not fitted but `circular_nu` (`three_halves` None); None: no shoulder."""
+    held_nose: tuple[float, float] | None = None
+    """(R [b], beta_c [deg]) of the points' nose circle (bladegen.fit.nose), held: the construction line
+    through its centre and delta `held_root_thickness`, so that the leading-edge curve osculates the
+    circle at the front (their slots of the vector are read from here, not from x); None: both fitted."""
+
+    @property
+    def free_size(self) -> int:
+        """Parameters the fit moves: `size` less beta_c and delta where the nose is held."""
+        return self.size - (0 if self.held_nose is None else 2)
 
     @property
     def size(self) -> int:
@@ -157,6 +166,17 @@ class LeadingEdgeParameters:
         """These parameters with the shoulder fitted, from mu = 0 and `widths` w0 [b], and nu `circular_nu`."""
         return replace(self, three_halves=None, shoulder=(0.0, 0.0, *(math.log(w) for w in widths)))
 
+    def with_held_nose(self, radius: float, angle: float, shoulder: tuple[float, float, float, float],
+                       keep_x: tuple[float, float]) -> LeadingEdgeParameters:
+        """These parameters with the nose held to the circle of `radius` R [b] whose centre lies at
+        `angle` beta_c [deg] from the origin, and the shoulder `shoulder` (the field's layout); e2 of
+        each side moved so that its parabola keeps its height at `keep_x` [b] (suction, pressure: P1's x,
+        so that P1 stays on its side of it), e2' = e2 + (e1 - e1') / x."""
+        e1, held = (math.tan(math.radians(a)) for a in (self.construction_angle, angle))
+        e2 = tuple(e + (e1 - held) / x for e, x in zip(self.e2, keep_x))
+        return replace(self, construction_angle=angle, root_thickness=held_root_thickness(radius, angle), e2=e2,
+                       three_halves=None, shoulder=shoulder, held_nose=(radius, angle))
+
     def vector(self) -> list[float]:
         """The leading-edge block of the parameter vector."""
         return [self.construction_angle, self.root_thickness, *self.e2, *(self.three_halves or ()), *(self.shoulder or ())]
@@ -165,12 +185,22 @@ class LeadingEdgeParameters:
         """These parameters with the values of the leading-edge block x (the layout of `vector`)."""
         nu = None if self.three_halves is None else (float(x[4]), float(x[5]))
         shoulder = None if self.shoulder is None else tuple(float(v) for v in x[-4:])
+        if self.held_nose is not None:
+            return replace(self, e2=(float(x[2]), float(x[3])), shoulder=shoulder)
         return LeadingEdgeParameters(float(x[0]), float(x[1]), (float(x[2]), float(x[3])), nu, shoulder)
 
     def construction_point(self, side: int) -> tuple[float, float]:
         """(Xc, Yc) [b] at Xc = CONSTRUCTION_X of side 0 (suction) or 1 (pressure)."""
         e1 = np.tan(np.radians(self.construction_angle))
         return (CONSTRUCTION_X, float(e1 * CONSTRUCTION_X + self.e2[side] * CONSTRUCTION_X**2))
+
+
+def held_root_thickness(radius: float, construction_angle: float) -> float:
+    """delta [b^(1/2)] of the nose of radius R = `radius` [b] on a construction line at beta_c =
+    `construction_angle` [deg]: R = delta^2 cos(beta_c) / 2 (bladegen.leading_edge), so
+    delta = sqrt(2 R) (1 + e1^2)^(1/4), e1 = tan(beta_c)."""
+    e1 = math.tan(math.radians(construction_angle))
+    return math.sqrt(2.0 * radius) * (1.0 + e1 * e1) ** 0.25
 
 
 @dataclass(frozen=True)
