@@ -10,7 +10,9 @@ file's curvature jump where the circle leaves each surface (from 1 / RADIUS to t
 fit's nose curvature 2 / (delta^2 cos beta_c) against 1 / RADIUS, each surface's largest deviation
 and where, and whether the round-nose term nu w^(3/2) or the shoulder mu w^(5/2) / (w0 + w)^2
 (bladegen.leading_edge; A1 and A2, whose circle leaves the surfaces with a jump of curvature) was
-kept; and it draws
+kept, the nose then held to the points' circle (bladegen.fit.nose); the largest |C| along the first
+SPIKE_SPAN of arc on each side against the circle's (a spike: far above it), and whether |C| falls
+from the front without a turn until below half the circle's; and it draws
 `nose_curvature_<blade>.png`: the file's and the fit's curvature against x near the nose, and the
 normal deviations of the points against the arc length s of their feet on the fit.
 """
@@ -39,6 +41,7 @@ from bladegen.pyplot import plt  # noqa: E402 - after sys.path.insert
 
 RADIUS = 0.008  # [b] the grafted circle's
 NEAR = 0.05  # [b] the x range drawn from the nose
+SPIKE_SPAN = 0.01  # [b] the arc length from the front over which the curvature is checked for a spike
 SURFACES = ("suction", "pressure")
 
 
@@ -64,6 +67,16 @@ def file_curvature(surface, foot: float, arc: np.ndarray, scale: float, shift: n
             np.concatenate([np.full(on_circle.size, np.sign(curvature[0]) / (scale * RADIUS)), curvature]))
 
 
+def nose_spike(surface) -> tuple[float, bool]:
+    """(largest |C| [1/b] along the first SPIKE_SPAN of arc of `surface`, whether |C| falls from the
+    front without a turn until below half its value there)."""
+    tau = np.linspace(0.0, 1.5, 6001)
+    curvature = np.abs(surface.geometry(tau[surface.arc_length(tau) <= SPIKE_SPAN])["curvature"])
+    below = np.nonzero(curvature < 0.5 * curvature[0])[0]
+    falls = below.size > 0 and bool(np.all(np.diff(curvature[:below[0] + 1]) <= 0.0))
+    return float(np.max(curvature)), falls
+
+
 def study(name: str, out: Path) -> None:
     source = load_case(REPO / "cases" / name)
     blade = case_section(source)
@@ -81,7 +94,8 @@ def study(name: str, out: Path) -> None:
     circle = scale * RADIUS  # the nose radius in the fit's unit, the file's axial chord
     print(f"{name} with a circular nose of radius {RADIUS} b ({circle:.5f} of the file's axial chord, the fit's unit): "
           f"fit {cpu:.1f} s CPU; nose curvature {nose:.1f} against {1 / RADIUS:.0f} ({100 * (nose * RADIUS - 1):+.1f} %) "
-          f"and {1 / circle:.1f} ({100 * (nose * circle - 1):+.1f} %)")
+          f"and {1 / circle:.1f} ({100 * (nose * circle - 1):+.1f} %); beta_c = {result.construction_angle:.3f} deg, "
+          f"delta = {result.root_thickness:.5f}")
     figure, axes = plt.subplots(2, 2, figsize=(12, 8))
     for k, name_s in enumerate(SURFACES):
         surface, fitted = getattr(blade, name_s), result.surfaces[name_s]
@@ -92,10 +106,13 @@ def study(name: str, out: Path) -> None:
         round_nose = "not kept" if nu is None else f"nu = {nu:.4g}"
         if shoulder is not None:
             round_nose += f", shoulder mu = {shoulder[0]:.4g}, w0 = {shoulder[1]:.3g} b"
+        peak, falls = nose_spike(fitted)
         print(f"  {name_s}: the circle leaves the surface at x = {scale * surface.point(np.array([feet[name_s]]))[0, 0] + shift[0]:.4f} b, "
               f"curvature {np.sign(joined) / circle:.1f} -> {joined:.1f} 1/b (jump {1 / circle - abs(joined):.0f}); "
               f"fit {fitted.nodes.shape[0]} nodes, max deviation {q.max_deviation:.2e} b at x = {q.max_at[0]:.4f}, "
-              f"s = {q.max_at[2]:.4f}; round nose {round_nose}")
+              f"s = {q.max_at[2]:.4f}; round nose {round_nose}; largest |C| within {SPIKE_SPAN} b of the front "
+              f"{peak:.1f} ({100 * (peak * circle - 1):+.1f} % of the circle's), "
+              f"{'falling from the front' if falls else 'not falling from the front'}")
         x, curvature = file_curvature(surface, feet[name_s], arc, scale, shift)
         axes[0, k].plot(x, curvature, "k-", lw=2, label=f"file (circle r = {RADIUS} b, then {name})")
         tau = np.linspace(0.0, 1.5, 600)

@@ -13,8 +13,10 @@ A1 and A2 with the same circle: the circle leaves their surfaces with a jump of 
 after the front (suction) and at x = 0.005 b (pressure), which nu w^(3/2) cannot follow; the fit then
 frees the leading-edge shoulder mu w^(5/2) / (w0 + w)^2 (bladegen.leading_edge, bladegen.fit.engine
 step 5a) and meets the tolerance, and the case it writes carries the shoulder keys and builds the
-fitted blade again. Its nose curvature is not the circle's (strict xfail, A_NOSE_CURVATURE; README
-"Fitting an existing blade", round noses).
+fitted blade again. Its nose is held to the points' circle (bladegen.fit.nose): the curvature at the
+front is the circle's and the suction side's falls from it without a spike; the pressure side's
+overshoots the circle's before the join (strict xfail, PRESSURE_OVERSHOOT; README "Fitting an
+existing blade", round noses).
 """
 
 from __future__ import annotations
@@ -115,10 +117,13 @@ def fit_unit_radius(source) -> float:
     return NOSE_RADIUS * 50.0 / case_section(load_case(source)).frame.axial_chord
 
 
-A_NOSE_CURVATURE = ("the shoulder fit's nose curvature 2 / (delta^2 cos beta_c) is 84.7 1/b on A1 (-28 %) and 104.2 on "
-                    "A2 (-11.7 %) against the circle's 117.6 / 118.1 in the fit's unit: the circle's points lie almost "
-                    "all on the pressure side, where the fitted curvature rises to 150 before the join and falls "
-                    "after it (validation/fit_nose_curvature.py), the points within 1e-4 b but the front not fixed by them")
+NOSE_SPAN = 0.01
+"""[b] the arc length from the front over which the curvature is checked for a spike."""
+PRESSURE_OVERSHOOT = ("the pressure side's curvature rises from the circle's 117.6 / 118.1 1/b to 144 / 146 at x = 0.0015 b "
+                      "(+22 / +24 %) before falling through the file's jump to 42.6 at x = 0.0052 b: the held-nose fit's "
+                      "minimum (from shoulder starts mu = 0..0.1, w0 = 0.003..0.006 b it ends at mu = -0.07, w0 = 0.0032 b); "
+                      "the shoulder narrows the pressure side's root thickness, which bends it more "
+                      "(validation/fit_nose_curvature.py)")
 
 
 @pytest.fixture(scope="module", params=["A1", "A2"])
@@ -134,7 +139,8 @@ def a_fitted(request, paper_cases, paper_blades, tmp_path_factory):
 
 def test_a_circular_nose_fitted_within_the_tolerance_with_a_shoulder(a_fitted):
     """A1 and A2 with the 0.008 b circle: both surfaces within the tolerance, the shoulder fitted on
-    both sides (nu the circular nose's, bladegen.fit.model.LeadingEdgeParameters.circular_nu)."""
+    both sides (nu the circular nose's, bladegen.fit.model.LeadingEdgeParameters.circular_nu) and the
+    nose held to the points' circle (bladegen.fit.nose)."""
     name, _, _, report = a_fitted
     deviations = {side: report["surfaces"][side]["max_deviation"] for side in ("suction", "pressure")}
     assert all(value <= TOLERANCE for value in deviations.values()), (name, deviations)
@@ -158,8 +164,36 @@ def test_a_written_case_is_the_fitted_blade(a_fitted):
         assert np.max(np.abs(distance)) <= TOLERANCE, (name, side_name)
 
 
-@pytest.mark.xfail(strict=True, reason=A_NOSE_CURVATURE)
 def test_a_nose_curvature_is_the_nose_radius(a_fitted):
+    """The written case's nose curvature is the circle's within NOSE_CURVATURE_WITHIN (held to the points'
+    circle: measured +0.0 % on A1 and A2, the circle's radius read off 5 points to 1e-7 relative)."""
     name, source, out, _ = a_fitted
     nose = abs(float(case_section(load_case(out)).pressure.geometry(np.array([0.0]))["curvature"][0]))
     assert abs(nose * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, (name, nose)
+
+
+def _nose_curvature(surface) -> np.ndarray:
+    """|C| [1/b] of `surface` sampled along its first NOSE_SPAN of arc (the leading-edge curve and on)."""
+    tau = np.linspace(0.0, 1.5, 6001)
+    keep = surface.arc_length(tau) <= NOSE_SPAN
+    return np.abs(surface.geometry(tau[keep])["curvature"])
+
+
+def test_a_suction_nose_has_no_spike(a_fitted):
+    """Along the first NOSE_SPAN of the suction side the curvature stays within the file's own jump (from
+    the circle's 1 / r down to the blade's) and falls from the front without a turn until it has dropped
+    below half the circle's: no spike (the free shoulder fit's reached 1017 1/b on A1 within 1e-4 b of the
+    front, its w0 at the lower bound 1e-6 b)."""
+    name, source, out, _ = a_fitted
+    curvature = _nose_curvature(case_section(load_case(out)).suction)
+    circle = 1.0 / fit_unit_radius(source)
+    assert np.max(curvature) <= circle * (1.0 + NOSE_CURVATURE_WITHIN), (name, float(np.max(curvature)))
+    falling = curvature[:int(np.argmax(curvature < 0.5 * circle)) + 1]
+    assert falling.size > 1 and np.all(np.diff(falling) <= 0.0), (name, falling)
+
+
+@pytest.mark.xfail(strict=True, reason=PRESSURE_OVERSHOOT)
+def test_a_pressure_nose_has_no_overshoot(a_fitted):
+    name, source, out, _ = a_fitted
+    curvature = _nose_curvature(case_section(load_case(out)).pressure)
+    assert np.max(curvature) <= (1.0 + NOSE_CURVATURE_WITHIN) / fit_unit_radius(source), (name, float(np.max(curvature)))
