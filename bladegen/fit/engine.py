@@ -316,7 +316,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         stagger=math.degrees(math.atan2(trailing_edge[1], trailing_edge[0])), tolerance=float(tolerance),
         surfaces=dict(solution.surfaces), points=data, feet=dict(solution.feet),
         excluded={name: getattr(points, name)[data[name].shape[0]:] for name in SURFACES},
-        rounding=rounding, rounding_throat=rounding_throat, rounding_note=rounding_note)
+        rounding=rounding, rounding_throat=rounding_throat, rounding_note=rounding_note,
+        held_nose=params.leading_edge.held_nose)
 
 
 def kept_rounding(points: BladePoints, data: dict) -> tuple[RoundingFit | None, float | None]:

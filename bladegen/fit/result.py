@@ -124,6 +124,9 @@ class FitResult:
     """o/b [-] from the blade above's fitted rounding (the shortest distance to its circle) to the suction points."""
     rounding_note: str | None = None
     """Why a rounded trailing edge of the points is not kept (engine.rounding_refusal); None otherwise."""
+    held_nose: tuple[float, float] | None = None
+    """(R [b], beta_c [deg]) of the points' nose circle the leading edge is held to (bladegen.fit.nose,
+    engine step 5a); None: beta_c and delta fitted."""
 
     def surface(self, name: str) -> FittedSurface:
         return self.suction if name == "suction" else self.pressure
@@ -248,7 +251,11 @@ class FitResult:
             "cascade": {"inlet_angle": self.inlet_angle, "exit_angle": self.exit_angle, "pitch": self.pitch,
                         "throat": self.throat, "throat_centre": list(self.throat_centre), "stagger": self.stagger},
             "leading_edge": {"construction_angle": self.construction_angle, "root_thickness": self.root_thickness,
-                             "construction_x": CONSTRUCTION_X},
+                             "construction_x": CONSTRUCTION_X,
+                             "held_nose": None if self.held_nose is None else {
+                                 "radius": self.held_nose[0], "centre_direction": self.held_nose[1],
+                                 "note": "the nose held to the points' nose circle: construction line through its "
+                                         "centre, delta from its radius"}},
             "surfaces": {name: surface_report(self.surface(name)) for name in SURFACES},
             "trailing_edge": {"kept": False, "note": self.rounding_note} if self.rounding is None else {
                 "kept": True, **self.rounding.report(), "tip": self.rounding_tip.tolist(), "throat": self.rounding_throat},

@@ -79,6 +79,7 @@ def test_round_nose_fitted_within_the_tolerance(fitted):
     te = report["trailing_edge"]
     assert te["kept"] is False and "wedge-ended" in te["note"] and "suction" in te["note"]
     assert te["note"].count("one Gauss-Newton step predicts") == 2  # neither joined solve was run
+    assert report["leading_edge"]["held_nose"] is None  # no shoulder: nothing held
     # the paper's thickness cannot follow these noses: nu is fitted
     assert all(report["surfaces"][name]["three_halves_thickness"] is not None for name in ("suction", "pressure"))
 
@@ -141,11 +142,13 @@ def test_a_circular_nose_fitted_within_the_tolerance_with_a_shoulder(a_fitted):
     """A1 and A2 with the 0.008 b circle: both surfaces within the tolerance, the shoulder fitted on
     both sides (nu the circular nose's, bladegen.fit.model.LeadingEdgeParameters.circular_nu) and the
     nose held to the points' circle (bladegen.fit.nose)."""
-    name, _, _, report = a_fitted
+    name, source, _, report = a_fitted
     deviations = {side: report["surfaces"][side]["max_deviation"] for side in ("suction", "pressure")}
     assert all(value <= TOLERANCE for value in deviations.values()), (name, deviations)
     assert all(report["surfaces"][side]["tolerance_met"] for side in ("suction", "pressure"))
     assert all(report["surfaces"][side]["shoulder"] is not None for side in ("suction", "pressure"))
+    held = report["leading_edge"]["held_nose"]  # the nose circle of the points, the drawn one
+    assert held["radius"] == pytest.approx(fit_unit_radius(source), rel=1e-4), (name, held)
 
 
 def test_a_written_case_is_the_fitted_blade(a_fitted):
@@ -166,7 +169,7 @@ def test_a_written_case_is_the_fitted_blade(a_fitted):
 
 def test_a_nose_curvature_is_the_nose_radius(a_fitted):
     """The written case's nose curvature is the circle's within NOSE_CURVATURE_WITHIN (held to the points'
-    circle: measured +0.0 % on A1 and A2, the circle's radius read off 5 points to 1e-7 relative)."""
+    circle: measured +0.0 % on A1 and A2, the circle's radius read off 5 points to 1e-5 / 4e-5 relative)."""
     name, source, out, _ = a_fitted
     nose = abs(float(case_section(load_case(out)).pressure.geometry(np.array([0.0]))["curvature"][0]))
     assert abs(nose * fit_unit_radius(source) - 1.0) <= NOSE_CURVATURE_WITHIN, (name, nose)
