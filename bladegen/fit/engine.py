@@ -74,7 +74,7 @@ from .fair import fair_fit
 from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
-from .model import SURFACES, ArcEnd, ThroatCircle
+from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
 from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, refine
 from .result import FitResult, FittedSurface, SurfaceQuality
@@ -205,10 +205,13 @@ def _solved(data: dict[str, np.ndarray], throat: ThroatCircle, starts: list) -> 
 def _held_starts(shouldered, circle: NoseCircle, data: dict[str, np.ndarray]) -> list:
     """The starts of the held-nose shoulder fits (module text, step 5a) from the free shoulder fit's
     parameters `shouldered`: per side its own shoulder or HELD_SHOULDER_MU from the width where the
-    points leave the circle (half the x of the side's first point off it)."""
+    points leave the circle (half the x of the side's first point off it, at least WIDTH_LIMITS' lower
+    bound; measured: half its construction-line parameter instead, 2.2e-4 b rather than 3.2e-4 on A1's
+    suction side, kept A1's minimum but lost A2's, whose held fits then all missed the tolerance)."""
     le = shouldered.leading_edge
     own = [(le.shoulder[k], le.shoulder[2 + k]) for k in (0, 1)]
-    leaving = [(HELD_SHOULDER_MU, math.log(0.5 * float(data[name][min(count + 1, data[name].shape[0] - 1), 0])))
+    leaving = [(HELD_SHOULDER_MU, math.log(max(0.5 * float(data[name][min(count + 1, data[name].shape[0] - 1), 0]),
+                                               WIDTH_LIMITS[0])))
                for name, count in zip(SURFACES, circle.on_circle)]
     keep_x = tuple(float(shouldered.spline(name).nodes[0, 0]) for name in SURFACES)
     starts = []
