@@ -33,7 +33,7 @@ from bladegen.app.fitting import blade_points
 from bladegen.app.run.pipeline import case_section
 from bladegen.fit.projection import project
 
-pytestmark = pytest.mark.slow  # four fits of 404 points: B2's 6-8 s CPU each, A1's 17 s, A2's 32 s (load 3-8)
+pytestmark = pytest.mark.slow  # four fits of 404 points: B2's 6-8 s CPU each, A1's 18 s, A2's 41 s (load 16-18)
 
 TOLERANCE = 1e-4  # [b] the fit's default
 NOSES = {"circle": {"le_radius": 0.008}, "ellipse": {"le_radius": 0.016, "le_aspect": 2.0}}
