@@ -161,7 +161,7 @@ def test_single_precision_factors_get_the_jacobian_assembled_in_single_precision
         passage = Passage(mesh, conditions, EulerSettings(linear_solver=linear_solver,
                                                           factorisation_precision=precision, progress=False))
         assert passage.stepper.factors.matrix_dtype == dtype
-    assembler, factors = passage.stepper.assembler, passage.stepper.factors
+    assembler = passage.stepper.assembler
     U = initial_state(passage.fm.centres, 0.0, 0.0, 0.6, 1.4)
     U = U * (1.0 + 0.05 * np.sin(np.arange(U.size)).reshape(U.shape))  # not uniform: every block non-zero
     diagonal = np.linspace(1.0, 2.0, passage.fm.n_cells)
