@@ -6,11 +6,11 @@ the current fit, or, only if that does not help, all nodes are laid anew on the 
 at equal steps (the starting layout of bladegen.fit.start); from each, the new spline is fitted
 to the current surface (TARGET_SAMPLES points per part, leading edge held, so the start is the
 current blade as closely as the new spline follows it, to within FOLLOW_WITHIN times the
-data's scatter), then everything to the points (not solved when that follow ends farther and a
-Gauss-Newton step on the points from there predicts a misfit above the current fit's: a start
-that did not follow the current blade, `hopeless`); when
-neither helps and the RMS deviation is still above FRESH_ABOVE times the data's scatter
-(bladegen.fit.scatter), the points are also fitted afresh with the new node counts
+data's scatter), then everything to the points, until a run of the solver gains less than
+CANDIDATE_STALL (not solved when that follow ends farther and a Gauss-Newton step on the points
+from there predicts a misfit above the current fit's: a start that did not follow the current
+blade, `hopeless`); when neither helps and the RMS deviation is still above FRESH_ABOVE times the
+data's scatter (bladegen.fit.scatter), the points are also fitted afresh with the new node counts
 (bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit). The closest fit is
 the trial.
 The trial is kept when it lowers the Bayesian information criterion of its surface (and of the
@@ -50,6 +50,14 @@ evaluations) until its RMS distance to it is within this many times the data's s
 the points cannot tell from the current blade; the solve to the points then moves it further.
 Following the exact samples to round-off took a third of the real A1 file's fit (one follow
 solve 165 evaluations, 1.9 s); 0.25 and 0.5 gave the same fits of the real A1 and B2 files."""
+CANDIDATE_STALL = 2e-3
+"""A trial's solve to the points ends at a Levenberg-Marquardt run (bladegen.fit.solve.CHUNK evaluations)
+that lowers its misfit by less than this fraction (bladegen.fit.solve.STALL, 1e-4, elsewhere). The
+trials' misfits creep down a valley at 0.2-0.5 % a run to the 400-evaluation limit, and the BIC asks a
+node for 5 % (N of 200-400 points); measured on the real A2 file (tests/helpers/real_blade.py), the
+suction surface's trials of 7 and 9 nodes then ended after 50 evaluations instead of 400, the 9 nodes
+refused as before (misfit 1.543e-6 against 1.545e-6 b^2 of 8 nodes; at 400 evaluations 1.506e-6 against
+1.544e-6), the 7 nodes at 1.846e-6 b^2 (1.851e-6 after 400), the same node counts found."""
 FRESH_ABOVE = 1.25
 """A fresh fit with one more node is tried only while the RMS deviation exceeds this many times
 the data's scatter."""
@@ -139,7 +147,7 @@ def _trial(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
     follow = solve({name: target}, throat, start, start.block(name)[1:], enough=enough)
     if follow.cost(name) > enough and hopeless(points, throat, follow, solution, name):
         return None
-    return solve(points, throat, follow.parameters)
+    return solve(points, throat, follow.parameters, stall=CANDIDATE_STALL)
 
 
 def hopeless(points: dict[str, np.ndarray], throat: ThroatCircle, start: Solution, solution: Solution,

@@ -400,12 +400,14 @@ def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, para
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
           free: np.ndarray | None = None, splines_only: bool = False,
           max_evaluations: int = MAX_EVALUATIONS, fairness: dict | None = None,
-          enough: float | None = None, ends: dict | None = None) -> Solution:
+          enough: float | None = None, ends: dict | None = None, stall: float | None = None) -> Solution:
     """Least-squares fit of `points` ({surface: (N, 2)}, one or both surfaces) from `start` over
     the parameters `free` (default all; see Problem); raises ValueError if `start` builds no blade.
     `enough`: a sum of squared residuals [b^2] at which the solve ends after the Levenberg-Marquardt
     run that reaches it (for a fit that only starts another, e.g. bladegen.fit.refine's); `ends`: the
-    surfaces ending on a rounded trailing edge's arc (Problem)."""
+    surfaces ending on a rounded trailing edge's arc (Problem); `stall`: the solve ends at a run that
+    lowers the misfit by less than this fraction, if that is more than STALL (ROUND_NOSE_STALL with a
+    round nose): a candidate that is only compared with another (bladegen.fit.refine.CANDIDATE_STALL)."""
     try:
         problem = Problem(points, throat, start, free, splines_only, fairness, ends)
         x0 = problem.base[problem.free]
@@ -413,7 +415,7 @@ def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParam
     except (_Failed, ValueError) as exc:
         raise ValueError(f"the starting parameters build no blade: {exc}") from None
     x, evaluations, cost = x0, 0, np.inf
-    stall = STALL if start.leading_edge.three_halves is None else ROUND_NOSE_STALL
+    stall = max(STALL if start.leading_edge.three_halves is None else ROUND_NOSE_STALL, stall or 0.0)
     while evaluations < max_evaluations:
         result = least_squares(problem.residual, x, jac=problem.jacobian, method="lm", x_scale="jac",
                                max_nfev=min(CHUNK, max_evaluations - evaluations), **TOLERANCES)
