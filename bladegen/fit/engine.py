@@ -188,15 +188,15 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     round_nose = False
     staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
-    def fresh(counts: tuple[int, int], rounded: bool | None = None, stall: float | None = None):
+    def fresh(counts: tuple[int, int], rounded: bool | None = None):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
-        with nu free (`rounded`; default: as chosen); `stall`: its last solve's (fit_leading_edges)."""
+        with nu free (`rounded`; default: as chosen)."""
         if counts not in staged:
             start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
             staged[counts] = fit_splines(data, throat, start)
         splines = staged[counts]
         return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
-                                 else splines, stall)
+                                 else splines)
 
     try:
         solution = fresh(counts)

@@ -11,8 +11,8 @@ CANDIDATE_STALL (not solved when that follow ends farther and a Gauss-Newton ste
 from there predicts a misfit above the current fit's: a start that did not follow the current
 blade, `hopeless`); when neither helps and the RMS deviation is still above FRESH_ABOVE times the
 data's scatter (bladegen.fit.scatter), the points are also fitted afresh with the new node counts
-(bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit; its last solve also
-ended by CANDIDATE_STALL). The closest fit is the trial.
+(bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit). The closest fit is
+the trial.
 The trial is kept when it lowers the Bayesian information criterion of its surface (and of the
 two surfaces together, for a fresh fit moves both; with a round nose, only with nu in the case
 key's range, bladegen.fit.model.LeadingEdgeParameters.in_case_range),
@@ -181,7 +181,7 @@ def _helps(trial: Solution, solution: Solution, name: str) -> bool:
 
 
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
-                fresh: Callable[..., Solution], floor: float):
+                fresh: Callable[[tuple[int, int]], Solution], floor: float):
     """(trial with one more node on `name`, or None, and why none): the node inserted where the
     fit is worst, or, if that does not help, all nodes laid anew, each warm-started from the
     current fit; if neither helps while the surface's RMS deviation is above FRESH_ABOVE times
@@ -205,7 +205,7 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
     if stuck and ((not trials and not skipped) or deviations(solution, name)[1] > FRESH_ABOVE * floor):
         counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
         try:
-            trials.append(fresh(counts, stall=CANDIDATE_STALL))
+            trials.append(fresh(counts))
         except ValueError as exc:
             failures.append(str(exc))
     if not trials:
@@ -219,11 +219,10 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
 
 
 def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, tolerance: float,
-           fresh: Callable[..., Solution], floors: dict[str, float]) -> Refinement:
+           fresh: Callable[[tuple[int, int]], Solution], floors: dict[str, float]) -> Refinement:
     """Add nodes surface by surface (suction, pressure, in turn) while the largest deviation of
-    a surface exceeds `tolerance` and a node helps (BIC), up to MAX_NODES; `fresh(counts, stall=...)` fits
-    the points from scratch with (suction, pressure) node counts (its last solve ending by that stall,
-    bladegen.fit.strategy.fit_leading_edges); `floors`: the data's scatter
+    a surface exceeds `tolerance` and a node helps (BIC), up to MAX_NODES; `fresh(counts)` fits
+    the points from scratch with (suction, pressure) node counts; `floors`: the data's scatter
     per surface [b] (bladegen.fit.scatter)."""
     attempts = {name: [_attempt(solution, name, True)] for name in SURFACES}
     reasons, open_ = {}, []

@@ -149,14 +149,12 @@ def fit_splines(points: dict[str, np.ndarray], throat: ThroatCircle, start: Blad
     return Splines(splines, {name: _e2_wells(points[name], name, throat, splines) for name in SURFACES})
 
 
-def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines,
-                      stall: float | None = None) -> Solution:
-    """Stages 2-4 from `splines` (`fit_splines`); `stall`: stage 4's (bladegen.fit.solve.solve), for a fit
-    that is only compared with another (bladegen.fit.refine.CANDIDATE_STALL)."""
+def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines) -> Solution:
+    """Stages 2-4 from `splines` (`fit_splines`)."""
     shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
     leading_edge = _sides(points, throat, shared, shared=False)
     together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
-    return solve(points, throat, together.parameters, stall=stall)
+    return solve(points, throat, together.parameters)
 
 
 def fit_parameters(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters) -> Solution:
