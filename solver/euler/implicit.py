@@ -88,13 +88,22 @@ class BackwardEuler:
         self.steps_on_factors = 0  # steps taken with the current factors
         self.lag = None  # a backward-Euler step's: steps taken on its factors before it (0: made for it)
         self.solves = 0
-        self.dissipation = 1.0  # the upwind dissipation of the factors' J1 (NewtonKrylov.measure_from)
+        self.dissipation = 1.0  # the upwind dissipation of the next factors' J1 (NewtonKrylov.measure_from)
+        self.factors_dissipation = None  # the upwind dissipation of the current factors' J1
 
     def restart(self):
         """Begin another solve (solve.Passage) with these factors: the residual history and the
-        counters start again, the factors stay until stale."""
+        counters start again, the factors stay until stale; factors of J1 with less than the full
+        upwind dissipation (NEWTON_DISSIPATION: the Newton phase's, or a transferred level's from
+        its first step, ``measure_from``) are renewed at the first step, since the next solve
+        begins with defect-correction steps, which they served badly (measured: the coupled Euler
+        solution's warm solves on the inviscid solve's Passage, A2 medium at exit Mach 0.8, took
+        54 Euler iterations and a polish of 16 on the medium level's one factorisation, 27 and no
+        polish with it renewed)."""
         self.last_norm = None
         self.factorisations = self.solves = 0
+        if self.factors_dissipation is not None and self.factors_dissipation != 1.0:
+            self.renew()
 
     def _stale(self, norm, cfl):
         if not self.lagged or self.cfl_factorised is None:
@@ -112,6 +121,7 @@ class BackwardEuler:
         dissipation = self.dissipation if dissipation is None else dissipation
         matrix_dtype = getattr(self.factors, "matrix_dtype", np.float64)  # float32 for single-precision LU factors
         self.factors.factorise(self.assembler.matrix(U, spectral_sum(self.disc, U) / cfl, dissipation, matrix_dtype))
+        self.factors_dissipation = dissipation
         self.cfl_factorised = cfl
         self.factorisations += 1
         self.steps_on_factors = 0

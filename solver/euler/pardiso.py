@@ -165,8 +165,18 @@ class PardisoLU:
         self.values = None  # the factorised matrix's values (PARDISO may read them in the solve's refinement)
 
     def _call(self, phase, values, b=None, x=None):
+        """One PARDISO phase on MKL's thread count of the reproducibility setting, iparm[33]: the
+        conditional numerical reproducibility needs the same count in every phase, and a
+        factorisation on fewer threads than the analysis's crashed inside MKL (segmentation fault:
+        the coupled Euler solution's warm solves renewing the inviscid solve's factors under
+        single_threaded, 1 thread against the analysis's 2)."""
         indptr, indices = self.pattern
-        _pardiso(self.handle, self.iparm, phase, len(indptr) - 1, values, indptr, indices, b, x)
+        mkl = library()
+        before = mkl.MKL_Set_Num_Threads_Local(int(self.iparm[33]))
+        try:
+            _pardiso(self.handle, self.iparm, phase, len(indptr) - 1, values, indptr, indices, b, x)
+        finally:
+            mkl.MKL_Set_Num_Threads_Local(before)
 
     def factorise(self, matrix):
         """Numerical factorisation of ``matrix`` (scipy sparse, the pattern of the first call)."""
