@@ -142,7 +142,15 @@ class PardisoLU:
     finer matrices. It costs in the solves: 17-19 ms against 11-12 ms without (A2 medium, 2
     threads), 62-68 ms against 41-49 ms (finer); factorisations take the same time. MKL's
     global reproducibility mode (``MKL_CBWR_Set(AUTO)``), which this replaces, gave the same bits
-    but took 26-27 ms and 78-108 ms a solve."""
+    but took 26-27 ms and 78-108 ms a solve.
+
+    The count iparm[33] is MKL's at the analysis (the solve's, ``cores.using``), not the machine's:
+    every later phase runs on it (see ``_call``), and the bits are those of any other count (A2
+    medium's Newton matrix: iparm[33] 1 or 2, on 1 or 2 threads, the same solution to the bit). On
+    a busy machine a solve that chose one thread so no longer runs PARDISO on two, whose OpenMP
+    threads spin at every barrier: the matrix of A2's ladder start (7,274 cells) at load ~10, CPU ms
+    (min / median of 5), analysis 18.5 / 19.9 on one thread against 26.1 / 72.2 on two,
+    factorisation 52.4 / 54.4 against 79.5 / 92.6."""
 
     fixed = True  # a solve is one fixed linear operator (GMRES need not keep its directions)
 
@@ -158,7 +166,6 @@ class PardisoLU:
                         self.iparm.ctypes.data_as(ctypes.c_void_p))
         self.iparm[7] = 0  # no iterative refinement unless a pivot was perturbed (pardisoinit: 2 steps always)
         self.iparm[27] = 1 if self.dtype == np.float32 else 0
-        self.iparm[33] = mkl.MKL_Get_Max_Threads()  # reproducible with this many threads (see the class docstring)
         self.iparm[34] = 1  # zero-based indices
         self.pattern = None  # (indptr, indices) as int32, analysed
         self.block = None  # block size of the analysed pattern (1: CSR)
@@ -192,6 +199,7 @@ class PardisoLU:
             self.pattern = (matrix.indptr.astype(np.int32, copy=False), matrix.indices.astype(np.int32, copy=False))
             self.block = block
             self.iparm[36] = block if block > 1 else 0
+            self.iparm[33] = library().MKL_Get_Max_Threads()  # the solve's count (cores.using): every phase's
             self._call(PHASE_ANALYSIS, values)
             weakref.finalize(self, _pardiso, self.handle, self.iparm, PHASE_RELEASE, len(self.pattern[0]) - 1)
         self._call(PHASE_FACTORISATION, values)
