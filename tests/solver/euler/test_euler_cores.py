@@ -63,8 +63,9 @@ def _in_a_fresh_interpreter(code: str) -> subprocess.CompletedProcess:
 
 
 def test_one_thread_or_two_give_the_same_bits():
-    """The kernels add in the serial order and PARDISO's reproducibility (iparm[33]) holds on fewer
-    threads than it was set for: a solve on one thread and on two returns the same flow to the bit."""
+    """The kernels add in the serial order and PARDISO's reproducibility (iparm[33], set to the
+    solve's thread count at the analysis) gives the same bits for any count: a solve on one thread
+    and on two returns the same flow to the bit, PARDISO on one thread and on two."""
     code = """
 import numpy as np
 from helpers.synthetic_passages import plate_cascade
@@ -74,13 +75,16 @@ from solver.euler.solve import Passage, solve_passage
 assert cores.thread_limit() >= 2, cores.thread_limit()
 mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle", camber_deg=-30.0)
 conditions, settings = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), EulerSettings(progress=False)
-results = []
+results, counts = [], []
 for threads in (1, 2):
     passage = Passage(mesh, conditions, settings)
     passage.threads = threads
     results.append(solve_passage(mesh, conditions, settings, passage=passage))
+    lu = getattr(passage.stepper.factors, "factors", None)  # "auto": PARDISO where MKL loads
+    counts.append(int(lu.iparm[33]) if hasattr(lu, "iparm") else threads)
 one, two = results
 assert one.converged and (one.threads, two.threads) == (1, 2)
+assert counts == [1, 2], counts  # PARDISO on the solve's threads, not the machine's
 assert one.iterations == two.iterations and one.factorisations == two.factorisations
 for name in ("rho", "u", "v", "p"):
     assert np.array_equal(getattr(one, name), getattr(two, name)), name
