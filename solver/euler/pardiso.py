@@ -135,7 +135,7 @@ class PardisoLU:
     ``dtype`` np.float64 or np.float32 (iparm[27]: single-precision factors and solves).
 
     Runs are reproducible: iparm[33] > 0 is PARDISO's conditional numerical reproducibility
-    for that number of OpenMP threads (MKL's current maximum). Without it the threaded
+    for that number of OpenMP threads (MKL's count at the analysis, below). Without it the threaded
     factorisation and solves sum in a varying order: repeated factorisations of one A2 medium
     matrix solved to the same bits 1-4 times in 6, and two solves of one case differed by up to
     3e-10 in surface Mach number (A2 coarse). With it, 6 in 6 and 10 in 10 on A2 medium and
