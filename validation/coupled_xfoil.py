@@ -117,8 +117,8 @@ def main(sections, reynolds, alphas, angle) -> None:
     rows, bubble_rows = [], []
     print(f"vector-mean angle of the {angle} solution at alpha")
     print("| case | Re | alpha | CD bladegen | CD XFOIL | error % | CL bladegen (XFOIL) | xtr top (XFOIL) | "
-          "xtr bottom (XFOIL) | converged | alpha_m - alpha [deg] | s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "xtr bottom (XFOIL) | converged | Newton iterations | alpha_m - alpha [deg] | s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for designation in sections:
         for re in reynolds:
             for alpha in alphas:
@@ -129,11 +129,11 @@ def main(sections, reynolds, alphas, angle) -> None:
                 xt, xb = float(x["xtr_top"]), float(x["xtr_bot"])
                 error = 100.0 * (cd / float(x["CD"]) - 1.0)
                 rows.append((designation, re, alpha, cd, float(x["CD"]), error, top.transition_x, xt,
-                             bottom.transition_x, xb, r.converged))
+                             bottom.transition_x, xb, r.converged, r.iterations, point.cl))
                 print(f"| NACA {designation} | {re:.0e} | {alpha:g} | {cd:.5f} | {float(x['CD']):.5f} | "
                       f"{error:+.1f} | {point.cl:.4f} ({float(x['CL']):.4f}) | {top.transition_x:.3f} ({xt:.3f}) | "
                       f"{bottom.transition_x:.3f} ({xb:.3f}) | {'yes' if r.converged else 'NO'} | "
-                      f"{point.angle_error:+.4f} | {wall:.1f} |", flush=True)
+                      f"{r.iterations} | {point.angle_error:+.4f} | {wall:.1f} |", flush=True)
                 for surface, layer in (("top", top), ("bottom", bottom)):
                     b = ref_bubbles.get((designation, re, alpha, surface))
                     if b is None:
@@ -145,6 +145,7 @@ def main(sections, reynolds, alphas, angle) -> None:
                         "reattachment_x": layer.reattachment_x, "reattachment_x_xfoil": number(b["bubble_end_x"]),
                         "transition_x": layer.transition_x, "transition_x_xfoil": float(b["xtr"])})
     summary(rows)
+    write_rows(rows)
     if bubble_rows:
         bubble_table(bubble_rows)
     plot(rows)
@@ -157,7 +158,19 @@ def summary(rows) -> None:
         dx = [abs(t - xt) for row in ok for t, xt in ((row[6], row[7]), (row[8], row[9])) if xt < 0.99]
         print(f"\n{len(ok)} of {len(rows)} converged; over them mean |CD error| {errors.mean():.1f} %, max "
               f"{errors.max():.1f} %; transition |dx| mean {np.mean(dx):.3f}, max {np.max(dx):.3f} chord, "
-              f"{sum(d > 0.03 for d in dx)} of {len(dx)} beyond 0.03")
+              f"{sum(d > 0.03 for d in dx)} of {len(dx)} beyond 0.03; {sum(row[11] for row in rows)} Newton iterations "
+              f"in the final solutions")
+
+
+def write_rows(rows) -> None:
+    """Every case's CD, transition points, iterations and CL to all digits, for comparing two versions:
+    validation/output/coupled_xfoil_rows.csv."""
+    OUTPUT.mkdir(parents=True, exist_ok=True)
+    with open(OUTPUT / "coupled_xfoil_rows.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["section", "Re", "alpha", "CD", "CD_xfoil", "error_pct", "xtr_top", "xtr_top_xfoil",
+                         "xtr_bottom", "xtr_bottom_xfoil", "converged", "iterations", "CL"])
+        writer.writerows([[repr(v) if isinstance(v, float) else v for v in row] for row in rows])
 
 
 def fmt(v) -> str:

@@ -16,11 +16,17 @@ trailing edges are differentiated by hand. The chain rule to the unknowns (c3, t
 d/dm_j = d/d delta*_j / ue_j + (d/d ue - d/d delta* m / ue^2) D.
 Transition and the station kinds, and the stagnation point's place (the zero of the total speed
 between the first stations; xi follows it), are held while Newton converges and found again
-when its steps fall below DETECT; a stagnation point that reaches a first station moves the
-layout to its new panel (relocated). A step is scaled down so that no theta, delta*, ue
+when its steps fall below DETECT (under a HYSTERESIS, at most MAX_KIND_UPDATES times: they damp
+the to and fro of transition while the state is far from a solution); a stagnation point that
+reaches a first station moves the layout to its new panel (relocated). The answer is a solution
+with transition where N reaches N_crit, whatever the path: a solution of the held kinds is
+tested without the hysteresis (every laminar station's N below N_crit, and N_crit reached
+within the transition interval, equations.transition_fraction's w not held at 1), and where it
+fails, transition moves and Newton goes on; kinds that fail that test twice (a two-cycle
+between neighbouring intervals) leave the solution flagged not converged. A step is scaled down so that no theta, delta*, ue
 or S changes by more than MAX_CHANGE of itself and no N by more than MAX_DN.
 Converged when the scaled step changes no theta, delta*, S by more than tolerance of itself and
-no N by more than 100 x tolerance, with the station kinds unchanged.
+no N by more than 100 x tolerance, with the station kinds unchanged and passing that test.
 """
 
 from __future__ import annotations
@@ -74,13 +80,17 @@ RELOCATE = 0.05
 MAX_ADVANCE = 2
 """Stations transition may move downstream per update (the extrapolated N is a guess)."""
 HYSTERESIS = 0.05
-"""A turbulent station turns laminar only where N stays this far below N_crit (no flip-flop)."""
+"""While Newton converges a turbulent station turns laminar only where N stays this far below
+N_crit (no flip-flop); a solution is tested without it (iterate)."""
 HK_FLOOR = 1.06
 """Smallest kinematic shape factor a Newton step leaves on the blade (above the closures' HK_MIN)."""
 HK_FLOOR_WAKE = 1.0001
 """The same in the wake (above HK_MIN_WAKE)."""
 MAX_KIND_UPDATES = 12
-"""After this many changes of transition the kinds are held (the message says so)."""
+"""After this many changes of transition the kinds are held until Newton has converged; then only
+the test without hysteresis moves them (iterate)."""
+MAX_TESTED_MOVES = 12
+"""Most moves of transition by that test before the solution is flagged not converged."""
 
 
 @dataclass
@@ -178,7 +188,8 @@ class Coupling:
         ue_c, due_c = self.edge_speed(it.ue / self.v2)
         return it.ue, ue_c, due_c / self.v2, it.mass / it.ue
 
-    def transition(self, it: Iterate, xi, ue_c, dstar) -> np.ndarray:
+    def transition(self, it: Iterate, xi, ue_c, dstar, hysteresis: float = HYSTERESIS,
+                   advance: int = MAX_ADVANCE) -> np.ndarray:
         """Station kinds from the current state: per blade side, laminar up to the first interval
         where N reaches N_crit (N of the iterate's laminar stations; at the iterate's transition
         interval its own amplification equation at w = 1, so a station turns laminar exactly where
@@ -187,7 +198,9 @@ class Coupling:
         the iterate the state is turbulent and its laminar amplification rate means nothing, so N
         is extrapolated there with the rate of the last laminar station, at most MAX_ADVANCE
         stations per update; a station that turns laminar gets that N and the shape factor of the
-        last laminar station."""
+        last laminar station. ``hysteresis``: how far below N_crit N must stay for a turbulent
+        station to turn laminar (HYSTERESIS; 0 to test a solution); ``advance``: the stations
+        transition may move downstream (MAX_ADVANCE; 1 to test a solution)."""
         lay = self.layout
         kind = np.where(lay.branch == WAKE_BRANCH, WAKE, TURBULENT)
         lam = evaluate(xi, it.theta, dstar, ue_c, 0.0 * xi, np.full(xi.size, LAMINAR), self.gas)
@@ -207,14 +220,14 @@ class Coupling:
                                                      it.theta[j], self.n_crit) * (xi[j] - xi[i])
                 else:
                     grown = it.c3[last] + rate[last] * (xi[j] - xi[last])
-                margin = HYSTERESIS if it.kind[j] != LAMINAR else 0.0
+                margin = hysteresis if it.kind[j] != LAMINAR else 0.0
                 if grown >= self.n_crit - margin or j == ids[-1]:
                     break
                 kind[j] = LAMINAR
                 if it.kind[j] != LAMINAR:
                     it.c3[j] = grown
                     it.mass[j] = dstar[last] / it.theta[last] * it.theta[j] * it.ue[j]
-                    if j - last >= MAX_ADVANCE:
+                    if j - last >= advance:
                         break
         return kind
 
@@ -308,15 +321,29 @@ class Coupling:
         hk = np.where(self.layout.branch == WAKE_BRANCH, HK_FLOOR_WAKE, HK_FLOOR)
         return hk * (1.0 + 0.113 * msq) + 0.290 * msq
 
-    def update_kinds(self, it: Iterate, xi) -> bool:
+    def update_kinds(self, it: Iterate, xi, hysteresis: float = HYSTERESIS, advance: int = MAX_ADVANCE) -> bool:
         """Find transition again (transition()); True when a station changed kind."""
         _, ue_c, _, dstar = self.state(it)
-        kind = self.transition(it, xi, ue_c, dstar)
+        kind = self.transition(it, xi, ue_c, dstar, hysteresis, advance)
         newly = np.flatnonzero((kind == TURBULENT) & (it.kind == LAMINAR))
         changed = bool(np.any(kind != it.kind))
         it.kind = kind
         self.start_turbulent(it, newly, xi, ue_c, it.mass / it.ue)
         return changed
+
+
+def moved_transition(coupling: Coupling, before: np.ndarray, after: np.ndarray, xi) -> str:
+    """Where transition moved, per side whose kinds changed: 'lower side x 0.963 -> 0.968' (x of
+    the first turbulent station)."""
+    lay = coupling.layout
+    moves = []
+    for b, name in ((0, "lower"), (1, "upper")):
+        ids = np.flatnonzero(lay.branch == b)
+        if np.array_equal(before[ids], after[ids]):
+            continue
+        first = [ids[np.argmax(kind[ids] != LAMINAR)] for kind in (before, after)]
+        moves.append(f"{name} side x {lay.x[first[0]]:.3f} -> {lay.x[first[1]]:.3f}")
+    return ", ".join(moves)
 
 
 def lay_nodes(coupling: Coupling) -> np.ndarray:
@@ -379,12 +406,16 @@ def relocated(coupling: Coupling, it: Iterate, settled: bool) -> tuple[Coupling,
 def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: float, max_change: float = MAX_CHANGE):
     """Newton until converged or max_iterations: (NewtonReport, xi, coupling, iterate), the last
     two new when the stagnation point moved to another panel (relocated). The station
-    kinds are held while Newton converges (its steps below DETECT) and then found again; the
-    solution is converged when a step below tolerance leaves them unchanged. The scaled steps
+    kinds are held while Newton converges (its steps below DETECT) and then found again, under
+    HYSTERESIS and at most MAX_KIND_UPDATES times; the solution is converged when a step below
+    tolerance leaves them unchanged and they pass the test without hysteresis (Coupling.transition
+    with 0: N < N_crit at every laminar station, N_crit reached in the transition interval).
+    Kinds that fail it move and Newton goes on; kinds that fail it a second time (a two-cycle),
+    or a MAX_TESTED_MOVES + 1st failure, end the iteration not converged. The scaled steps
     start with the cap ``max_change``; a cycle of them halves it (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
-    updates = 0
+    updates, tested = 0, set()
     cap, recent = max_change, []
     for k in range(1, max_iterations + 1):
         try:
@@ -412,9 +443,18 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
             xi = new_xi
             changed = changed or shifted
             if change < tolerance and not changed:
-                held = (f"; transition held after {updates} moves (it moved to and fro between neighbouring stations)"
-                        if updates >= MAX_KIND_UPDATES else "")
-                return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations{held}"), xi, coupling, it
+                before = it.kind.copy()
+                if not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
+                    return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations"), xi, coupling, it
+                key = (coupling.layout.place, before.tobytes())
+                if key in tested or len(tested) >= MAX_TESTED_MOVES:
+                    reason = (f"transition moves to and fro ({moved_transition(coupling, before, it.kind, xi)}): "
+                              f"no solution has N reach N_crit inside its transition interval" if key in tested else
+                              f"transition moved {len(tested)} times after Newton had converged and still fails the "
+                              f"test N < N_crit upstream, N = N_crit inside its interval")
+                    return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: {reason}"), \
+                        xi, coupling, it
+                tested.add(key)
     return NewtonReport(False, max_iterations, change, rms,
                         f"not converged in {max_iterations} Newton iterations (last relative change {change:.2e})"), xi, coupling, it
 
