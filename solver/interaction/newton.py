@@ -332,7 +332,7 @@ class Coupling:
         return changed
 
 
-def moved_transition(coupling: Coupling, before: np.ndarray, after: np.ndarray, xi) -> str:
+def moved_transition(coupling: Coupling, before: np.ndarray, after: np.ndarray) -> str:
     """Where transition moved, per side whose kinds changed: 'lower side x 0.963 -> 0.968' (x of
     the first turbulent station)."""
     lay = coupling.layout
@@ -376,6 +376,31 @@ def relocated(coupling: Coupling, it: Iterate, settled: bool) -> tuple[Coupling,
         s_new = coupling.stagnation_arc(it)
     if placement(coupling.panels.nodes, s_new) == lay.place:
         return None
+    return remapped(coupling, it, s_new, direction)
+
+
+def station_set(place: tuple[int, float]) -> tuple[int, str]:
+    """What a placement (layout.placement) puts the stations on: the node the stagnation point
+    sits on, or the panel it lies inside (two placements with the same set differ only in xi's
+    origin, which the iteration sets itself: Coupling.xi)."""
+    k0, w = place
+    return (k0 + 1, "node") if w == 1.0 else (k0, "node" if w == 0.0 else "panel")
+
+
+def placed(coupling: Coupling, it: Iterate) -> tuple[Coupling, Iterate] | None:
+    """The layout of the iterate's own stagnation point (stagnation_arc) and the iterate on it, where
+    its stations differ from the current layout's (station_set), else None: a solution is tested
+    with this, so that the panel its stagnation point lies on, not the path, sets the stations
+    (relocated's window RELOCATE leaves a layout standing on either of two neighbouring sets)."""
+    s_new = coupling.stagnation_arc(it)
+    if station_set(placement(coupling.panels.nodes, s_new)) == station_set(coupling.layout.place):
+        return None
+    return remapped(coupling, it, s_new, 0)
+
+
+def remapped(coupling: Coupling, it: Iterate, s_new: float, direction: int) -> tuple[Coupling, Iterate]:
+    """The layout with the stagnation point at arc length s_new and the iterate mapped onto it
+    (relocated's docstring); ``direction``: the move's, remembered (Coupling.moved)."""
     old = coupling.layout
     new = build_layout(coupling.panels, coupling.contour, s_new)
     n = new.xi.size
@@ -443,18 +468,26 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
             xi = new_xi
             changed = changed or shifted
             if change < tolerance and not changed:
-                before = it.kind.copy()
-                if not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
+                before, key = it.kind.copy(), (station_set(coupling.layout.place), it.kind.tobytes())
+                moved = placed(coupling, it)
+                if moved is None and not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
                     return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations"), xi, coupling, it
-                key = (coupling.layout.place, before.tobytes())
                 if key in tested or len(tested) >= MAX_TESTED_MOVES:
-                    reason = (f"transition moves to and fro ({moved_transition(coupling, before, it.kind, xi)}): "
-                              f"no solution has N reach N_crit inside its transition interval" if key in tested else
-                              f"transition moved {len(tested)} times after Newton had converged and still fails the "
-                              f"test N < N_crit upstream, N = N_crit inside its interval")
+                    new = station_set(moved[0].layout.place) if moved is not None else None
+                    what = (f"the stagnation point's stations move to and fro ({key[0][1]} {key[0][0]} -> {new[1]} "
+                            f"{new[0]}): no solution has its stagnation point on the panel or node its stations are "
+                            f"laid out for" if moved is not None else
+                            f"transition moves to and fro ({moved_transition(coupling, before, it.kind)}): no solution "
+                            f"has N reach N_crit inside its transition interval")
+                    reason = what if key in tested else (f"{len(tested)} moves after Newton had converged and still "
+                                                         f"no consistent solution: {what}")
                     return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: {reason}"), \
                         xi, coupling, it
                 tested.add(key)
+                if moved is not None:
+                    coupling, it = moved
+                    xi = coupling.xi(it)
+                    recent = []
     return NewtonReport(False, max_iterations, change, rms,
                         f"not converged in {max_iterations} Newton iterations (last relative change {change:.2e})"), xi, coupling, it
 
