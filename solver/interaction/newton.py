@@ -32,7 +32,7 @@ no N by more than 100 x tolerance, with the station kinds unchanged and passing 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -428,19 +428,76 @@ def remapped(coupling: Coupling, it: Iterate, s_new: float, direction: int) -> t
     return fresh, Iterate(c3=c3, theta=theta, mass=mass, ue=ue, kind=kind)
 
 
+@dataclass
+class Checks:
+    """What the tests of Newton's solutions (check_solution) have met in one iterate(): the (stations,
+    kinds) that failed the layout test and the transition test, and the stations kept after a
+    two-cycle of layouts."""
+
+    layouts: set = field(default_factory=set)
+    kinds: set = field(default_factory=set)
+    kept: tuple[int, str] | None = None
+
+
+@dataclass(frozen=True)
+class Verdict:
+    passed: bool
+    failure: str = ""
+    """Why the solution is flagged not converged (empty: it moved and Newton goes on)."""
+    moved: tuple[Coupling, Iterate] | None = None
+    """The new layout and the iterate on it, when the layout moved."""
+
+
+def check_solution(coupling: Coupling, it: Iterate, xi, checks: Checks) -> Verdict:
+    """Test one solution of Newton's with its kinds and layout held, path-free: first its layout
+    (placed: the stations of its own stagnation point's panel or node), then its transition points
+    (Coupling.transition without hysteresis, moves of one station: N < N_crit at every laminar
+    station and N_crit reached inside the transition interval). What fails moves (the iterate's
+    kinds in place, or a new layout in Verdict.moved). A two-cycle of layouts (the stagnation point
+    a hair from AT_NODE of a node: inside the panel with the node's stations, nearer the node with
+    the panel's; or a panel's solution that relocated moves back) keeps the node's stations, the
+    same of the pair whichever came first, and one relocated leaves standing (the stagnation point
+    well inside the two panels around the node); a two-cycle of transition, of layouts without a
+    node, or more than MAX_TESTED_MOVES moves fail."""
+    key = (station_set(coupling.layout.place), it.kind.tobytes())
+    moved = None if key[0] == checks.kept else placed(coupling, it)
+    if moved is not None and key in checks.layouts:
+        new = station_set(moved[0].layout.place)
+        checks.kept = next((s for s in (key[0], new) if s[1] == "node"), None)
+        if checks.kept is None:
+            return Verdict(False, f"the stagnation point's stations move to and fro (panel {key[0][0]} -> panel "
+                                  f"{new[0]}): no solution has its stagnation point on the panel its stations are "
+                                  f"laid out for")
+        if checks.kept == key[0]:
+            moved = None
+    if moved is None:
+        before = it.kind.copy()
+        if not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
+            return Verdict(True)
+        if key in checks.kinds:
+            return Verdict(False, f"transition moves to and fro ({moved_transition(coupling, before, it.kind)}): no "
+                                  f"solution has N reach N_crit inside its transition interval")
+        checks.kinds.add(key)
+    else:
+        checks.layouts.add(key)
+    if len(checks.layouts) + len(checks.kinds) > MAX_TESTED_MOVES:
+        return Verdict(False, f"{MAX_TESTED_MOVES} moves of transition or the stations after Newton had converged, "
+                              f"and no solution passes their tests")
+    return Verdict(False, moved=moved)
+
+
 def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: float, max_change: float = MAX_CHANGE):
     """Newton until converged or max_iterations: (NewtonReport, xi, coupling, iterate), the last
     two new when the stagnation point moved to another panel (relocated). The station
     kinds are held while Newton converges (its steps below DETECT) and then found again, under
     HYSTERESIS and at most MAX_KIND_UPDATES times; the solution is converged when a step below
-    tolerance leaves them unchanged and they pass the test without hysteresis (Coupling.transition
-    with 0: N < N_crit at every laminar station, N_crit reached in the transition interval).
-    Kinds that fail it move and Newton goes on; kinds that fail it a second time (a two-cycle),
-    or a MAX_TESTED_MOVES + 1st failure, end the iteration not converged. The scaled steps
+    tolerance leaves them unchanged and it passes check_solution (its layout that of its own
+    stagnation point, its transition points where N reaches N_crit, without hysteresis); what
+    fails moves and Newton goes on, or the iteration ends flagged (a two-cycle). The scaled steps
     start with the cap ``max_change``; a cycle of them halves it (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
-    updates, tested = 0, set()
+    updates, checks = 0, Checks()
     cap, recent = max_change, []
     for k in range(1, max_iterations + 1):
         try:
@@ -468,24 +525,14 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
             xi = new_xi
             changed = changed or shifted
             if change < tolerance and not changed:
-                before, key = it.kind.copy(), (station_set(coupling.layout.place), it.kind.tobytes())
-                moved = placed(coupling, it)
-                if moved is None and not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
+                verdict = check_solution(coupling, it, xi, checks)
+                if verdict.passed:
                     return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations"), xi, coupling, it
-                if key in tested or len(tested) >= MAX_TESTED_MOVES:
-                    new = station_set(moved[0].layout.place) if moved is not None else None
-                    what = (f"the stagnation point's stations move to and fro ({key[0][1]} {key[0][0]} -> {new[1]} "
-                            f"{new[0]}): no solution has its stagnation point on the panel or node its stations are "
-                            f"laid out for" if moved is not None else
-                            f"transition moves to and fro ({moved_transition(coupling, before, it.kind)}): no solution "
-                            f"has N reach N_crit inside its transition interval")
-                    reason = what if key in tested else (f"{len(tested)} moves after Newton had converged and still "
-                                                         f"no consistent solution: {what}")
-                    return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: {reason}"), \
-                        xi, coupling, it
-                tested.add(key)
-                if moved is not None:
-                    coupling, it = moved
+                if verdict.failure:
+                    return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: "
+                                                               f"{verdict.failure}"), xi, coupling, it
+                if verdict.moved is not None:
+                    coupling, it = verdict.moved
                     xi = coupling.xi(it)
                     recent = []
     return NewtonReport(False, max_iterations, change, rms,
