@@ -18,12 +18,12 @@ Transition and the station kinds, and the stagnation point's place (the zero of 
 between the first stations; xi follows it), are held while Newton converges and found again
 when its steps fall below DETECT (under a HYSTERESIS, at most MAX_KIND_UPDATES times: they damp
 the to and fro of transition while the state is far from a solution); a stagnation point that
-reaches a first station moves the layout to its new panel (relocated). The answer is a solution
-with transition where N reaches N_crit, whatever the path: a solution of the held kinds is
-tested without the hysteresis (every laminar station's N below N_crit, and N_crit reached
-within the transition interval, equations.transition_fraction's w not held at 1), and where it
-fails, transition moves and Newton goes on; kinds that fail that test twice (a two-cycle
-between neighbouring intervals) leave the solution flagged not converged. A step is scaled down so that no theta, delta*, ue
+reaches a first station moves the layout to its new panel (relocated). The answer is the case's,
+not the path's (check_solution): a solution of the held kinds and layout is tested for its
+stations (those of its own stagnation point's panel or node) and, without the hysteresis, for
+its transition points (every laminar station's N below N_crit, N_crit reached within the
+transition interval: equations.transition_fraction's w not held at 1); what fails moves and
+Newton goes on; a two-cycle of transition leaves the solution flagged not converged. A step is scaled down so that no theta, delta*, ue
 or S changes by more than MAX_CHANGE of itself and no N by more than MAX_DN.
 Converged when the scaled step changes no theta, delta*, S by more than tolerance of itself and
 no N by more than 100 x tolerance, with the station kinds unchanged and passing that test.

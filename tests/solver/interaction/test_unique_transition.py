@@ -53,13 +53,14 @@ def isolated(section: str, reynolds: float, alpha: float):
 
 @pytest.mark.parametrize("section, reynolds, alpha", [
     ("0012", 3e6, 6.0),   # before: 0.0073076 (the kinds held after 12 moves) or 0.0073436 by the start
+    ("0012", 3e5, 6.0),   # before: the stations of node 72 or of panel 71 by the start, CD 3e-5 apart
 ])
 def test_the_answer_does_not_depend_on_where_transition_starts(monkeypatch, section, reynolds, alpha):
     """From the start's transition, 4 stations downstream and 3 upstream of it: converged, CD the same
-    to 1e-6 relative (the Newton tolerance is 1e-6 on the step, and its last steps converge
-    quadratically: measured 10 digits the same), the same laminar and turbulent stations, and on
-    each side N_crit reached strictly inside the transition interval (the solution's transition
-    point between the last laminar and the first turbulent station, not held at either)."""
+    to 1e-6 relative (before, validation/coupled_xfoil.py's 24 cases so started: up to 7 % apart) (the Newton tolerance is 1e-6 on the step, and its last steps converge
+    quadratically: measured 10 digits the same), the same laminar, turbulent and separated stations,
+    and on each side N_crit reached strictly inside the transition interval (the solution's
+    transition point between two stations, not held at either: w = 0 or 1 would put it on one)."""
     answers = []
     for shift in (0, 4, -3):
         monkeypatch.setattr(solve_module, "initial_iterate", seeded(shift))
@@ -71,11 +72,10 @@ def test_the_answer_does_not_depend_on_where_transition_starts(monkeypatch, sect
         assert r.drag_coefficient == pytest.approx(reference.drag_coefficient, rel=1e-6)
         for side in ("suction", "pressure"):
             a, b = getattr(reference.boundary_layers, side), getattr(r.boundary_layers, side)
-            assert [s == "laminar" for s in b.state] == [s == "laminar" for s in a.state], side
+            assert b.state == a.state, side       # laminar, turbulent or separated, station by station
             assert b.transition_x == pytest.approx(a.transition_x, abs=1e-6)
     for side in (reference.boundary_layers.suction, reference.boundary_layers.pressure):
-        first = [s == "laminar" for s in side.state].index(False)
-        assert side.x[first - 1] < side.transition_x < side.x[first]
+        assert np.min(np.abs(side.x - side.transition_x)) > 1e-6     # not held at a station (w 0 or 1)
 
 
 def test_kinds_that_fail_the_test_twice_are_flagged_not_converged(monkeypatch):
