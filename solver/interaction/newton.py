@@ -493,11 +493,15 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
     HYSTERESIS and at most MAX_KIND_UPDATES times; the solution is converged when a step below
     tolerance leaves them unchanged and it passes check_solution (its layout that of its own
     stagnation point, its transition points where N reaches N_crit, without hysteresis); what
-    fails moves and Newton goes on, or the iteration ends flagged (a two-cycle). The scaled steps
+    fails moves and Newton goes on, or the iteration ends flagged (a two-cycle). A layout the check
+    moved to that relocated leaves before its own solution is a two-cycle too: the iteration goes
+    back to the solution it left, whose stations are then kept (A2 at exit Mach 0.8, coupled with
+    the Euler solver: node 76's solution has its stagnation point inside panel 75, whose layout
+    relocated moves back to node 76 at the first step; 12 iterations a solution otherwise). The scaled steps
     start with the cap ``max_change``; a cycle of them halves it (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
-    updates, checks = 0, Checks()
+    updates, checks, left = 0, Checks(), None
     cap, recent = max_change, []
     for k in range(1, max_iterations + 1):
         try:
@@ -511,6 +515,11 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
         elif change >= DETECT:
             recent = (recent + [it.theta.copy()])[-CYCLE_PERIODS:]
         moved = relocated(coupling, it, settled=change < DETECT)
+        if moved is not None and left is not None:   # the layout a check moved to has no solution of its own:
+            coupling, it, xi = left                   # back to the solution it was moved from, whose stations
+            checks.kept, left = station_set(coupling.layout.place), None   # stand (a two-cycle, check_solution)
+            recent = []
+            continue
         if moved is not None:
             coupling, it = moved
             xi = coupling.xi(it)
@@ -531,7 +540,9 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
                 if verdict.failure:
                     return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: "
                                                                f"{verdict.failure}"), xi, coupling, it
+                left = None
                 if verdict.moved is not None:
+                    left = coupling, it, xi
                     coupling, it = verdict.moved
                     xi = coupling.xi(it)
                     recent = []
