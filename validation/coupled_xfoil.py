@@ -16,12 +16,14 @@ the Reynolds number on V2 is XFOIL's on V_m times V2/V_m, the drag on V_m is the
 solution's (on V1) times (V1/V_m)^2; Tu 0.07 % with N_crit 9, exit Mach 0.01 (XFOIL: Mach 0).
 
 Prints one row per case (CD of both, the error, CL of both (ours from the coupled circulation),
-the transition points of both, convergence, the coupled vector-mean angle's departure from alpha,
-wall time), the issue's floors (mean |CD error| <= 5 % and max <= 10 % over Re 3e5-3e6, alpha 0-6;
-transition within 0.03 chord where XFOIL's is upstream of 0.99) over the converged cases, and
-the bubbles (laminar separation and reattachment per surface) against bubbles.csv. Writes
-validation/output/coupled_xfoil.png (CD against alpha per section and Re, both codes) and
-validation/coupled_xfoil_bubbles.csv (the bubble table, committed).
+the transition points of both, convergence, the final solution's Newton iterations, the coupled
+vector-mean angle's departure from alpha, wall time), the issue's floors (mean |CD error| <= 5 % and
+max <= 10 % over Re 3e5-3e6, alpha 0-6; transition within 0.03 chord where XFOIL's is upstream of
+0.99) over the converged cases with the total iterations, and the bubbles (laminar separation and
+reattachment per surface) against bubbles.csv. Writes validation/output/coupled_xfoil.png (CD
+against alpha per section and Re, both codes), validation/output/coupled_xfoil_rows.csv (every
+case to all digits, to compare two versions) and validation/coupled_xfoil_bubbles.csv (the bubble
+table, committed).
 """
 
 import csv
