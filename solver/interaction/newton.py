@@ -23,8 +23,9 @@ not the path's (check_solution): a solution of the held kinds and layout is test
 stations (those of its own stagnation point's panel or node) and, without the hysteresis, for
 its transition points (every laminar station's N below N_crit, N_crit reached within the
 transition interval: equations.transition_fraction's w not held at 1); what fails moves and
-Newton goes on; a two-cycle of transition leaves the solution flagged not converged. A step is scaled down so that no theta, delta*, ue
-or S changes by more than MAX_CHANGE of itself and no N by more than MAX_DN.
+Newton goes on; a two-cycle of transition leaves the solution flagged not converged. A step is
+scaled down so that no theta, delta*, ue or S changes by more than MAX_CHANGE of itself and no N
+by more than MAX_DN.
 Converged when the scaled step changes no theta, delta*, S by more than tolerance of itself and
 no N by more than 100 x tolerance, with the station kinds unchanged and passing that test.
 """
@@ -90,7 +91,8 @@ MAX_KIND_UPDATES = 12
 """After this many changes of transition the kinds are held until Newton has converged; then only
 the test without hysteresis moves them (iterate)."""
 MAX_TESTED_MOVES = 12
-"""Most moves of transition by that test before the solution is flagged not converged."""
+"""Most moves of transition or of the stations by the checks of a solution (check_solution) before
+it is flagged not converged."""
 
 
 @dataclass
