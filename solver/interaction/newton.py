@@ -16,17 +16,24 @@ trailing edges are differentiated by hand. The chain rule to the unknowns (c3, t
 d/dm_j = d/d delta*_j / ue_j + (d/d ue - d/d delta* m / ue^2) D.
 Transition and the station kinds, and the stagnation point's place (the zero of the total speed
 between the first stations; xi follows it), are held while Newton converges and found again
-when its steps fall below DETECT; a stagnation point that reaches a first station moves the
-layout to its new panel (relocated). A step is scaled down so that no theta, delta*, ue
-or S changes by more than MAX_CHANGE of itself and no N by more than MAX_DN.
+when its steps fall below DETECT (under a HYSTERESIS, at most MAX_KIND_UPDATES times: they damp
+the to and fro of transition while the state is far from a solution); a stagnation point that
+reaches a first station moves the layout to its new panel (relocated). The answer is the case's,
+not the path's (check_solution): a solution of the held kinds and layout is tested for its
+stations (those of its own stagnation point's panel or node) and, without the hysteresis, for
+its transition points (every laminar station's N below N_crit, N_crit reached within the
+transition interval: equations.transition_fraction's w not held at 1); what fails moves and
+Newton goes on; a two-cycle of transition leaves the solution flagged not converged. A step is
+scaled down so that no theta, delta*, ue or S changes by more than MAX_CHANGE of itself and no N
+by more than MAX_DN.
 Converged when the scaled step changes no theta, delta*, S by more than tolerance of itself and
-no N by more than 100 x tolerance, with the station kinds unchanged.
+no N by more than 100 x tolerance, with the station kinds unchanged and passing that test.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -74,13 +81,18 @@ RELOCATE = 0.05
 MAX_ADVANCE = 2
 """Stations transition may move downstream per update (the extrapolated N is a guess)."""
 HYSTERESIS = 0.05
-"""A turbulent station turns laminar only where N stays this far below N_crit (no flip-flop)."""
+"""While Newton converges a turbulent station turns laminar only where N stays this far below
+N_crit (no flip-flop); a solution is tested without it (iterate)."""
 HK_FLOOR = 1.06
 """Smallest kinematic shape factor a Newton step leaves on the blade (above the closures' HK_MIN)."""
 HK_FLOOR_WAKE = 1.0001
 """The same in the wake (above HK_MIN_WAKE)."""
 MAX_KIND_UPDATES = 12
-"""After this many changes of transition the kinds are held (the message says so)."""
+"""After this many changes of transition the kinds are held until Newton has converged; then only
+the test without hysteresis moves them (iterate)."""
+MAX_TESTED_MOVES = 12
+"""Most moves of transition or of the stations by the checks of a solution (check_solution) before
+it is flagged not converged."""
 
 
 @dataclass
@@ -178,7 +190,8 @@ class Coupling:
         ue_c, due_c = self.edge_speed(it.ue / self.v2)
         return it.ue, ue_c, due_c / self.v2, it.mass / it.ue
 
-    def transition(self, it: Iterate, xi, ue_c, dstar) -> np.ndarray:
+    def transition(self, it: Iterate, xi, ue_c, dstar, hysteresis: float = HYSTERESIS,
+                   advance: int = MAX_ADVANCE) -> np.ndarray:
         """Station kinds from the current state: per blade side, laminar up to the first interval
         where N reaches N_crit (N of the iterate's laminar stations; at the iterate's transition
         interval its own amplification equation at w = 1, so a station turns laminar exactly where
@@ -187,7 +200,9 @@ class Coupling:
         the iterate the state is turbulent and its laminar amplification rate means nothing, so N
         is extrapolated there with the rate of the last laminar station, at most MAX_ADVANCE
         stations per update; a station that turns laminar gets that N and the shape factor of the
-        last laminar station."""
+        last laminar station. ``hysteresis``: how far below N_crit N must stay for a turbulent
+        station to turn laminar (HYSTERESIS; 0 to test a solution); ``advance``: the stations
+        transition may move downstream (MAX_ADVANCE; 1 to test a solution)."""
         lay = self.layout
         kind = np.where(lay.branch == WAKE_BRANCH, WAKE, TURBULENT)
         lam = evaluate(xi, it.theta, dstar, ue_c, 0.0 * xi, np.full(xi.size, LAMINAR), self.gas)
@@ -207,14 +222,14 @@ class Coupling:
                                                      it.theta[j], self.n_crit) * (xi[j] - xi[i])
                 else:
                     grown = it.c3[last] + rate[last] * (xi[j] - xi[last])
-                margin = HYSTERESIS if it.kind[j] != LAMINAR else 0.0
+                margin = hysteresis if it.kind[j] != LAMINAR else 0.0
                 if grown >= self.n_crit - margin or j == ids[-1]:
                     break
                 kind[j] = LAMINAR
                 if it.kind[j] != LAMINAR:
                     it.c3[j] = grown
                     it.mass[j] = dstar[last] / it.theta[last] * it.theta[j] * it.ue[j]
-                    if j - last >= MAX_ADVANCE:
+                    if j - last >= advance:
                         break
         return kind
 
@@ -308,15 +323,29 @@ class Coupling:
         hk = np.where(self.layout.branch == WAKE_BRANCH, HK_FLOOR_WAKE, HK_FLOOR)
         return hk * (1.0 + 0.113 * msq) + 0.290 * msq
 
-    def update_kinds(self, it: Iterate, xi) -> bool:
+    def update_kinds(self, it: Iterate, xi, hysteresis: float = HYSTERESIS, advance: int = MAX_ADVANCE) -> bool:
         """Find transition again (transition()); True when a station changed kind."""
         _, ue_c, _, dstar = self.state(it)
-        kind = self.transition(it, xi, ue_c, dstar)
+        kind = self.transition(it, xi, ue_c, dstar, hysteresis, advance)
         newly = np.flatnonzero((kind == TURBULENT) & (it.kind == LAMINAR))
         changed = bool(np.any(kind != it.kind))
         it.kind = kind
         self.start_turbulent(it, newly, xi, ue_c, it.mass / it.ue)
         return changed
+
+
+def moved_transition(coupling: Coupling, before: np.ndarray, after: np.ndarray) -> str:
+    """Where transition moved, per side whose kinds changed: 'lower side x 0.963 -> 0.968' (x of
+    the first turbulent station)."""
+    lay = coupling.layout
+    moves = []
+    for b, name in ((0, "lower"), (1, "upper")):
+        ids = np.flatnonzero(lay.branch == b)
+        if np.array_equal(before[ids], after[ids]):
+            continue
+        first = [ids[np.argmax(kind[ids] != LAMINAR)] for kind in (before, after)]
+        moves.append(f"{name} side x {lay.x[first[0]]:.3f} -> {lay.x[first[1]]:.3f}")
+    return ", ".join(moves)
 
 
 def lay_nodes(coupling: Coupling) -> np.ndarray:
@@ -349,6 +378,31 @@ def relocated(coupling: Coupling, it: Iterate, settled: bool) -> tuple[Coupling,
         s_new = coupling.stagnation_arc(it)
     if placement(coupling.panels.nodes, s_new) == lay.place:
         return None
+    return remapped(coupling, it, s_new, direction)
+
+
+def station_set(place: tuple[int, float]) -> tuple[int, str]:
+    """What a placement (layout.placement) puts the stations on: the node the stagnation point
+    sits on, or the panel it lies inside (two placements with the same set differ only in xi's
+    origin, which the iteration sets itself: Coupling.xi)."""
+    k0, w = place
+    return (k0 + 1, "node") if w == 1.0 else (k0, "node" if w == 0.0 else "panel")
+
+
+def placed(coupling: Coupling, it: Iterate) -> tuple[Coupling, Iterate] | None:
+    """The layout of the iterate's own stagnation point (stagnation_arc) and the iterate on it, where
+    its stations differ from the current layout's (station_set), else None: a solution is tested
+    with this, so that the panel its stagnation point lies on, not the path, sets the stations
+    (relocated's window RELOCATE leaves a layout standing on either of two neighbouring sets)."""
+    s_new = coupling.stagnation_arc(it)
+    if station_set(placement(coupling.panels.nodes, s_new)) == station_set(coupling.layout.place):
+        return None
+    return remapped(coupling, it, s_new, 0)
+
+
+def remapped(coupling: Coupling, it: Iterate, s_new: float, direction: int) -> tuple[Coupling, Iterate]:
+    """The layout with the stagnation point at arc length s_new and the iterate mapped onto it
+    (relocated's docstring); ``direction``: the move's, remembered (Coupling.moved)."""
     old = coupling.layout
     new = build_layout(coupling.panels, coupling.contour, s_new)
     n = new.xi.size
@@ -376,15 +430,80 @@ def relocated(coupling: Coupling, it: Iterate, settled: bool) -> tuple[Coupling,
     return fresh, Iterate(c3=c3, theta=theta, mass=mass, ue=ue, kind=kind)
 
 
+@dataclass
+class Checks:
+    """What the tests of Newton's solutions (check_solution) have met in one iterate(): the (stations,
+    kinds) that failed the layout test and the transition test, and the stations kept after a
+    two-cycle of layouts."""
+
+    layouts: set = field(default_factory=set)
+    kinds: set = field(default_factory=set)
+    kept: tuple[int, str] | None = None
+
+
+@dataclass(frozen=True)
+class Verdict:
+    passed: bool
+    failure: str = ""
+    """Why the solution is flagged not converged (empty: it moved and Newton goes on)."""
+    moved: tuple[Coupling, Iterate] | None = None
+    """The new layout and the iterate on it, when the layout moved."""
+
+
+def check_solution(coupling: Coupling, it: Iterate, xi, checks: Checks) -> Verdict:
+    """Test one solution of Newton's with its kinds and layout held, path-free: first its layout
+    (placed: the stations of its own stagnation point's panel or node), then its transition points
+    (Coupling.transition without hysteresis, moves of one station: N < N_crit at every laminar
+    station and N_crit reached inside the transition interval). What fails moves (the iterate's
+    kinds in place, or a new layout in Verdict.moved). A two-cycle of layouts (the stagnation point
+    a hair from AT_NODE of a node: inside the panel with the node's stations, nearer the node with
+    the panel's; or a panel's solution that relocated moves back) keeps the node's stations, the
+    same of the pair whichever came first, and one relocated leaves standing (the stagnation point
+    well inside the two panels around the node); a two-cycle of transition, of layouts without a
+    node, or more than MAX_TESTED_MOVES moves fail."""
+    key = (station_set(coupling.layout.place), it.kind.tobytes())
+    moved = None if key[0] == checks.kept else placed(coupling, it)
+    if moved is not None and key in checks.layouts:
+        new = station_set(moved[0].layout.place)
+        checks.kept = next((s for s in (key[0], new) if s[1] == "node"), None)
+        if checks.kept is None:
+            return Verdict(False, f"the stagnation point's stations move to and fro (panel {key[0][0]} -> panel "
+                                  f"{new[0]}): no solution has its stagnation point on the panel its stations are "
+                                  f"laid out for")
+        if checks.kept == key[0]:
+            moved = None
+    if moved is None:
+        before = it.kind.copy()
+        if not coupling.update_kinds(it, xi, hysteresis=0.0, advance=1):
+            return Verdict(True)
+        if key in checks.kinds:
+            return Verdict(False, f"transition moves to and fro ({moved_transition(coupling, before, it.kind)}): no "
+                                  f"solution has N reach N_crit inside its transition interval")
+        checks.kinds.add(key)
+    else:
+        checks.layouts.add(key)
+    if len(checks.layouts) + len(checks.kinds) > MAX_TESTED_MOVES:
+        return Verdict(False, f"{MAX_TESTED_MOVES} moves of transition or the stations after Newton had converged, "
+                              f"and no solution passes their tests")
+    return Verdict(False, moved=moved)
+
+
 def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: float, max_change: float = MAX_CHANGE):
     """Newton until converged or max_iterations: (NewtonReport, xi, coupling, iterate), the last
     two new when the stagnation point moved to another panel (relocated). The station
-    kinds are held while Newton converges (its steps below DETECT) and then found again; the
-    solution is converged when a step below tolerance leaves them unchanged. The scaled steps
+    kinds are held while Newton converges (its steps below DETECT) and then found again, under
+    HYSTERESIS and at most MAX_KIND_UPDATES times; the solution is converged when a step below
+    tolerance leaves them unchanged and it passes check_solution (its layout that of its own
+    stagnation point, its transition points where N reaches N_crit, without hysteresis); what
+    fails moves and Newton goes on, or the iteration ends flagged (a two-cycle). A layout the check
+    moved to that relocated leaves before its own solution is a two-cycle too: the iteration goes
+    back to the solution it left, whose stations are then kept (A2 at exit Mach 0.8, coupled with
+    the Euler solver: node 76's solution has its stagnation point inside panel 75, whose layout
+    relocated moves back to node 76 at the first step; 12 iterations a solution otherwise). The scaled steps
     start with the cap ``max_change``; a cycle of them halves it (CYCLE_PERIODS)."""
     xi = coupling.xi(it)
     change, rms = np.inf, np.inf
-    updates = 0
+    updates, checks, left = 0, Checks(), None
     cap, recent = max_change, []
     for k in range(1, max_iterations + 1):
         try:
@@ -398,6 +517,11 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
         elif change >= DETECT:
             recent = (recent + [it.theta.copy()])[-CYCLE_PERIODS:]
         moved = relocated(coupling, it, settled=change < DETECT)
+        if moved is not None and left is not None:   # the layout a check moved to has no solution of its own:
+            coupling, it, xi = left                   # back to the solution it was moved from, whose stations
+            checks.kept, left = station_set(coupling.layout.place), None   # stand (a two-cycle, check_solution)
+            recent = []
+            continue
         if moved is not None:
             coupling, it = moved
             xi = coupling.xi(it)
@@ -412,9 +536,18 @@ def iterate(coupling: Coupling, it: Iterate, max_iterations: int, tolerance: flo
             xi = new_xi
             changed = changed or shifted
             if change < tolerance and not changed:
-                held = (f"; transition held after {updates} moves (it moved to and fro between neighbouring stations)"
-                        if updates >= MAX_KIND_UPDATES else "")
-                return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations{held}"), xi, coupling, it
+                verdict = check_solution(coupling, it, xi, checks)
+                if verdict.passed:
+                    return NewtonReport(True, k, change, rms, f"converged in {k} Newton iterations"), xi, coupling, it
+                if verdict.failure:
+                    return NewtonReport(False, k, change, rms, f"not converged in {k} Newton iterations: "
+                                                               f"{verdict.failure}"), xi, coupling, it
+                left = None
+                if verdict.moved is not None:
+                    left = coupling, it, xi
+                    coupling, it = verdict.moved
+                    xi = coupling.xi(it)
+                    recent = []
     return NewtonReport(False, max_iterations, change, rms,
                         f"not converged in {max_iterations} Newton iterations (last relative change {change:.2e})"), xi, coupling, it
 
