@@ -110,7 +110,7 @@ def build_surface(name: str, nodes, coefficients, a_start, a_end, le_angle, le_s
     leading_edge = LeadingEdgeSide.build(
         le_angle, le_side.construction_point, le_side.root_thickness, side, coefficients[0], name,
         le_side.three_halves_thickness, le_side.shoulder_thickness,
-        1.0 if le_side.shoulder_width is None else le_side.shoulder_width,
+        1.0 if le_side.shoulder_width is None else le_side.shoulder_width, le_side.circle_width,
     )
     return Surface(name, nodes, PiecewiseCurve(coefficients), leading_edge, float(a_start), float(a_end),
                    trailing_edge=trailing_edge)

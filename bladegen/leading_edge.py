@@ -43,6 +43,22 @@ on a straight line) stays one to that order on both sides while each side takes 
 root after it. c1..c4 still match the spline to third order at P1. In u (w = w1 u^2, a = w0 / w1)
 it is mu sqrt(w1) f(u), f = A B with A = u^5, B = s^(-2), s = a + u^2, whose u-derivatives are
 B1 = -4 u s^(-3), B2 = -4 s^(-3) + 24 u^2 s^(-4), B3 = 72 u s^(-4) - 192 u^3 s^(-5) (Leibniz).
+
+A nose circle run on along a side (the case key `circle_width` wc per side; default none): a grafted
+circle that goes on along one side, beyond the front, up to a jump of curvature (A1's and A2's with the
+0.008 b circle: along the pressure side to x = 0.0052 b) is not followed by the thickness above, whose
+c1 w (fixed by P1, 0.1 b away) and the construction parabola's bend (nu w^(3/2) is the circle's only on
+a straight line: e2 adds a w term -side e2 delta^2 / k^2 and moves the higher ones) bend the side
+away from the circle right after the front. With a run the thickness is
+    T(w) = S(w) + g(w) (T_paper(w) - S(w)),   g(w) = w^n / (wc^n + w^n),  n = GATE_POWER,
+where T_paper is the thickness above (delta, nu, the shoulder, c1..c4) and S(w) = sum_m b_m w^(m/2)
+(m <= SERIES_ORDER) lays the circle of the nose curvature, radius R = delta^2 / (2 k), k =
+sqrt(1 + e1^2), centre R (1, e1) / k, along the normals of the construction parabola to O(w^4)
+(`circle_series`). Up to about wc / 2 the side is that circle (g = O(w^n)), beyond about 2 wc the
+paper's thickness; c1..c4 are matched at P1 as before, on the basis g w^k, so the side still touches
+the spline to third order at P1, and the nose curvature stays 2 / (delta^2 cos beta_c). In u,
+g = A / s, A = u^(2n), s = (wc / w1)^n + A, whose u-derivatives are 1/s, -A1 / s^2,
+2 A1^2 / s^3 - A2 / s^2, -6 A1^3 / s^4 + 6 A1 A2 / s^3 - A3 / s^2 times A (Leibniz).
 """
 
 from __future__ import annotations
@@ -145,9 +161,73 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
     return (q[0] - w) * nx + (q[1] - base_y) * ny
 
 
+SERIES_ORDER = 7
+"""Powers w^(m/2), m <= SERIES_ORDER, of the nose circle's thickness series (`circle_series`)."""
+
+
+def circle_series(e1, e2, delta, side: float) -> np.ndarray:
+    """Coefficients b_0..b_7 (last axis) of the thickness T_c(w) = sum_m b_m w^(m/2) that lays the circle
+    of the nose curvature, radius R = delta^2 / (2 k), k = sqrt(1 + e1^2), centre R (1, e1) / k, along the
+    normals of the construction parabola (module text), to O(w^4). With D = B - c, the tangent
+    and normal t, N of the parabola and the angle theta from its slope at the origin,
+    T_c = -D.N + sqrt(R^2 - (D.t)^2) = -D.N + sqrt(w) sqrt((R + D.t) / w (R - D.t)), where
+    (R + D.t) / w = B.t / w + R sin(theta) (sin(theta) / w) / (1 + cos(theta)) is regular at w = 0,
+    so the series comes out of jets in u = sqrt(w) at u = 0 (order SERIES_ORDER). Fields broadcast."""
+    e1, e2, delta = (np.asarray(v, dtype=float) for v in (e1, e2, delta))
+    u = Jet.variable(np.zeros(np.broadcast_shapes(e1.shape, e2.shape, delta.shape)), SERIES_ORDER)
+    w = u * u
+    k = np.sqrt(1.0 + e1 * e1)
+    radius = delta * delta / (2.0 * k)
+    q = w * (2.0 * e2) + e1
+    g = (q * q + 1.0).power(-0.5)
+    along_w = (q * (w * e2 + e1) + 1.0) * g  # B.t / w
+    sin_w = g * (2.0 * e2 / k)  # sin(theta) / w
+    cos = (q * e1 + 1.0) * g / k
+    inner = (along_w + (w * sin_w) * sin_w * (cos + 1.0).power(-1.0) * radius) * ((cos + 1.0) * radius - w * along_w)
+    normal = (w * w * g) * (-side * e2) + w * sin_w * (side * radius)  # D.N = B.N - R t0.N: B.N = -side e2 w^2 g,
+    # t0.N = -side w sin(theta) / w
+    return (u * inner.sqrt() - normal).c
+
+
+def _series_jet(b: np.ndarray, root: Jet) -> Jet:
+    """sum_m b_m w^(m/2) as a jet of root = sqrt(w) (b: coefficients on the last axis, batch axes first)."""
+    out = root * 0.0
+    for m in range(b.shape[-1] - 1, 0, -1):
+        out = (out + b[..., m]) * root
+    return out
+
+
+GATE_POWER = 4
+"""n of the circle run's gate g(w) = w^n / (wc^n + w^n) (module text)."""
+
+
+def _gate_jet(w: Jet, wc) -> Jet:
+    """The circle run's gate g(w) = w^n / (wc^n + w^n) as a jet; wc broadcasts against w's value."""
+    wn = w.power(float(GATE_POWER))
+    return wn * (wn + np.asarray(wc, dtype=float) ** GATE_POWER).power(-1.0)
+
+
 def _shoulder_jet(w: Jet, w0) -> Jet:
     """w^(5/2) / (w0 + w)^2 as a jet (the shoulder's shape, module text); w0 broadcasts against w's value."""
     return w.sqrt() * w * w * (w + w0).power(-2.0)
+
+
+def _falling(p: int, m: int) -> float:
+    """p (p - 1) ... (p - m + 1): the m-th derivative of u^p is that times u^(p - m) (0 for m > p)."""
+    out = 1.0
+    for i in range(m):
+        out *= p - i
+    return out
+
+
+def _run_system(w: Jet, root: Jet, d: np.ndarray, target: np.ndarray, series: np.ndarray, circle_width):
+    """The P1 system (basis (..., 4, 4), target (..., 4)) of c1..c4 with a circle run (module text):
+    T = S + g (T_paper - S), so basis g w^k and target d - S - g (d - target - S), where d - target is
+    the paper's thickness less sum c_k w^k (delta sqrt(w) + nu w^(3/2) + the shoulder) as a jet."""
+    gate = _gate_jet(w, circle_width)
+    nose = _series_jet(series, root)
+    basis = np.stack([(gate * w.power(k)).c for k in range(1, 5)], axis=-1)
+    return basis, d - nose.c - (gate * (Jet(d - target) - nose)).c
 
 
 def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
@@ -173,10 +253,11 @@ class LeadingEdgeSide:
     nu: float = 0.0  # coefficient nu of w^(3/2) in T(w) [b^(-1/2)]; 0 the paper's leading edge
     mu: float = 0.0  # the shoulder's change of root thickness mu [b^(1/2)] in mu w^(5/2) / (w0 + w)^2; 0: no term
     w0: float = 1.0  # the shoulder's width w0 [b] (> 0; unused with mu = 0)
+    circle_width: float | None = None  # wc [b] of the nose circle's run (module text); None: no run
 
     @classmethod
     def build(cls, angle_deg: float, construction_point, delta: float, side: float, segment: np.ndarray, name: str,
-              nu: float = 0.0, mu: float = 0.0, w0: float = 1.0):
+              nu: float = 0.0, mu: float = 0.0, w0: float = 1.0, circle_width: float | None = None):
         """Construct the side from the first spline segment (coefficients (5, 2), starting at P1);
         nu: the coefficient of w^(3/2) in T(w) (0: the paper's T); mu, w0: the shoulder
         mu w^(5/2) / (w0 + w)^2 (mu = 0: none)."""
@@ -194,13 +275,16 @@ class LeadingEdgeSide:
         target = d - delta * root.c - nu * (root * w).c
         if mu != 0.0:
             target = target - mu * _shoulder_jet(w, w0).c
+        if circle_width is not None:  # T = S + g (T_paper - S): basis g w^k, target d - S - g (T_paper - sum c_k w^k - S)
+            basis, target = _run_system(w, root, d, target, circle_series(parabola.e1, parabola.e2, delta, side), circle_width)
         c = np.linalg.solve(basis, target)
-        return cls(parabola, side, float(delta), c, w1, float(nu), float(mu), float(w0))
+        return cls(parabola, side, float(delta), c, w1, float(nu), float(mu), float(w0),
+                   None if circle_width is None else float(circle_width))
 
     @classmethod
     def build_batch(cls, angles_deg: np.ndarray, construction_points: np.ndarray, deltas: np.ndarray, side: float,
                     segments: np.ndarray, nus: np.ndarray | None = None, mus: np.ndarray | None = None,
-                    w0s: np.ndarray | None = None) -> tuple[LeadingEdgeSide, np.ndarray]:
+                    w0s: np.ndarray | None = None, circle_widths: np.ndarray | None = None) -> tuple[LeadingEdgeSide, np.ndarray]:
         """M sides at once, as `build` makes them one by one (angles, deltas, nus, mus, w0s (M,; None: nu
         and mu all 0, w0 all 1),
         points (M, 2), segments (M, 5, 2)): (a batched side whose `derivatives(u)` are (M, ...) and whose fields
@@ -223,18 +307,29 @@ class LeadingEdgeSide:
         target = d - deltas[:, None] * root.c - nus[:, None] * (root * w).c
         if np.any(mus != 0.0):
             target = target - mus[:, None] * _shoulder_jet(w, w0s).c
+        runs = None if circle_widths is None else np.asarray(circle_widths, dtype=float)  # None entries: NaN
+        if runs is not None and np.all(np.isnan(runs)):
+            runs = None
+        if runs is not None:
+            if np.any(np.isnan(runs)):
+                raise ValueError("build_batch: every side of a batch has a circle run, or none has")
+            basis, target = _run_system(w, root, d, target, circle_series(e1, e2, deltas, side), runs)
         c = np.linalg.solve(basis, target[..., None])[..., 0]
         c[~ok] = np.nan
         column = (slice(None), None)
         return cls(ConstructionParabola(e1[column], e2[column]), side, deltas[column], c[:, None, :],
-                   w1[column], nus[column], mus[column], w0s[column]), ok
+                   w1[column], nus[column], mus[column], w0s[column], None if runs is None else runs[column]), ok
 
     def thickness(self, w) -> np.ndarray:
         """T(w) [b]."""
         w = np.asarray(w, dtype=float)
         shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if np.any(self.mu != 0.0) else 0.0
-        return (self.delta * np.sqrt(w) + self.nu * w**1.5 + shoulder
-                + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c)))
+        paper = (self.delta * np.sqrt(w) + self.nu * w**1.5 + shoulder
+                 + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c)))
+        if self.circle_width is None:
+            return paper
+        nose = sum(b * w ** (m / 2) for m, b in enumerate(np.moveaxis(self._nose_series, -1, 0)))
+        return nose + w**GATE_POWER / (self.circle_width**GATE_POWER + w**GATE_POWER) * (paper - nose)
 
     def derivatives(self, u, order: int = 3) -> list[np.ndarray]:
         """Position and u-derivatives up to `order` (<= 3), each (..., 2), in closed form.
@@ -257,6 +352,8 @@ class LeadingEdgeSide:
         t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
         if np.any(self.mu != 0.0):
             t = t + self._shoulder_u(u, order)
+        if self.circle_width is not None:
+            t = self._run_u(u, t)
         h = [1.0 + q[0] ** 2] + [sum(comb(m, i) * q[i] * q[m - i] for i in range(m + 1)) for m in range(1, order + 1)]
         r = h[0] ** -0.5
         g = [r]
@@ -283,6 +380,27 @@ class LeadingEdgeSide:
         b = [s**-2, -4.0 * u * s**-3, -4.0 * s**-3 + 24.0 * u2 * s**-4, 72.0 * u * s**-4 - 192.0 * u2 * u * s**-5]
         scale = self.mu * np.sqrt(self.w1)
         return np.stack([scale * sum(comb(m, i) * a[i] * b[m - i] for i in range(m + 1)) for m in range(order + 1)])
+
+    def _run_u(self, u: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """The thickness S + g (t - S) of a circle run and its u-derivatives (Leibniz), from those of
+        the paper's thickness t (derivative, ...); S = sum_m b_m w1^(m/2) u^m, g = u^(2n) / (a^n + u^(2n)),
+        a = wc / w1, whose derivatives are those of A / s with A = u^(2n), s = a^n + A."""
+        n, order = GATE_POWER, t.shape[0] - 1
+        b = np.moveaxis(self._nose_series, -1, 0)
+        nose = [sum(b[p] * self.w1 ** (p / 2) * _falling(p, m) * u ** max(p - m, 0) for p in range(m, SERIES_ORDER + 1))
+                for m in range(order + 1)]
+        a = [_falling(2 * n, m) * u ** (2 * n - m) for m in range(4)]
+        s = (self.circle_width / self.w1) ** n + a[0]
+        r = [1.0 / s, -a[1] / s**2, 2.0 * a[1] ** 2 / s**3 - a[2] / s**2,
+             -6.0 * a[1] ** 3 / s**4 + 6.0 * a[1] * a[2] / s**3 - a[3] / s**2][: order + 1]
+        gate = [sum(comb(m, i) * a[i] * r[m - i] for i in range(m + 1)) for m in range(order + 1)]
+        rest = [t[m] - nose[m] for m in range(order + 1)]
+        return np.stack([nose[m] + sum(comb(m, i) * gate[i] * rest[m - i] for i in range(m + 1)) for m in range(order + 1)])
+
+    @cached_property
+    def _nose_series(self) -> np.ndarray:
+        """b_0..b_SERIES_ORDER of the nose circle's thickness (`circle_series`; used with a circle run)."""
+        return circle_series(self.parabola.e1, self.parabola.e2, self.delta, self.side)
 
     @cached_property
     def _u_coefficients(self) -> np.ndarray:

@@ -183,7 +183,8 @@ def _parse_leading_edge_side(t: Table) -> LeadingEdgeSide:
     return LeadingEdgeSide(construction_point=t.point("construction_point", Interval(0.0, 1.0)),
                            root_thickness=root_thickness,
                            three_halves_thickness=t.number("three_halves_thickness", THREE_HALVES_RANGE, default=0.0),
-                           shoulder_thickness=shoulder, shoulder_width=width)
+                           shoulder_thickness=shoulder, shoulder_width=width,
+                           circle_width=t.number("circle_width", SHOULDER_WIDTH_RANGE, default=None))
 
 
 def _parse_leading_edge(t: Table) -> LeadingEdge:

@@ -85,6 +85,9 @@ class LeadingEdgeSide:
     bladegen.leading_edge): the root thickness delta + mu beyond about w0 from the nose; 0 none."""
     shoulder_width: float | None = None
     """w0 [b] of the shoulder; given with a nonzero shoulder_thickness, else None."""
+    circle_width: float | None = None
+    """wc [b] of the nose circle's run (bladegen.leading_edge): up to about wc the side is the circle of its
+    nose curvature, the paper's thickness (with nu and the shoulder) gated in after it; None: no run."""
 
 
 @dataclass(frozen=True)

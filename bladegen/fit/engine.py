@@ -218,7 +218,7 @@ def _held_starts(shouldered, circle: NoseCircle, data: dict[str, np.ndarray]) ->
     for suction, pressure in ((own[0], own[1]), (leaving[0], leaving[1]), (leaving[0], own[1]), (own[0], leaving[1])):
         shoulder = (suction[0], pressure[0], suction[1], pressure[1])
         starts.append(shouldered.with_leading_edge(le.with_held_nose(circle.circle.radius, circle.direction, shoulder,
-                                                                     keep_x)))
+                                                                     keep_x, circle.run_widths)))
     return starts
 
 
@@ -308,6 +308,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                     else params.leading_edge.nu(SURFACES.index(name))),
             shoulder=(None if params.leading_edge.shoulder is None
                       else (params.leading_edge.mu(SURFACES.index(name)), params.leading_edge.w0(SURFACES.index(name)))),
+            circle_width=params.leading_edge.circle_width(SURFACES.index(name)),
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]

@@ -112,6 +112,13 @@ class LeadingEdgeParameters:
     """(R [b], beta_c [deg]) of the points' nose circle (bladegen.fit.nose), held: the construction line
     through its centre and delta `held_root_thickness`, so that the leading-edge curve osculates the
     circle at the front (their slots of the vector are read from here, not from x); None: both fitted."""
+    circle_widths: tuple[float | None, float | None] | None = None
+    """wc [b] of the held circle's run on the suction and the pressure side (bladegen.leading_edge,
+    bladegen.fit.nose.NoseCircle.run_widths; None: no run on that side), held; None: no runs."""
+
+    def circle_width(self, side: int) -> float | None:
+        """wc [b] of side 0 (suction) or 1 (pressure); None without a run there."""
+        return None if self.circle_widths is None else self.circle_widths[side]
 
     @property
     def free_size(self) -> int:
@@ -167,7 +174,8 @@ class LeadingEdgeParameters:
         return replace(self, three_halves=None, shoulder=(0.0, 0.0, *(math.log(w) for w in widths)))
 
     def with_held_nose(self, radius: float, angle: float, shoulder: tuple[float, float, float, float],
-                       keep_x: tuple[float, float]) -> LeadingEdgeParameters:
+                       keep_x: tuple[float, float],
+                       circle_widths: tuple[float | None, float | None] | None = None) -> LeadingEdgeParameters:
         """These parameters with the nose held to the circle of `radius` R [b] whose centre lies at
         `angle` beta_c [deg] from the origin, and the shoulder `shoulder` (the field's layout); e2 of
         each side moved so that its parabola keeps its height at `keep_x` [b] (suction, pressure: P1's x,
@@ -175,7 +183,7 @@ class LeadingEdgeParameters:
         e1, held = (math.tan(math.radians(a)) for a in (self.construction_angle, angle))
         e2 = tuple(e + (e1 - held) / x for e, x in zip(self.e2, keep_x))
         return replace(self, construction_angle=angle, root_thickness=held_root_thickness(radius, angle), e2=e2,
-                       three_halves=None, shoulder=shoulder, held_nose=(radius, angle))
+                       three_halves=None, shoulder=shoulder, held_nose=(radius, angle), circle_widths=circle_widths)
 
     def vector(self) -> list[float]:
         """The leading-edge block of the parameter vector."""
@@ -478,6 +486,7 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
     side = SURFACES.index(name)
     curve = LeadingEdgeSide.build(leading_edge.construction_angle, leading_edge.construction_point(side),
                                   leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
-                                  leading_edge.nu(side), leading_edge.mu(side), leading_edge.w0(side))
+                                  leading_edge.nu(side), leading_edge.mu(side), leading_edge.w0(side),
+                                  leading_edge.circle_width(side))
     nodes, body = spline.curve()
     return Surface(name, nodes, body, curve, spline.a_start, spline.a_end, trailing_edge=spline.arc)

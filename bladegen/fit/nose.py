@@ -41,6 +41,8 @@ class NoseCircle:
     """The least-squares circle of the run (centre, radius [b], residuals)."""
     on_circle: tuple[int, int]
     """(k_s, k_p): points of the suction and the pressure side on it after the leading edge."""
+    run_widths: tuple[float | None, float | None] = (None, None)
+    """wc [b] where each side leaves the circle (`run_width`), None where no point of it is on the circle."""
 
     @property
     def direction(self) -> float:
@@ -68,7 +70,23 @@ def nose_circle(suction: np.ndarray, pressure: np.ndarray, sigma: float) -> Nose
             key = (circle.points, -circle.rms)
             if best_key is None or key > best_key:
                 best, best_key = NoseCircle(circle, (k_s, k_p)), key
-    return best
+    if best is None:
+        return None
+    widths = tuple(run_width(points, count, best.circle.centre) for points, count in zip((suction, pressure), best.on_circle))
+    return NoseCircle(best.circle, best.on_circle, widths)
+
+
+def run_width(points: np.ndarray, count: int, centre: np.ndarray) -> float | None:
+    """wc [b] of a side whose first `count` points after the origin lie on the nose circle of `centre`:
+    halfway between the last of them and the next, measured along the direction of the centre from the
+    origin (the construction line of a held nose, along which the leading edge's w runs: a point of the
+    construction parabola at w lies w sqrt(1 + e1^2) along it, so w = (p . t0) cos(beta_c)); None for
+    count = 0 or no point after the run."""
+    if count == 0 or count + 1 >= points.shape[0]:
+        return None
+    along = centre / np.linalg.norm(centre)
+    middle = 0.5 * (points[count] + points[count + 1])
+    return float(np.dot(middle, along) * along[0])
 
 
 def _inside(centre: np.ndarray, suction: np.ndarray, pressure: np.ndarray) -> bool:

@@ -78,6 +78,8 @@ class FittedSurface:
     shoulder: tuple[float, float] | None = None
     """(mu [b^(1/2)], w0 [b]) of the leading-edge shoulder mu w^(5/2) / (w0 + w)^2, fitted for a nose
     joined with a jump of curvature; None: none (the case then has no such keys)."""
+    circle_width: float | None = None
+    """wc [b] of the held nose circle's run along this side (bladegen.leading_edge); None: none (no key)."""
 
     @property
     def trailing_edge(self) -> tuple[float, float]:
@@ -178,6 +180,8 @@ class FitResult:
                 side["three_halves_thickness"] = surface.three_halves_thickness
             if surface.shoulder is not None:
                 side["shoulder_thickness"], side["shoulder_width"] = surface.shoulder
+            if surface.circle_width is not None:
+                side["circle_width"] = surface.circle_width
             leading_edge[surface.name] = side
         doc["leading_edge"] = leading_edge
         for surface in (self.suction, self.pressure):
@@ -242,6 +246,7 @@ class FitResult:
                 "three_halves_thickness": surface.three_halves_thickness,
                 "shoulder": None if surface.shoulder is None else {"thickness": surface.shoulder[0],
                                                                    "width": surface.shoulder[1]},
+                "circle_width": surface.circle_width,
             }
 
         return {

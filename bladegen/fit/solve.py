@@ -276,7 +276,8 @@ class Problem:
                 np.array([le.construction_point(side) for le in leading_edges]),
                 np.array([le.root_thickness for le in leading_edges]), SIDE[name],
                 np.stack([segment for _, segment in variants]), np.array([le.nu(side) for le in leading_edges]),
-                np.array([le.mu(side) for le in leading_edges]), np.array([le.w0(side) for le in leading_edges]))
+                np.array([le.mu(side) for le in leading_edges]), np.array([le.w0(side) for le in leading_edges]),
+                np.array([le.circle_width(side) for le in leading_edges], dtype=float))
             points = batch.derivatives(tau, 0)[0]
         return points, ok & np.all(np.isfinite(points), axis=(1, 2))
 
