@@ -37,6 +37,7 @@ from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
 from bladegen.app.fitting import blade_points  # noqa: E402 - after sys.path.insert
 from bladegen.app.run.pipeline import case_section  # noqa: E402 - after sys.path.insert
 from bladegen.fit import fit_blade  # noqa: E402 - after sys.path.insert
+from bladegen.fit.model import slope_sign_changes  # noqa: E402 - after sys.path.insert
 from bladegen.pyplot import plt  # noqa: E402 - after sys.path.insert
 
 RADIUS = 0.008  # [b] the grafted circle's
@@ -106,13 +107,18 @@ def study(name: str, out: Path) -> None:
         round_nose = "not kept" if nu is None else f"nu = {nu:.4g}"
         if shoulder is not None:
             round_nose += f", shoulder mu = {shoulder[0]:.4g}, w0 = {shoulder[1]:.3g} b"
+        run = result.surface(name_s).circle_width
+        if run is not None:
+            round_nose += f", the circle's run wc = {run:.4g} b"
         peak, falls = nose_spike(fitted)
         print(f"  {name_s}: the circle leaves the surface at x = {scale * surface.point(np.array([feet[name_s]]))[0, 0] + shift[0]:.4f} b, "
               f"curvature {np.sign(joined) / circle:.1f} -> {joined:.1f} 1/b (jump {1 / circle - abs(joined):.0f}); "
               f"fit {fitted.nodes.shape[0]} nodes, max deviation {q.max_deviation:.2e} b at x = {q.max_at[0]:.4f}, "
               f"s = {q.max_at[2]:.4f}; round nose {round_nose}; largest |C| within {SPIKE_SPAN} b of the front "
               f"{peak:.1f} ({100 * (peak * circle - 1):+.1f} % of the circle's), "
-              f"{'falling from the front' if falls else 'not falling from the front'}")
+              f"{'falling from the front' if falls else 'not falling from the front'}; slope-of-curvature sign changes "
+              f"{slope_sign_changes(fitted)} along the surface, {q.slope_sign_changes['fit']} from P1 (the paper's check), "
+              f"RMS {q.rms_deviation:.3e} b")
         x, curvature = file_curvature(surface, feet[name_s], arc, scale, shift)
         axes[0, k].plot(x, curvature, "k-", lw=2, label=f"file (circle r = {RADIUS} b, then {name})")
         tau = np.linspace(0.0, 1.5, 600)

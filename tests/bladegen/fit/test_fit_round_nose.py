@@ -14,9 +14,11 @@ after the front (suction) and at x = 0.005 b (pressure), which nu w^(3/2) cannot
 frees the leading-edge shoulder mu w^(5/2) / (w0 + w)^2 (bladegen.leading_edge, bladegen.fit.engine
 step 5a) and meets the tolerance, and the case it writes carries the shoulder keys and builds the
 fitted blade again. Its nose is held to the points' circle (bladegen.fit.nose): the curvature at the
-front is the circle's and the suction side's falls from it without a spike; the pressure side's
-overshoots the circle's before the join (strict xfail, PRESSURE_OVERSHOOT; README "Fitting an
-existing blade", round noses).
+front is the circle's and the suction side's falls from it without a spike; along the pressure side,
+where the circle runs on to x = 0.0052 b, the leading edge follows it (the circle's run,
+bladegen.leading_edge, wc where the points leave it) and its curvature stays within
+PRESSURE_OVERSHOOT_WITHIN of the circle's before it falls (README "Fitting an existing blade",
+round noses).
 """
 
 from __future__ import annotations
@@ -120,11 +122,11 @@ def fit_unit_radius(source) -> float:
 
 NOSE_SPAN = 0.01
 """[b] the arc length from the front over which the curvature is checked for a spike."""
-PRESSURE_OVERSHOOT = ("the pressure side's curvature rises from the circle's 117.6 / 118.1 1/b to 144 / 146 at x = 0.0015 b "
-                      "(+22 / +24 %) before falling through the file's jump to 42.6 at x = 0.0052 b: the held-nose fit's "
-                      "minimum (from shoulder starts mu = 0..0.1, w0 = 0.003..0.006 b it ends at mu = -0.07, w0 = 0.0032 b); "
-                      "the shoulder narrows the pressure side's root thickness, which bends it more "
-                      "(validation/fit_nose_curvature.py)")
+PRESSURE_OVERSHOOT_WITHIN = 0.05
+"""The pressure side's largest |C| along the first NOSE_SPAN is within this fraction above the circle's 1 / r
+(the task's measure). Before the circle's run: 143.8 / 146.4 1/b against 117.6 / 118.1 (+22 / +24 %, the
+strict xfail this test was; README's history); with it, measured (validation/fit_nose_curvature.py) A1 119.2
+(+1.3 %), A2 see README."""
 
 
 @pytest.fixture(scope="module", params=["A1", "A2"])
@@ -195,8 +197,14 @@ def test_a_suction_nose_has_no_spike(a_fitted):
     assert falling.size > 1 and np.all(np.diff(falling) <= 0.0), (name, falling)
 
 
-@pytest.mark.xfail(strict=True, reason=PRESSURE_OVERSHOOT)
 def test_a_pressure_nose_has_no_overshoot(a_fitted):
-    name, source, out, _ = a_fitted
-    curvature = _nose_curvature(case_section(load_case(out)).pressure)
-    assert np.max(curvature) <= (1.0 + NOSE_CURVATURE_WITHIN) / fit_unit_radius(source), (name, float(np.max(curvature)))
+    """The written case's pressure side: the circle's run fitted (wc between the last point on the circle and
+    the next, bladegen.fit.nose.run_width) and its curvature along the first NOSE_SPAN at most
+    PRESSURE_OVERSHOOT_WITHIN above the circle's."""
+    name, source, out, report = a_fitted
+    case = load_case(out)
+    run = report["surfaces"]["pressure"]["circle_width"]
+    assert run is not None and case.blade.leading_edge.pressure.circle_width == run, (name, run)
+    assert report["surfaces"]["suction"]["circle_width"] is None  # the suction side leaves the circle before its first point
+    curvature = _nose_curvature(case_section(case).pressure)
+    assert np.max(curvature) <= (1.0 + PRESSURE_OVERSHOOT_WITHIN) / fit_unit_radius(source), (name, float(np.max(curvature)))
