@@ -57,8 +57,11 @@ sqrt(1 + e1^2), centre R (1, e1) / k, along the normals of the construction para
 (`circle_series`). Up to about wc / 2 the side is that circle (g = O(w^n)), beyond about 2 wc the
 paper's thickness; c1..c4 are matched at P1 as before, on the basis g w^k, so the side still touches
 the spline to third order at P1, and the nose curvature stays 2 / (delta^2 cos beta_c). In u,
-g = A / s, A = u^(2n), s = (wc / w1)^n + A, whose u-derivatives are 1/s, -A1 / s^2,
-2 A1^2 / s^3 - A2 / s^2, -6 A1^3 / s^4 + 6 A1 A2 / s^3 - A3 / s^2 times A (Leibniz).
+g = A / s, A = u^(2n), s = (wc / w1)^n + A: 1/s has the u-derivatives -A1 / s^2, 2 A1^2 / s^3 - A2 / s^2,
+-6 A1^3 / s^4 + 6 A1 A2 / s^3 - A3 / s^2 (Ak the k-th of A), and g and T follow by Leibniz. Measured
+(validation/fit_nose_curvature.py): A1's and A2's pressure sides with the 0.008 b circle, its largest
+curvature within 0.01 b of the front from 144 / 146 1/b (+22 / +24 % of the circle's, without a run)
+to 119.2 / 119.5 (+1.3 / +1.2 %).
 """
 
 from __future__ import annotations

@@ -42,7 +42,9 @@
    of w0 at its lower bound 1e-6 b: the nose curvature 28 % below the circle's on A1 and a suction
    curvature spike to -1017 1/b within 1e-4 b of the front; held, the suction curvature falls
    monotonically from the circle's (measured: validation/fit_nose_curvature.py, README "Fitting an
-   existing blade").
+   existing blade"). A side with points on the circle gets the circle's run up to where they leave it
+   (bladegen.fit.nose.NoseCircle.run_widths, held): A1's and A2's pressure sides, whose curvature
+   otherwise overshot the circle's by 22-24 % before the join.
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from

@@ -13,6 +13,9 @@ origin) and which both sides leave outwards (the first point after the run on ea
 circle): without these a straight or gently curved run on one surface, exact points, passes too.
 Measured: A1 with a grafted circle of radius 0.008 b (tests/helpers/real_blade.py, 1e-5 mm), the
 origin and 3 pressure points, the suction side leaving the circle before its first point.
+Where a side has points on the circle, the held leading edge lays the circle along it up to about
+`run_width` (bladegen.leading_edge, the circle's run): halfway between its last point on the circle
+and the next.
 """
 
 from __future__ import annotations
