@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bladegen.errors import CaseError
+from bladegen.parse import SHOULDER_WIDTH_RANGE
 
 from .trailing_edge import RoundingFit, fit_rounding
 
@@ -84,12 +85,13 @@ def run_width(points: np.ndarray, count: int, centre: np.ndarray) -> float | Non
     halfway between the last of them and the next, measured along the direction of the centre from the
     origin (the construction line of a held nose, along which the leading edge's w runs: a point of the
     construction parabola at w lies w sqrt(1 + e1^2) along it, so w = (p . t0) cos(beta_c)); None for
-    count = 0 or no point after the run."""
+    count = 0, no point after the run or a width outside the case key's range (0, 0.1] b."""
     if count == 0 or count + 1 >= points.shape[0]:
         return None
     along = centre / np.linalg.norm(centre)
     middle = 0.5 * (points[count] + points[count + 1])
-    return float(np.dot(middle, along) * along[0])
+    width = float(np.dot(middle, along) * along[0])
+    return width if width in SHOULDER_WIDTH_RANGE else None
 
 
 def _inside(centre: np.ndarray, suction: np.ndarray, pressure: np.ndarray) -> bool:

@@ -45,6 +45,23 @@ def test_nose_circle_is_the_run_on_the_circle(on_suction, on_pressure):
     assert circle.direction == pytest.approx(TILT, abs=1e-7)
 
 
+@pytest.mark.parametrize("on_suction, on_pressure", [(0, 4), (2, 3)])
+def test_run_widths_where_the_points_leave_the_circle(on_suction, on_pressure):
+    """Each side with points on the circle gets the circle's run to halfway between its last point on it
+    and the next, measured along the centre's direction times cos(beta_c) (the construction parameter
+    w of a held nose); a side with none gets no run."""
+    suction, pressure = _nose_points(on_suction, on_pressure)
+    circle = nose_circle(suction, pressure, SIGMA)
+    along = np.array([math.cos(math.radians(TILT)), math.sin(math.radians(TILT))])
+    for points, count, width in zip((suction, pressure), (on_suction, on_pressure), circle.run_widths):
+        if count == 0:
+            assert width is None
+            continue
+        expected = float(np.dot(0.5 * (points[count] + points[count + 1]), along)) * math.cos(math.radians(TILT))
+        assert width == pytest.approx(expected, rel=1e-9)
+        assert np.dot(points[count], along) < width / math.cos(math.radians(TILT)) < np.dot(points[count + 1], along)
+
+
 def test_no_nose_circle_where_no_four_points_are_one():
     """A sharp-ish nose (a parabola y^2 = 2 R x bent over: no two points further than its vertex lie on
     one circle within 1e-7 b) gives none; three points always fit a circle, so none is claimed from them."""
