@@ -126,7 +126,8 @@ PRESSURE_OVERSHOOT_WITHIN = 0.05
 """The pressure side's largest |C| along the first NOSE_SPAN is within this fraction above the circle's 1 / r
 (the task's measure). Before the circle's run: 143.8 / 146.4 1/b against 117.6 / 118.1 (+22 / +24 %, the
 strict xfail this test was; README's history); with it, measured (validation/fit_nose_curvature.py) A1 119.2
-(+1.3 %), A2 see README."""
+(+1.3 %), A2 119.5 (+1.2 %): 5 % leaves room for a fit's other minimum, and is a fifth of the overshoot
+this test caught."""
 
 
 @pytest.fixture(scope="module", params=["A1", "A2"])
