@@ -42,7 +42,9 @@
    of w0 at its lower bound 1e-6 b: the nose curvature 28 % below the circle's on A1 and a suction
    curvature spike to -1017 1/b within 1e-4 b of the front; held, the suction curvature falls
    monotonically from the circle's (measured: validation/fit_nose_curvature.py, README "Fitting an
-   existing blade").
+   existing blade"). A side with points on the circle gets the circle's run up to where they leave it
+   (bladegen.fit.nose.NoseCircle.run_widths, held): A1's and A2's pressure sides, whose curvature
+   otherwise overshot the circle's by 22-24 % before the join.
 6. The fair fit: distances plus lambda int (dC/ds)^2 ds per surface, lambda as large as the
    points' scatter allows (bladegen.fit.fair).
 7. A rounded trailing edge kept (kept_rounding, joined_fit): the fair fit solved again from
@@ -218,7 +220,7 @@ def _held_starts(shouldered, circle: NoseCircle, data: dict[str, np.ndarray]) ->
     for suction, pressure in ((own[0], own[1]), (leaving[0], leaving[1]), (leaving[0], own[1]), (own[0], leaving[1])):
         shoulder = (suction[0], pressure[0], suction[1], pressure[1])
         starts.append(shouldered.with_leading_edge(le.with_held_nose(circle.circle.radius, circle.direction, shoulder,
-                                                                     keep_x)))
+                                                                     keep_x, circle.run_widths)))
     return starts
 
 
@@ -308,6 +310,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                     else params.leading_edge.nu(SURFACES.index(name))),
             shoulder=(None if params.leading_edge.shoulder is None
                       else (params.leading_edge.mu(SURFACES.index(name)), params.leading_edge.w0(SURFACES.index(name)))),
+            circle_width=params.leading_edge.circle_width(SURFACES.index(name)),
             quality=_quality(solution, name, points, float(tolerance), refinement.attempts[name],
                              refinement.reasons[name], fairing[name], refinement.solution))
     trailing_edge = points.pressure[-1]
