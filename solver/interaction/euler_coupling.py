@@ -92,8 +92,8 @@ WARM_ORDERS = 2.0
 of the last step's change of the transpiration: the Euler error left is 1 % of that change. A2 at
 exit Mach 0.8, coarse mesh, the law D/beta: 4 outer steps with 2 orders as with 4, the interface
 residuals within 15 % of each other, Y 0.02811 against 0.02810, 3-4 Euler iterations a step
-instead of 6-7 (measured). The converged coupling's last Euler solution is then taken 2 orders
-further on the same transpiration (polished), so the flow it reports conserves mass as a 4-order
+instead of 6-7 (measured). The converged coupling's last Euler solution is then taken further
+on the same transpiration (polished, POLISH_ROUNDS), so the flow it reports conserves mass as a 4-order
 solve does: to the 1e-8 of the inflow the 2-order solves leave at 1e-8-1e-7 (measured), where
 its mass balance is not already within POLISH_BALANCE."""
 EARLY_NEWTON_TOLERANCE = 1e-4
@@ -111,6 +111,14 @@ POLISH_BALANCE = 1e-8
 """|(outflow - inflow - injected) / inflow| of the converged coupling's last Euler solution below
 which it is not polished: the polish moves the interface residual by less than 1e-3 of itself (A2
 medium at exit Mach 0.8: 1.933e-4 V2 before and after; measured) and takes 6-14 Euler iterations."""
+POLISH_ORDERS = 0.25
+POLISH_ROUNDS = 8
+"""The polish is solves of POLISH_ORDERS each (from each one's first residual) until the mass
+balance is within POLISH_BALANCE, at most POLISH_ROUNDS of them: the error left is a slow mode
+that the defect correction takes down at some 0.05 orders an iteration while the balance falls
+some 4.5 orders for each order of the residual. One solve of WARM_ORDERS instead ran to its
+outputs' stationarity: A2 medium at exit Mach 0.8 (local law, 3 outer steps) 13 iterations from
+a balance of 1.2e-7 to 4.8e-11; two rounds 8 (2.2e-8, then -3.5e-9; measured)."""
 
 
 @dataclass(frozen=True)
@@ -206,6 +214,12 @@ class EulerSampler:
         return contour_gamma(self.places, result.wall.mach_is, result.u + 1j * result.v, self.contour, self.gas,
                              self.v2)
 
+    def node_mach(self, gamma: np.ndarray) -> np.ndarray:
+        """The isentropic Mach number at the contour nodes of the vortex density ``gamma`` (panel
+        units): q = |gamma| / V2 q2 = V/a0, M^2 = q^2 / (1 - (g-1)/2 q^2)."""
+        q = np.abs(gamma) / self.v2 * self.gas.q2
+        return np.sqrt(q * q / (1.0 - self.gas.gm1h * q * q))
+
     def wake(self, result: EulerResult) -> np.ndarray:
         """u - i v at the wake points in panel units (the SourcePanels convention)."""
         return np.conj(self.wake_weights.velocity(result.u + 1j * result.v)) * self.v2 / self.u2
@@ -267,9 +281,10 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                                passage.fm.centres)
         n_crit = (settings.interaction.n_crit if settings.interaction.n_crit is not None
                   else critical_n(conditions.turbulence_intensity))
-        law = InteractionLaw(base, conditions.exit_mach)
         euler, steps, sigma, polish = inviscid, [], np.zeros(contour.nodes.size - 1), 0
-        panels = sampler.panels(law.base(), sampler.gamma(euler), sampler.wake(euler), sigma)
+        gamma = sampler.gamma(euler)
+        law = InteractionLaw(base, conditions.exit_mach, sampler.node_mach(gamma))
+        panels = sampler.panels(law.base(), gamma, sampler.wake(euler), sigma)
         try:
             s0 = inviscid_stagnation(panels.gamma, contour)
         except ValueError as error:
@@ -308,11 +323,13 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
             steps.append(OuterStep(report.iterations, report.converged, euler.iterations, euler.converged,
                                    mismatch, float(flux @ sampler.places.length), newton_tolerance))
             if _converged(steps[-1], settings):
-                if abs(mass_balance(euler, steps[-1].injected)[0]) >= POLISH_BALANCE:   # polished: WARM_ORDERS
+                for _ in range(POLISH_ROUNDS):     # polished in rounds of POLISH_ORDERS to POLISH_BALANCE
+                    if abs(mass_balance(euler, steps[-1].injected)[0]) < POLISH_BALANCE:
+                        break
                     euler = solve_passage(mesh, flow, warm, initial=state_from_result(euler),
                                           boundary_conditions={"blade": TranspirationWall(flux)}, passage=passage,
-                                          tolerance_orders=min(WARM_ORDERS, warm.tolerance_orders))
-                    polish = euler.iterations
+                                          tolerance_orders=min(POLISH_ORDERS, warm.tolerance_orders))
+                    polish += euler.iterations
                 break
         coupled = collect(solved, it, xi, report, conditions, solved.panels, time.perf_counter() - start)
     return _finish(coupled, euler, inviscid, steps, sampler, base, layout, contour, settings, conditions,

@@ -20,6 +20,16 @@ panel method's wake-source columns. G is
    mesh: 8 outer steps with G_p (interface residual falling 0.6 a step), 4 with G_p/0.6 (0.3 a
    step); medium: G_p diverged (the residual at the suction shock, x 0.22, 4e-2 -> 1.3e-1 in 4
    steps), G_p/0.6 fell only 0.85 a step (12 steps, not converged);
+   each contour node's row then scaled by beta / beta_n, beta_n = sqrt(1 - M_n^2) of the node's
+   own Mach number M_n in the inviscid Euler solution (at least BETA_MIN, ``node_mach``): the
+   small-disturbance response of the speed at a point grows as 1/beta there, so the law is
+   Prandtl-Glauert about the local state where the suction surface is near sonic. Without it
+   the A2 medium coupling at exit Mach 0.8 took 5 outer steps, the interface residual held at
+   the three stations about the shock and the bubble (xi 0.24-0.28) at every other step (1.9e-2,
+   1.7e-2, 2.3e-3, 2.2e-3, 4.3e-4 V2, the layers' mass defect there overshooting by -0.5 to
+   -0.65 of each change); with it 3 (1.8e-2, 3.1e-3, 9.2e-4 V2; measured). On the coarse mesh
+   at exit Mach 0.8 / 0.85 / 0.9: 4 / 9 / 14 outer steps with it as without (the exit's own
+   beta is at BETA_MIN at 0.9, so the rows change little there; measured);
 2. corrected by the Euler solver's own responses measured so far, a least-squares multi-secant
    update (the interface quasi-Newton method IQN-ILS, Degroote, Bathe & Vierendeels 2009,
    Comput. Struct. 87): with the changes of the sources S = [Delta sigma_j] and of the Euler
@@ -49,7 +59,6 @@ is the same whatever they are; they only set the path to it.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -62,15 +71,23 @@ SECANT_RCOND = 1e-3
 source changes do not blow the correction up."""
 
 
+def prandtl_glauert(mach):
+    """beta = sqrt(1 - M^2), at least BETA_MIN (a float for a float, an array for an array)."""
+    beta = np.maximum(np.sqrt(np.maximum(1.0 - np.square(mach), 0.0)), BETA_MIN)
+    return float(beta) if np.ndim(beta) == 0 else beta
+
+
 class InteractionLaw:
     """G of the module docstring for the panel solution ``base`` (blade panels first in its
-    source columns) at exit Mach number ``exit_mach``."""
+    source columns) at exit Mach number ``exit_mach``; ``node_mach``: the Mach number at the
+    contour nodes (n+1,) whose rows are scaled to the local Prandtl-Glauert factor (item 1)."""
 
-    def __init__(self, base: SourcePanels, exit_mach: float):
+    def __init__(self, base: SourcePanels, exit_mach: float, node_mach: np.ndarray | None = None):
         self.panels = base
         self.n = base.nodes.size - 1
-        beta = max(math.sqrt(max(1.0 - exit_mach**2, 0.0)), BETA_MIN)
-        self.gamma0 = base.gamma_sigma[:, :self.n] / beta
+        beta = prandtl_glauert(exit_mach)
+        rows = np.ones(self.n + 1) if node_mach is None else beta / prandtl_glauert(np.asarray(node_mach, float))
+        self.gamma0 = base.gamma_sigma[:, :self.n] / beta * rows[:, None]
         self.wake0 = base.wake_sigma[:, :self.n] / beta
         self.te0 = None if base.trailing_edge is None else base.trailing_edge.speed_sigma[:self.n] / beta
         self.history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
