@@ -349,15 +349,28 @@ def _warm_passage(passage: Passage | None, mesh, flow: EulerFlowConditions, warm
 
 def warm_orders(steps: list[OuterStep], tolerance: float) -> float:
     """The residual drop [orders] of the next warm Euler solve: WARM_ORDERS, or after an interface
-    residual r below 10 x the tolerance log10(10 r / tolerance), at least MIN_WARM_ORDERS. The
+    residual r below 10 x the tolerance log10(10 r / tolerance), at least MIN_WARM_ORDERS, unless
+    the next step is predicted to be the last (_predicted_last: WARM_ORDERS). The
     Euler error left, 10^-orders of the step's change of the Euler speed (about r), is then a tenth
     of the tolerance, as an inexact Newton method's forcing term: 2 orders below a small change
     only spent iterations on the slow end of the defect correction (A2 medium at exit Mach 0.8:
     the 5th step's solve took 12 iterations for 2 orders, 6 for 1.34, the interface residual
     4.3e-4 instead of 1.9e-4 V2, Y 0.030785 against 0.030784; measured)."""
-    if not steps:
+    if not steps or _predicted_last(steps, tolerance):
         return WARM_ORDERS
     return float(np.clip(np.log10(10.0 * steps[-1].interface_residual / tolerance), MIN_WARM_ORDERS, WARM_ORDERS))
+
+
+def _predicted_last(steps: list[OuterStep], tolerance: float) -> bool:
+    """Whether the next step is predicted to end the coupling: its interface residual, extrapolated
+    from the last two at their rate (r_k^2 / r_k-1), below the tolerance. Its warm solve then goes
+    WARM_ORDERS, so that its flow needs no polish (POLISH_BALANCE): the fewer orders of warm_orders
+    left A2 medium at exit Mach 0.8 (local law) at a mass balance of 1.2e-7 and a polish of 8
+    iterations after 12; with this 15 and none; A2 coarse at 0.8 14 and none, with this 15 + 3
+    (measured: the Y of both the same to 7 digits)."""
+    if len(steps) < 2:
+        return False
+    return steps[-1].interface_residual ** 2 / steps[-2].interface_residual < tolerance
 
 
 def _converged(step: OuterStep, settings: EulerCouplingSettings) -> bool:
