@@ -310,3 +310,53 @@ def test_warm_solves_stop_a_tenth_of_the_tolerance_below_the_last_interface_resi
     assert warm_orders(after(5e-2), 1e-3) == 2.0
     assert warm_orders(after(1.86e-3), 1e-3) == pytest.approx(np.log10(18.6), rel=1e-12)
     assert warm_orders(after(2e-4), 1e-3) == 1.0
+
+
+def test_interaction_law_rows_are_prandtl_glauert_about_each_nodes_mach():
+    """InteractionLaw(node_mach=...): each contour node's blade-source row of G0 is the panel
+    influence over beta_n = sqrt(1 - M_n^2) (at least BETA_MIN) instead of the exit's beta; at the
+    exit Mach number everywhere it is the law without node_mach; the wake rows, the point trailing
+    edge's row and the wake-source columns are the exit's."""
+    from solver.interaction.euler_law import BETA_MIN, InteractionLaw
+
+    suction, pressure = _section()
+    contour = build_contour(*repanel(suction, pressure, 41))
+    base = source_panels(contour, 0.0, 1.0, 10)
+    n = contour.nodes.size - 1
+    mach = np.linspace(0.2, 1.1, n + 1)
+    law = InteractionLaw(base, 0.8, mach).base()
+    beta_n = np.maximum(np.sqrt(np.maximum(1.0 - mach**2, 0.0)), BETA_MIN)
+    np.testing.assert_allclose(law.gamma_sigma[:, :n], base.gamma_sigma[:, :n] / beta_n[:, None], rtol=1e-14)
+    assert beta_n[-1] == BETA_MIN                            # supersonic nodes take the floor
+    np.testing.assert_allclose(law.wake_sigma[:, :n], base.wake_sigma[:, :n] / 0.6, rtol=1e-14)
+    np.testing.assert_allclose(law.trailing_edge.speed_sigma[:n], base.trailing_edge.speed_sigma[:n] / 0.6, rtol=1e-14)
+    np.testing.assert_array_equal(law.gamma_sigma[:, n:], base.gamma_sigma[:, n:])
+    np.testing.assert_allclose(InteractionLaw(base, 0.8, np.full(n + 1, 0.8)).base().gamma_sigma,
+                               InteractionLaw(base, 0.8).base().gamma_sigma, rtol=1e-14)
+
+
+def test_node_mach_inverts_the_isentropic_edge_speed():
+    """EulerSampler.node_mach of gamma = -V2 ue/u2 (either sign) is the Mach number whose isentropic
+    speed ue/u2 (EdgeGas.velocity_from_mach) gave it."""
+    from solver.boundary_layer import ViscousConditions
+    from solver.boundary_layer.edge import EdgeGas
+    from solver.interaction.euler_coupling import EulerSampler
+
+    gas = EdgeGas(ViscousConditions(reynolds=8e5, turbulence_intensity=1.0, exit_mach=0.8, pitch=1.0, exit_angle=-60.0))
+    mach = np.array([0.0, 0.3, 0.8, 1.05, 1.3])
+    gamma = 1.7 * gas.velocity_from_mach(mach) * np.array([-1.0, 1.0, -1.0, 1.0, -1.0])
+    sampler = types.SimpleNamespace(gas=gas, v2=1.7)
+    np.testing.assert_allclose(EulerSampler.node_mach(sampler, gamma), mach, rtol=1e-13, atol=1e-15)
+
+
+def test_a_step_predicted_to_be_the_last_solves_the_full_orders():
+    """warm_orders after two steps: WARM_ORDERS when r_k^2 / r_k-1 is below the tolerance (the next
+    step is predicted to end the coupling), otherwise the rule of one step."""
+    from solver.interaction.euler_coupling import WARM_ORDERS, OuterStep, warm_orders
+
+    def after(*residuals):
+        return [OuterStep(5, True, 7, True, r, 0.01, 1e-6) for r in residuals]
+
+    assert warm_orders(after(1.83e-2, 3.05e-3), 1e-3) == WARM_ORDERS         # 5.1e-4 predicted
+    assert warm_orders(after(5e-3, 4e-3), 1e-3) == pytest.approx(np.log10(40.0), rel=1e-12)   # 3.2e-3 predicted
+    assert warm_orders(after(3.05e-3), 1e-3) == pytest.approx(np.log10(30.5), rel=1e-12)
