@@ -302,7 +302,7 @@ def solve_euler_coupled(mesh, flow: EulerFlowConditions, conditions: ViscousCond
                 settings.interaction.max_iterations, newton_tolerance, start_is_fresh=not steps)
             it, layout = layers, solved.layout
             if not report.converged:    # its layers are not to be blown into the Euler flow: flagged here
-                mismatch = float(np.max(np.abs(coupling.speed_residual(it))) / v2)
+                mismatch = float(np.max(np.abs(solved.speed_residual(it))) / v2)
                 steps.append(OuterStep(report.iterations, False, 0, euler.converged, mismatch, 0.0, newton_tolerance))
                 break
             ue_c, dstar = it.ue / v2, it.mass / it.ue
