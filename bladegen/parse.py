@@ -69,6 +69,8 @@ range (0, 0.5); delta + mu must stay positive too."""
 SHOULDER_WIDTH_RANGE = Interval(0.0, 0.1, hi_closed=True)
 """Allowed w0 [b] of a leading-edge shoulder: a width along the construction line within the nose
 region (the paper's w1 is 0.05-0.12 b)."""
+ROOT_THICKNESS_RANGE = Interval(0.0, 0.5)
+"""Allowed delta [b^(1/2)] of a leading-edge side (the root thickness of eq. 21)."""
 
 
 def is_coordinate_case(data: Mapping[str, Any]) -> bool:
@@ -172,7 +174,7 @@ def _parse_cascade(t: Table) -> Cascade:
 
 def _parse_leading_edge_side(t: Table) -> LeadingEdgeSide:
     t.check_keys(field_names(LeadingEdgeSide))
-    root_thickness = t.number("root_thickness", Interval(0.0, 0.5))
+    root_thickness = t.number("root_thickness", ROOT_THICKNESS_RANGE)
     shoulder = t.number("shoulder_thickness", SHOULDER_THICKNESS_RANGE, default=0.0)
     if not root_thickness + shoulder > 0.0:
         t.fail("shoulder_thickness", shoulder, f"out of range; root_thickness + shoulder_thickness must be positive "
