@@ -21,7 +21,7 @@
    circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
-   fit is well above the data's scatter (bladegen.fit.scatter).
+   fit's RMS deviation is well above the data's scatter (bladegen.fit.scatter) and the tolerance.
 5a. A shoulder (a nose joined to the surfaces with a jump of curvature, bladegen.leading_edge):
    when a surface still misses the tolerance with its nose standing out as in step 4, the fit
    of step 5 solved again with the shoulder mu w^(5/2) / (w0 + w)^2 free on both sides and nu the

@@ -9,10 +9,10 @@ current blade as closely as the new spline follows it, to within FOLLOW_WITHIN t
 data's scatter), then everything to the points, until a run of the solver gains less than
 CANDIDATE_STALL (not solved when that follow ends farther and a Gauss-Newton step on the points
 from there predicts a misfit above the current fit's: a start that did not follow the current
-blade, `hopeless`); when neither helps and the RMS deviation is still above FRESH_ABOVE times the
-data's scatter (bladegen.fit.scatter), the points are also fitted afresh with the new node counts
-(bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit). The closest fit is
-the trial.
+blade, `hopeless`); when neither helps and the RMS deviation is still above both FRESH_ABOVE times
+the data's scatter (bladegen.fit.scatter) and the tolerance, the points are also fitted afresh with
+the new node counts (bladegen.fit.strategy from bladegen.fit.start: another basin of the misfit).
+The closest fit is the trial.
 The trial is kept when it lowers the Bayesian information criterion of its surface (and of the
 two surfaces together, for a fresh fit moves both; with a round nose, only with nu in the case
 key's range, bladegen.fit.model.LeadingEdgeParameters.in_case_range),
@@ -60,7 +60,15 @@ refused as before (misfit 1.543e-6 against 1.545e-6 b^2 of 8 nodes; at 400 evalu
 1.544e-6), the 7 nodes at 1.846e-6 b^2 (1.851e-6 after 400), the same node counts found."""
 FRESH_ABOVE = 1.25
 """A fresh fit with one more node is tried only while the RMS deviation exceeds this many times
-the data's scatter."""
+the data's scatter, and the tolerance: a fit poor everywhere, not one that misses the tolerance at
+a few points, where the node inserted at the largest deviation is the remedy. Measured (main
+689dd6f, tests/helpers/real_blade.py): every fresh fit that the refinement kept started from an
+RMS deviation 5 to 21 times the tolerance 1e-4 b (the real A2 file's suction side, 2.1e-3 b at 4
+nodes; A1 and A2 with a circular nose of radius 0.008 b, 5.4e-4 and 1.5e-3 b), every one tried
+below it was refused, its trial farther off than the inserted node's (real A2, 9 suction nodes from
+8.6e-5 b, 4.8 s CPU at load 10; A1 with the circle, 5 pressure nodes from 5.0e-5 b and 7 suction
+nodes from 6.8e-5 b, 2.1 and 4.4 s; A2 with the circle, 6 pressure nodes from 4.1e-5 b, 3.8 s): so the
+same fits without those four."""
 
 
 @dataclass(frozen=True)
@@ -181,13 +189,13 @@ def _helps(trial: Solution, solution: Solution, name: str) -> bool:
 
 
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
-                fresh: Callable[[tuple[int, int]], Solution], floor: float):
+                fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float):
     """(trial with one more node on `name`, or None, and why none): the node inserted where the
     fit is worst, or, if that does not help, all nodes laid anew, each warm-started from the
     current fit; if neither helps while the surface's RMS deviation is above FRESH_ABOVE times
-    the data's scatter `floor` (bladegen.fit.scatter), also the fresh fit with that many nodes
-    (the current fit may sit in a basin that one more node does not leave; at the floor there is
-    nothing left to find). The closest of them is the trial."""
+    the data's scatter `floor` (bladegen.fit.scatter) and above `tolerance` [b], also the fresh
+    fit with that many nodes (the current fit may sit in a basin that one more node does not
+    leave; at the floor there is nothing left to find). The closest of them is the trial."""
     trials, failures, skipped = [], [], 0
     for layout in (insert_node, relay_nodes):
         try:
@@ -202,7 +210,7 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
         if _helps(trials[-1], solution, name):
             break
     stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
-    if stuck and ((not trials and not skipped) or deviations(solution, name)[1] > FRESH_ABOVE * floor):
+    if stuck and ((not trials and not skipped) or deviations(solution, name)[1] > max(FRESH_ABOVE * floor, tolerance)):
         counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
         try:
             trials.append(fresh(counts))
@@ -242,7 +250,7 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
                              f"({count} nodes) is at the points' own scatter {floors[name]:.3g}; a node would "
                              f"have to fit below it to pass the Bayesian information criterion, so none is tried")
             continue
-        trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name])
+        trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name], tolerance)
         if trial is None:
             reasons[name] = failure
             continue
