@@ -188,6 +188,12 @@ def _helps(trial: Solution, solution: Solution, name: str) -> bool:
         bic(trial, n) for n in SURFACES) < sum(bic(solution, n) for n in SURFACES)
 
 
+def fresh_worth_trying(solution: Solution, name: str, floor: float, tolerance: float) -> bool:
+    """Whether the RMS deviation of surface `name` exceeds both FRESH_ABOVE times the data's scatter
+    `floor` and the `tolerance` [b]: a fit poor everywhere, which a fresh fit may leave (FRESH_ABOVE)."""
+    return deviations(solution, name)[1] > max(FRESH_ABOVE * floor, tolerance)
+
+
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
                 fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float):
     """(trial with one more node on `name`, or None, and why none): the node inserted where the
@@ -210,7 +216,7 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
         if _helps(trials[-1], solution, name):
             break
     stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
-    if stuck and ((not trials and not skipped) or deviations(solution, name)[1] > max(FRESH_ABOVE * floor, tolerance)):
+    if stuck and ((not trials and not skipped) or fresh_worth_trying(solution, name, floor, tolerance)):
         counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
         try:
             trials.append(fresh(counts))

@@ -1,0 +1,56 @@
+"""The fit's strategy skips work that cannot change its answer (issue 24, fast fits): the round-nose
+try where the 4-node fit's leading edge has not found the nose (bladegen.fit.engine._nose_found: its
+delta outside the case key's range, as the real A2 file's delta = 430), and a fresh refit of the
+refinement where the surface's RMS deviation is already within the tolerance
+(bladegen.fit.refine.fresh_worth_trying). Checked on A1 as `bladegen design` writes it (its 4-node
+fit is the blade itself to the points' 10 decimals)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from fit_blades import exported
+
+from bladegen.fit.engine import _nose_found
+from bladegen.fit.model import ThroatCircle
+from bladegen.fit.refine import FRESH_ABOVE, deviations, fresh_worth_trying
+from bladegen.fit.start import start_parameters
+from bladegen.fit.strategy import fit_parameters
+from bladegen.fit.throat import measure_throat
+from bladegen.parse import ROOT_THICKNESS_RANGE
+
+
+@pytest.fixture(scope="module")
+def a1_fit(paper_cases, tmp_path_factory):
+    suction, pressure = exported("A1", tmp_path_factory.mktemp("a1"))
+    cascade = paper_cases["A1"].blade.cascade
+    centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
+    measured = measure_throat(suction, centre)
+    points = {"suction": suction, "pressure": pressure}
+    start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
+    return fit_parameters(points, ThroatCircle(centre, measured.radius), start)
+
+
+def _with_delta(solution, delta: float):
+    params = solution.parameters
+    return replace(solution, parameters=params.with_leading_edge(replace(params.leading_edge, root_thickness=delta)))
+
+
+def test_a_fitted_nose_is_found(a1_fit):
+    delta = a1_fit.parameters.leading_edge.root_thickness
+    assert delta in ROOT_THICKNESS_RANGE and _nose_found(a1_fit)
+
+
+@pytest.mark.parametrize("delta", [430.2, -71.8, 0.0, ROOT_THICKNESS_RANGE.hi])  # real A2's and A2-with-a-circle's
+def test_a_leading_edge_outside_the_key_range_has_not_found_the_nose(a1_fit, delta):
+    assert not _nose_found(_with_delta(a1_fit, delta))
+
+
+def test_a_fresh_fit_only_above_the_tolerance_and_the_scatter(a1_fit):
+    rms = deviations(a1_fit, "suction")[1]
+    assert 0.0 < rms < 1e-8  # the blade itself
+    assert fresh_worth_trying(a1_fit, "suction", 0.0, 0.5 * rms)
+    assert not fresh_worth_trying(a1_fit, "suction", 0.0, 2.0 * rms)  # within the tolerance
+    assert not fresh_worth_trying(a1_fit, "suction", rms / FRESH_ABOVE, 0.5 * rms)  # at the scatter
