@@ -38,7 +38,10 @@
    (bladegen.fit.model.LeadingEdgeParameters.with_held_nose; beta_c and delta no longer free), each
    side's shoulder started from the free fit's or from HELD_SHOULDER_MU at half the x of the side's
    first point off the circle; the lowest misfit of these kept on the same conditions, the free fit
-   only where none meets them. Why: a side with no point on the circle but the leading edge itself
+   only where none meets them; none where the free shoulder fit does not lower the misfit (the real
+   A2 file at 8 / 4 nodes, 2.95e-4 / 1.9e-4 b at most: the free fits 4.4e-4 / 1.3e-3 b, the four held
+   ones 5.6e-3 / 1.35e-3 b and more, 1.3 s CPU at load 13; on A1 and A2 with a circular nose of radius
+   0.008 b the free fit lowered the misfit 5 and 6 times). Why: a side with no point on the circle but the leading edge itself
    (A1's suction side leaves the circle 0.0003 b behind the front) does not fix the nose, and the free
    fit turned the construction line 3-4 deg off the circle's centre and made up for it with a shoulder
    of w0 at its lower bound 1e-6 b: the nose curvature 28 % below the circle's on A1 and a suction
@@ -189,6 +192,8 @@ def _shouldered(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Sol
     if not trials:
         return None
     best = min(trials, key=_misfit)
+    if _misfit(best) >= _misfit(solution):  # a shoulder that does not lower the misfit is no nose shape
+        return None
     circle = nose_circle(data["suction"], data["pressure"], max(floors.values()))
     if circle is not None:  # the nose held to the points' circle, where a shoulder then meets the tolerance
         held = [trial for trial in _solved(data, throat, _held_starts(best.parameters, circle, data))
