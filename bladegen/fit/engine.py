@@ -9,7 +9,9 @@
    the throat o.
 4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
    deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
-   the surface's other points (RMS distances), step 3 again with the leading-edge thickness term nu w^(3/2) free on both sides
+   the surface's other points (RMS distances), and the fit's leading edge is one a case can hold
+   (its delta in the case key's range: else it has not found the nose at all, _nose_found), step 3
+   again with the leading-edge thickness term nu w^(3/2) free on both sides
    (bladegen.leading_edge; from the same start, the fitted splines and e2 scan of its first stages shared:
    bladegen.fit.strategy.Splines), kept when it lowers the Bayesian information criterion of the two
    surfaces (nu one more parameter each; bladegen.fit.refine.bic) and its nu lies in the case key's
@@ -19,7 +21,7 @@
    circular nose of radius 0.008 b, 1.01e-4 b at most against 9.6e-5 b from the fresh start.)
 5. With `nodes` left out, more nodes per surface until the largest deviation is within the
    tolerance or a node stops helping (bladegen.fit.refine), a fresh refit tried only while the
-   fit is well above the data's scatter (bladegen.fit.scatter).
+   fit's RMS deviation is well above the data's scatter (bladegen.fit.scatter) and the tolerance.
 5a. A shoulder (a nose joined to the surfaces with a jump of curvature, bladegen.leading_edge):
    when a surface still misses the tolerance with its nose standing out as in step 4, the fit
    of step 5 solved again with the shoulder mu w^(5/2) / (w0 + w)^2 free on both sides and nu the
@@ -36,7 +38,10 @@
    (bladegen.fit.model.LeadingEdgeParameters.with_held_nose; beta_c and delta no longer free), each
    side's shoulder started from the free fit's or from HELD_SHOULDER_MU at half the x of the side's
    first point off the circle; the lowest misfit of these kept on the same conditions, the free fit
-   only where none meets them. Why: a side with no point on the circle but the leading edge itself
+   only where none meets them; none where the free shoulder fit does not lower the misfit (the real
+   A2 file at 8 / 4 nodes, 2.95e-4 / 1.9e-4 b at most: the free fits 4.4e-4 / 1.3e-3 b, the four held
+   ones 5.6e-3 / 1.35e-3 b and more, 1.3 s CPU at load 13; on A1 and A2 with a circular nose of radius
+   0.008 b the free fit lowered the misfit 5 and 6 times). Why: a side with no point on the circle but the leading edge itself
    (A1's suction side leaves the circle 0.0003 b behind the front) does not fix the nose, and the free
    fit turned the construction line 3-4 deg off the circle's centre and made up for it with a shoulder
    of w0 at its lower bound 1e-6 b: the nose curvature 28 % below the circle's on A1 and a suction
@@ -68,6 +73,7 @@ import numpy as np
 from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
 from bladegen.blade import spline_to_arc
+from bladegen.parse import ROOT_THICKNESS_RANGE
 from bladegen.quartic import SplineError
 from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
@@ -159,6 +165,18 @@ def _nose_misfit(solution: Solution, name: str, floor: float) -> bool:
     return nose > NOSE_ABOVE * max(floor, body)
 
 
+def _nose_found(solution: Solution) -> bool:
+    """Whether the fit's leading edge is one a case can hold, its root thickness delta in the case key's
+    range (bladegen.parse.ROOT_THICKNESS_RANGE): else it has not found the nose at all, a basin of the
+    leading-edge stages that more nodes leave (bladegen.fit.refine's fresh fits), not a nose shape that
+    the round-nose term could be for. Measured on the 4-node fits: the real A2 file delta = 430 b^(1/2),
+    beta_c = 680 deg, its nose points 5.2e-3 / 1.8e-2 b RMS from the leading edge (its round-nose fit,
+    6.9 s CPU at load 10, ended with nu out of its range and was refused); A2 with a circular nose of
+    radius 0.008 b delta = -72 (refused the same way); B2 with that circle or a 2:1 ellipse 0.120 and
+    0.125, A1 with the circle 0.147 (their noses 3e-5 to 1.2e-4 b RMS off, the round nose tried as before)."""
+    return solution.parameters.leading_edge.root_thickness in ROOT_THICKNESS_RANGE
+
+
 def _round_nose_helps(plain: Solution, rounded: Solution, data: dict[str, np.ndarray]) -> bool:
     """The round-nose fit lowers sum over the surfaces of BIC (bladegen.fit.refine.bic) with
     nu counted as one more parameter per surface (ln N each)."""
@@ -176,6 +194,8 @@ def _shouldered(data: dict[str, np.ndarray], throat: ThroatCircle, solution: Sol
     if not trials:
         return None
     best = min(trials, key=_misfit)
+    if _misfit(best) >= _misfit(solution):  # a shoulder that does not lower the misfit is no nose shape
+        return None
     circle = nose_circle(data["suction"], data["pressure"], max(floors.values()))
     if circle is not None:  # the nose held to the points' circle, where a shoulder then meets the tolerance
         held = [trial for trial in _solved(data, throat, _held_starts(best.parameters, circle, data))
@@ -266,8 +286,8 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     floors = {name: scatter(data[name]) for name in SURFACES}
-    if any(deviations(solution, name)[0] > tolerance and _nose_misfit(solution, name, floors[name])
-           for name in SURFACES):
+    if _nose_found(solution) and any(deviations(solution, name)[0] > tolerance
+                                     and _nose_misfit(solution, name, floors[name]) for name in SURFACES):
         try:
             rounded = fresh(counts, rounded=True)
         except ValueError:  # no round-nose blade starts from these points: the paper's stays
