@@ -142,11 +142,12 @@ def study(name: str, out: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("blades", nargs="*", default=["A1", "A2", "B2"], choices=("A1", "A2", "B1", "B2"))
+    parser.add_argument("blades", nargs="*", choices=("A1", "A2", "B1", "B2"),
+                        help="the blades to study (default: A1 A2 B2)")
     parser.add_argument("--out", type=Path, default=Path("."))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    for name in args.blades:
+    for name in args.blades or ("A1", "A2", "B2"):  # argparse checks a list default against choices whole
         study(name, args.out)
 
 
