@@ -68,7 +68,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from math import comb
+from math import comb, perm
 
 import numpy as np
 
@@ -213,14 +213,6 @@ def _gate_jet(w: Jet, wc) -> Jet:
 def _shoulder_jet(w: Jet, w0) -> Jet:
     """w^(5/2) / (w0 + w)^2 as a jet (the shoulder's shape, module text); w0 broadcasts against w's value."""
     return w.sqrt() * w * w * (w + w0).power(-2.0)
-
-
-def _falling(p: int, m: int) -> float:
-    """p (p - 1) ... (p - m + 1): the m-th derivative of u^p is that times u^(p - m) (0 for m > p)."""
-    out = 1.0
-    for i in range(m):
-        out *= p - i
-    return out
 
 
 def _run_system(w: Jet, root: Jet, d: np.ndarray, target: np.ndarray, series: np.ndarray, circle_width):
@@ -390,9 +382,9 @@ class LeadingEdgeSide:
         a = wc / w1, whose derivatives are those of A / s with A = u^(2n), s = a^n + A."""
         n, order = GATE_POWER, t.shape[0] - 1
         b = np.moveaxis(self._nose_series, -1, 0)
-        nose = [sum(b[p] * self.w1 ** (p / 2) * _falling(p, m) * u ** max(p - m, 0) for p in range(m, SERIES_ORDER + 1))
+        nose = [sum(b[p] * self.w1 ** (p / 2) * perm(p, m) * u ** max(p - m, 0) for p in range(m, SERIES_ORDER + 1))
                 for m in range(order + 1)]
-        a = [_falling(2 * n, m) * u ** (2 * n - m) for m in range(4)]
+        a = [perm(2 * n, m) * u ** (2 * n - m) for m in range(4)]
         s = (self.circle_width / self.w1) ** n + a[0]
         r = [1.0 / s, -a[1] / s**2, 2.0 * a[1] ** 2 / s**3 - a[2] / s**2,
              -6.0 * a[1] ** 3 / s**4 + 6.0 * a[1] * a[2] / s**3 - a[3] / s**2][: order + 1]

@@ -216,9 +216,8 @@ class EulerSampler:
 
     def node_mach(self, gamma: np.ndarray) -> np.ndarray:
         """The isentropic Mach number at the contour nodes of the vortex density ``gamma`` (panel
-        units): q = |gamma| / V2 q2 = V/a0, M^2 = q^2 / (1 - (g-1)/2 q^2)."""
-        q = np.abs(gamma) / self.v2 * self.gas.q2
-        return np.sqrt(q * q / (1.0 - self.gas.gm1h * q * q))
+        units): the edge state's (EdgeGas.state) at ue/u2 = |gamma| / V2."""
+        return np.sqrt(self.gas.state(np.abs(gamma) / self.v2)[0])
 
     def wake(self, result: EulerResult) -> np.ndarray:
         """u - i v at the wake points in panel units (the SourcePanels convention)."""
