@@ -84,7 +84,7 @@ from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
-from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, nose_found, refine
+from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, nose_found, refine, warm_scatter
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -259,21 +259,22 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     round_nose = False
     staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
-    def fresh(counts: tuple[int, int], rounded: bool | None = None):
+    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
-        with nu free (`rounded`; default: as chosen)."""
+        with nu free (`rounded`; default: as chosen); `lost`: bladegen.fit.strategy.fit_leading_edges'."""
         if counts not in staged:
             start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
             staged[counts] = fit_splines(data, throat, start)
         splines = staged[counts]
         return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
-                                 else splines)
+                                 else splines, lost=lost)
 
-    try:
-        solution = fresh(counts)
+    floors = {name: scatter(data[name]) for name in SURFACES}
+    try:  # a first fit bound for the warm route is not solved on once it has lost the nose (FIRST_LOST)
+        solution = fresh(counts, lost=(lambda fit: not nose_found(fit)) if nodes is None and warm_scatter(
+            floors, float(tolerance)) else None)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
-    floors = {name: scatter(data[name]) for name in SURFACES}
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
                                      and _nose_misfit(solution, name, floors[name]) for name in SURFACES):
         try:

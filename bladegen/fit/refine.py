@@ -230,9 +230,14 @@ def nose_found(solution: Solution) -> bool:
     return solution.parameters.leading_edge.root_thickness in ROOT_THICKNESS_RANGE
 
 
+def warm_scatter(floors: dict[str, float], tolerance: float) -> bool:
+    """Whether the data's scatter `floors` (per surface [b]) is large enough for the warm route (WARM_SCATTER)."""
+    return max(floors.values()) >= WARM_SCATTER * tolerance
+
+
 def warm_route(solution: Solution, floors: dict[str, float], tolerance: float) -> bool:
     """Whether the refinement takes the warm route (WARM_SCATTER) from the first fit `solution`."""
-    return not nose_found(solution) and max(floors.values()) >= WARM_SCATTER * tolerance
+    return not nose_found(solution) and warm_scatter(floors, tolerance)
 
 
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,

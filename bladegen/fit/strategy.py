@@ -29,6 +29,7 @@ Each stage is bladegen.fit.solve.solve over a subset of the parameters.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -149,10 +150,20 @@ def fit_splines(points: dict[str, np.ndarray], throat: ThroatCircle, start: Blad
     return Splines(splines, {name: _e2_wells(points[name], name, throat, splines) for name in SURFACES})
 
 
-def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines) -> Solution:
-    """Stages 2-4 from `splines` (`fit_splines`)."""
+def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines,
+                      lost: Callable[[Solution], bool] | None = None) -> Solution:
+    """Stages 2-4 from `splines` (`fit_splines`). `lost`: a test of the fit after stage 2; where it holds,
+    that fit is returned as it is, without stages 3-4 (for a caller that only compares other fits with it:
+    bladegen.fit.engine's first fit when it has lost the nose, FIRST_LOST)."""
     shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
     leading_edge = _sides(points, throat, shared, shared=False)
+    if lost is not None:
+        try:
+            sides = solve(points, throat, leading_edge, max_evaluations=0)
+        except ValueError:  # the two sides' leading edges build no blade together: the stages go on
+            sides = None
+        if sides is not None and lost(sides):
+            return sides
     together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
     return solve(points, throat, together.parameters)
 
