@@ -6,7 +6,14 @@
    START_NODES (the paper's four) when left out, the suction throat node at the throat point.
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
-   the throat o.
+   the throat o. Where the refinement of step 5 would take its warm route (the data's scatter,
+   bladegen.fit.refine.warm_scatter) and the fit has lost the nose after its stage 2 (refine.nose_found),
+   that fit is kept as it is, stages 3-4 not run: the warm route then fits afresh with one more node
+   first and only compares with it (refine.WARM_SCATTER). Measured on every fit of tests/bladegen/fit
+   (36 first and fresh fits) and bench_fit --real: a nose lost after stage 2 was lost after stage 4 too
+   (the real A2 file delta -25.9 -> 430, A2 with a circular nose of radius 0.008 b -108 -> -72), and no
+   nose found after stage 2 was lost later; the real A2 file so saves 296 of its 2,623 residual
+   evaluations with the same fit after it, bit for bit.
 4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
    deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
    the surface's other points (RMS distances), and the fit's leading edge is one a case can hold
@@ -270,7 +277,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                  else splines, lost=lost)
 
     floors = {name: scatter(data[name]) for name in SURFACES}
-    try:  # a first fit bound for the warm route is not solved on once it has lost the nose (FIRST_LOST)
+    try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
         solution = fresh(counts, lost=(lambda fit: not nose_found(fit)) if nodes is None and warm_scatter(
             floors, float(tolerance)) else None)
     except ValueError as exc:

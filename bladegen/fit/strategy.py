@@ -154,7 +154,7 @@ def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splin
                       lost: Callable[[Solution], bool] | None = None) -> Solution:
     """Stages 2-4 from `splines` (`fit_splines`). `lost`: a test of the fit after stage 2; where it holds,
     that fit is returned as it is, without stages 3-4 (for a caller that only compares other fits with it:
-    bladegen.fit.engine's first fit when it has lost the nose, FIRST_LOST)."""
+    bladegen.fit.engine's first fit when it has lost the nose, its step 3)."""
     shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
     leading_edge = _sides(points, throat, shared, shared=False)
     if lost is not None:
