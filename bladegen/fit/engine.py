@@ -10,7 +10,7 @@
    bladegen.fit.refine.warm_scatter) and the fit has lost the nose after its stage 2 (refine.nose_found),
    that fit is kept as it is, stages 3-4 not run: the warm route then fits afresh with one more node
    first and only compares with it (refine.WARM_SCATTER). Measured on every fit of tests/bladegen/fit
-   (36 first and fresh fits) and bench_fit --real: a nose lost after stage 2 was lost after stage 4 too
+   (38 first and fresh fits) and bench_fit --real: a nose lost after stage 2 was lost after stage 4 too
    (the real A2 file delta -25.9 -> 430, A2 with a circular nose of radius 0.008 b -108 -> -72), and no
    nose found after stage 2 was lost later; the real A2 file so saves 296 of its 2,623 residual
    evaluations with the same fit after it, bit for bit.
@@ -91,7 +91,8 @@ from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
-from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, nose_found, refine, warm_scatter
+from .refine import (MAX_NODES, Attempt, Refinement, bic, deviations, leading_edge_found, nose_found, refine,
+                     warm_scatter)
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -278,7 +279,7 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
 
     floors = {name: scatter(data[name]) for name in SURFACES}
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
-        solution = fresh(counts, lost=(lambda fit: not nose_found(fit)) if nodes is None and warm_scatter(
+        solution = fresh(counts, lost=(lambda fit: not leading_edge_found(fit)) if nodes is None and warm_scatter(
             floors, float(tolerance)) else None)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None

@@ -41,7 +41,7 @@ import numpy as np
 
 from bladegen.parse import ROOT_THICKNESS_RANGE
 
-from .model import SURFACES, ThroatCircle
+from .model import SURFACES, BladeParameters, ThroatCircle
 from .solve import Solution, gauss_newton_costs, solve
 from .start import node_layout
 
@@ -219,6 +219,11 @@ def fresh_worth_trying(solution: Solution, name: str, floor: float, tolerance: f
 
 
 def nose_found(solution: Solution) -> bool:
+    """Whether the fit `solution`'s leading edge has found the nose (leading_edge_found)."""
+    return leading_edge_found(solution.parameters)
+
+
+def leading_edge_found(parameters: BladeParameters) -> bool:
     """Whether the fit's leading edge is one a case can hold, its root thickness delta in the case key's
     range (bladegen.parse.ROOT_THICKNESS_RANGE): else it has not found the nose at all, a basin of the
     leading-edge stages that more nodes leave (this module's fresh fits), not a nose shape that
@@ -227,7 +232,7 @@ def nose_found(solution: Solution) -> bool:
     6.9 s CPU at load 10, ended with nu out of its range and was refused); A2 with a circular nose of
     radius 0.008 b delta = -72 (refused the same way); B2 with that circle or a 2:1 ellipse 0.120 and
     0.125, A1 with the circle 0.147 (their noses 3e-5 to 1.2e-4 b RMS off, the round nose tried as before)."""
-    return solution.parameters.leading_edge.root_thickness in ROOT_THICKNESS_RANGE
+    return parameters.leading_edge.root_thickness in ROOT_THICKNESS_RANGE
 
 
 def warm_scatter(floors: dict[str, float], tolerance: float) -> bool:

@@ -151,19 +151,18 @@ def fit_splines(points: dict[str, np.ndarray], throat: ThroatCircle, start: Blad
 
 
 def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines,
-                      lost: Callable[[Solution], bool] | None = None) -> Solution:
-    """Stages 2-4 from `splines` (`fit_splines`). `lost`: a test of the fit after stage 2; where it holds,
-    that fit is returned as it is, without stages 3-4 (for a caller that only compares other fits with it:
-    bladegen.fit.engine's first fit when it has lost the nose, its step 3)."""
+                      lost: Callable[[BladeParameters], bool] | None = None) -> Solution:
+    """Stages 2-4 from `splines` (`fit_splines`). `lost`: a test of the parameters after stage 2; where it
+    holds, the fit is returned as stage 2 left it (evaluated, not solved), without stages 3-4, for a caller
+    that only compares other fits with it (bladegen.fit.engine's first fit when it has lost the nose, its
+    step 3); where those parameters build no blade the stages go on."""
     shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
     leading_edge = _sides(points, throat, shared, shared=False)
-    if lost is not None:
+    if lost is not None and lost(leading_edge):
         try:
-            sides = solve(points, throat, leading_edge, max_evaluations=0)
-        except ValueError:  # the two sides' leading edges build no blade together: the stages go on
-            sides = None
-        if sides is not None and lost(sides):
-            return sides
+            return solve(points, throat, leading_edge, max_evaluations=0)
+        except ValueError:  # the two sides' leading edges build no blade together
+            pass
     together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
     return solve(points, throat, together.parameters)
 

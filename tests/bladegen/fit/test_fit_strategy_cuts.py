@@ -72,8 +72,9 @@ def a1_splines(paper_cases, tmp_path_factory):
 
 def test_a_fit_lost_after_stage_2_is_not_solved_on(a1_splines):
     seen = []
-    stopped = fit_leading_edges(*a1_splines, lost=lambda fit: seen.append(fit) or True)
-    assert seen == [stopped] and stopped.evaluations == 0  # returned as stage 2 left it, no stage 3-4 solve
+    stopped = fit_leading_edges(*a1_splines, lost=lambda params: seen.append(params) or True)
+    assert len(seen) == 1 and np.array_equal(seen[0].vector(), stopped.parameters.vector())
+    assert stopped.evaluations == 0  # returned as stage 2 left it, no stage 3-4 solve
     full = fit_leading_edges(*a1_splines)
     assert full.evaluations > 0 and sum(full.cost(n) for n in full.feet) < sum(stopped.cost(n) for n in stopped.feet)
 
