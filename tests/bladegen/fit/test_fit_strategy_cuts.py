@@ -18,20 +18,27 @@ from bladegen.fit.refine import nose_found
 from bladegen.fit.model import ThroatCircle
 from bladegen.fit.refine import FRESH_ABOVE, deviations, fresh_worth_trying
 from bladegen.fit.start import start_parameters
-from bladegen.fit.strategy import fit_leading_edges, fit_parameters, fit_splines
+from bladegen.fit.strategy import fit_leading_edges, fit_splines
 from bladegen.fit.throat import measure_throat
 from bladegen.parse import ROOT_THICKNESS_RANGE
 
 
 @pytest.fixture(scope="module")
-def a1_fit(paper_cases, tmp_path_factory):
+def a1_splines(paper_cases, tmp_path_factory):
+    """(points, throat circle, bladegen.fit.strategy.Splines) of A1 as `bladegen design` writes it, 4 nodes."""
     suction, pressure = exported("A1", tmp_path_factory.mktemp("a1"))
     cascade = paper_cases["A1"].blade.cascade
     centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
     measured = measure_throat(suction, centre)
     points = {"suction": suction, "pressure": pressure}
+    throat = ThroatCircle(centre, measured.radius)
     start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
-    return fit_parameters(points, ThroatCircle(centre, measured.radius), start)
+    return points, throat, fit_splines(points, throat, start)
+
+
+@pytest.fixture(scope="module")
+def a1_fit(a1_splines):
+    return fit_leading_edges(*a1_splines)  # stages 1-4: bladegen.fit.strategy.fit_parameters
 
 
 def _with_delta(solution, delta: float):
@@ -56,18 +63,6 @@ def test_a_fresh_fit_only_above_the_tolerance_and_the_scatter(a1_fit):
     assert not fresh_worth_trying(a1_fit, "suction", 0.0, 2.0 * rms)  # within the tolerance
     assert not fresh_worth_trying(a1_fit, "suction", rms / FRESH_ABOVE, 0.5 * rms)  # at the scatter
 
-
-@pytest.fixture(scope="module")
-def a1_splines(paper_cases, tmp_path_factory):
-    """(points, throat circle, bladegen.fit.strategy.Splines) of A1 as `bladegen design` writes it, 4 nodes."""
-    suction, pressure = exported("A1", tmp_path_factory.mktemp("a1_splines"))
-    cascade = paper_cases["A1"].blade.cascade
-    centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
-    measured = measure_throat(suction, centre)
-    points = {"suction": suction, "pressure": pressure}
-    throat = ThroatCircle(centre, measured.radius)
-    start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
-    return points, throat, fit_splines(points, throat, start)
 
 
 def test_a_fit_lost_after_stage_2_is_not_solved_on(a1_splines):
