@@ -10,7 +10,8 @@ The blades:
   0.01 mm, read as a coordinate case (`bladegen fit`'s input: bladegen.app.fitting.blade_points);
   the fit keeps B2's rounding (the joined re-solve, bladegen.fit.engine.joined_fit), A1's (the joint
   solve refused, then the surfaces solved one by one) and A2's; A2 is the slowest (8 suction nodes;
-  its 4-node fit loses the nose, so it takes the refinement's warm route, bladegen.fit.refine.warm_route);
+  its 4-node fit loses the nose, so it takes the refinement's warm route, bladegen.fit.refine.warm_route,
+  and that fit is not solved past its stage 2: bladegen.fit.engine, step 3);
 - B2 with a circular nose of radius 0.008 b, and with a 2:1 elliptic nose of semi-axes 0.032 b
   (along the nose direction) / 0.016 b, grafted on as well, given to 1e-5 mm: the paper's
   leading edge misses them, the fit frees the round-nose term nu w^(3/2) (bladegen.leading_edge); their
