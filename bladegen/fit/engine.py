@@ -9,8 +9,8 @@
    the throat o. Where the refinement of step 5 would take its warm route (the data's scatter,
    bladegen.fit.refine.warm_scatter) and the fit has lost the nose after its stage 2 (refine.nose_found),
    that fit is kept as it is, stages 3-4 not run: the warm route then fits afresh with one more node
-   first and only compares with it (refine.WARM_SCATTER). Measured on every fit of tests/bladegen/fit
-   (38 first and fresh fits) and bench_fit --real: a nose lost after stage 2 was lost after stage 4 too
+   first and only compares with it (refine.WARM_SCATTER). Measured on the 38 staged fits of
+   tests/bladegen/fit (the bench_fit --real files among them): a nose lost after stage 2 was lost after stage 4 too
    (the real A2 file delta -25.9 -> 430, A2 with a circular nose of radius 0.008 b -108 -> -72), and no
    nose found after stage 2 was lost later; the real A2 file so saves 296 of its 2,623 residual
    evaluations with the same fit after it, bit for bit.
