@@ -26,6 +26,20 @@ def isentropic_mach(p_over_p0, gamma=1.4):
     return np.sqrt(2.0 / (gamma - 1.0) * np.maximum(term, 0.0))
 
 
+def prandtl_meyer(mach, gamma=1.4):
+    """Prandtl-Meyer angle nu(M) [rad] of supersonic flow, 0 at M = 1 (Anderson, Modern
+    Compressible Flow, eq. 4.44):
+
+        nu = sqrt((g+1)/(g-1)) atan(sqrt((g-1)/(g+1) (M^2 - 1))) - atan(sqrt(M^2 - 1)).
+
+    A simple-wave expansion (or weak compression) along a wall turning by d_theta away from the
+    flow raises nu by d_theta. Subsonic M gives 0.
+    """
+    m2 = np.maximum(np.asarray(mach, dtype=float) ** 2 - 1.0, 0.0)
+    a = np.sqrt((gamma + 1.0) / (gamma - 1.0))
+    return a * np.arctan(np.sqrt(m2) / a) - np.arctan(np.sqrt(m2))
+
+
 def total_to_static_temperature_ratio(mach, gamma=1.4):
     """T0/T = 1 + (gamma-1)/2 M^2."""
     mach = np.asarray(mach, dtype=float)
