@@ -163,14 +163,29 @@ def selig_loop(side: dict[str, np.ndarray]) -> np.ndarray:
     return np.vstack([side["suction"][::-1], side["pressure"][1:]])
 
 
+def without_corner_facet(loop: np.ndarray) -> np.ndarray:
+    """The loop without its first point, point 31: the table's suction surface ends in a facet,
+    point 30 -> 31, 0.047 cm long (0.0069 b_x) and 0.006 cm deep, turned 7.1 deg from the surface's
+    last chord (-75.4 deg -> -82.6 deg in the cascade frame), a chamfer of the base's corner. Kept,
+    the quintic loop spline overshoots the chords upstream of it by up to 2.5 deg of direction (the
+    wall turns towards the flow at x/b_x 0.97-0.985 where the chords do not) and the closure starts
+    along the facet; the inviscid flow follows the wall (Prandtl-Meyer to 0.2-0.7 deg, validation/
+    markii_base.py): a bump to M 1.29 at x/b_x 0.966 and a dip to 1.15 at 0.984 before the corner.
+    The facet lies inside the boundary layer's displacement thickness at the trailing edge
+    (turbulent flat plate at Re 1e6 per b_x: delta* ~ 0.005 b_x, five times its depth), so the
+    outer flow does not see it: the case leaves it to the base region, closed from point 30."""
+    return loop[1:]
+
+
 def write_coordinate_case(directory: Path) -> None:
     """cases/MARKII: blade.dat (cm, cascade frame) and case.toml."""
     points = read_profile()
     side = surfaces(points)
-    loop = selig_loop(side)
+    loop = without_corner_facet(selig_loop(side))
     directory.mkdir(parents=True, exist_ok=True)
     (directory / "blade.dat").write_text(
-        "Mark II vane, NASA CR-168015 Table II with its leading-edge circle (cm, cascade frame)\n"
+        "Mark II vane, NASA CR-168015 Table II with its leading-edge circle, point 31 (the base's corner facet) "
+        "left to the base (cm, cascade frame)\n"
         + "\n".join(f"{x:.6f} {y:.6f}" for x, y in loop) + "\n")
     (directory / "case.toml").write_text(tomlkit.dumps(_case_document()))
 
@@ -180,9 +195,10 @@ def _case_document() -> tomlkit.TOMLDocument:
     document = tomlkit.document()
     for line in ("The Mark II turbine vane of NASA CR-168015 (Hylton et al. 1983) at run 42 (code 5411).",
                  "Written by validation/markii.py (write_coordinate_case) from validation/markii/vane_table2.csv:",
-                 f"Table II's 60 points in cm, cascade frame, with the leading-edge circle R_LE = {R_LE} cm filled in",
-                 f"every {ARC_STEP_DEG:g} deg between points 60, 1 and 2. The blunt trailing edge (points 31, 32) is",
-                 "closed by the default wedge. Conditions: Table VIII, run 42; spacing 12.974 cm."):
+                 f"Table II's points in cm (all 60 but point 31, below), cascade frame, the leading-edge circle R_LE = {R_LE} cm filled in",
+                 f"every {ARC_STEP_DEG:g} deg between points 60, 1 and 2. The blunt trailing edge is closed by the",
+                 "default wedge from points 30 and 32: point 31, the corner's 0.047 cm facet, is left to the base",
+                 "(markii.without_corner_facet). Conditions: Table VIII, run 42; spacing 12.974 cm."):
         document.add(tomlkit.comment(line))
     document.add("name", "MARKII")
     document.add("description", "Mark II vane (NASA CR-168015), run 42: exit Mach 1.04, axial inlet")
@@ -233,10 +249,18 @@ TRAILING_EDGE_ZONE = 0.98  # [x/b_x] taps downstream of it sit at the blunt base
 
 def computed_surfaces(out_dir: Path) -> dict[str, np.ndarray]:
     """{surface: (n, 2) x/b_x, isentropic Mach} from surface.csv (bladegen's frame: leading edge at
-    the origin, lengths in axial chords of the blade as solved, trailing-edge wedge included)."""
+    the origin, lengths in axial chords of the blade as solved, trailing-edge wedge included), x
+    over the table's b_x (the case's axial chord ends at point 30: chord_ratio)."""
     from bladegen.app.review.compare import read_columns
 
-    return {name: np.column_stack([c["x"], c["mach_is"]]) for name, c in read_columns(out_dir / "surface.csv").items()}
+    return {name: np.column_stack([c["x"] * chord_ratio(), c["mach_is"]])
+            for name, c in read_columns(out_dir / "surface.csv").items()}
+
+
+def chord_ratio() -> float:
+    """The case's axial chord over the table's b_x (point 30's x over point 31's: 0.99911)."""
+    points = read_profile()
+    return float(np.ptp(without_corner_facet(selig_loop(surfaces(points)))[:, 0]) / np.ptp(points[:, 0]))
 
 
 def _on_taps(curve: np.ndarray, x: np.ndarray) -> np.ndarray:

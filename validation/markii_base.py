@@ -11,7 +11,8 @@ shock (the largest fall of M past the corner):
   surface.csv, central differences) against the Prandtl-Meyer angle nu(M) - nu(M_0)
   (solver.gas.prandtl_meyer). Along a wall in a simple wave the two are equal: where they agree the
   surface Mach number is the inviscid answer of the wall's shape, not a numerical wiggle;
-- the bump and the dip before the corner (the largest M between BUMP_WINDOW, the least M after it);
+- the bump and the dip before the corner (in BUMP_WINDOW: the largest fall of M below the largest M
+  before it);
 - M at fixed arc lengths past the corner (the base's suction-side corner, the closure's start), the
   spike (the largest M past the corner) against the Prandtl-Meyer prediction at its face, and the
   closure shock's position and jump;
@@ -80,9 +81,10 @@ class BaseFigures:
     """One level's figures (module text); Mach numbers isentropic, angles in degrees."""
 
     bump: tuple[float, float]
-    """(x/b_x, M) of the largest M in BUMP_WINDOW."""
+    """(x/b_x, M) of the bump: the largest M before the dip."""
     dip: tuple[float, float]
-    """(x/b_x, M) of the least M after the bump, before the corner."""
+    """(x/b_x, M) of the dip: where M has fallen most below the largest M before it, in BUMP_WINDOW
+    before the corner (the bump itself when M does not fall there)."""
     past_corner: tuple[float, ...]
     """M at PAST_CORNER arc lengths past the corner."""
     peak: tuple[float, float]
@@ -116,9 +118,9 @@ def figures(wall: Wall, s_corner: float) -> BaseFigures:
     turn = theta[i0] - theta
     difference = np.abs(turn[i0:k] - (nu[i0:k] - nu[i0]))
     window = np.nonzero((wall.x >= BUMP_WINDOW[0]) & (wall.x <= BUMP_WINDOW[1]) & (wall.s < s_corner))[0]
-    b = window[int(np.argmax(wall.mach[window]))]
-    after = window[window > b]
-    d = after[int(np.argmin(wall.mach[after]))]
+    fall = np.maximum.accumulate(wall.mach[window]) - wall.mach[window]
+    d = window[int(np.argmax(fall))]
+    b = window[int(np.argmax(wall.mach[window[window <= d]]))]
     return BaseFigures((float(wall.x[b]), float(wall.mach[b])), (float(wall.x[d]), float(wall.mach[d])),
                        tuple(float(np.interp(s_corner + a, wall.s, wall.mach)) for a in PAST_CORNER),
                        (float(wall.s[k] - s_corner), float(wall.mach[k])),
@@ -143,7 +145,8 @@ def table_chords(s_of, count: int = 4) -> list[tuple[float, float]]:
     from bladegen.app.run.pipeline import case_section
 
     section = case_section(load_case(markii.CASE))
-    points = section.points  # the file's points in bladegen's frame, Selig order: the suction end first
+    loop = markii.selig_loop(markii.surfaces(markii.read_profile()))  # the table's, point 31 first
+    points = (loop - section.frame.origin) / section.frame.axial_chord
     chords = []
     for a, b in zip(points[1:count + 1], points[:count]):  # upstream point a, downstream b
         d = b - a
