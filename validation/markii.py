@@ -11,7 +11,8 @@ isentropic Mach number is M = sqrt(2/(g-1) ((Ps/PT1)^(-(g-1)/g) - 1)), g = 1.4.
 The blade: the table's 60 points with the leading-edge circle of the table's heading (R_LE = 1.280
 cm; three table points lie on it, within 2.2e-3 cm) filled in between points 60, 1 and 2, where the
 table jumps 1.3 and 1.6 cm; the blunt trailing edge (R_TE = 0) closed by bladegen's wedge (2.5
-base thicknesses, the default): the coordinate case cases/MARKII, written by write_coordinate_case.
+base thicknesses, the default) from points 30 and 32, the corner's facet (point 31) left to the base
+region (without_corner_facet): the coordinate case cases/MARKII, written by write_coordinate_case.
 `bladegen fit` cannot re-express this blade (a thick vane, its nose a circle of 0.187 axial chords,
 its trailing edge blunt and cut obliquely): on the table's points alone it stops with "no
 quartic-spline blade could be started from these points (... a near-cusp)"; with the circle's
@@ -31,34 +32,37 @@ recompression is spread over two taps and the inviscid shock is a jump, so the l
 differences are at the taps on either side of it. Downstream of it the measured suction Mach
 number stays the viscous flow's (displacement thickness, the base pressure of the blunt edge).
 
-Measured (2026-12-21, default settings; coarse / medium / fine, 9,212 / 18,256 / 35,670 cells;
-medium and fine by the application's grid sequencing): converged on every level, 8.3 / 8.5 / 8.6
-orders (73 iterations on coarse; the last level's 68 / 23 on medium / fine). It used to stall at
+Measured (2026-12-21, default settings; coarse / medium / fine, 9,342 / 18,266 / 35,686 cells;
+medium and fine by the application's grid sequencing): converged on every level, 8.5 / 8.3 / 8.6
+orders (60 iterations on coarse; the last level's 37 / 25 on medium / fine). It used to stall at
 1.8 orders from iteration ~60 on (200 iterations, flagged): full Newton steps at CFL 1e6-1e8 while
 the Venkatakrishnan limiter switched in 90-190 cells a step (at iteration 100: 91 cells, 65 of them
 at x = 1.0-1.25 b_x behind the closure, 26 at the suction shock), a limit cycle of the discrete
 problem with a switching limiter, not of the stepping (the update cap did not bind, no update was
 scaled for positivity, the outlet's mass-averaged axial Mach number is 0.307). The solver now
 freezes the limiter once the residual has stalled under full steps (solver/euler/solve.py
-``_stalled``: coarse at iteration ~70, 1.8 orders); frozen there the problem has a steady solution
+``_stalled``: coarse at iteration 56, 1.6 orders); frozen there the problem has a steady solution
 and Newton converges in a few steps. The freeze point fixes the answer: on coarse, freezing 2
-iterations later (a stall window of 12) moved the surface Mach number by 1.3e-4 RMS (max 1.3e-3),
-freezing at 1.2 orders (iteration 50) by 1.8e-3 RMS (max 0.015, at the shock; the tap figures below
-by at most 0.0008). Frozen at 1.5 orders, while the shock was still walking, it did not converge
-(1.2 orders after 120 iterations).
-- exit angle -72.198 / -72.229 / -72.191 deg, loss Y 0.0814 / 0.0819 / 0.0811, mass error
-  6.5e-11 / 1.1e-11 / 5.6e-11, mass-averaged exit Mach 1.006 on all three (isentropic 1.04 imposed);
-- pressure surface RMS 0.029 / 0.032 / 0.029, largest 0.060 / 0.068 / 0.058 (the last tap,
-  x/b_x 0.93, where the model peaks before the blunt base);
-- suction surface, all 15 taps, RMS 0.187 / 0.209 / 0.216, largest 0.51 / 0.63 / 0.66 (the taps
-  at x/b_x 0.474 and 0.514, inside the measured recompression, where the model is already past
-  its shock); away from the shock and the trailing edge (12 taps) RMS 0.044 / 0.043 / 0.045,
-  largest 0.100 / 0.100 / 0.101 (the tap at 0.552 just after the shock: the model's post-shock
-  Mach 0.1 lower);
-- suction shock: model x/b_x 0.465 / 0.465 / 0.471 (M 1.58 -> 0.82, 1.58 -> 0.81, 1.55 -> 0.82,
-  near normal), data 0.533 +- 0.019 (M 1.29 -> 0.99 between the taps at 0.514 and 0.552; the fall
-  starts after the tap at 0.434, M 1.54): the inviscid shock stands 0.062-0.068 b_x upstream of
-  the measured steepest fall, at the start of the measured recompression.
+iterations later (a stall window of 12) moved the surface Mach number by 8.2e-5 RMS (max 9.6e-4);
+with the facet, freezing at 1.2 orders (iteration 50) moved it by 1.8e-3 RMS (max 0.015, at the
+shock; the tap figures below by at most 0.0008). Frozen at 1.5 orders, while the shock was still
+walking, it did not converge (1.2 orders after 120 iterations).
+- exit angle -72.098 / -72.101 / -72.103 deg, loss Y 0.0755 / 0.0761 / 0.0759, mass error
+  -7.2e-12 / 1.2e-12 / 4.2e-12, mass-averaged exit Mach 1.008 on all three (isentropic 1.04 imposed);
+- pressure surface RMS 0.021 / 0.020 / 0.021, largest 0.035 / 0.034 / 0.035;
+- suction surface, all 15 taps, RMS 0.129 / 0.153 / 0.142, largest 0.41 / 0.51 / 0.47 (the tap
+  at x/b_x 0.514, inside the measured recompression, where the model is already past its shock);
+  away from the shock and the trailing edge (13 taps) RMS 0.053 / 0.054 / 0.054, largest 0.128 /
+  0.132 / 0.131 (the tap at 0.552 just after the shock: the model's post-shock Mach 0.13 lower);
+- suction shock: model x/b_x 0.495 / 0.507 / 0.507 (M 1.45 -> 0.87, 1.39 -> 0.82, 1.39 -> 0.83),
+  data 0.533 +- 0.019 (M 1.29 -> 0.99 between the taps at 0.514 and 0.552; the fall starts after
+  the tap at 0.434, M 1.54): the inviscid shock stands 0.026-0.038 b_x upstream of the measured
+  steepest fall, inside the measured recompression.
+With the facet kept (the case before 2026-12-21, 9,212 / 18,256 / 35,670 cells): exit angle -72.198
+/ -72.229 / -72.191 deg, loss 0.0814 / 0.0819 / 0.0811, pressure RMS 0.029 / 0.032 / 0.029, suction
+15 taps 0.187 / 0.209 / 0.216, 12 taps away from the shock 0.044 / 0.043 / 0.045 (the same 12 taps
+now: 0.055 / 0.056 / 0.056, the taps at 0.434 and 0.552 either side of a stronger shock), the shock
+at 0.465 / 0.465 / 0.471 (validation/markii_base.py and docs/euler.md: why).
 """
 
 from __future__ import annotations

@@ -20,7 +20,17 @@ shock (the largest fall of M past the corner):
 
 It writes markii_base.png: the wall's direction against the table's chords, and the surface Mach
 number along the closure on each level with the Prandtl-Meyer prediction from the wall's turning.
-Measured (2026-12-21; docs/euler.md, Mark II, "The spike at the blunt base").
+Measured (2026-12-21, coarse / medium / fine / finer, 9k-72k cells; docs/euler.md, Mark II, "The
+spike at the blunt base"). With the table's corner facet (point 31) in the case: the wall's
+direction overshot the chords by up to 2.5 deg upstream of the facet, and the flow followed it by
+Prandtl-Meyer within 0.75 / 0.35 / 0.45 / 0.18 deg: the bump M 1.285-1.290 at x/b_x 0.965 and the
+dip 1.164-1.151 at 0.98 on every level; M 0.06 b_x past the corner 1.661 / 1.669 / 1.670 / 1.670
+(converged; the wall is smooth there, no corner singularity); the spike 1.756 / 1.732 / 1.803 /
+1.732, the face before the closure shock 0.052 / 0.026 / 0.091 / 0.014 above Prandtl-Meyer (one
+face, no trend with the level). With the facet left to the base (cases/MARKII now): no dip (M falls
+at most 0.004), Prandtl-Meyer within 0.31 / 0.09 / 0.39 / 0.06 deg, M 0.06 b_x past the corner
+1.499 / 1.4985 / 1.498 / 1.498, the spike 1.672 / 1.679 / 1.744 / 1.653 (0.046 / 0.048 / 0.092 /
+0.000 above Prandtl-Meyer), the closure shock 0.099-0.102 b_x past the corner.
 """
 
 from __future__ import annotations
