@@ -4,7 +4,7 @@
 
 The Euler surface Mach number of cases/MARKII (validation/markii.py) rises to about M 1.75 on the
 suction side of the trailing-edge closure and has a bump near x/b_x 0.96. This script measures,
-per level, on the suction surface from x/b_x = START (M ~1.22, already supersonic) to the closure's
+per level, on the suction surface from x/b = START (M 1.22-1.24, already supersonic) to the closure's
 shock (the largest fall of M past the corner):
 
 - the wall's turning theta_0 - theta (theta the direction of the wall, from the face midpoints of
@@ -49,8 +49,8 @@ sys.path.insert(0, str(REPO / "validation"))
 import markii  # noqa: E402 - after sys.path.insert
 from solver.gas import prandtl_meyer  # noqa: E402
 
-START = 0.93  # [x/b_x] the Prandtl-Meyer comparison starts here (M ~1.22 on every level)
-BUMP_WINDOW = (0.94, 0.985)  # [x/b_x] where the bump and the dip lie
+START = 0.93  # [x/b, the case's axial chord, 0.09 % under b_x] the Prandtl-Meyer comparison starts here (M 1.22-1.24)
+BUMP_WINDOW = (0.94, 0.985)  # [x/b] where the bump and the dip lay (the case with the corner facet)
 PAST_CORNER = (0.02, 0.04, 0.06)  # [b] arc lengths past the corner where M is reported
 
 
