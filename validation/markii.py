@@ -176,7 +176,8 @@ def without_corner_facet(loop: np.ndarray) -> np.ndarray:
     along the facet; the inviscid flow follows the wall (Prandtl-Meyer to 0.2-0.7 deg, validation/
     markii_base.py): a bump to M 1.29 at x/b_x 0.966 and a dip to 1.15 at 0.984 before the corner.
     The facet lies inside the boundary layer's displacement thickness at the trailing edge
-    (turbulent flat plate at Re 1e6 per b_x: delta* ~ 0.005 b_x, five times its depth), so the
+    (an estimate: the 1/7-power turbulent flat plate over the suction surface's 2.32 b_x at Re2 2.0e6
+    on b_x or on a chord twice as long gives delta* = 0.005-0.006 b_x, 5-6 times its depth), so the
     outer flow does not see it: the case leaves it to the base region, closed from point 30."""
     return loop[1:]
 
