@@ -37,7 +37,7 @@ _threads()
 from numba import njit, prange  # noqa: E402 - after _threads, whose settings numba reads on import
 
 HERE = Path(__file__).resolve().parent
-SOURCES = ("compiled.py", "block_ilu.py", "gram_schmidt.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
+SOURCES = ("compiled.py", "block_ilu.py", "connectivity.py", "gram_schmidt.py", "state_functions.py", "limiters.py", "limiter_functions.py", "kernels.py",
            "fluxes/__init__.py", "fluxes/face.py", "fluxes/roe.py", "fluxes/hllc.py")
 CACHES = (HERE / "__pycache__", HERE / "fluxes" / "__pycache__")
 

@@ -15,7 +15,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from . import kernels
 from .bcs import BCS, BoundaryData
@@ -49,11 +48,11 @@ class Discretisation:
                             f"conditions {sorted(settings.boundary_conditions)}")
         self.bcs = {tag: BCS.get(name) for tag, name in settings.boundary_conditions.items()}
         self.limiter = LIMITERS.get(settings.limiter)
-        gx, gy = GRADIENTS.get(settings.gradient)(fm)
-        pair = (sp.csr_matrix(gx, dtype=complex) + 1j * sp.csr_matrix(gy)).tocsr()  # Gx + i Gy: one pattern
-        pair.sort_indices()
-        self.gradient_pattern = (index_array(pair.indptr), index_array(pair.indices),
-                                 np.ascontiguousarray(pair.data.real), np.ascontiguousarray(pair.data.imag))
+        gx, gy = GRADIENTS.get(settings.gradient)(fm)  # one canonical CSR pattern (see gradients.py)
+        if not (np.array_equal(gx.indptr, gy.indptr) and np.array_equal(gx.indices, gy.indices)):
+            raise ValueError(f"gradient {settings.gradient!r}: Gx and Gy must share one CSR pattern")
+        self.gradient_pattern = (index_array(gx.indptr), index_array(gx.indices),
+                                 np.ascontiguousarray(gx.data, dtype=np.float64), np.ascontiguousarray(gy.data, dtype=np.float64))
         length = np.sqrt(fm.areas)
         if settings.limiter_length is not None:
             length = np.full(fm.n_cells, settings.limiter_length)

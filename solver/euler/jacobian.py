@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import kernels
+from . import connectivity, kernels
 from .mesh import index_array
 from .state import physical_flux, to_primitive
 
@@ -48,9 +48,8 @@ def forward_blocks(function, U, base):
 def _block_pattern(block_row, block_col, n_cells):
     """Block-CSR structure (indptr, indices over blocks, sorted) of the matrix whose non-zero 4x4
     blocks are the listed (row, col) pairs, and for every listed pair the index of its block."""
-    unique, block_of = np.unique(block_row.astype(np.int64) * n_cells + block_col, return_inverse=True)
-    indptr = np.concatenate([[0], np.cumsum(np.bincount(unique // n_cells, minlength=n_cells))])
-    return index_array(indptr), index_array(unique % n_cells), index_array(block_of)
+    indptr, indices, block_of = connectivity.block_pattern(block_row, block_col, n_cells)
+    return index_array(indptr), index_array(indices), index_array(block_of)
 
 
 class JacobianAssembler:

@@ -27,6 +27,7 @@ import numpy as np
 
 from bladegen.polygons import area_and_centroid
 
+from . import connectivity
 from .errors import MeshError
 
 INDEX = np.int32
@@ -133,27 +134,6 @@ def _validate(mesh):
     return points, tri, quad, pairs
 
 
-def _stencil(cells_nodes, cell_ids, canon, k, n_nodes):
-    """All (cell, other, image) pairs of distinct cells sharing a (canonical) node, unique."""
-    node = canon[cells_nodes]
-    offset = k[cells_nodes]
-    order = np.argsort(node, kind="stable")
-    node, offset, cell = node[order], offset[order], cell_ids[order]
-    counts = np.bincount(node, minlength=n_nodes)
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    per = counts[node]  # group size for each incidence
-    first = np.repeat(np.arange(len(node)), per)
-    block_start = np.repeat(np.cumsum(per) - per, per)
-    second = starts[node[first]] + (np.arange(len(first)) - block_start)
-    keep = cell[first] != cell[second]
-    a, b = cell[first][keep], cell[second][keep]
-    shift = offset[first][keep] - offset[second][keep]
-    n_cells = int(cell.max()) + 1
-    key = np.sort((a * n_cells + b) * 3 + (shift + 1))  # one int64 key per pair, sorted and
-    key = key[np.concatenate([[True], key[1:] != key[:-1]])]  # made unique (np.unique axis=0: 10x slower)
-    return index_array(key // 3 // n_cells), index_array(key // 3 % n_cells), (key % 3 - 1).astype(np.int8)
-
-
 def build_face_mesh(mesh) -> FaceMesh:
     """Face connectivity and geometry (vectorised) from a PassageMesh-like object."""
     points, tri, quad, pairs = _validate(mesh)
@@ -182,7 +162,8 @@ def build_face_mesh(mesh) -> FaceMesh:
     key = np.minimum(ca, cb) * n_nodes + np.maximum(ca, cb)
     order = np.argsort(key, kind="stable")
     key_sorted = key[order]
-    unique_keys, first_index, counts = np.unique(key_sorted, return_index=True, return_counts=True)
+    first_index = np.flatnonzero(np.concatenate([[True], key_sorted[1:] != key_sorted[:-1]]))  # np.unique's
+    counts = np.diff(np.append(first_index, len(key_sorted)))  # return_index and return_counts, without its sort
     if np.any(counts > 2):
         raise MeshError(
             f"mesh has {int(np.sum(counts > 2))} edges shared by more than two cells (after "
@@ -247,19 +228,18 @@ def build_face_mesh(mesh) -> FaceMesh:
             nodes=index_array(np.stack([edge_a[edges], edge_b[edges]], axis=1)),
         )
 
-    s_cell, s_other, s_image = _stencil(edge_a, edge_cell, canon, k, n_nodes)
     node_of = canon[edge_a]  # canonical node of every cell-node incidence (in cell order)
-    by_node = np.argsort(node_of, kind="stable")
-    _, node_start, group_of = np.unique(node_of[by_node], return_index=True, return_inverse=True)
-    cell_nodes = np.empty(len(node_of), INDEX)
-    cell_nodes[by_node] = group_of
-    cell_start = np.concatenate([[0], np.cumsum(np.bincount(edge_cell, minlength=n_cells))[:-1]])
+    by_node, group_start, cell_nodes = connectivity.node_groups(node_of, n_nodes)
+    cell_start = np.concatenate([[0], np.cumsum(np.bincount(edge_cell, minlength=n_cells))])
+    s_cell, s_other, s_image = connectivity.stencil(edge_cell, cell_start, cell_nodes, k[edge_a], by_node, group_start)
+    cell_start = cell_start[:-1]
     return FaceMesh(
         n_cells=n_cells, centres=centres, areas=areas,
         face_owner=index_array(edge_cell[e_own]), face_neighbour=index_array(edge_cell[e_nb]), face_normal=normal,
         face_length=length, face_midpoint=midpoint, face_shift=shift, boundaries=boundaries,
-        stencil_cell=s_cell, stencil_other=s_other, stencil_image=s_image,
-        node_cells=index_array(edge_cell[by_node]), node_start=index_array(node_start), cell_nodes=cell_nodes,
+        stencil_cell=index_array(s_cell), stencil_other=index_array(s_other), stencil_image=s_image,
+        node_cells=index_array(edge_cell[by_node]), node_start=index_array(group_start[:-1]),
+        cell_nodes=index_array(cell_nodes),
         cell_start=index_array(cell_start),
         pitch=pitch,
         n_triangles=n_t,

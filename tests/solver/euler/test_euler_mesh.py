@@ -105,3 +105,33 @@ def test_an_index_beyond_int32_is_a_mesh_error():
     assert index_array(np.array([0, 2**31 - 1])).dtype == np.int32
     with pytest.raises(MeshError, match="index of the mesh \\(2147483648\\) is beyond 2147483647"):
         index_array(np.array([0, 2**31]))
+
+
+@pytest.mark.parametrize("cell", ["quad", "triangle"])
+def test_the_stencil_is_every_pair_of_cells_sharing_a_node(cell):
+    """The compiled stencil (connectivity.stencil) against a set built cell by cell in Python: every
+    (cell, other, image) of distinct cells sharing a node once periodic partners are identified,
+    image = the pitches between the two cells' copies of that node, sorted by cell, other, image."""
+    mesh = plate_cascade(cell=cell, n_up=3, n_blade=5, n_down=3, ny=4, wave=0.1, jitter=0.3)
+    fm = build_face_mesh(mesh)
+    lower = {int(upper): int(low) for low, upper in mesh.periodic_pairs}
+    cells = [*map(tuple, mesh.triangles), *map(tuple, mesh.quads)]
+    at_node = {}
+    for c, nodes in enumerate(cells):
+        for node in nodes:
+            at_node.setdefault(lower.get(node, node), []).append((c, int(node in lower)))
+    expected = sorted({(a, b, image_a - image_b) for group in at_node.values()
+                       for a, image_a in group for b, image_b in group if a != b})
+    assert list(zip(fm.stencil_cell.tolist(), fm.stencil_other.tolist(), fm.stencil_image.tolist())) == expected
+
+
+def test_the_block_pattern_is_that_of_numpy_unique():
+    """connectivity.block_pattern gives np.unique's sorted blocks and inverse for repeated, unsorted pairs."""
+    from solver.euler.connectivity import block_pattern
+
+    rng = np.random.default_rng(5)
+    rows, cols = rng.integers(0, 40, 500), rng.integers(0, 40, 500)
+    unique, inverse = np.unique(rows * 40 + cols, return_inverse=True)
+    indptr, indices, block_of = block_pattern(rows, cols, 40)
+    assert np.array_equal(indptr, np.concatenate([[0], np.cumsum(np.bincount(unique // 40, minlength=40))]))
+    assert np.array_equal(indices, unique % 40) and np.array_equal(block_of, inverse)
