@@ -14,7 +14,14 @@ window in which this process runs one thread (``Passage`` building the face mesh
 discretisation and the Jacobian pattern, 0.1-0.6 s on A2 medium): free = idle seconds / window
 seconds; a solve takes 1 + floor(free + 1 - FREE_CORE) threads, at most the thread limits
 (OMP_NUM_THREADS, MKL_NUM_THREADS or NUMBA_NUM_THREADS as numba and MKL read them). Where the
-window is shorter than MIN_TICKS clock ticks a CPU or /proc/stat cannot be read, all of them.
+window is shorter than MIN_TICKS clock ticks (the idle time's resolution: 10 ms a tick), the
+free cores are the CPUs less the tasks runnable at the window's two ends (/proc/loadavg's fourth
+field, this process's thread among them; their mean). Where neither can be read, all of them.
+
+Why the run queue: the compiled set-up (``connectivity.py``) made the window short. A2's ladder
+start (7,274 cells) builds in ~15 ms CPU, medium in ~40 ms; at load 9 four of six windows (three
+ladders) were 90-98 ms of wall, and a count of all threads there (the rule before) put those
+levels on two threads: the ladders 1.8-2.7 s CPU against 1.2-1.3 s with both levels on one.
 """
 
 from __future__ import annotations
@@ -31,30 +38,46 @@ MIN_TICKS = 10
 
 @dataclass(frozen=True)
 class IdleSnapshot:
-    """Wall time [s] and the summed idle time of all CPUs [clock ticks] at one moment."""
+    """Wall time [s], the summed idle time of all CPUs [clock ticks] and the tasks runnable (None
+    where /proc/loadavg cannot be read) at one moment."""
 
     wall: float
     idle_ticks: int
+    runnable: int | None = None
 
 
-def snapshot() -> IdleSnapshot | None:
-    """Now's idle time from /proc/stat's first line (``cpu user nice system idle iowait ...``); None
-    where it cannot be read (not Linux)."""
+def _runnable() -> int | None:
+    """The tasks runnable now, this one among them (/proc/loadavg: ``1.02 0.97 0.80 2/179 1234``)."""
     try:
-        with open("/proc/stat", encoding="ascii") as stat:
-            fields = stat.readline().split()
-        return IdleSnapshot(time.perf_counter(), int(fields[4]) + int(fields[5]))
+        with open("/proc/loadavg", encoding="ascii") as load:
+            return int(load.read().split()[3].split("/")[0])
     except (OSError, IndexError, ValueError):
         return None
 
 
-def free_cores(since: IdleSnapshot | None, now: IdleSnapshot | None, ticks_per_s: float) -> float | None:
-    """Mean number of idle cores between two snapshots, None if unknown or the window is too short."""
+def snapshot() -> IdleSnapshot | None:
+    """Now's idle time from /proc/stat's first line (``cpu user nice system idle iowait ...``) and
+    run queue; None where /proc/stat cannot be read (not Linux)."""
+    try:
+        with open("/proc/stat", encoding="ascii") as stat:
+            fields = stat.readline().split()
+        return IdleSnapshot(time.perf_counter(), int(fields[4]) + int(fields[5]), _runnable())
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def free_cores(since: IdleSnapshot | None, now: IdleSnapshot | None, ticks_per_s: float,
+               cpus: int | None = None) -> float | None:
+    """Mean number of idle cores between two snapshots; over a window shorter than MIN_TICKS, the
+    ``cpus`` (default os.cpu_count()) less the mean of the two run queues (this process's task is
+    one of them, on its own core); None if unknown."""
     if since is None or now is None:
         return None
     window = now.wall - since.wall
     if window * ticks_per_s < MIN_TICKS:
-        return None
+        if since.runnable is None or now.runnable is None:
+            return None
+        return float((cpus or os.cpu_count() or 1) - 0.5 * (since.runnable + now.runnable))
     return (now.idle_ticks - since.idle_ticks) / ticks_per_s / window
 
 

@@ -21,6 +21,17 @@ def test_free_cores_are_idle_seconds_over_the_window():
     assert cores.free_cores(None, since, 100.0) is None and cores.free_cores(since, None, 100.0) is None
 
 
+def test_a_short_window_counts_the_run_queue():
+    """Under MIN_TICKS of wall the free cores are the CPUs less the mean run queue at the window's
+    ends (this process's task included); None where a run queue is unknown."""
+    since = cores.IdleSnapshot(wall=10.0, idle_ticks=5000, runnable=1)
+    assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 1), 100.0, cpus=2) == pytest.approx(1.0)
+    assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2) == pytest.approx(-1.5)
+    assert cores.thread_count(cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2), 2) == 1
+    assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005), 100.0, cpus=2) is None
+    assert cores.free_cores(since, cores.IdleSnapshot(11.0, 5100, 9), 100.0, cpus=2) == pytest.approx(1.0)  # idle time
+
+
 @pytest.mark.parametrize("free, limit, threads", [(None, 2, 2), (0.0, 2, 1), (0.74, 2, 1), (0.76, 2, 2),
                                                   (1.0, 2, 2), (3.0, 2, 2), (1.0, 1, 1), (1.8, 4, 3)])
 def test_one_thread_for_this_process_and_one_per_free_core(free, limit, threads):
@@ -33,6 +44,7 @@ def test_snapshots_read_the_machines_idle_time():
         pytest.skip("/proc/stat cannot be read here (not Linux)")
     second = cores.snapshot()
     assert second.wall >= first.wall and second.idle_ticks >= first.idle_ticks
+    assert second.runnable is None or second.runnable >= 1  # this test's own task is runnable
     assert 1 <= cores.threads_since(first) <= cores.thread_limit()
 
 
