@@ -41,7 +41,7 @@ import numpy as np
 from .factors import PRECISIONS, lu_factors
 from .krylov import gmres, norm as two_norm
 from .registry import Registry
-from .state import sound_speed, to_primitive
+from .state import to_primitive
 
 STEPPERS = Registry("time stepper")
 REFACTOR_CFL_GROWTH = 10.0
@@ -64,16 +64,16 @@ NEWTON_DISSIPATION = 0.75
 
 
 def spectral_sum(disc, U):
-    """sum over a cell's faces of (|un| + a) |face|, with face states the mean of both sides."""
-    fm, g = disc.fm, disc.gamma
-    q = to_primitive(U, g)
-    face = 0.5 * (q[fm.face_owner] + q[fm.face_neighbour])
-    lam = (np.abs(np.einsum("fk,fk->f", face[:, 1:3], fm.face_normal)) + sound_speed(face, g)) * fm.face_length
-    total = np.bincount(fm.face_owner, lam, fm.n_cells) + np.bincount(fm.face_neighbour, lam, fm.n_cells)
-    for faces in fm.boundaries.values():
-        qb = q[faces.owner]
-        lam_b = (np.abs(np.einsum("fk,fk->f", qb[:, 1:3], faces.normal)) + sound_speed(qb, g)) * faces.length
-        total += np.bincount(faces.owner, lam_b, fm.n_cells)
+    """sum over a cell's faces of (|un| + a) |face|, with face states the mean of both sides
+    (``kernels.spectral_sum``; compiled, 1.4 -> 0.2 ms on A2 medium)."""
+    from .kernels import spectral_sum as sums  # numba: not loaded by a case's settings check
+
+    fm = disc.fm
+    boundaries = list(fm.boundaries.values())
+    total = np.empty(fm.n_cells)
+    sums(to_primitive(U, disc.gamma), fm.face_owner, fm.face_neighbour, fm.face_normal, fm.face_length, float(disc.gamma),
+         np.concatenate([b.owner for b in boundaries]), np.concatenate([b.normal for b in boundaries]),
+         np.concatenate([b.length for b in boundaries]), np.cumsum([0] + [len(b.owner) for b in boundaries]), total)
     return total
 
 

@@ -16,6 +16,8 @@ loop (a floating-point sum depends on its order).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .compiled import compiled, compiled_parallel, prange
@@ -161,6 +163,42 @@ def scatter_add(cells, values, out):
 
 
 @compiled
+def _wave_speed(q, cell, other, nx, ny, gamma):
+    """|u.n| + a of the mean of the states of ``cell`` and ``other`` (the same cell at a boundary face)."""
+    rho, u, v, p = (0.5 * (q[cell, 0] + q[other, 0]), 0.5 * (q[cell, 1] + q[other, 1]),
+                    0.5 * (q[cell, 2] + q[other, 2]), 0.5 * (q[cell, 3] + q[other, 3]))
+    return abs(u * nx + v * ny) + math.sqrt(gamma * p / rho)
+
+
+@compiled
+def spectral_sum(q, owner, neighbour, normal, length, gamma, boundary_owner, boundary_normal, boundary_length,
+                 boundary_start, total):
+    """total (C,) = sum over a cell's faces of (|u.n| + a) |f| (``implicit.spectral_sum``): interior
+    faces at the mean of both sides' states (the owners' sums plus the neighbours'), then each
+    boundary's faces at the inside state, one boundary's sums at a time (numpy's bincounts, in
+    their order: the same bits). ``boundary_*``: the boundaries' faces one after the other, boundary
+    b's at boundary_start[b]:boundary_start[b + 1]."""
+    part = np.zeros(total.shape[0])
+    for i in range(total.shape[0]):
+        total[i] = 0.0
+    for f in range(owner.shape[0]):
+        o, n = owner[f], neighbour[f]
+        lam = _wave_speed(q, o, n, normal[f, 0], normal[f, 1], gamma) * length[f]
+        total[o] += lam
+        part[n] += lam
+    for i in range(total.shape[0]):
+        total[i] += part[i]
+    for b in range(boundary_start.shape[0] - 1):
+        for i in range(total.shape[0]):
+            part[i] = 0.0
+        for f in range(boundary_start[b], boundary_start[b + 1]):
+            c = boundary_owner[f]
+            part[c] += _wave_speed(q, c, c, boundary_normal[f, 0], boundary_normal[f, 1], gamma) * boundary_length[f]
+        for i in range(total.shape[0]):
+            total[i] += part[i]
+
+
+@compiled
 def _blended_flux(code, sigma, qa, qb, nx, ny, gamma, out):
     """sigma F(qa, qb) + (1 - sigma) (F(qa) + F(qb))/2 (F the flux ``code``) into out."""
     flux = face_flux(code, qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3], nx, ny, gamma)
@@ -252,6 +290,8 @@ def load():
         interior_residual(0, second_order, one, grad, one, index, index, r, r, np.ones((1, 2)), np.ones(1), 1.4, out)
         boundary_states(second_order, one, grad, one, index, r, out)
     scatter_add(index, one, out)
+    spectral_sum(one, index, index, np.ones((1, 2)), np.ones(1), 1.4, index, np.ones((1, 2)), np.ones(1),
+                 np.array([0, 1]), np.zeros(1))
     for dtype in (np.float64, np.float32):  # the Jacobian's values in either precision (jacobian.py)
         blocks = np.zeros((1, 4, 4), dtype)
         interior_jacobian(0, 1.0, to_conservative(one, 1.4), index, index, np.ones((1, 2)), np.ones(1), 1.4, 1e-8,

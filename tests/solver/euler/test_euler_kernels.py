@@ -161,3 +161,23 @@ def test_parallel_kernels_give_the_bits_of_one_thread():
         for one, many in zip(serial, values(block)):
             assert np.array_equal(one, many)
     assert np.abs(serial[2]).max() > 0 and np.abs(serial[3]).max() > 0
+
+
+def test_the_compiled_spectral_sum_is_the_numpy_sums_to_the_bit():
+    """implicit.spectral_sum (kernels.spectral_sum): sum over a cell's faces of (|u.n| + a) |f|, face
+    states the mean of both sides, boundaries at the inside state, summed as numpy's bincounts were
+    (owners, neighbours, then each boundary): the same bits as those array formulas."""
+    from solver.euler.implicit import spectral_sum
+    from solver.euler.state import sound_speed
+
+    fm, disc = _discretisation()
+    U = to_conservative(_rough_state(fm), GAMMA)
+    q = to_primitive(U, GAMMA)
+    face = 0.5 * (q[fm.face_owner] + q[fm.face_neighbour])
+    lam = (np.abs(np.einsum("fk,fk->f", face[:, 1:3], fm.face_normal)) + sound_speed(face, GAMMA)) * fm.face_length
+    expected = np.bincount(fm.face_owner, lam, fm.n_cells) + np.bincount(fm.face_neighbour, lam, fm.n_cells)
+    for faces in fm.boundaries.values():
+        qb = q[faces.owner]
+        lam_b = (np.abs(np.einsum("fk,fk->f", qb[:, 1:3], faces.normal)) + sound_speed(qb, GAMMA)) * faces.length
+        expected += np.bincount(faces.owner, lam_b, fm.n_cells)
+    assert np.array_equal(spectral_sum(disc, U), expected)
