@@ -42,12 +42,15 @@ def initial_state(centres, inlet_angle_deg, exit_angle_deg, exit_mach, gamma):
     blend = np.clip(x, 0.0, 1.0)
     alpha = np.radians(inlet_angle_deg + blend * (exit_angle_deg - inlet_angle_deg))
     target = _mass_flux(exit_mach, gamma) * np.cos(np.radians(exit_angle_deg)) / np.cos(alpha)
-    lo, hi = np.zeros_like(x), np.ones_like(x)
-    for _ in range(50):  # bisection on all cells at once; mass flux grows with M on [0, 1]
+    # one bisection a distinct target (the cells up- and downstream of the blade share theirs:
+    # 54 % of A2 medium's), on all of them at once; mass flux grows with M on [0, 1]
+    target, cell_target = np.unique(target, return_inverse=True)
+    lo, hi = np.zeros_like(target), np.ones_like(target)
+    for _ in range(50):
         mid = 0.5 * (lo + hi)
         below = _mass_flux(mid, gamma) < target
         lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-    mach = np.minimum(0.5 * (lo + hi), 0.95)
+    mach = np.minimum(0.5 * (lo + hi), 0.95)[cell_target]
     t = 1.0 / total_to_static_temperature_ratio(mach, gamma)
     p = 1.0 / total_to_static_pressure_ratio(mach, gamma)
     speed = mach * np.sqrt(gamma * t)
