@@ -15,8 +15,10 @@ discretisation and the Jacobian pattern, 0.1-0.6 s on A2 medium): free = idle se
 seconds; a solve takes 1 + floor(free + 1 - FREE_CORE) threads, at most the thread limits
 (OMP_NUM_THREADS, MKL_NUM_THREADS or NUMBA_NUM_THREADS as numba and MKL read them). Where the
 window is shorter than MIN_TICKS clock ticks (the idle time's resolution: 10 ms a tick), the
-free cores are the CPUs less the tasks runnable at the window's two ends (/proc/loadavg's fourth
-field, this process's thread among them; their mean). Where neither can be read, all of them.
+free cores are the CPUs less the tasks runnable (/proc/loadavg's fourth field, this process's
+thread among them), the fewer of the counts at the window's two ends: at its start the last
+level's OpenMP threads may still spin (runnable, yet about to sleep). Where neither can be read,
+all of them.
 
 Why the run queue: the compiled set-up (``connectivity.py``) made the window short. A2's ladder
 start (7,274 cells) builds in ~15 ms CPU, medium in ~40 ms; at load 9 four of six windows (three
@@ -69,15 +71,15 @@ def snapshot() -> IdleSnapshot | None:
 def free_cores(since: IdleSnapshot | None, now: IdleSnapshot | None, ticks_per_s: float,
                cpus: int | None = None) -> float | None:
     """Mean number of idle cores between two snapshots; over a window shorter than MIN_TICKS, the
-    ``cpus`` (default os.cpu_count()) less the mean of the two run queues (this process's task is
-    one of them, on its own core); None if unknown."""
+    ``cpus`` (default os.cpu_count()) less the shorter of the two run queues (this process's task
+    is one of them, on its own core); None if unknown."""
     if since is None or now is None:
         return None
     window = now.wall - since.wall
     if window * ticks_per_s < MIN_TICKS:
         if since.runnable is None or now.runnable is None:
             return None
-        return float((cpus or os.cpu_count() or 1) - 0.5 * (since.runnable + now.runnable))
+        return float((cpus or os.cpu_count() or 1) - min(since.runnable, now.runnable))
     return (now.idle_ticks - since.idle_ticks) / ticks_per_s / window
 
 

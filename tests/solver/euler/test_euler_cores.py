@@ -22,12 +22,15 @@ def test_free_cores_are_idle_seconds_over_the_window():
 
 
 def test_a_short_window_counts_the_run_queue():
-    """Under MIN_TICKS of wall the free cores are the CPUs less the mean run queue at the window's
-    ends (this process's task included); None where a run queue is unknown."""
-    since = cores.IdleSnapshot(wall=10.0, idle_ticks=5000, runnable=1)
+    """Under MIN_TICKS of wall the free cores are the CPUs less the shorter run queue of the
+    window's ends (this process's task included: an idle 2-core machine has one free core, where
+    the last level's spinning thread is runnable at the start too); None where one is unknown."""
+    since = cores.IdleSnapshot(wall=10.0, idle_ticks=5000, runnable=2)
     assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 1), 100.0, cpus=2) == pytest.approx(1.0)
-    assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2) == pytest.approx(-1.5)
-    assert cores.thread_count(cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2), 2) == 1
+    assert cores.thread_count(cores.free_cores(since, cores.IdleSnapshot(10.05, 5005, 1), 100.0, cpus=2), 2) == 2
+    loaded = cores.IdleSnapshot(wall=10.0, idle_ticks=5000, runnable=7)
+    assert cores.free_cores(loaded, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2) == pytest.approx(-4.0)
+    assert cores.thread_count(cores.free_cores(loaded, cores.IdleSnapshot(10.05, 5005, 6), 100.0, cpus=2), 2) == 1
     assert cores.free_cores(since, cores.IdleSnapshot(10.05, 5005), 100.0, cpus=2) is None
     assert cores.free_cores(since, cores.IdleSnapshot(11.0, 5100, 9), 100.0, cpus=2) == pytest.approx(1.0)  # idle time
 
