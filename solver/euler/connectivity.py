@@ -1,10 +1,11 @@
 """Compiled (numba) loops of a passage's set-up: the face mesh's node groups and node-neighbour
 stencil, the least-squares gradient's weights and the Jacobian's block pattern.
 
-They replace numpy code that sorted every cell-node incidence pair (A2 medium: ~0.28 M stencil
-pairs from ~0.45 M incidence pairs), built the gradient operators through scipy's COO and
-complex CSR matrices and sorted every listed Jacobian block (``np.unique``); the outputs are those arrays to the bit (the same values summed in the
-same order, no fastmath), in a fraction of the time (see docs/euler.md, "The Passage builds").
+They replace numpy code that sorted every cell-node incidence pair as one array, built the
+gradient operators through scipy's COO and complex CSR matrices and sorted every listed Jacobian
+block (``np.unique``); the outputs are those arrays to the bit (the same values summed in the same
+order, no fastmath) in about a third of the time (A2 medium's ``Passage``: 93-107 -> 32-40 ms
+CPU; docs/euler.md, "The Passage builds compiled").
 Each loop is serial: the set-up runs on one thread (``cores.py`` measures the free cores over it).
 """
 
