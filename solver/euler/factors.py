@@ -150,6 +150,15 @@ def multigrid_solves(precision: str = "single"):
     return MultigridSolves()
 
 
+@LU_SOLVERS.register("schwarz")
+def schwarz_factors(precision: str = "single"):
+    """Restricted additive Schwarz on METIS subdomains with overlap, each factorised by PARDISO
+    (SuperLU without MKL) in ``precision`` (``schwarz.py``). Imported when chosen."""
+    from .schwarz import SchwarzFactors
+
+    return SchwarzFactors(precision)
+
+
 class AutoFactors:
     """PARDISO where MKL loads, else SuperLU; after a PARDISO error, SuperLU for the rest of the
     solve (the failed matrix is factorised again by SuperLU; ``fallback`` holds the error). The

@@ -1,0 +1,157 @@
+"""Restricted additive Schwarz (RAS) preconditioner of the implicit matrix V/dt + J1.
+
+The cells are split by METIS (``pymetis.part_graph`` of the cell graph, ``ordering.cell_graph``)
+into P = ceil(cells / subdomain_cells) parts Omega_i, each grown by ``overlap`` layers of face
+neighbours to Omega_i'. Every factorisation takes the diagonal block A_i = R_i A R_i^T of each
+grown subdomain (R_i: restriction to Omega_i''s unknowns) and factorises it with the sparse LU of
+``factors.py`` (MKL PARDISO where it loads, SuperLU otherwise) in the factors' precision; a solve is
+
+    M^-1 r = sum_i R~_i^T A_i^-1 R_i r,
+
+R~_i^T putting back only the unknowns of Omega_i itself (the restricted form of Cai & Sarkis,
+SIAM J. Sci. Comput. 21, 1999: no overlap summed twice, one fixed non-symmetric linear operator,
+so ``fixed = True`` as for LU factors). Cost and memory per subdomain depend on its size only, so
+both grow linearly with the cells at a fixed ``subdomain_cells``; one subdomain is the full LU.
+
+The partition, the grown subdomains and each A_i's positions in the matrix's blocks are made once,
+from the first matrix (the pattern is fixed); every ``factorise`` gathers the blocks and
+refactorises each subdomain's LU on its analysed pattern.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import pardiso
+from .errors import EulerInputError
+from .ilu import block_matrix
+from .ordering import cell_graph
+
+BLOCK = 4
+SUBDOMAIN_CELLS = 8000
+OVERLAP = 2
+
+
+@dataclass(frozen=True)
+class SchwarzSettings:
+    """Sizes of the subdomains, validated at construction."""
+
+    subdomain_cells: int
+    """Target cells of a subdomain before its overlap [-]; the parts are ceil(cells / this)."""
+    overlap: int
+    """Layers of face neighbours added to every part [-]; 0: block Jacobi on the parts."""
+
+    def __post_init__(self):
+        if not (isinstance(self.subdomain_cells, int) and self.subdomain_cells >= 1):
+            raise EulerInputError(f"schwarz subdomain_cells = {self.subdomain_cells!r} is not allowed; "
+                                  "use an integer >= 1 (e.g. 2000-10000)")
+        if not (isinstance(self.overlap, int) and self.overlap >= 0):
+            raise EulerInputError(f"schwarz overlap = {self.overlap!r} is not allowed; use an integer >= 0 (e.g. 1 or 2)")
+
+
+def partition(graph: sp.csr_matrix, parts: int) -> np.ndarray:
+    """The part (0 .. parts - 1) of every vertex of the symmetric ``graph``, METIS k-way."""
+    if parts == 1:
+        return np.zeros(graph.shape[0], np.int64)
+    import pymetis
+
+    _, membership = pymetis.part_graph(parts, pymetis.CSRAdjacency(graph.indptr, graph.indices))
+    return np.asarray(membership, np.int64)
+
+
+def grow(graph: sp.csr_matrix, inside: np.ndarray, layers: int) -> np.ndarray:
+    """Boolean mask of ``inside`` (mask) and its neighbours ``layers`` deep in ``graph``."""
+    grown = inside.copy()
+    for _ in range(layers):
+        grown |= (graph @ grown.astype(np.int8)) > 0
+    return grown
+
+
+@dataclass(frozen=True)
+class Subdomain:
+    """One grown subdomain: its cells (sorted), the local block pattern of A_i with each block's
+    position in the matrix's blocks, and the local and global unknowns it owns (R~_i)."""
+
+    unknowns: np.ndarray  # global unknowns of the grown cells, cell by cell
+    indptr: np.ndarray
+    indices: np.ndarray
+    positions: np.ndarray  # block k of A_i is block positions[k] of the matrix
+    owned_local: np.ndarray  # local unknowns of the part's own cells
+    owned_global: np.ndarray  # their global unknowns
+
+
+def subdomain(blocks: sp.csr_matrix, cells: np.ndarray, owned: np.ndarray) -> Subdomain:
+    """The Subdomain of the sorted grown ``cells`` of the block-position matrix ``blocks`` (data:
+    block index + 1), owning the boolean ``owned`` (per grown cell)."""
+    local = blocks[cells][:, cells].tocsr()
+    local.sort_indices()
+    lanes = np.arange(BLOCK)
+    own = np.flatnonzero(owned)
+    return Subdomain(unknowns=(BLOCK * cells[:, None] + lanes).ravel(),
+                     indptr=local.indptr.astype(np.int32), indices=local.indices.astype(np.int32),
+                     positions=(local.data - 1).astype(np.int64),
+                     owned_local=(BLOCK * own[:, None] + lanes).ravel(),
+                     owned_global=(BLOCK * cells[own][:, None] + lanes).ravel())
+
+
+def decompose(matrix: sp.bsr_matrix, settings: SchwarzSettings) -> list[Subdomain]:
+    """The grown subdomains of the 4x4-block ``matrix``'s cell graph."""
+    n = matrix.shape[0] // BLOCK
+    graph = cell_graph(matrix)
+    membership = partition(graph, math.ceil(n / settings.subdomain_cells))
+    blocks = sp.csr_matrix((np.arange(1, len(matrix.indices) + 1), matrix.indices, matrix.indptr), shape=(n, n))
+    result = []
+    for part in range(int(membership.max()) + 1):
+        inside = membership == part
+        cells = np.flatnonzero(grow(graph, inside, settings.overlap))
+        result.append(subdomain(blocks, cells, inside[cells]))
+    return result
+
+
+def _lu(precision: str):
+    """A sparse LU of one subdomain: PARDISO where MKL loads, else SuperLU (``factors.py``)."""
+    from .factors import PRECISIONS, SuperLUFactors
+
+    if pardiso.available():
+        return pardiso.PardisoLU(PRECISIONS[precision])
+    return SuperLUFactors(precision)
+
+
+class SchwarzFactors:
+    """``factorise(matrix)`` (4x4-block matrix on a fixed pattern), then ``solve(b)`` = M^-1 b of
+    restricted additive Schwarz (float64 in and out); ``settings`` None: the module's
+    SUBDOMAIN_CELLS and OVERLAP."""
+
+    fixed = True  # one fixed linear operator: GMRES need not keep its directions
+
+    def __init__(self, precision: str = "single", settings: SchwarzSettings | None = None):
+        from .factors import _dtype
+
+        self.dtype = _dtype(precision)
+        self.precision = precision
+        self.matrix_dtype = self.dtype  # assembled in the factors' precision, as the LU factors' matrix
+        self.settings = SchwarzSettings(SUBDOMAIN_CELLS, OVERLAP) if settings is None else settings
+        self.subdomains = None  # from the first matrix
+        self.factors = []
+
+    def factorise(self, matrix):
+        matrix = block_matrix(matrix)
+        if self.subdomains is None:
+            self.subdomains = decompose(matrix, self.settings)
+            self.factors = [_lu(self.precision) for _ in self.subdomains]
+        data = matrix.data
+        for part, lu in zip(self.subdomains, self.factors):
+            size = len(part.indptr) - 1
+            local = sp.bsr_matrix((data[part.positions], part.indices, part.indptr),
+                                  shape=(BLOCK * size, BLOCK * size))
+            lu.factorise(local)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        x = np.empty(len(b))
+        for part, lu in zip(self.subdomains, self.factors):
+            x[part.owned_global] = lu.solve(b[part.unknowns])[part.owned_local]
+        return x
