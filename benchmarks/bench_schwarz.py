@@ -6,10 +6,11 @@
 Each level is solved as the application solves it (the sequenced ladder of ``bench_euler.py``);
 every configuration of every level is a fresh worker process, the configurations of one level
 run one after the other (so that their CPU times are taken in the same minutes). A configuration
-is "pardiso" (the whole matrix's LU) or "CELLS:OVERLAP" (``linear_solver = "schwarz"`` with
-``schwarz.SchwarzSettings(CELLS, OVERLAP)``). Per run, for the last level of the ladder: its
+is "pardiso" (the whole matrix's LU) or "CELLS:OVERLAP" or "CELLS:OVERLAP:coarse"
+(``linear_solver = "schwarz"`` with ``schwarz.SchwarzSettings(CELLS, OVERLAP, coarse)``). Per run, for the last level of the ladder: its
 subdomains, iterations / factorisations / linear solves, the Newton GMRES iterations of every
-Newton step, the CPU seconds in the factorisations and in the preconditioner solves (the
+Newton step, the LU factors' size (PARDISO's own figure, iparm 16 + 17, summed over the
+subdomains; the last factorisation's), the CPU seconds in the factorisations and in the preconditioner solves (the
 library's threads counted: ``time.process_time``), the whole ladder's CPU, the peak resident set
 (MB, kB a cell) and the surface isentropic Mach numbers' RMS and max difference from the level's
 first configuration (the reference: put "pardiso" first). ``--meshes DIR`` keeps the meshes
@@ -66,10 +67,10 @@ def worker(paths, config, exit_mach, out):
         make = lu_factors
     else:
         name = "schwarz"
-        cells, overlap = (int(v) for v in config.split(":"))
+        cells, overlap, *coarse = config.split(":")
 
         def make(_, precision):
-            return SchwarzFactors(precision, SchwarzSettings(cells, overlap))
+            return SchwarzFactors(precision, SchwarzSettings(int(cells), int(overlap), coarse == ["coarse"]))
 
     def factors(solver_name, precision):
         made.append(Timed(make(solver_name, precision)))
@@ -93,6 +94,8 @@ def worker(paths, config, exit_mach, out):
     r, last = ladder.result, made[-1]
     np.save(out, r.wall.mach_is)
     subdomains = getattr(last.factors, "subdomains", None)
+    libraries = last.factors.factors if subdomains is not None else [last.factors]  # the subdomains' LUs, or the LU
+    factors_mb = sum(int(lu.iparm[15]) + int(lu.iparm[16]) for lu in libraries if hasattr(lu, "iparm")) / 1024.0
     print(json.dumps(dict(
         cells=r.cells, converged=r.converged, iterations=r.iterations, factorisations=r.factorisations,
         solves=r.linear_solves, ladder=" + ".join(f"{x.iterations}/{x.factorisations}/{x.linear_solves}"
@@ -100,7 +103,7 @@ def worker(paths, config, exit_mach, out):
         newton=[it for level, it, _ in newton if level == len(made)],
         subdomains=1 if subdomains is None else len(subdomains),
         grown=0 if subdomains is None else int(sum(len(s.unknowns) for s in subdomains) // 4),
-        factorise_cpu=last.factorise_cpu, solve_cpu=last.solve_cpu, cpu=cpu,
+        factors_mb=factors_mb, factorise_cpu=last.factorise_cpu, solve_cpu=last.solve_cpu, cpu=cpu,
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)))
 
 
@@ -120,8 +123,9 @@ def main():
     folder = Path(args.meshes or "/tmp/bench_schwarz_meshes")
     folder.mkdir(parents=True, exist_ok=True)
     print("| level | cells | config | subdomains | grown/cells | ladder (it/LU/solves) | Newton GMRES its "
-          "| factorise CPU [s] | solve CPU [s] | ladder CPU [s] | peak [MB] | peak [kB/cell] | dM RMS | dM max |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| factors [MB] | factorise CPU [s] | solve CPU [s] | ladder CPU [s] | peak [MB] | peak [kB/cell] "
+          "| dM RMS | dM max |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for level in args.levels:
         needed = list(solve_levels("euler", level))
         for name in needed:
@@ -141,7 +145,7 @@ def main():
             reference = mach if reference is None else reference
             diff = mach - reference
             print(f"| {level} | {run['cells']} | {config} | {run['subdomains']} | "
-                  f"{run['grown'] / run['cells']:.2f} | {run['ladder']} | {run['newton']} | "
+                  f"{run['grown'] / run['cells']:.2f} | {run['ladder']} | {run['newton']} | {run['factors_mb']:.0f} | "
                   f"{run['factorise_cpu']:.2f} | {run['solve_cpu']:.2f} | {run['cpu']:.2f} | {run['peak_mb']:.0f} | "
                   f"{run['peak_mb'] * 1024 / run['cells']:.2f} | {np.sqrt(np.mean(diff ** 2)):.1e} | "
                   f"{np.abs(diff).max():.1e} |{'' if run['converged'] else ' NOT CONVERGED'}", flush=True)

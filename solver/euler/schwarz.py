@@ -44,6 +44,8 @@ class SchwarzSettings:
     """Target cells of a subdomain before its overlap [-]; the parts are ceil(cells / this)."""
     overlap: int
     """Layers of face neighbours added to every part [-]; 0: block Jacobi on the parts."""
+    coarse: bool = False
+    """Add the coarse correction (one 4-unknown block a part, Galerkin; see ``CoarseSpace``)."""
 
     def __post_init__(self):
         if not (isinstance(self.subdomain_cells, int) and self.subdomain_cells >= 1):
@@ -51,6 +53,8 @@ class SchwarzSettings:
                                   "use an integer >= 1 (e.g. 2000-10000)")
         if not (isinstance(self.overlap, int) and self.overlap >= 0):
             raise EulerInputError(f"schwarz overlap = {self.overlap!r} is not allowed; use an integer >= 0 (e.g. 1 or 2)")
+        if not isinstance(self.coarse, bool):
+            raise EulerInputError(f"schwarz coarse = {self.coarse!r} is not allowed; use True or False")
 
 
 def partition(graph: sp.csr_matrix, parts: int) -> np.ndarray:
@@ -98,8 +102,8 @@ def subdomain(blocks: sp.csr_matrix, cells: np.ndarray, owned: np.ndarray) -> Su
                      owned_global=(BLOCK * cells[own][:, None] + lanes).ravel())
 
 
-def decompose(matrix: sp.bsr_matrix, settings: SchwarzSettings) -> list[Subdomain]:
-    """The grown subdomains of the 4x4-block ``matrix``'s cell graph."""
+def decompose(matrix: sp.bsr_matrix, settings: SchwarzSettings) -> tuple[np.ndarray, list[Subdomain]]:
+    """The part of every cell and the grown subdomains of the 4x4-block ``matrix``'s cell graph."""
     n = matrix.shape[0] // BLOCK
     graph = cell_graph(matrix)
     membership = partition(graph, math.ceil(n / settings.subdomain_cells))
@@ -109,7 +113,33 @@ def decompose(matrix: sp.bsr_matrix, settings: SchwarzSettings) -> list[Subdomai
         inside = membership == part
         cells = np.flatnonzero(grow(graph, inside, settings.overlap))
         result.append(subdomain(blocks, cells, inside[cells]))
-    return result
+    return membership, result
+
+
+class CoarseSpace:
+    """The coarse correction C = R_0^T A_0^-1 R_0 with A_0 = R_0 A R_0^T (Galerkin), R_0 the sums
+    of each unknown over the cells of a part (4 unknowns a part: the piecewise-constant states,
+    which the interior fluxes of a conservative scheme nearly annihilate, the slow modes of one-level
+    Schwarz). A_0 is dense (4 P unknowns), LU-factorised in double precision."""
+
+    def __init__(self, membership: np.ndarray):
+        n, parts = len(membership), int(membership.max()) + 1
+        rows = (BLOCK * membership[:, None] + np.arange(BLOCK)).ravel()
+        self.restriction = sp.csr_matrix((np.ones(BLOCK * n), (rows, np.arange(BLOCK * n))),
+                                         shape=(BLOCK * parts, BLOCK * n))
+        self.lu = None
+
+    def factorise(self, matrix):
+        import scipy.linalg as sla
+
+        R = self.restriction
+        self.lu = sla.lu_factor((R @ sp.csr_matrix(matrix, dtype=np.float64) @ R.T).toarray())
+
+    def solve(self, r: np.ndarray) -> np.ndarray:
+        """C r."""
+        import scipy.linalg as sla
+
+        return self.restriction.T @ sla.lu_solve(self.lu, self.restriction @ r)
 
 
 def _lu(precision: str):
@@ -137,12 +167,19 @@ class SchwarzFactors:
         self.settings = SchwarzSettings(SUBDOMAIN_CELLS, OVERLAP) if settings is None else settings
         self.subdomains = None  # from the first matrix
         self.factors = []
+        self.coarse = None  # CoarseSpace, with settings.coarse
+        self.matrix = None  # the factorised matrix, kept for the coarse correction's product
 
     def factorise(self, matrix):
         matrix = block_matrix(matrix)
         if self.subdomains is None:
-            self.subdomains = decompose(matrix, self.settings)
+            membership, self.subdomains = decompose(matrix, self.settings)
             self.factors = [_lu(self.precision) for _ in self.subdomains]
+            if self.settings.coarse and len(self.subdomains) > 1:
+                self.coarse = CoarseSpace(membership)
+        if self.coarse is not None:
+            self.coarse.factorise(matrix)
+            self.matrix = matrix
         data = matrix.data
         for part, lu in zip(self.subdomains, self.factors):
             size = len(part.indptr) - 1
@@ -150,8 +187,16 @@ class SchwarzFactors:
                                   shape=(BLOCK * size, BLOCK * size))
             lu.factorise(local)
 
-    def solve(self, b: np.ndarray) -> np.ndarray:
+    def _restricted(self, b: np.ndarray) -> np.ndarray:
         x = np.empty(len(b))
         for part, lu in zip(self.subdomains, self.factors):
             x[part.owned_global] = lu.solve(b[part.unknowns])[part.owned_local]
         return x
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """M^-1 b; with the coarse correction z = C b + M_RAS^-1 (b - A C b) (coarse, then the
+        subdomains on the residual it leaves: M^-1 = C + M_RAS^-1 (I - A C), one fixed operator)."""
+        if self.coarse is None:
+            return self._restricted(b)
+        z = self.coarse.solve(b)
+        return z + self._restricted(b - self.matrix @ z)

@@ -61,6 +61,44 @@ def test_the_operator_is_the_restricted_sum_of_subdomain_inverses():
         assert np.linalg.norm(x - expected) <= tolerance * np.linalg.norm(expected)
 
 
+def test_the_coarse_correction_is_the_galerkin_two_level_operator():
+    """With the coarse space: M^-1 b = C b + M_RAS^-1 (b - A C b), C = R0^T (R0 A R0^T)^-1 R0 with
+    R0 the sums over each part's cells, built here densely from the parts of the solver's own
+    partition: 1e-10 relative in double precision."""
+    matrix = _matrix(refine=2)
+    dense = matrix.toarray()
+    b = np.random.default_rng(6).normal(size=matrix.shape[0])
+    lu = SchwarzFactors("double", SchwarzSettings(100, 1, coarse=True))
+    lu.factorise(matrix)
+    R0 = np.zeros((4 * len(lu.subdomains), matrix.shape[0]))
+    for number, p in enumerate(lu.subdomains):
+        for k in range(4):
+            R0[4 * number + k, p.owned_global[k::4]] = 1.0
+    coarse = R0.T @ np.linalg.solve(R0 @ dense @ R0.T, R0 @ b)
+    residual = b - dense @ coarse
+    expected = coarse.copy()
+    for p in lu.subdomains:
+        local = np.linalg.solve(dense[np.ix_(p.unknowns, p.unknowns)], residual[p.unknowns])
+        expected[p.owned_global] += local[p.owned_local]
+    assert np.linalg.norm(lu.solve(b) - expected) <= 1e-10 * np.linalg.norm(expected)
+
+
+def test_the_coarse_correction_keeps_the_iterations_from_growing_with_the_parts():
+    """GMRES to 1e-6 at CFL 1e4 on 4,032 cells in 41 parts of ~100, one layer of overlap: with
+    the coarse correction in fewer than 0.7 times the iterations of one level (measured: 42
+    against 85; on 1,008 cells in 11 parts 29 against 46, so the one-level count grows with the
+    parts and the two-level one much less)."""
+    matrix = _matrix(refine=6)
+    b = np.random.default_rng(0).normal(size=matrix.shape[0])
+    iterations = {}
+    for coarse in (False, True):
+        lu = SchwarzFactors("single", SchwarzSettings(100, 1, coarse))
+        lu.factorise(matrix)
+        x, iterations[coarse], relative = gmres(matrix.dot, lu.solve, b, 1e-6, 300)
+        assert relative <= 1e-6 and len(lu.subdomains) == 41
+    assert iterations[True] < 0.7 * iterations[False]
+
+
 def test_one_subdomain_is_the_lu_solve_and_refactorises_on_the_pattern():
     """Fewer cells than subdomain_cells: one subdomain, M^-1 = A^-1 (|A x - b| / |b| < 1e-12 in
     double precision), for both matrices of one pattern (the decomposition made once)."""
@@ -93,6 +131,8 @@ def test_it_preconditions_gmres_and_the_overlap_helps():
 def test_bad_settings_are_refused_by_name(cells, overlap, match):
     with pytest.raises(EulerInputError, match=match):
         SchwarzSettings(cells, overlap)
+    with pytest.raises(EulerInputError, match="coarse = 'yes'"):
+        SchwarzSettings(100, 1, "yes")
 
 
 def test_registered_by_name():
