@@ -37,13 +37,17 @@ from bladegen.app.run.sequencing import solve_levels  # noqa: E402
 class Timed:
     """The stepper's factors with the CPU time of their factorisations and solves counted."""
 
-    def __init__(self, factors):
+    def __init__(self, factors, keep=False):
         self.factors = factors
+        self.kept = None  # the last factorised matrix, with ``keep``
         self.fixed = getattr(factors, "fixed", False)
         self.matrix_dtype = factors.matrix_dtype
         self.factorise_cpu = self.solve_cpu = 0.0
+        self.keep = keep
 
     def factorise(self, matrix):
+        if self.keep:
+            self.kept = matrix.copy()
         start = time.process_time()
         self.factors.factorise(matrix)
         self.factorise_cpu += time.process_time() - start
@@ -55,13 +59,13 @@ class Timed:
         return x
 
 
-def worker(paths, config, exit_mach, out):
+def worker(paths, config, exit_mach, out, capture=None):
     from solver.euler import EulerFlowConditions, EulerSettings, implicit
     from solver.euler.factors import lu_factors
     from solver.euler.schwarz import SchwarzFactors, SchwarzSettings
     from solver.euler.sequencing import seed_settings, solve_sequenced
 
-    made, newton = [], []
+    made, newton, captured = [], [], {}
     if config == "pardiso":
         name = "pardiso"
         make = lu_factors
@@ -73,13 +77,15 @@ def worker(paths, config, exit_mach, out):
             return SchwarzFactors(precision, SchwarzSettings(int(cells), int(overlap), coarse == ["coarse"]))
 
     def factors(solver_name, precision):
-        made.append(Timed(make(solver_name, precision)))
+        made.append(Timed(make(solver_name, precision), keep=capture is not None))
         return made[-1]
 
     gmres = implicit.gmres
 
     def counted(*args, **kwargs):
         x, iterations, relative = gmres(*args, **kwargs)
+        if capture is not None and not any(level == len(made) for level, _, _ in newton):
+            captured[len(made)] = args[2].copy()  # the level's first Newton right-hand side
         newton.append((len(made), iterations, relative))
         return x, iterations, relative
 
@@ -93,6 +99,10 @@ def worker(paths, config, exit_mach, out):
     cpu = time.process_time() - cpu
     r, last = ladder.result, made[-1]
     np.save(out, r.wall.mach_is)
+    if capture is not None:
+        matrix = last.kept
+        np.savez(capture, data=matrix.data, indices=matrix.indices, indptr=matrix.indptr, shape=matrix.shape,
+                 rhs=captured[len(made)])
     subdomains = getattr(last.factors, "subdomains", None)
     libraries = last.factors.factors if subdomains is not None else [last.factors]  # the subdomains' LUs, or the LU
     factors_mb = sum(int(lu.iparm[15]) + int(lu.iparm[16]) for lu in libraries if hasattr(lu, "iparm")) / 1024.0
@@ -107,6 +117,66 @@ def worker(paths, config, exit_mach, out):
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)))
 
 
+def operator_figures(capture, configs, rtols=(1e-1, 1e-2, 1e-3)):
+    """Per configuration, on the captured last matrix of a level (V/dt + J1 of its last factorisation)
+    and its first Newton right-hand side: the factors' size, one factorisation's and one
+    application's CPU, and the GMRES iterations on that matrix to each of ``rtols`` (at most 100)."""
+    import scipy.sparse as sp
+
+    from solver.euler import pardiso
+    from solver.euler.krylov import gmres
+    from solver.euler.schwarz import SchwarzFactors, SchwarzSettings
+
+    data = np.load(capture)
+    matrix = sp.bsr_matrix((data["data"], data["indices"], data["indptr"]), shape=tuple(data["shape"]))
+    rhs = data["rhs"]
+    print("| config | subdomains | factors [MB] | factorise CPU [s] | solve CPU [s] | GMRES its to "
+          + " / ".join(f"{r:g}" for r in rtols) + " |")
+    print("|---|---|---|---|---|---|")
+    for config in configs:
+        if config == "pardiso":
+            lu, libraries = pardiso.PardisoLU(np.float32), None
+        else:
+            cells, overlap, *coarse = config.split(":")
+            lu = SchwarzFactors("single", SchwarzSettings(int(cells), int(overlap), coarse == ["coarse"]))
+        lu.factorise(matrix)  # the analysis and decomposition: once a solve, not timed here
+        start = time.process_time()
+        lu.factorise(matrix)
+        factorise = time.process_time() - start
+        start = time.process_time()
+        for _ in range(5):
+            lu.solve(rhs)
+        solve = (time.process_time() - start) / 5
+        libraries = lu.factors if config != "pardiso" else [lu]
+        size = sum(int(f.iparm[15]) + int(f.iparm[16]) for f in libraries if hasattr(f, "iparm")) / 1024.0
+        its = [gmres(matrix.dot, lu.solve, rhs, rtol, 100)[1] for rtol in rtols]
+        print(f"| {config} | {len(libraries)} | {size:.0f} | {factorise:.3f} | {solve:.4f} | "
+              f"{' / '.join(map(str, its))} |", flush=True)
+
+
+def meshes(case, level, folder):
+    """The ladder's level names up to ``level``; their meshes saved in ``folder`` (built if missing)."""
+    needed = list(solve_levels("euler", level))
+    for name in needed:
+        path = folder / f"{Path(case).name}_{name}.npz"
+        if not path.exists():
+            surfaces, mesh = build(case, name)
+            save_mesh(mesh, surfaces, path)
+    return needed
+
+
+def operator_level(args, folder):
+    """``--operator``: capture the last level's matrix (a PARDISO ladder) if not yet saved, then
+    the operator figures of every configuration on it."""
+    capture = Path(args.operator)
+    if not capture.exists():
+        needed = meshes(args.case, args.levels[-1], folder)
+        subprocess.run([sys.executable, __file__, f"--exit-mach={args.exit_mach}", "--config", "pardiso",
+                        "--out", str(folder / "mach_capture.npy"), "--operator", str(capture), "--worker",
+                        *(str(folder / f"{Path(args.case).name}_{n}.npz") for n in needed)], check=True)
+    operator_figures(capture, args.configs)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("case", nargs="?", default=str(ROOT / "cases" / "A2"))
@@ -114,25 +184,24 @@ def main():
     parser.add_argument("--configs", nargs="+", default=["pardiso", "8000:2"])
     parser.add_argument("--exit-mach", type=float, default=EXIT_MACH)
     parser.add_argument("--meshes", default=None)
+    parser.add_argument("--operator", help="capture (once) the last level's last matrix and first Newton "
+                        "right-hand side to this .npz, then print the configurations' operator figures on it")
     parser.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     parser.add_argument("--config", help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        return worker(args.worker, args.config, args.exit_mach, args.out)
+        return worker(args.worker, args.config, args.exit_mach, args.out, args.operator)
     folder = Path(args.meshes or "/tmp/bench_schwarz_meshes")
     folder.mkdir(parents=True, exist_ok=True)
+    if args.operator:
+        return operator_level(args, folder)
     print("| level | cells | config | subdomains | grown/cells | ladder (it/LU/solves) | Newton GMRES its "
           "| factors [MB] | factorise CPU [s] | solve CPU [s] | ladder CPU [s] | peak [MB] | peak [kB/cell] "
           "| dM RMS | dM max |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for level in args.levels:
-        needed = list(solve_levels("euler", level))
-        for name in needed:
-            path = folder / f"{Path(args.case).name}_{name}.npz"
-            if not path.exists():
-                surfaces, mesh = build(args.case, name)
-                save_mesh(mesh, surfaces, path)
+        needed = meshes(args.case, level, folder)
         reference = None
         for config in args.configs:
             out = folder / f"mach_{level}_{config.replace(':', '_')}.npy"

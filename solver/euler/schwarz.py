@@ -120,26 +120,33 @@ class CoarseSpace:
     """The coarse correction C = R_0^T A_0^-1 R_0 with A_0 = R_0 A R_0^T (Galerkin), R_0 the sums
     of each unknown over the cells of a part (4 unknowns a part: the piecewise-constant states,
     which the interior fluxes of a conservative scheme nearly annihilate, the slow modes of one-level
-    Schwarz). A_0 is dense (4 P unknowns), LU-factorised in double precision."""
+    Schwarz). A_0's 4x4 block (p, q) is the sum of A's blocks (i, j) with i in part p and j in part
+    q, summed block by block (no scalar copy of A); A_0 is dense (4 P unknowns), LU-factorised in
+    double precision."""
 
-    def __init__(self, membership: np.ndarray):
-        n, parts = len(membership), int(membership.max()) + 1
-        rows = (BLOCK * membership[:, None] + np.arange(BLOCK)).ravel()
-        self.restriction = sp.csr_matrix((np.ones(BLOCK * n), (rows, np.arange(BLOCK * n))),
-                                         shape=(BLOCK * parts, BLOCK * n))
+    def __init__(self, membership: np.ndarray, matrix: sp.bsr_matrix):
+        self.membership = membership
+        self.parts = int(membership.max()) + 1
+        rows = np.repeat(np.arange(len(matrix.indptr) - 1), np.diff(matrix.indptr))
+        self.block_parts = (membership[rows] * self.parts + membership[matrix.indices]).astype(np.int64)
         self.lu = None
 
-    def factorise(self, matrix):
+    def factorise(self, matrix: sp.bsr_matrix):
         import scipy.linalg as sla
 
-        R = self.restriction
-        self.lu = sla.lu_factor((R @ sp.csr_matrix(matrix, dtype=np.float64) @ R.T).toarray())
+        P = self.parts
+        data = matrix.data.reshape(-1, BLOCK * BLOCK)
+        coarse = np.stack([np.bincount(self.block_parts, data[:, k], P * P) for k in range(BLOCK * BLOCK)], axis=1)
+        coarse = coarse.reshape(P * P, BLOCK, BLOCK)
+        self.lu = sla.lu_factor(coarse.reshape(P, P, BLOCK, BLOCK).transpose(0, 2, 1, 3).reshape(BLOCK * P, BLOCK * P))
 
     def solve(self, r: np.ndarray) -> np.ndarray:
         """C r."""
         import scipy.linalg as sla
 
-        return self.restriction.T @ sla.lu_solve(self.lu, self.restriction @ r)
+        r = r.reshape(-1, BLOCK)
+        sums = np.stack([np.bincount(self.membership, r[:, k], self.parts) for k in range(BLOCK)], axis=1)
+        return sla.lu_solve(self.lu, sums.ravel()).reshape(-1, BLOCK)[self.membership].ravel()
 
 
 def _lu(precision: str):
@@ -176,7 +183,7 @@ class SchwarzFactors:
             membership, self.subdomains = decompose(matrix, self.settings)
             self.factors = [_lu(self.precision) for _ in self.subdomains]
             if self.settings.coarse and len(self.subdomains) > 1:
-                self.coarse = CoarseSpace(membership)
+                self.coarse = CoarseSpace(membership, matrix)
         if self.coarse is not None:
             self.coarse.factorise(matrix)
             self.matrix = matrix
