@@ -117,10 +117,11 @@ def worker(paths, config, exit_mach, out, capture=None):
         peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)))
 
 
-def operator_figures(capture, configs, rtols=(1e-1, 1e-2, 1e-3)):
+def operator_figures(capture, configs, rtols=(1e-1, 1e-2, 1e-3), cap=60):
     """Per configuration, on the captured last matrix of a level (V/dt + J1 of its last factorisation)
     and its first Newton right-hand side: the factors' size, one factorisation's and one
-    application's CPU, and the GMRES iterations on that matrix to each of ``rtols`` (at most 100)."""
+    application's CPU (the mean of 5), and the GMRES iterations on that matrix to each of ``rtols``
+    (at most ``cap``; a single-precision basis, as the Newton steps')."""
     import scipy.sparse as sp
 
     from solver.euler import pardiso
@@ -135,7 +136,7 @@ def operator_figures(capture, configs, rtols=(1e-1, 1e-2, 1e-3)):
     print("|---|---|---|---|---|---|")
     for config in configs:
         if config == "pardiso":
-            lu, libraries = pardiso.PardisoLU(np.float32), None
+            lu = pardiso.PardisoLU(np.float32)
         else:
             cells, overlap, *coarse = config.split(":")
             lu = SchwarzFactors("single", SchwarzSettings(int(cells), int(overlap), coarse == ["coarse"]))
@@ -149,7 +150,7 @@ def operator_figures(capture, configs, rtols=(1e-1, 1e-2, 1e-3)):
         solve = (time.process_time() - start) / 5
         libraries = lu.factors if config != "pardiso" else [lu]
         size = sum(int(f.iparm[15]) + int(f.iparm[16]) for f in libraries if hasattr(f, "iparm")) / 1024.0
-        its = [gmres(matrix.dot, lu.solve, rhs, rtol, 100)[1] for rtol in rtols]
+        its = [gmres(matrix.dot, lu.solve, rhs, rtol, cap, basis_dtype=np.float32)[1] for rtol in rtols]
         print(f"| {config} | {len(libraries)} | {size:.0f} | {factorise:.3f} | {solve:.4f} | "
               f"{' / '.join(map(str, its))} |", flush=True)
 

@@ -91,7 +91,9 @@ class EulerSettings:
     'pardiso' or 'superlu' (sparse LU, see ``factors.py``), 'ilu0' (block ILU(0)-GMRES, compiled
     by numba, see ``incomplete.py``) or 'multigrid' (agglomeration-multigrid-GMRES, MKL, see
     ``multigrid.py``): these two are linear in cells per operation, slower end to end on these meshes;
-    the converged solution is the same with any."""
+    or 'schwarz' (restricted additive Schwarz on METIS subdomains, each LU-factorised, see
+    ``schwarz.py``: slower than 'pardiso' and little less memory on A2); the converged solution is
+    the same with any."""
     factorisation_precision: str = "single"
     """Precision of the sparse LU factors of V/dt + J1: 'single' or 'double' (see ``factors.py``;
     the residual, the updates and the converged solution are double precision either way)."""

@@ -150,10 +150,9 @@ def test_a_schwarz_solve_reaches_the_lu_solves_flow(monkeypatch):
     monkeypatch.setattr(schwarz, "OVERLAP", 1)
     mesh = plate_cascade(n_up=8, n_blade=16, n_down=8, ny=8, cell="triangle")
     conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
-    common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
-    lu = solve_passage(mesh, conditions, EulerSettings(linear_solver="auto", **common))
-    ras = solve_passage(mesh, conditions, EulerSettings(linear_solver="schwarz", **common))
-    assert lu.converged and ras.converged
-    assert lu.cells == 512
+    lu, ras = (solve_passage(mesh, conditions, EulerSettings(linear_solver=name, limiter="none", progress=False,
+                                                             tolerance_orders=10, output_tolerance=1e-14))
+               for name in ("auto", "schwarz"))
+    assert lu.converged and ras.converged and lu.cells == 512
     assert abs(lu.exit_flow_angle_deg - ras.exit_flow_angle_deg) < 1e-6
     assert np.abs(lu.wall.mach_is - ras.wall.mach_is).max() < 1e-6
