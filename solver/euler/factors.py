@@ -20,6 +20,11 @@ takes more steps and the run is several times slower than with PARDISO (see ``in
 A fourth, "multigrid", puts an agglomeration multigrid cycle (ILU(0) smoothing, ``multigrid.py``)
 around the same GMRES solves: 4-13 GMRES iterations a solve instead of ~25, linear cost a cycle,
 but still slower end to end than PARDISO on these meshes (see ``multigrid.py``), so not the default.
+A fifth, "schwarz", is restricted additive Schwarz on METIS parts of ~8,000 cells with two layers
+of overlap, each part's block factorised by PARDISO (``schwarz.py``): one fixed operator as the LU
+is, but on A2 its Newton GMRES iterations grow with the parts and it is slower than PARDISO from
+fine up (finest ladder 54 against 27 s CPU) for 9 % less peak memory (2D fill is n log n: parts
+save only the log), so not the default (docs/euler.md, "Restricted additive Schwarz").
 
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;
 SuperLU's default partial pivoting destroys the ordering: 32x the fill-in and 150x the time,
