@@ -12,6 +12,10 @@ R~_i^T putting back only the unknowns of Omega_i itself (the restricted form of 
 SIAM J. Sci. Comput. 21, 1999: no overlap summed twice, one fixed non-symmetric linear operator,
 so ``fixed = True`` as for LU factors). Cost and memory per subdomain depend on its size only, so
 both grow linearly with the cells at a fixed ``subdomain_cells``; one subdomain is the full LU.
+What that buys on a 2D mesh is small: the LU's fill is ~n log n, so parts save only the log
+(A2 finer, parts of 1,000-16,000 cells: 60-85 % of the whole LU's fill), while the GMRES iterations
+grow with the parts. Measured on A2 (``benchmarks/bench_schwarz.py``, docs/euler.md "Restricted
+additive Schwarz"): slower than PARDISO from the fine level up, finest's peak 9 % lower; not the default.
 
 The partition, the grown subdomains and each A_i's positions in the matrix's blocks are made once,
 from the first matrix (the pattern is fixed); every ``factorise`` gathers the blocks and
@@ -119,8 +123,9 @@ def decompose(matrix: sp.bsr_matrix, settings: SchwarzSettings) -> tuple[np.ndar
 class CoarseSpace:
     """The coarse correction C = R_0^T A_0^-1 R_0 with A_0 = R_0 A R_0^T (Galerkin), R_0 the sums
     of each unknown over the cells of a part (4 unknowns a part: the piecewise-constant states,
-    which the interior fluxes of a conservative scheme nearly annihilate, the slow modes of one-level
-    Schwarz). A_0's 4x4 block (p, q) is the sum of A's blocks (i, j) with i in part p and j in part
+    which the interior fluxes of a conservative scheme nearly annihilate). On the tests' cascade it
+    halves the GMRES iterations of 41 parts; on A2's Newton steps it took off only 1-3 of 20-30, so
+    it is off by default. A_0's 4x4 block (p, q) is the sum of A's blocks (i, j) with i in part p and j in part
     q, summed block by block (no scalar copy of A); A_0 is dense (4 P unknowns), LU-factorised in
     double precision."""
 
@@ -137,7 +142,6 @@ class CoarseSpace:
         P = self.parts
         data = matrix.data.reshape(-1, BLOCK * BLOCK)
         coarse = np.stack([np.bincount(self.block_parts, data[:, k], P * P) for k in range(BLOCK * BLOCK)], axis=1)
-        coarse = coarse.reshape(P * P, BLOCK, BLOCK)
         self.lu = sla.lu_factor(coarse.reshape(P, P, BLOCK, BLOCK).transpose(0, 2, 1, 3).reshape(BLOCK * P, BLOCK * P))
 
     def solve(self, r: np.ndarray) -> np.ndarray:
