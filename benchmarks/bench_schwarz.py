@@ -65,7 +65,9 @@ def worker(paths, config, exit_mach, out, capture=None):
     from solver.euler.schwarz import SchwarzFactors, SchwarzSettings
     from solver.euler.sequencing import seed_settings, solve_sequenced
 
-    made, newton, captured = [], [], {}
+    newton, captured = [], {}
+    made = {"level": 0, "factors": None}  # the last level's factors only: keeping every level's
+    # would hold the coarser levels' LU factors alive and raise the peak
     if config == "pardiso":
         name = "pardiso"
         make = lu_factors
@@ -77,16 +79,19 @@ def worker(paths, config, exit_mach, out, capture=None):
             return SchwarzFactors(precision, SchwarzSettings(int(cells), int(overlap), coarse == ["coarse"]))
 
     def factors(solver_name, precision):
-        made.append(Timed(make(solver_name, precision), keep=capture is not None))
-        return made[-1]
+        made["factors"] = None
+        made["level"] += 1
+        made["factors"] = Timed(make(solver_name, precision), keep=capture is not None)
+        return made["factors"]
 
     gmres = implicit.gmres
 
     def counted(*args, **kwargs):
         x, iterations, relative = gmres(*args, **kwargs)
-        if capture is not None and not any(level == len(made) for level, _, _ in newton):
-            captured[len(made)] = args[2].copy()  # the level's first Newton right-hand side
-        newton.append((len(made), iterations, relative))
+        if capture is not None and not any(level == made["level"] for level, _, _ in newton):
+            captured.clear()
+            captured[made["level"]] = args[2].copy()  # the level's first Newton right-hand side
+        newton.append((made["level"], iterations, relative))
         return x, iterations, relative
 
     implicit.lu_factors, implicit.gmres = factors, counted
@@ -97,12 +102,12 @@ def worker(paths, config, exit_mach, out, capture=None):
     cpu = time.process_time()
     ladder = solve_sequenced(meshes, conditions, settings, first_settings=seed_settings(settings))
     cpu = time.process_time() - cpu
-    r, last = ladder.result, made[-1]
+    r, last = ladder.result, made["factors"]
     np.save(out, r.wall.mach_is)
     if capture is not None:
         matrix = last.kept
         np.savez(capture, data=matrix.data, indices=matrix.indices, indptr=matrix.indptr, shape=matrix.shape,
-                 rhs=captured[len(made)])
+                 rhs=captured[made["level"]])
     subdomains = getattr(last.factors, "subdomains", None)
     libraries = last.factors.factors if subdomains is not None else [last.factors]  # the subdomains' LUs, or the LU
     factors_mb = sum(int(lu.iparm[15]) + int(lu.iparm[16]) for lu in libraries if hasattr(lu, "iparm")) / 1024.0
@@ -110,7 +115,7 @@ def worker(paths, config, exit_mach, out, capture=None):
         cells=r.cells, converged=r.converged, iterations=r.iterations, factorisations=r.factorisations,
         solves=r.linear_solves, ladder=" + ".join(f"{x.iterations}/{x.factorisations}/{x.linear_solves}"
                                                   for x in ladder.levels),
-        newton=[it for level, it, _ in newton if level == len(made)],
+        newton=[it for level, it, _ in newton if level == made["level"]],
         subdomains=1 if subdomains is None else len(subdomains),
         grown=0 if subdomains is None else int(sum(len(s.unknowns) for s in subdomains) // 4),
         factors_mb=factors_mb, factorise_cpu=last.factorise_cpu, solve_cpu=last.solve_cpu, cpu=cpu,
