@@ -23,7 +23,7 @@ but still slower end to end than PARDISO on these meshes (see ``multigrid.py``),
 A fifth, "schwarz", is restricted additive Schwarz on METIS parts of ~8,000 cells with two layers
 of overlap, each part's block factorised by PARDISO (``schwarz.py``): one fixed operator as the LU
 is, but on A2 its Newton GMRES iterations grow with the parts and it is slower than PARDISO from
-fine up (finest ladder 54 against 27 s CPU) for 9 % less peak memory (2D fill is n log n: parts
+fine up (finest ladder 54 against 27 s CPU) for 10 % less peak memory (2D fill is n log n: parts
 save only the log), so not the default (docs/euler.md, "Restricted additive Schwarz").
 
 SuperLU (scipy) with the MMD_AT_PLUS_A ordering and symmetric-mode pivoting (threshold 0.1;

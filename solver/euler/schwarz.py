@@ -15,7 +15,7 @@ both grow linearly with the cells at a fixed ``subdomain_cells``; one subdomain 
 What that buys on a 2D mesh is small: the LU's fill is ~n log n, so parts save only the log
 (A2 finer, parts of 1,000-16,000 cells: 60-85 % of the whole LU's fill), while the GMRES iterations
 grow with the parts. Measured on A2 (``benchmarks/bench_schwarz.py``, docs/euler.md "Restricted
-additive Schwarz"): slower than PARDISO from the fine level up, finest's peak 9 % lower; not the default.
+additive Schwarz"): slower than PARDISO from the fine level up, finest's peak 10 % lower; not the default.
 
 The partition, the grown subdomains and each A_i's positions in the matrix's blocks are made once,
 from the first matrix (the pattern is fixed); every ``factorise`` gathers the blocks and
