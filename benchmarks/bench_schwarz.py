@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from bench_euler import EXIT_MACH, build, load_mesh, save_mesh  # noqa: E402 - after sys.path.insert
-from bladegen.app.run.sequencing import solve_levels  # noqa: E402
+from bladegen.app.run.sequencing import solve_levels  # noqa: E402 - after sys.path.insert
 
 
 class Timed:
