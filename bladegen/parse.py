@@ -64,13 +64,15 @@ THREE_HALVES_RANGE = Interval(-100.0, 100.0, lo_closed=True, hi_closed=True)
 """Allowed nu [b^(-1/2)] of a round nose (bladegen.leading_edge): a circle of radius R needs
 -1 / (2 sqrt(2 R)), -11 at R = 0.001 b."""
 SHOULDER_THICKNESS_RANGE = Interval(-0.5, 0.5, lo_closed=True, hi_closed=True)
-"""Allowed mu [b^(1/2)] of a leading-edge shoulder (bladegen.leading_edge), like root_thickness's
-range (0, 0.5); delta + mu must stay positive too."""
+"""Allowed mu [b^(1/2)] of a leading-edge shoulder (bladegen.leading_edge), as wide as root_thickness's
+range was, (0, 0.5); delta + mu must stay positive too."""
 SHOULDER_WIDTH_RANGE = Interval(0.0, 0.1, hi_closed=True)
 """Allowed w0 [b] of a leading-edge shoulder: a width along the construction line within the nose
 region (the paper's w1 is 0.05-0.12 b)."""
-ROOT_THICKNESS_RANGE = Interval(0.0, 0.5)
-"""Allowed delta [b^(1/2)] of a leading-edge side (the root thickness of eq. 21)."""
+ROOT_THICKNESS_RANGE = Interval(0.0, 1.0)
+"""Allowed delta [b^(1/2)] of a leading-edge side (the root thickness of eq. 21): a nose radius
+delta^2 cos(beta_c) / 2 up to 0.5 b. It was (0, 0.5), radii up to 0.125 b; the Mark II vane of
+NASA CR-168015 (cases/MARKII) has a nose circle of 0.187 b, delta = 0.61 (2026-12-21)."""
 
 
 def is_coordinate_case(data: Mapping[str, Any]) -> bool:

@@ -20,7 +20,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .model import BladeParameters, LeadingEdgeParameters, SplineParameters
+from .model import BladeParameters, LeadingEdgeParameters, SplineParameters, held_root_thickness
+from .nose import nose_circle
+from .scatter import scatter
 
 LEADING_EDGE_EXTENT = 0.1  # [b] x of P1 to start from ...
 NOSE_RADII = 4.0  # ... or this many nose radii, if more
@@ -29,6 +31,7 @@ NOSE_EXTENT = 0.05  # [b] the nose fit takes the points with w below this
 NOSE_DEGREE = 4
 NOSE_SEARCH = 30.0  # [deg] beta_c is sought within this of the inlet angle
 MIN_LOCAL_POINTS = 5
+ROOM_SHARE = 0.5
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
@@ -140,6 +143,12 @@ def start_parameters(suction: np.ndarray, pressure: np.ndarray, counts: tuple[in
     beta_c, delta = nose(suction, pressure, inlet_angle)
     first_x = max(LEADING_EDGE_EXTENT, NOSE_RADII * 0.5 * delta**2 * np.cos(np.radians(beta_c)))
     room = min(suction[-1 if throat_index is None else throat_index, 0], pressure[-1, 0])  # P1 comes before it
+    if not first_x < room:
+        circle = nose_circle(suction, pressure, max(scatter(suction), scatter(pressure)))
+        if circle is not None:
+            beta_c = circle.direction
+            delta = held_root_thickness(circle.circle.radius, beta_c)
+            first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * circle.circle.radius), ROOM_SHARE * room)
     if not first_x < room:
         raise ValueError(f"the points' nose fits the paper's leading edge with radius delta^2/2 = {0.5 * delta**2:.3g} b "
                          f"(delta {delta:.3g}, beta_c {beta_c:.3g} deg), so P1 would lie at x = {first_x:.3g} b, "

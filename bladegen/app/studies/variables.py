@@ -9,7 +9,7 @@ case's data with the variables set to new values (:meth:`DesignSpace.apply`), va
 
 Validation, once, when a space is built (:func:`design_space`): the path must exist in the case
 file and hold a number; lo < hi; both bounds must be accepted by the case parser itself (so each
-key's own range, e.g. root_thickness in (0, 0.5), is defined once, by the parser); for a
+key's own range, e.g. root_thickness in (0, 1), is defined once, by the parser); for a
 ``shape`` space (``bladegen optimise``) the key must be a blade-shape input that is not fixed:
 the cascade (angles, CL or pitch, throat, stagger), the trailing-edge angles and points and the
 throat node stay as they are, so the throat and the flow turning are kept by construction.
