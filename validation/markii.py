@@ -1,6 +1,6 @@
 """The Mark II turbine vane at exit Mach 1.04 against its measured surface pressures (issue 25).
 
-    .venv/bin/python validation/markii.py [--level coarse|medium|fine] [--levels coarse medium fine]
+    .venv/bin/python validation/markii.py [--level coarse|medium|fine] [--levels coarse medium fine] [--case DIR]
 
 Data (validation/markii/README.md): NASA CR-168015 (Hylton, Mihelc, Turner, Nealy & York 1983),
 the Mark II vane of the Allison cascade tests: its profile (Table II) and run 42 (code 5411),
@@ -326,6 +326,8 @@ def main() -> None:
     parser.add_argument("--level", default="medium", choices=("coarse", "medium", "fine"))
     parser.add_argument("--levels", nargs="*", default=None, help="also the grid convergence over these levels")
     parser.add_argument("--out", default=str(REPO / "validation" / "output"))
+    parser.add_argument("--case", default=str(CASE), help="the case to solve (default cases/MARKII; e.g. the case "
+                        "`bladegen fit cases/MARKII` writes, whose frame and axial chord are the file's)")
     args = parser.parse_args()
     taps = read_taps()
     errors = tap_position_errors(surfaces(read_profile()), taps)
@@ -336,7 +338,7 @@ def main() -> None:
     rows = {}
     with tempfile.TemporaryDirectory() as tmp:
         for level in levels:
-            summary, computed = solve(CASE, level, Path(tmp) / level)
+            summary, computed = solve(Path(args.case), level, Path(tmp) / level)
             found = shock(computed, taps["suction"])
             rows[level] = (summary.flow, agreement(computed, taps, found), found, computed)
     Path(args.out).mkdir(parents=True, exist_ok=True)
@@ -354,7 +356,7 @@ def main() -> None:
               f"{sh.model_jump[1]:.3f}), data {sh.data:.3f} +- {sh.data_half_width:.3f} "
               f"(M {sh.data_jump[0]:.3f} -> {sh.data_jump[1]:.3f})")
     s, found, sh, computed = rows[args.level]
-    png = Path(args.out) / f"markii_run42_{args.level}.png"
+    png = Path(args.out) / f"markii_run42_{args.level}{'' if Path(args.case) == CASE else '_' + Path(args.case).name}.png"
     plot(computed, taps, png, f"Mark II vane (NASA CR-168015), run 42: exit Mach 1.04, axial inlet\nbladegen Euler "
          f"({args.level}, {s.cells} cells) against the measured Ps/PT1 (Re2 2.0e6, Tu 6.5 %)\n"
          f"RMS dM suction {found['suction'].rms:.3f} ({found['suction'].away_rms:.3f} away from the shock), pressure "
