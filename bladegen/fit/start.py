@@ -13,6 +13,18 @@
   cubic is unbiased in the curvature to first order in dC/ds, and the window averages noise.
 - Leading edge: beta_c and delta from a linear thickness fit to the nose points (`nose`);
   straight construction lines (e2 = 0) until bladegen.fit.strategy scans e2.
+- A big nose (`_big_nose`): where that nose puts P1 at or beyond the throat (or the trailing edge),
+  the points' nose circle (bladegen.fit.nose), when they show one, is held instead: beta_c the
+  direction of its centre, delta its radius R (bladegen.fit.model.held_root_thickness; both fixed in
+  every later solve, so that the fitted nose curvature is 1 / R), P1 at NOSE_RADII R or
+  LEADING_EDGE_EXTENT but at most ROOM_SHARE of the way to the throat. Where the points show no circle
+  the start refuses the nose (ValueError naming P1's x and the throat's). Measured on the Mark II vane
+  of NASA CR-168015 (cases/MARKII: R = 0.187 b, the throat point at x = 0.435 b; `nose` gave
+  beta_c = -17.7 deg, delta = 1.86, P1 at x = 6.57 b): ROOM_SHARE 0.3 fits it (7 / 6 nodes, 5.3e-4 /
+  2.4e-4 b at most), 0.5 too but worse (7 / 5 nodes, 6.9e-4 / 8.4e-4 b), 0.2, 0.4 and 0.7 build no start
+  (a spline segment turning back in x, or nearly stopping). The nose fitted free from the circle's
+  start instead (beta_c and delta in the solves): 0.566 at ROOM_SHARE 0.5, nose curvature +17 % of
+  the circle's, 0.750 at 0.3, -34 % (docs/fitting.md, "A big nose").
 """
 
 from __future__ import annotations
@@ -21,7 +33,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .model import BladeParameters, LeadingEdgeParameters, SplineParameters, held_root_thickness
-from .nose import nose_circle
+from .nose import MIN_POINTS as MIN_CIRCLE_POINTS, nose_circle
 from .scatter import scatter
 
 LEADING_EDGE_EXTENT = 0.1  # [b] x of P1 to start from ...
@@ -31,7 +43,8 @@ NOSE_EXTENT = 0.05  # [b] the nose fit takes the points with w below this
 NOSE_DEGREE = 4
 NOSE_SEARCH = 30.0  # [deg] beta_c is sought within this of the inlet angle
 MIN_LOCAL_POINTS = 5
-ROOM_SHARE = 0.5
+ROOM_SHARE = 0.3
+"""A big nose's P1 lies at most this share of the way to the throat (module text)."""
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
@@ -137,24 +150,36 @@ def start_spline(points: np.ndarray, indices: np.ndarray, throat_index: int | No
     return SplineParameters(points[indices].copy(), start_angle, start_curvature, end_angle, throat_index)
 
 
+def _big_nose(suction: np.ndarray, pressure: np.ndarray, room: float) -> tuple[LeadingEdgeParameters, float] | None:
+    """(leading edge held to the points' nose circle, x of P1) for a nose too large for `nose` (module
+    text), or None where the points show no nose circle (bladegen.fit.nose)."""
+    circle = nose_circle(suction, pressure, max(scatter(suction), scatter(pressure)))
+    if circle is None:
+        return None
+    radius, angle = circle.circle.radius, circle.direction
+    first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * radius), ROOM_SHARE * room)
+    return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle)), first_x
+
+
 def start_parameters(suction: np.ndarray, pressure: np.ndarray, counts: tuple[int, int], throat_index: int,
                      inlet_angle: float) -> BladeParameters:
-    """Starting parameters for `counts` nodes per surface (suction, pressure)."""
+    """Starting parameters for `counts` nodes per surface (suction, pressure); raises ValueError for a
+    nose that neither `nose` nor the points' nose circle can start (module text)."""
     beta_c, delta = nose(suction, pressure, inlet_angle)
+    leading_edge = LeadingEdgeParameters(beta_c, delta, (0.0, 0.0))
     first_x = max(LEADING_EDGE_EXTENT, NOSE_RADII * 0.5 * delta**2 * np.cos(np.radians(beta_c)))
     room = min(suction[-1 if throat_index is None else throat_index, 0], pressure[-1, 0])  # P1 comes before it
     if not first_x < room:
-        circle = nose_circle(suction, pressure, max(scatter(suction), scatter(pressure)))
-        if circle is not None:
-            beta_c = circle.direction
-            delta = held_root_thickness(circle.circle.radius, beta_c)
-            first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * circle.circle.radius), ROOM_SHARE * room)
-    if not first_x < room:
-        raise ValueError(f"the points' nose fits the paper's leading edge with radius delta^2/2 = {0.5 * delta**2:.3g} b "
-                         f"(delta {delta:.3g}, beta_c {beta_c:.3g} deg), so P1 would lie at x = {first_x:.3g} b, "
-                         f"{NOSE_RADII:g} nose radii back, beyond the {'throat' if throat_index is not None else 'trailing edge'}"
-                         f" at x = {room:.3g} b: a nose this large is outside the leading-edge model")
+        big = _big_nose(suction, pressure, room)
+        if big is None:
+            raise ValueError(f"the points' nose fits the paper's leading edge with radius delta^2/2 = {0.5 * delta**2:.3g} b "
+                             f"(delta {delta:.3g}, beta_c {beta_c:.3g} deg), so P1 would lie at x = {first_x:.3g} b, "
+                             f"{NOSE_RADII:g} nose radii back, beyond the "
+                             f"{'throat' if throat_index is not None else 'trailing edge'} at x = {room:.3g} b, and "
+                             f"the points show no nose circle to hold instead (bladegen.fit.nose: no run of "
+                             f"{MIN_CIRCLE_POINTS} or more points round the front is a circle within their scatter): "
+                             f"a nose this large is outside the leading-edge model")
+        leading_edge, first_x = big
     s_indices, k = node_layout(suction, counts[0], throat_index, first_x)
     p_indices, _ = node_layout(pressure, counts[1], None, first_x)
-    return BladeParameters(LeadingEdgeParameters(beta_c, delta, (0.0, 0.0)),
-                           start_spline(suction, s_indices, k), start_spline(pressure, p_indices, None))
+    return BladeParameters(leading_edge, start_spline(suction, s_indices, k), start_spline(pressure, p_indices, None))

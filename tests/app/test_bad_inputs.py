@@ -586,10 +586,21 @@ def test_fit_of_a_mirrored_cascade_says_what_it_takes(tmp_path, capsys):
 
 def test_fit_of_a_nose_too_large_for_the_leading_edge_model_says_so(tmp_path, capsys):
     """The Mark II vane (cases/MARKII: a nose circle of 0.187 axial chords) ended in an
-    OverflowError traceback inside the fit's start: the nose fit put P1 at x = 6.57 b."""
+    OverflowError traceback inside the fit's start: the nose fit put P1 at x = 6.57 b. Its points'
+    nose circle is now held instead (tests/bladegen/fit/test_fit_big_nose.py); with the circle's
+    points moved +-0.004 cm radially in turn (5.8e-4 b, ten times the points' scatter) there is no
+    circle to hold, and the fit says so."""
     shutil.copytree(CASES / "MARKII", tmp_path / "MARKII")
+    dat = tmp_path / "MARKII" / "blade.dat"
+    title, *rows = dat.read_text().splitlines()
+    xy = np.array([[float(v) for v in row.split()] for row in rows])
+    centre = np.array([1.28, xy[np.argmin(xy[:, 0]), 1]])  # R_LE downstream of the leading-edge point [cm]
+    on = np.nonzero(np.abs(np.linalg.norm(xy - centre, axis=1) - 1.28) < 3e-3)[0]
+    xy[on] = centre + (xy[on] - centre) * (1.0 + 0.004 / 1.28 * (-1.0) ** np.arange(on.size))[:, None]
+    dat.write_text(title + "\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in xy) + "\n")
     err = clear_error(capsys, "fit", tmp_path / "MARKII", "--out", tmp_path / "fitted")
-    assert "P1 would lie at x = 6.57 b" in err and "beyond the throat at x = 0.435 b" in err
+    assert "P1 would lie at x = 6.54 b" in err and "beyond the throat at x = 0.435 b" in err
+    assert "the points show no nose circle to hold instead" in err
     assert "outside the leading-edge model" in err and not (tmp_path / "fitted").exists()
 
 

@@ -1,0 +1,77 @@
+"""A nose too large for the start's nose fit: the Mark II vane of NASA CR-168015 (cases/MARKII, issue 24).
+
+Its nose is a circle of R_LE = 1.280 cm on an axial chord of 6.8544 cm (0.1867 b), its trailing edge blunt
+(the surfaces end 0.37 cm apart, cut obliquely). The start's nose fit put P1 at x = 6.57 b, beyond the
+throat point at x = 0.435 b, and `bladegen fit` refused it; the start now holds the nose to the points'
+nose circle (bladegen.fit.start, `_big_nose`), so every solve keeps the nose curvature 1 / R.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from helpers import CASES
+
+from bladegen.app.case import load_case
+from bladegen.app.fitting import blade_points
+from bladegen.fit import fit_blade
+from bladegen.fit.model import SURFACES
+from bladegen.fit.start import ROOM_SHARE, start_parameters
+from bladegen.fit.throat import measure_throat
+
+R_LE = 1.280 / 6.8544  # [b] Table II's leading-edge radius over the axial chord (validation/markii/README.md)
+
+
+@pytest.fixture(scope="module")
+def markii():
+    return blade_points(load_case(CASES / "MARKII"))
+
+
+def _nose_curvature(leading_edge) -> float:
+    """2 / (delta^2 cos beta_c) [1/b] (bladegen.leading_edge)."""
+    return 2.0 / (leading_edge.root_thickness**2 * math.cos(math.radians(leading_edge.construction_angle)))
+
+
+def test_a_big_nose_starts_held_to_the_points_circle(markii):
+    """The start takes the points' nose circle: its radius that of Table II's heading to 0.5 % (measured
+    +0.22 %: validation/markii.py lays the filled-in arc with the radius going linearly between the
+    table's points, which lie on the circle to 2.2e-3 cm), the nose curvature 1 / R of that circle to
+    round-off, and P1 at most ROOM_SHARE of the way to the throat point on both sides."""
+    throat = measure_throat(markii.suction, markii.pressure[-1] + np.array([0.0, markii.pitch]))
+    start = start_parameters(markii.suction, markii.pressure, (4, 4), throat.index, markii.inlet_angle)
+    radius, angle = start.leading_edge.held_nose
+    assert radius == pytest.approx(R_LE, rel=5e-3)
+    assert abs(angle) < 0.1  # axial inlet, the centre R downstream of the leading-edge point: measured 0.037 deg
+    assert _nose_curvature(start.leading_edge) == pytest.approx(1.0 / radius, rel=1e-12)
+    room = markii.suction[throat.index, 0]
+    assert room == pytest.approx(0.435, abs=1e-3)
+    for name in SURFACES:
+        assert 0.0 < start.spline(name).nodes[0, 0] <= ROOM_SHARE * room + 0.05  # the data point nearest ROOM_SHARE room
+
+
+@pytest.mark.slow  # one fit, 20-36 s CPU at load 3-8
+def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
+    """The fit of the Mark II points: within the deviations measured (module text of bladegen.fit.start;
+    the largest, 4.0e-4 to 7.7e-4 b on the suction side over four runs at load 5-8 (the held fit's path
+    is not bit for bit repeatable under load), at the last point before the suction corner, x = 0.999,
+    or at x = 0.204 where the nose circle ends; 2.4e-4 to 2.8e-4 b on the pressure side, where the
+    circle ends), bound 8e-4 / 3e-4 b: the tolerance 1e-4 b is NOT met (docs/fitting.md, "A big nose");
+    the nose curvature the circle's, 1 / R_LE to 0.5 %; the blunt trailing edge kept: each surface ends
+    at its own corner of the file, no rounding; the slope-of-curvature sign changes reported."""
+    result = fit_blade(markii)
+    assert result.suction.quality.max_deviation <= 8e-4
+    assert result.pressure.quality.max_deviation <= 3e-4
+    assert not result.suction.quality.tolerance_met
+    assert result.held_nose is not None
+    curvature = 2.0 / (result.root_thickness**2 * math.cos(math.radians(result.construction_angle)))
+    assert curvature == pytest.approx(1.0 / R_LE, rel=5e-3)
+    assert result.rounding is None
+    for name, points in zip(SURFACES, (markii.suction, markii.pressure)):
+        fitted = getattr(result, name)
+        assert np.array_equal(fitted.nodes[-1], points[-1])
+        assert set(fitted.quality.slope_sign_changes) == {"points", "plain_fit", "fit"}
+    assert np.linalg.norm(result.suction.nodes[-1] - result.pressure.nodes[-1]) == pytest.approx(0.37 / 6.8544, rel=0.02)
+    text = result.case_toml("MARKII_fitted")
+    assert f"trailing_edge = [{markii.suction[-1, 0]!r}" in text and "[trailing_edge]" not in text
