@@ -9,6 +9,7 @@ nose circle (bladegen.fit.start, `_big_nose`), so every solve keeps the nose cur
 from __future__ import annotations
 
 import math
+import tomllib
 
 import numpy as np
 import pytest
@@ -73,5 +74,7 @@ def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
         assert np.array_equal(fitted.nodes[-1], points[-1])
         assert set(fitted.quality.slope_sign_changes) == {"points", "plain_fit", "fit"}
     assert np.linalg.norm(result.suction.nodes[-1] - result.pressure.nodes[-1]) == pytest.approx(0.37 / 6.8544, rel=0.02)
-    text = result.case_toml("MARKII_fitted")
-    assert f"trailing_edge = [{markii.suction[-1, 0]!r}" in text and "[trailing_edge]" not in text
+    case = tomllib.loads(result.case_toml("MARKII_fitted"))
+    assert "trailing_edge" not in case  # no [trailing_edge] table: neither a rounding nor a designed wedge thickness
+    for name, points in zip(SURFACES, (markii.suction, markii.pressure)):
+        assert np.allclose(case[name]["trailing_edge"], points[-1], rtol=0.0, atol=1e-12)  # written to 12 decimals
