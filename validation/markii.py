@@ -12,11 +12,11 @@ The blade: the table's 60 points with the leading-edge circle of the table's hea
 cm; three table points lie on it, within 2.2e-3 cm) filled in between points 60, 1 and 2, where the
 table jumps 1.3 and 1.6 cm; the blunt trailing edge (R_TE = 0) closed by bladegen's wedge (2.5
 base thicknesses, the default): the coordinate case cases/MARKII, written by write_coordinate_case.
-`bladegen fit` cannot re-express this blade (a thick vane, its nose a circle of 0.187 axial chords,
-its trailing edge blunt and cut obliquely): on the table's points alone it stops with "no
-quartic-spline blade could be started from these points (... a near-cusp)"; with the circle's
-points filled in it fails inside its start (bladegen/fit/start.py node_layout: the nose fit places
-P1 at x = 6.6 axial chords, beyond the trailing edge, and the node layout divides by zero).
+`bladegen fit` re-expresses this blade (a thick vane, its nose a circle of 0.187 axial chords, its trailing
+edge blunt and cut obliquely) with the nose held to the points' circle (docs/fitting.md, "A big nose"):
+8 / 5 nodes, 4.1e-4 / 2.8e-4 b at most (the tolerance 1e-4 b missed at the circle's curvature jumps and the
+suction corner); `--case` solves that fitted case against the taps. Before, with the circle's points
+filled in it failed inside its start (the nose fit placed P1 at x = 6.6 axial chords).
 
 Reported, per surface: the RMS and the largest |M_model - M_measured| at the taps (the model
 interpolated in x/b_x, the taps' axial position), and the suction-surface shock: the position of
