@@ -14,9 +14,9 @@ table jumps 1.3 and 1.6 cm; the blunt trailing edge (R_TE = 0) closed by bladege
 base thicknesses, the default): the coordinate case cases/MARKII, written by write_coordinate_case.
 `bladegen fit` re-expresses this blade (a thick vane, its nose a circle of 0.187 axial chords, its trailing
 edge blunt and cut obliquely) with the nose held to the points' circle (docs/fitting.md, "A big nose"):
-8 / 5 nodes, 4.1e-4 / 2.8e-4 b at most (other runs 6 / 5, 7.7e-4 b: not repeatable; the tolerance 1e-4 b
-missed at the circle's curvature jumps and the
-suction corner); `--case` solves that fitted case against the taps. Before, with the circle's points
+8 / 5 nodes, 4.1e-4 / 2.8e-4 b at most (other runs 6 / 5, 7.7e-4 b: not repeatable; the tolerance
+1e-4 b missed at the circle's curvature jumps and the suction corner); `--case` solves that fitted case
+against the taps. Before, with the circle's points
 filled in it failed inside its start (the nose fit placed P1 at x = 6.6 axial chords).
 
 Reported, per surface: the RMS and the largest |M_model - M_measured| at the taps (the model
