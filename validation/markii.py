@@ -11,13 +11,13 @@ isentropic Mach number is M = sqrt(2/(g-1) ((Ps/PT1)^(-(g-1)/g) - 1)), g = 1.4.
 The blade: the table's 60 points with the leading-edge circle of the table's heading (R_LE = 1.280
 cm; three table points lie on it, within 2.2e-3 cm) filled in between points 60, 1 and 2, where the
 table jumps 1.3 and 1.6 cm; the blunt trailing edge (R_TE = 0) closed by bladegen's wedge (2.5
-base thicknesses, the default): the coordinate case cases/MARKII, written by write_coordinate_case.
-`bladegen fit` re-expresses this blade (a thick vane, its nose a circle of 0.187 axial chords, its trailing
-edge blunt and cut obliquely) with the nose held to the points' circle (docs/fitting.md, "A big nose"):
-8 / 5 nodes, 4.1e-4 / 2.8e-4 b at most (other runs 6 / 5, 7.7e-4 b: not repeatable; the tolerance
-1e-4 b missed at the circle's curvature jumps and the suction corner); `--case` solves that fitted case
-against the taps. Before, with the circle's points
-filled in it failed inside its start (the nose fit placed P1 at x = 6.6 axial chords).
+base thicknesses, the default) from points 30 and 32, the corner's facet (point 31) left to the base
+region (without_corner_facet): the coordinate case cases/MARKII, written by write_coordinate_case.
+`bladegen fit` re-expresses this blade (a thick vane, its nose a circle of 0.187 axial chords, its
+trailing edge blunt and cut obliquely) with the nose held to the points' circle (docs/fitting.md, "A big
+nose"), missing the tolerance 1e-4 b at the circle's curvature jumps; `--case` solves that fitted case
+against the taps. Before, with the circle's points filled in it failed inside its start (the nose fit
+placed P1 at x = 6.6 axial chords).
 
 Reported, per surface: the RMS and the largest |M_model - M_measured| at the taps (the model
 interpolated in x/b_x, the taps' axial position), and the suction-surface shock: the position of
@@ -32,34 +32,37 @@ recompression is spread over two taps and the inviscid shock is a jump, so the l
 differences are at the taps on either side of it. Downstream of it the measured suction Mach
 number stays the viscous flow's (displacement thickness, the base pressure of the blunt edge).
 
-Measured (2026-12-21, default settings; coarse / medium / fine, 9,212 / 18,256 / 35,670 cells;
-medium and fine by the application's grid sequencing): converged on every level, 8.3 / 8.5 / 8.6
-orders (73 iterations on coarse; the last level's 68 / 23 on medium / fine). It used to stall at
+Measured (2026-12-21, default settings; coarse / medium / fine, 9,342 / 18,266 / 35,686 cells;
+medium and fine by the application's grid sequencing): converged on every level, 8.5 / 8.3 / 8.6
+orders (60 iterations on coarse; the last level's 37 / 25 on medium / fine). It used to stall at
 1.8 orders from iteration ~60 on (200 iterations, flagged): full Newton steps at CFL 1e6-1e8 while
 the Venkatakrishnan limiter switched in 90-190 cells a step (at iteration 100: 91 cells, 65 of them
 at x = 1.0-1.25 b_x behind the closure, 26 at the suction shock), a limit cycle of the discrete
 problem with a switching limiter, not of the stepping (the update cap did not bind, no update was
 scaled for positivity, the outlet's mass-averaged axial Mach number is 0.307). The solver now
 freezes the limiter once the residual has stalled under full steps (solver/euler/solve.py
-``_stalled``: coarse at iteration ~70, 1.8 orders); frozen there the problem has a steady solution
+``_stalled``: coarse at iteration 56, 1.6 orders); frozen there the problem has a steady solution
 and Newton converges in a few steps. The freeze point fixes the answer: on coarse, freezing 2
-iterations later (a stall window of 12) moved the surface Mach number by 1.3e-4 RMS (max 1.3e-3),
-freezing at 1.2 orders (iteration 50) by 1.8e-3 RMS (max 0.015, at the shock; the tap figures below
-by at most 0.0008). Frozen at 1.5 orders, while the shock was still walking, it did not converge
-(1.2 orders after 120 iterations).
-- exit angle -72.198 / -72.229 / -72.191 deg, loss Y 0.0814 / 0.0819 / 0.0811, mass error
-  6.5e-11 / 1.1e-11 / 5.6e-11, mass-averaged exit Mach 1.006 on all three (isentropic 1.04 imposed);
-- pressure surface RMS 0.029 / 0.032 / 0.029, largest 0.060 / 0.068 / 0.058 (the last tap,
-  x/b_x 0.93, where the model peaks before the blunt base);
-- suction surface, all 15 taps, RMS 0.187 / 0.209 / 0.216, largest 0.51 / 0.63 / 0.66 (the taps
-  at x/b_x 0.474 and 0.514, inside the measured recompression, where the model is already past
-  its shock); away from the shock and the trailing edge (12 taps) RMS 0.044 / 0.043 / 0.045,
-  largest 0.100 / 0.100 / 0.101 (the tap at 0.552 just after the shock: the model's post-shock
-  Mach 0.1 lower);
-- suction shock: model x/b_x 0.465 / 0.465 / 0.471 (M 1.58 -> 0.82, 1.58 -> 0.81, 1.55 -> 0.82,
-  near normal), data 0.533 +- 0.019 (M 1.29 -> 0.99 between the taps at 0.514 and 0.552; the fall
-  starts after the tap at 0.434, M 1.54): the inviscid shock stands 0.062-0.068 b_x upstream of
-  the measured steepest fall, at the start of the measured recompression.
+iterations later (a stall window of 12) moved the surface Mach number by 8.2e-5 RMS (max 9.6e-4);
+with the facet, freezing at 1.2 orders (iteration 50) moved it by 1.8e-3 RMS (max 0.015, at the
+shock; the tap figures below by at most 0.0008). Frozen at 1.5 orders, while the shock was still
+walking, it did not converge (1.2 orders after 120 iterations).
+- exit angle -72.098 / -72.101 / -72.103 deg, loss Y 0.0755 / 0.0761 / 0.0759, mass error
+  -7.2e-12 / 1.2e-12 / 4.2e-12, mass-averaged exit Mach 1.008 on all three (isentropic 1.04 imposed);
+- pressure surface RMS 0.021 / 0.020 / 0.021, largest 0.035 / 0.034 / 0.035;
+- suction surface, all 15 taps, RMS 0.129 / 0.153 / 0.142, largest 0.41 / 0.51 / 0.47 (the tap
+  at x/b_x 0.514, inside the measured recompression, where the model is already past its shock);
+  away from the shock and the trailing edge (13 taps) RMS 0.053 / 0.054 / 0.054, largest 0.128 /
+  0.132 / 0.131 (the tap at 0.552 just after the shock: the model's post-shock Mach 0.13 lower);
+- suction shock: model x/b_x 0.495 / 0.507 / 0.507 (M 1.45 -> 0.87, 1.39 -> 0.82, 1.39 -> 0.83),
+  data 0.533 +- 0.019 (M 1.29 -> 0.99 between the taps at 0.514 and 0.552; the fall starts after
+  the tap at 0.434, M 1.54): the inviscid shock stands 0.026-0.038 b_x upstream of the measured
+  steepest fall, inside the measured recompression.
+With the facet kept (the case before 2026-12-21, 9,212 / 18,256 / 35,670 cells): exit angle -72.198
+/ -72.229 / -72.191 deg, loss 0.0814 / 0.0819 / 0.0811, pressure RMS 0.029 / 0.032 / 0.029, suction
+15 taps 0.187 / 0.209 / 0.216, 12 taps away from the shock 0.044 / 0.043 / 0.045 (the same 12 taps
+now: 0.055 / 0.056 / 0.056, the taps at 0.434 and 0.552 either side of a stronger shock), the shock
+at 0.465 / 0.465 / 0.471 (validation/markii_base.py and docs/euler.md: why).
 """
 
 from __future__ import annotations
@@ -164,14 +167,30 @@ def selig_loop(side: dict[str, np.ndarray]) -> np.ndarray:
     return np.vstack([side["suction"][::-1], side["pressure"][1:]])
 
 
+def without_corner_facet(loop: np.ndarray) -> np.ndarray:
+    """The loop without its first point, point 31: the table's suction surface ends in a facet,
+    point 30 -> 31, 0.047 cm long (0.0069 b_x) and 0.006 cm deep, turned 7.1 deg from the surface's
+    last chord (-75.4 deg -> -82.6 deg in the cascade frame), a chamfer of the base's corner. Kept,
+    the quintic loop spline overshoots the chords upstream of it by up to 2.5 deg of direction (the
+    wall turns towards the flow at x/b_x 0.97-0.985 where the chords do not) and the closure starts
+    along the facet; the inviscid flow follows the wall (Prandtl-Meyer to 0.2-0.7 deg, validation/
+    markii_base.py): a bump to M 1.29 at x/b_x 0.966 and a dip to 1.15 at 0.984 before the corner.
+    The facet lies inside the boundary layer's displacement thickness at the trailing edge
+    (an estimate: the 1/7-power turbulent flat plate over the suction surface's 2.32 b_x at Re2 2.0e6
+    on b_x or on a chord twice as long gives delta* = 0.005-0.006 b_x, 5-6 times its depth), so the
+    outer flow does not see it: the case leaves it to the base region, closed from point 30."""
+    return loop[1:]
+
+
 def write_coordinate_case(directory: Path) -> None:
     """cases/MARKII: blade.dat (cm, cascade frame) and case.toml."""
     points = read_profile()
     side = surfaces(points)
-    loop = selig_loop(side)
+    loop = without_corner_facet(selig_loop(side))
     directory.mkdir(parents=True, exist_ok=True)
     (directory / "blade.dat").write_text(
-        "Mark II vane, NASA CR-168015 Table II with its leading-edge circle (cm, cascade frame)\n"
+        "Mark II vane, NASA CR-168015 Table II with its leading-edge circle, point 31 (the base's corner facet) "
+        "left to the base (cm, cascade frame)\n"
         + "\n".join(f"{x:.6f} {y:.6f}" for x, y in loop) + "\n")
     (directory / "case.toml").write_text(tomlkit.dumps(_case_document()))
 
@@ -181,9 +200,10 @@ def _case_document() -> tomlkit.TOMLDocument:
     document = tomlkit.document()
     for line in ("The Mark II turbine vane of NASA CR-168015 (Hylton et al. 1983) at run 42 (code 5411).",
                  "Written by validation/markii.py (write_coordinate_case) from validation/markii/vane_table2.csv:",
-                 f"Table II's 60 points in cm, cascade frame, with the leading-edge circle R_LE = {R_LE} cm filled in",
-                 f"every {ARC_STEP_DEG:g} deg between points 60, 1 and 2. The blunt trailing edge (points 31, 32) is",
-                 "closed by the default wedge. Conditions: Table VIII, run 42; spacing 12.974 cm."):
+                 f"Table II's points in cm (all 60 but point 31, below), cascade frame, the leading-edge circle R_LE = {R_LE} cm filled in",
+                 f"every {ARC_STEP_DEG:g} deg between points 60, 1 and 2. The blunt trailing edge is closed by the",
+                 "default wedge from points 30 and 32: point 31, the corner's 0.047 cm facet, is left to the base",
+                 "(markii.without_corner_facet). Conditions: Table VIII, run 42; spacing 12.974 cm."):
         document.add(tomlkit.comment(line))
     document.add("name", "MARKII")
     document.add("description", "Mark II vane (NASA CR-168015), run 42: exit Mach 1.04, axial inlet")
@@ -234,10 +254,18 @@ TRAILING_EDGE_ZONE = 0.98  # [x/b_x] taps downstream of it sit at the blunt base
 
 def computed_surfaces(out_dir: Path) -> dict[str, np.ndarray]:
     """{surface: (n, 2) x/b_x, isentropic Mach} from surface.csv (bladegen's frame: leading edge at
-    the origin, lengths in axial chords of the blade as solved, trailing-edge wedge included)."""
+    the origin, lengths in axial chords of the blade as solved, trailing-edge wedge included), x
+    over the table's b_x (the case's axial chord ends at point 30: chord_ratio)."""
     from bladegen.app.review.compare import read_columns
 
-    return {name: np.column_stack([c["x"], c["mach_is"]]) for name, c in read_columns(out_dir / "surface.csv").items()}
+    return {name: np.column_stack([c["x"] * chord_ratio(), c["mach_is"]])
+            for name, c in read_columns(out_dir / "surface.csv").items()}
+
+
+def chord_ratio() -> float:
+    """The case's axial chord over the table's b_x (point 30's x over point 31's: 0.99911)."""
+    points = read_profile()
+    return float(np.ptp(without_corner_facet(selig_loop(surfaces(points)))[:, 0]) / np.ptp(points[:, 0]))
 
 
 def _on_taps(curve: np.ndarray, x: np.ndarray) -> np.ndarray:
