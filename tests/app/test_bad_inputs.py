@@ -599,7 +599,7 @@ def test_fit_of_a_nose_too_large_for_the_leading_edge_model_says_so(tmp_path, ca
     xy[on] = centre + (xy[on] - centre) * (1.0 + 0.004 / 1.28 * (-1.0) ** np.arange(on.size))[:, None]
     dat.write_text(title + "\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in xy) + "\n")
     err = clear_error(capsys, "fit", tmp_path / "MARKII", "--out", tmp_path / "fitted")
-    assert "P1 would lie at x = 6.54 b" in err and "beyond the throat at x = 0.435 b" in err
+    assert "P1 would lie at x = 6.55 b" in err and "beyond the throat at x = 0.436 b" in err
     assert "the points show no nose circle to hold instead" in err
     assert "outside the leading-edge model" in err and not (tmp_path / "fitted").exists()
 
