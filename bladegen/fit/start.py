@@ -19,7 +19,8 @@
   every later solve, so that the fitted nose curvature is 1 / R), P1 at NOSE_RADII R or
   LEADING_EDGE_EXTENT but at most ROOM_SHARE of the way to the throat. Where the points show no circle
   the start refuses the nose (ValueError naming P1's x and the throat's). Measured on the Mark II vane
-  of NASA CR-168015 (cases/MARKII: R = 0.187 b, the throat point at x = 0.435 b; `nose` gave
+  of NASA CR-168015 (cases/MARKII with its corner facet, before task LE: R = 0.187 b, the throat point at
+  x = 0.435 b; one fit each, so subject to the run-to-run spread of docs/fitting.md, "A big nose"; `nose` gave
   beta_c = -17.7 deg, delta = 1.86, P1 at x = 6.57 b): ROOM_SHARE 0.3 fits it (7 / 6 nodes, 5.3e-4 /
   2.4e-4 b at most), 0.5 too but worse (7 / 5 nodes, 6.9e-4 / 8.4e-4 b), 0.2, 0.4 and 0.7 build no start
   (a spline segment turning back in x, or nearly stopping). The nose fitted free from the circle's

@@ -1,7 +1,7 @@
 """A nose too large for the start's nose fit: the Mark II vane of NASA CR-168015 (cases/MARKII, issue 24).
 
-Its nose is a circle of R_LE = 1.280 cm on an axial chord of 6.8544 cm (0.1867 b), its trailing edge blunt
-(the surfaces end 0.37 cm apart, cut obliquely). The start's nose fit put P1 at x = 6.57 b, beyond the
+Its nose is a circle of R_LE = 1.280 cm on an axial chord of 6.85 cm (0.187 b), its trailing edge blunt
+(the surfaces end 0.375 cm apart, at Table II's points 30 and 32, cut obliquely). The start's nose fit put P1 at x = 6.57 b, beyond the
 throat point at x = 0.435 b, and `bladegen fit` refused it; the start now holds the nose to the points'
 nose circle (bladegen.fit.start, `_big_nose`), so every solve keeps the nose curvature 1 / R.
 """
@@ -22,7 +22,8 @@ from bladegen.fit.model import SURFACES
 from bladegen.fit.start import ROOM_SHARE, start_parameters
 from bladegen.fit.throat import measure_throat
 
-R_LE = 1.280 / 6.8544  # [b] Table II's leading-edge radius over the axial chord (validation/markii/README.md)
+R_LE = 1.280 / 6.8483  # [b] Table II's leading-edge radius over the case's axial chord (to point 30: the
+# corner facet, point 31, is left to the base; validation/markii.py without_corner_facet)
 
 
 @pytest.fixture(scope="module")
@@ -54,13 +55,13 @@ def test_a_big_nose_starts_held_to_the_points_circle(markii):
 
 @pytest.mark.slow  # one fit, 20-36 s CPU at load 3-8
 def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
-    """The fit of the Mark II points: within the deviations measured (module text of bladegen.fit.start;
-    the largest, 4.0e-4 to 7.7e-4 b on the suction side over four runs at load 5-8 (the held fit's path
-    is not bit for bit repeatable under load), at the last point before the suction corner, x = 0.999,
-    or at x = 0.204 where the nose circle ends; 2.4e-4 to 2.8e-4 b on the pressure side, where the
-    circle ends), bound 8e-4 / 3e-4 b: the tolerance 1e-4 b is NOT met (docs/fitting.md, "A big nose");
-    the nose curvature the circle's, 1 / R_LE to 0.5 %; the blunt trailing edge kept: each surface ends
-    at its own corner of the file, no rounding; the slope-of-curvature sign changes reported."""
+    """The fit of the Mark II points within the deviations measured (docs/fitting.md, "A big nose"): on this
+    case 6.6e-4 b (suction, x = 0.2045, after the nose circle's curvature jump) and 2.5e-4 b (pressure, where
+    the circle ends); with the corner facet still in the file, 4.0e-4 to 7.7e-4 and 2.4e-4 to 2.8e-4 b over
+    seven runs (the held fit's path is not repeatable from run to run). Bound 8e-4 / 3e-4 b: the tolerance
+    1e-4 b is NOT met. The nose curvature the circle's, 1 / R_LE to 0.5 % (measured +0.22 %); the blunt
+    trailing edge kept: each surface ends at its own corner of the file, no rounding, no [trailing_edge];
+    the slope-of-curvature sign changes reported."""
     result = fit_blade(markii)
     assert result.suction.quality.max_deviation <= 8e-4
     assert result.pressure.quality.max_deviation <= 3e-4
@@ -73,7 +74,6 @@ def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
         fitted = getattr(result, name)
         assert np.array_equal(fitted.nodes[-1], points[-1])
         assert set(fitted.quality.slope_sign_changes) == {"points", "plain_fit", "fit"}
-    assert np.linalg.norm(result.suction.nodes[-1] - result.pressure.nodes[-1]) == pytest.approx(0.37 / 6.8544, rel=0.02)
     case = tomllib.loads(result.case_toml("MARKII_fitted"))
     assert "trailing_edge" not in case  # no [trailing_edge] table: neither a rounding nor a designed wedge thickness
     for name, points in zip(SURFACES, (markii.suction, markii.pressure)):
