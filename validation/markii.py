@@ -1,6 +1,6 @@
 """The Mark II turbine vane at exit Mach 1.04 against its measured surface pressures (issue 25).
 
-    .venv/bin/python validation/markii.py [--level coarse|medium|fine] [--levels coarse medium fine]
+    .venv/bin/python validation/markii.py [--level coarse|medium|fine] [--levels coarse medium fine] [--case DIR]
 
 Data (validation/markii/README.md): NASA CR-168015 (Hylton, Mihelc, Turner, Nealy & York 1983),
 the Mark II vane of the Allison cascade tests: its profile (Table II) and run 42 (code 5411),
@@ -13,11 +13,11 @@ cm; three table points lie on it, within 2.2e-3 cm) filled in between points 60,
 table jumps 1.3 and 1.6 cm; the blunt trailing edge (R_TE = 0) closed by bladegen's wedge (2.5
 base thicknesses, the default) from points 30 and 32, the corner's facet (point 31) left to the base
 region (without_corner_facet): the coordinate case cases/MARKII, written by write_coordinate_case.
-`bladegen fit` cannot re-express this blade (a thick vane, its nose a circle of 0.187 axial chords,
-its trailing edge blunt and cut obliquely): on the table's points alone it stops with "no
-quartic-spline blade could be started from these points (... a near-cusp)"; with the circle's
-points filled in it fails inside its start (bladegen/fit/start.py node_layout: the nose fit places
-P1 at x = 6.6 axial chords, beyond the trailing edge, and the node layout divides by zero).
+`bladegen fit` re-expresses this blade (a thick vane, its nose a circle of 0.187 axial chords, its
+trailing edge blunt and cut obliquely) with the nose held to the points' circle (docs/fitting.md, "A big
+nose"), missing the tolerance 1e-4 b at the circle's curvature jumps; `--case` solves that fitted case
+against the taps. Before, with the circle's points filled in it failed inside its start (the nose fit
+placed P1 at x = 6.6 axial chords).
 
 Reported, per surface: the RMS and the largest |M_model - M_measured| at the taps (the model
 interpolated in x/b_x, the taps' axial position), and the suction-surface shock: the position of
@@ -355,6 +355,8 @@ def main() -> None:
     parser.add_argument("--level", default="medium", choices=("coarse", "medium", "fine"))
     parser.add_argument("--levels", nargs="*", default=None, help="also the grid convergence over these levels")
     parser.add_argument("--out", default=str(REPO / "validation" / "output"))
+    parser.add_argument("--case", default=str(CASE), help="the case to solve (default cases/MARKII; e.g. the case "
+                        "`bladegen fit cases/MARKII` writes, whose frame and axial chord are the file's)")
     args = parser.parse_args()
     taps = read_taps()
     errors = tap_position_errors(surfaces(read_profile()), taps)
@@ -365,7 +367,7 @@ def main() -> None:
     rows = {}
     with tempfile.TemporaryDirectory() as tmp:
         for level in levels:
-            summary, computed = solve(CASE, level, Path(tmp) / level)
+            summary, computed = solve(Path(args.case), level, Path(tmp) / level)
             found = shock(computed, taps["suction"])
             rows[level] = (summary.flow, agreement(computed, taps, found), found, computed)
     Path(args.out).mkdir(parents=True, exist_ok=True)
@@ -383,7 +385,7 @@ def main() -> None:
               f"{sh.model_jump[1]:.3f}), data {sh.data:.3f} +- {sh.data_half_width:.3f} "
               f"(M {sh.data_jump[0]:.3f} -> {sh.data_jump[1]:.3f})")
     s, found, sh, computed = rows[args.level]
-    png = Path(args.out) / f"markii_run42_{args.level}.png"
+    png = Path(args.out) / f"markii_run42_{args.level}{'' if Path(args.case) == CASE else '_' + Path(args.case).name}.png"
     plot(computed, taps, png, f"Mark II vane (NASA CR-168015), run 42: exit Mach 1.04, axial inlet\nbladegen Euler "
          f"({args.level}, {s.cells} cells) against the measured Ps/PT1 (Re2 2.0e6, Tu 6.5 %)\n"
          f"RMS dM suction {found['suction'].rms:.3f} ({found['suction'].away_rms:.3f} away from the shock), pressure "
