@@ -47,7 +47,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "validation"))
 import markii  # noqa: E402 - after sys.path.insert
-from solver.gas import prandtl_meyer  # noqa: E402
+from solver.gas import prandtl_meyer  # noqa: E402 - after sys.path.insert
 
 START = 0.93  # [x/b, the case's axial chord, 0.09 % under b_x] the Prandtl-Meyer comparison starts here (M 1.22-1.24)
 BUMP_WINDOW = (0.94, 0.985)  # [x/b] where the bump and the dip lay (the case with the corner facet)

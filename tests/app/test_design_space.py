@@ -41,7 +41,7 @@ def test_key_paths():
     ("suction.end_angle", (-66, -64), "trailing-edge angle"),
     ("pressure.end_angle", (-57, -56), "trailing-edge angle"),
     ("suction.nodes[2][0]", (0.55, 0.57), "throat circle"),
-    ("leading_edge.suction.root_thickness", (0.05, 0.6), r"bound 0.6 is outside the key's own range: .*root_thickness"),
+    ("leading_edge.suction.root_thickness", (0.05, 1.2), r"bound 1.2 is outside the key's own range: .*root_thickness"),
     ("suction.nodes[1][0]", (0.05, 0.3), "bound 0.05 is outside the key's own range: .*increase strictly"),
     ("suction.start_angle", (3.0, 3.0), "lo < hi"),
 ])
