@@ -74,6 +74,12 @@ ROOT_THICKNESS_RANGE = Interval(0.0, 1.0)
 delta^2 cos(beta_c) / 2 up to 0.5 b. It was (0, 0.5), radii up to 0.125 b; the Mark II vane of
 NASA CR-168015 (cases/MARKII) has a nose circle of 0.187 b, delta = 0.61 (2026-12-21)."""
 
+CONSTRUCTION_Y_RANGE = Interval(-10.0, 10.0, lo_closed=True, hi_closed=True)
+"""Allowed y [b] of a leading-edge construction point: ten axial chords either side, far beyond any nose's
+construction parabola (Table 1's |Yc| are at most 0.41 b, B1's and B2's pressure side; the big-nose fit
+bounds e2 to 30 1/b, so |Yc - e1 Xc| <= 1.2 b at Xc = 0.2: bladegen.fit.start.BIG_NOSE_E2_BOUND), but it
+refuses the -3e38 b that fit wrote before that bound (issue 24)."""
+
 
 def is_coordinate_case(data: Mapping[str, Any]) -> bool:
     """True when the case takes its blade from a coordinate file (it has a [blade] table)."""
@@ -184,7 +190,8 @@ def _parse_leading_edge_side(t: Table) -> LeadingEdgeSide:
     width = None
     if shoulder != 0.0 or "shoulder_width" in t.data:
         width = t.number("shoulder_width", SHOULDER_WIDTH_RANGE)  # required with a shoulder
-    return LeadingEdgeSide(construction_point=t.point("construction_point", Interval(0.0, 1.0)),
+    return LeadingEdgeSide(construction_point=t.point("construction_point", Interval(0.0, 1.0),
+                                                      y_interval=CONSTRUCTION_Y_RANGE),
                            root_thickness=root_thickness,
                            three_halves_thickness=t.number("three_halves_thickness", THREE_HALVES_RANGE, default=0.0),
                            shoulder_thickness=shoulder, shoulder_width=width,

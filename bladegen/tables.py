@@ -172,8 +172,9 @@ class Table:
             self.fail(label, value, f"out of range; expected {expected}")
         return value
 
-    def as_point(self, label: str, value: Any, x_interval: Interval | None = None) -> tuple[float, float]:
-        """A pair [x, y] of finite numbers [b], x in ``x_interval``."""
+    def as_point(self, label: str, value: Any, x_interval: Interval | None = None,
+                 y_interval: Interval | None = None) -> tuple[float, float]:
+        """A pair [x, y] of finite numbers [b], x in ``x_interval`` and y in ``y_interval``."""
         expected = "a point [x, y] of two finite numbers"
         if not isinstance(value, list) or len(value) != 2:
             self.fail(label, value, f"expected {expected}")
@@ -183,6 +184,8 @@ class Table:
         x, y = float(value[0]), float(value[1])
         if x_interval is not None and x not in x_interval:
             self.fail(label, value, f"point x out of range; expected x {x_interval}")
+        if y_interval is not None and y not in y_interval:
+            self.fail(label, value, f"point y out of range; expected y {y_interval}")
         return (x, y)
 
     # keys -----------------------------------------------------------------------------------
@@ -206,10 +209,10 @@ class Table:
         return self.absent(key, default, f"an integer >= {lo}")
 
     def point(self, key: str, x_interval: Interval | None = None,
-              default: Any = MISSING) -> tuple[float, float]:
+              default: Any = MISSING, y_interval: Interval | None = None) -> tuple[float, float]:
         """Point ``key`` [x, y], or ``default`` when absent."""
         if key in self.data:
-            return self.as_point(key, self.data[key], x_interval)
+            return self.as_point(key, self.data[key], x_interval, y_interval)
         return self.absent(key, default, "a point [x, y]")
 
     def string(self, key: str, default: Any = MISSING, empty: bool = False) -> str:

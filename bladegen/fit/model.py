@@ -38,7 +38,7 @@ from bladegen.parse import SHOULDER_THICKNESS_RANGE, SHOULDER_WIDTH_RANGE, THREE
 from bladegen.polycurve import PiecewiseCurve
 from bladegen.quartic import fit_quartic
 from bladegen.surface import Surface
-from bladegen.errors import ThroatError
+from bladegen.errors import LeadingEdgeError, ThroatError
 from bladegen.throat import place_throat_node, place_throat_node_on_arc
 from bladegen.trailing_edge import TrailingEdgeArc, TrailingEdgeEllipse
 
@@ -115,6 +115,10 @@ class LeadingEdgeParameters:
     circle_widths: tuple[float | None, float | None] | None = None
     """wc [b] of the held circle's run on the suction and the pressure side (bladegen.leading_edge,
     bladegen.fit.nose.NoseCircle.run_widths; None: no run on that side), held; None: no runs."""
+    e2_bound: float | None = None
+    """[1/b] the largest |e2| of either side that builds a blade (a big nose, bladegen.fit.start._big_nose:
+    with P1 inside the nose circle the misfit flattens towards e2 -> -infinity and the solves ran away there);
+    beyond it `build_leading_edge` refuses, so the solves retreat from it; None: unbounded."""
 
     def circle_width(self, side: int) -> float | None:
         """wc [b] of side 0 (suction) or 1 (pressure); None without a run there."""
@@ -484,6 +488,10 @@ def build_leading_edge(name: str, leading_edge: LeadingEdgeParameters, spline: B
     """The surface `name` ("suction" or "pressure"): its leading edge on the solved spline.
     Raises bladegen.leading_edge.LeadingEdgeError when the construction has no solution."""
     side = SURFACES.index(name)
+    bound = leading_edge.e2_bound
+    if bound is not None and not abs(leading_edge.e2[side]) <= bound:
+        raise LeadingEdgeError(f"the {name} construction parabola's e2 = {leading_edge.e2[side]:.6g} 1/b is beyond "
+                               f"the bound +-{bound:g} 1/b")
     curve = LeadingEdgeSide.build(leading_edge.construction_angle, leading_edge.construction_point(side),
                                   leading_edge.root_thickness, SIDE[name], spline.coefficients[0], name,
                                   leading_edge.nu(side), leading_edge.mu(side), leading_edge.w0(side),

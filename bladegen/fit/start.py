@@ -46,6 +46,9 @@ NOSE_SEARCH = 30.0  # [deg] beta_c is sought within this of the inlet angle
 MIN_LOCAL_POINTS = 5
 ROOM_SHARE = 0.3
 """A big nose's P1 lies at most this share of the way to the throat (module text)."""
+BIG_NOSE_E2_BOUND = 30.0
+"""[1/b] |e2| of a big nose's construction parabolas at most this (bladegen.fit.model.LeadingEdgeParameters.e2_bound;
+module text)."""
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
@@ -159,7 +162,8 @@ def _big_nose(suction: np.ndarray, pressure: np.ndarray, room: float) -> tuple[L
         return None
     radius, angle = circle.circle.radius, circle.direction
     first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * radius), ROOM_SHARE * room)
-    return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle)), first_x
+    return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle),
+                                 e2_bound=BIG_NOSE_E2_BOUND), first_x
 
 
 def start_parameters(suction: np.ndarray, pressure: np.ndarray, counts: tuple[int, int], throat_index: int,

@@ -228,6 +228,8 @@ BAD = {
                        ["[leading_edge.suction] root_thickness = 1.2", "(0, 1)"]),
     "construction point x": ({("leading_edge", "pressure", "construction_point"): [1.2, -0.05]},
                              ["[leading_edge.pressure] construction_point = [1.2, -0.05]", "x in (0, 1)"]),
+    "construction point y": ({("leading_edge", "suction", "construction_point"): [0.2, -3.07e38]},
+                             ["[leading_edge.suction] construction_point = [0.2, -3.07e+38]", "y in [-10, 10]"]),
     "missing table": ({("leading_edge",): DELETE}, ["[leading_edge] is missing"]),
     "unknown table": ({("cascad",): {"inlet_angle": 0.0}}, ["[cascad]", 'did you mean "cascade"']),
     "nodes order": ({("suction", "nodes"): [[0.1, 0.07], [0.2856, 0.02], [0.05, 0.1]]},
