@@ -6,7 +6,14 @@
    START_NODES (the paper's four) when left out, the suction throat node at the throat point.
 3. The least-squares fit of the normal distances (bladegen.fit.strategy, .solve), the throat
    node placed on the circle by the throat solver in every evaluation, so the fitted cascade has
-   the throat o.
+   the throat o. Where the refinement of step 5 would take its warm route (the data's scatter,
+   bladegen.fit.refine.warm_scatter) and the fit has lost the nose after its stage 2 (refine.nose_found),
+   that fit is kept as it is, stages 3-4 not run: the warm route then fits afresh with one more node
+   first and only compares with it (refine.WARM_SCATTER). Measured on the 38 staged fits of
+   tests/bladegen/fit (the bench_fit --real files among them): a nose lost after stage 2 was lost after stage 4 too
+   (the real A2 file delta -25.9 -> 430, A2 with a circular nose of radius 0.008 b -108 -> -72), and no
+   nose found after stage 2 was lost later; the real A2 file so saves 296 of its 2,623 residual
+   evaluations with the same fit after it, bit for bit.
 4. A round nose: when a surface misses the tolerance and its points on the leading-edge curve
    deviate by more than NOSE_ABOVE times both the data's scatter (bladegen.fit.scatter) and
    the surface's other points (RMS distances), and the fit's leading edge is one a case can hold
@@ -84,7 +91,8 @@ from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
-from .refine import MAX_NODES, Attempt, Refinement, bic, deviations, nose_found, refine
+from .refine import (MAX_NODES, Attempt, Refinement, bic, deviations, leading_edge_found, nose_found, refine,
+                     warm_scatter)
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -259,21 +267,22 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     round_nose = False
     staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
-    def fresh(counts: tuple[int, int], rounded: bool | None = None):
+    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
-        with nu free (`rounded`; default: as chosen)."""
+        with nu free (`rounded`; default: as chosen); `lost`: bladegen.fit.strategy.fit_leading_edges'."""
         if counts not in staged:
             start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
             staged[counts] = fit_splines(data, throat, start)
         splines = staged[counts]
         return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
-                                 else splines)
+                                 else splines, lost=lost)
 
-    try:
-        solution = fresh(counts)
+    floors = {name: scatter(data[name]) for name in SURFACES}
+    try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
+        solution = fresh(counts, lost=(lambda fit: not leading_edge_found(fit)) if nodes is None and warm_scatter(
+            floors, float(tolerance)) else None)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
-    floors = {name: scatter(data[name]) for name in SURFACES}
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
                                      and _nose_misfit(solution, name, floors[name]) for name in SURFACES):
         try:
