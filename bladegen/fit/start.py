@@ -26,6 +26,14 @@
   (a spline segment turning back in x, or nearly stopping). The nose fitted free from the circle's
   start instead (beta_c and delta in the solves): 0.566 at ROOM_SHARE 0.5, nose curvature +17 % of
   the circle's, 0.750 at 0.3, -34 % (docs/fitting.md, "A big nose").
+  Its construction parabolas are bounded, |e2| <= BIG_NOSE_E2_BOUND (bladegen.fit.model.LeadingEdgeParameters
+  .e2_bound: beyond it no blade is built, so the solves retreat): with P1 inside the nose circle (the Mark II's
+  suction P1 at x = 0.06-0.13 b, R = 0.187 b) the parabola turning to vertical approaches a limit shape, the
+  misfit flattens towards e2 -> -infinity, and the unbounded solves ran away along it (e2 = -7.7e39, the case's
+  construction point y -3e38 b, issue 24), which round-off then steered differently from run to run. The bound is
+  the extent of the e2 scan (bladegen.fit.strategy, E2_STEP E2_STEPS = 30 1/b). Measured on cases/MARKII (one
+  BLAS thread, load 1-4; docs/fitting.md, "A big nose", 2026-12-21 late): bounds 3, 10, 30 1/b (and 15, 20: see
+  there) all end with finite e2 inside them; 30 keeps the pressure side (2.39e-4 b, main 2.4e-4 to 2.5e-4).
 """
 
 from __future__ import annotations

@@ -19,8 +19,9 @@ from bladegen.app.case import load_case
 from bladegen.app.fitting import blade_points
 from bladegen.fit import fit_blade
 from bladegen.fit.model import SURFACES
-from bladegen.fit.start import ROOM_SHARE, start_parameters
+from bladegen.fit.start import BIG_NOSE_E2_BOUND, ROOM_SHARE, start_parameters
 from bladegen.fit.throat import measure_throat
+from bladegen.parse import CONSTRUCTION_Y_RANGE
 
 R_LE = 1.280 / 6.8483  # [b] Table II's leading-edge radius over the case's axial chord (to point 30: the
 # corner facet, point 31, is left to the base; validation/markii.py without_corner_facet)
@@ -29,6 +30,11 @@ R_LE = 1.280 / 6.8483  # [b] Table II's leading-edge radius over the case's axia
 @pytest.fixture(scope="module")
 def markii():
     return blade_points(load_case(CASES / "MARKII"))
+
+
+@pytest.fixture(scope="module")
+def markii_fit(markii):
+    return fit_blade(markii)
 
 
 def _nose_curvature(leading_edge) -> float:
@@ -53,18 +59,17 @@ def test_a_big_nose_starts_held_to_the_points_circle(markii):
         assert 0.0 < start.spline(name).nodes[0, 0] <= ROOM_SHARE * room + 0.05  # the data point nearest ROOM_SHARE room
 
 
-@pytest.mark.slow  # one fit, 20-36 s CPU at load 3-8
-def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
-    """The fit of the Mark II points within the deviations measured (docs/fitting.md, "A big nose"): on this
-    case 6.6e-4 b (suction, x = 0.2045, after the nose circle's curvature jump) and 2.5e-4 b (pressure, where
-    the circle ends); with the corner facet still in the file, 4.0e-4 to 7.7e-4 and 2.4e-4 to 2.8e-4 b over
-    seven runs (the held fit's path is not repeatable from run to run). Bound 8e-4 / 3e-4 b: the tolerance
+@pytest.mark.slow  # one fit, 22-27 s CPU at load 1-3
+def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii, markii_fit):
+    """The fit of the Mark II points within the deviations measured (docs/fitting.md, "A big nose"): with the
+    construction parabolas bounded (bladegen.fit.start.BIG_NOSE_E2_BOUND) 7.24e-4 b (suction) and 2.39e-4 b
+    (pressure), the same in five runs (one and default BLAS threads). Bound 7.5e-4 / 2.5e-4 b: the tolerance
     1e-4 b is NOT met. The nose curvature the circle's, 1 / R_LE to 0.5 % (measured +0.22 %); the blunt
     trailing edge kept: each surface ends at its own corner of the file, no rounding, no [trailing_edge];
     the slope-of-curvature sign changes reported."""
-    result = fit_blade(markii)
-    assert result.suction.quality.max_deviation <= 8e-4
-    assert result.pressure.quality.max_deviation <= 3e-4
+    result = markii_fit
+    assert result.suction.quality.max_deviation <= 7.5e-4
+    assert result.pressure.quality.max_deviation <= 2.5e-4
     assert not result.suction.quality.tolerance_met
     assert result.held_nose is not None
     curvature = 2.0 / (result.root_thickness**2 * math.cos(math.radians(result.construction_angle)))
@@ -78,3 +83,25 @@ def test_the_mark_ii_fit_keeps_its_nose_and_blunt_trailing_edge(markii):
     assert "trailing_edge" not in case  # no [trailing_edge] table: neither a rounding nor a designed wedge thickness
     for name, points in zip(SURFACES, (markii.suction, markii.pressure)):
         assert np.allclose(case[name]["trailing_edge"], points[-1], rtol=0.0, atol=1e-12)  # written to 12 decimals
+
+
+@pytest.mark.slow  # two fits (one shared), 22-27 s CPU each at load 1-3
+def test_the_mark_ii_construction_parabolas_are_bounded_and_the_fit_repeats(markii, markii_fit, tmp_path):
+    """Issue 24: the suction parabola ran away to e2 = -7.7e39 (a construction point y of -3e38 b in the case)
+    and the fit differed from run to run. Now |e2| <= BIG_NOSE_E2_BOUND on both sides (measured: -2.06 and
+    +2.51 1/b), the construction points within the case key's range, the written case loads, and a second fit
+    of the same points gives the same parameters and case text, bit for bit."""
+    e1 = math.tan(math.radians(markii_fit.construction_angle))
+    for name in SURFACES:
+        x, y = getattr(markii_fit, name).construction_point
+        assert np.isfinite(y) and y in CONSTRUCTION_Y_RANGE
+        assert abs((y - e1 * x) / x**2) <= BIG_NOSE_E2_BOUND
+    (tmp_path / "MARKII_fitted").mkdir()
+    (tmp_path / "MARKII_fitted" / "case.toml").write_text(markii_fit.case_toml("MARKII_fitted"))
+    loaded = load_case(tmp_path / "MARKII_fitted")
+    assert loaded.blade.leading_edge.suction.construction_point == markii_fit.suction.construction_point
+    again = fit_blade(markii)
+    assert again.case_toml("MARKII_fitted") == markii_fit.case_toml("MARKII_fitted")
+    for name in SURFACES:
+        assert np.array_equal(getattr(again, name).nodes, getattr(markii_fit, name).nodes)
+        assert getattr(again, name).construction_point == getattr(markii_fit, name).construction_point
