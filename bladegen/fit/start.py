@@ -31,9 +31,10 @@
   suction P1 at x = 0.06-0.13 b, R = 0.187 b) the parabola turning to vertical approaches a limit shape, the
   misfit flattens towards e2 -> -infinity, and the unbounded solves ran away along it (e2 = -7.7e39, the case's
   construction point y -3e38 b, issue 24), which round-off then steered differently from run to run. The bound is
-  the extent of the e2 scan (bladegen.fit.strategy, E2_STEP E2_STEPS = 30 1/b). Measured on cases/MARKII (one
-  BLAS thread, load 1-4; docs/fitting.md, "A big nose", 2026-12-21 late): bounds 3, 10, 30 1/b (and 15, 20: see
-  there) all end with finite e2 inside them; 30 keeps the pressure side (2.39e-4 b, main 2.4e-4 to 2.5e-4).
+  the extent of the e2 scan (bladegen.fit.strategy, E2_STEP E2_STEPS = 30 1/b). Measured on cases/MARKII (one fit
+  each, one BLAS thread; docs/fitting.md, "A big nose", 2026-12-21 late): with 30 the suction e2 ends at -2.06 1/b,
+  inside the bound, 7.24e-4 / 2.39e-4 b at most, the same bytes run after run; 15 and 20 end on the bound (20:
+  5.80e-4 / 2.44e-4 b), 3 and 10 inside it but the pressure side at 3.47e-4 b.
 """
 
 from __future__ import annotations
