@@ -26,6 +26,15 @@
   (a spline segment turning back in x, or nearly stopping). The nose fitted free from the circle's
   start instead (beta_c and delta in the solves): 0.566 at ROOM_SHARE 0.5, nose curvature +17 % of
   the circle's, 0.750 at 0.3, -34 % (docs/fitting.md, "A big nose").
+  Its construction parabolas are bounded, |e2| <= BIG_NOSE_E2_BOUND (bladegen.fit.model.LeadingEdgeParameters
+  .e2_bound: beyond it no blade is built, so the solves retreat): with P1 inside the nose circle (the Mark II's
+  suction P1 at x = 0.06-0.13 b, R = 0.187 b) the parabola turning to vertical approaches a limit shape, the
+  misfit flattens towards e2 -> -infinity, and the unbounded solves ran away along it (e2 = -7.7e39, the case's
+  construction point y -3e38 b, issue 24), which round-off then steered differently from run to run. The bound is
+  the extent of the e2 scan (bladegen.fit.strategy, E2_STEP E2_STEPS = 30 1/b). Measured on cases/MARKII (one fit
+  each, one BLAS thread; docs/fitting.md, "A big nose", 2026-12-21 late): with 30 the suction e2 ends at -2.06 1/b,
+  inside the bound, 7.24e-4 / 2.39e-4 b at most, the same bytes run after run; 15 and 20 end on the bound (20:
+  5.80e-4 / 2.44e-4 b), 3 and 10 inside it but the pressure side at 3.47e-4 b.
 """
 
 from __future__ import annotations
@@ -46,6 +55,9 @@ NOSE_SEARCH = 30.0  # [deg] beta_c is sought within this of the inlet angle
 MIN_LOCAL_POINTS = 5
 ROOM_SHARE = 0.3
 """A big nose's P1 lies at most this share of the way to the throat (module text)."""
+BIG_NOSE_E2_BOUND = 30.0
+"""[1/b] |e2| of a big nose's construction parabolas at most this (bladegen.fit.model.LeadingEdgeParameters.e2_bound;
+module text)."""
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
@@ -159,7 +171,8 @@ def _big_nose(suction: np.ndarray, pressure: np.ndarray, room: float) -> tuple[L
         return None
     radius, angle = circle.circle.radius, circle.direction
     first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * radius), ROOM_SHARE * room)
-    return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle)), first_x
+    return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle),
+                                 e2_bound=BIG_NOSE_E2_BOUND), first_x
 
 
 def start_parameters(suction: np.ndarray, pressure: np.ndarray, counts: tuple[int, int], throat_index: int,
