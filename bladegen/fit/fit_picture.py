@@ -3,6 +3,8 @@ curvature of the interpolated points against the fitted blade's."""
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from bladegen.blade_pictures import COLOURS
@@ -11,6 +13,8 @@ from bladegen.pyplot import plt
 from .interpolation import PointCurve
 from .model import SURFACES
 from .result import FitResult
+
+TITLE_WIDTH = 150  # characters a line of the figure's title (13 in wide at 11 pt)
 
 SAMPLES_PER_PART = 400
 NOSE = 0.05  # [b] the curvature panels' scale leaves out the nose, where |C| reaches 1 / (nose radius)
@@ -93,7 +97,8 @@ def plot_fit(result: FitResult, path, title: str = "") -> None:
     ax.set_title("deviation along the surfaces (+ to the left walking LE -> TE)", fontsize=9)
     for ax, name in zip(axes[1], SURFACES):
         _curvature_panel(ax, result, name)
-    fig.suptitle(title or "bladegen fit: quartic-spline blade fitted to the points", fontsize=11)
+    # wrapped: a list of failed checks ran past both edges of the figure (the Mark II fit)
+    fig.suptitle(textwrap.fill(title or "bladegen fit: quartic-spline blade fitted to the points", TITLE_WIDTH), fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
