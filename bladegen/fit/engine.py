@@ -206,13 +206,12 @@ def _misfit(solution: Solution) -> float:
 
 
 def _solved(data: dict[str, np.ndarray], throat: ThroatCircle, starts: list) -> list[Solution]:
-    """The solves from `starts` that build a blade whose leading-edge keys lie in the case's ranges;
-    a held nose's beta_c and delta are left out of the solve (their columns would be zero)."""
+    """The solves from `starts` that build a blade whose leading-edge keys lie in the case's ranges
+    (a held nose's beta_c and delta left out of each: bladegen.fit.model.LeadingEdgeParameters.held_slots)."""
     trials = []
     for start in starts:
-        free = None if start.leading_edge.held_nose is None else np.arange(2, start.vector().size)
         try:
-            trial = solve(data, throat, start, free=free)
+            trial = solve(data, throat, start)
         except ValueError:
             continue
         if trial.parameters.leading_edge.in_case_range():

@@ -127,7 +127,14 @@ class LeadingEdgeParameters:
     @property
     def free_size(self) -> int:
         """Parameters the fit moves: `size` less beta_c and delta where the nose is held."""
-        return self.size - (0 if self.held_nose is None else 2)
+        return self.size - len(self.held_slots)
+
+    @property
+    def held_slots(self) -> tuple[int, ...]:
+        """Indices in the vector (`vector`, first in the blade's) that no solve may move: beta_c and delta of
+        a held nose, read from `held_nose` (`with_vector` ignores them, so their Jacobian columns are only the
+        round-off of rebuilding the same blade; docs/fitting.md, "A held nose's beta_c and delta")."""
+        return () if self.held_nose is None else (0, 1)
 
     @property
     def size(self) -> int:

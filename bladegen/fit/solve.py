@@ -111,7 +111,8 @@ class Problem:
                  free: np.ndarray | None = None, splines_only: bool = False, fairness: dict | None = None,
                  ends: dict | None = None):
         """`points`: {surface: (N, 2)} for the surfaces fitted; `free`: indices of the parameter
-        vector the fit moves (default all); the rest keep their values in `template`;
+        vector the fit moves (default all), less the held slots of the leading edge
+        (bladegen.fit.model.LeadingEdgeParameters.held_slots); the rest keep their values in `template`;
         `splines_only`: fit the splines alone (SplineCurve, no leading edge; `free` must then
         hold no leading-edge parameter); `ends`: {surface: bladegen.fit.model.ArcEnd} of the surfaces
         that end on a rounded trailing edge's arc (their splines built one by one)."""
@@ -122,7 +123,8 @@ class Problem:
         self.names = tuple(name for name in SURFACES if name in points)
         self.points, self.throat, self.template = points, throat, template
         self.base = template.vector()
-        self.free = np.arange(self.base.size) if free is None else np.asarray(free, dtype=int)
+        free = np.arange(self.base.size) if free is None else np.asarray(free, dtype=int)
+        self.free = free[~np.isin(free, template.leading_edge.held_slots)]  # a held nose's beta_c, delta never free
         n_le, n_s, n_p = template.sizes
         self.n_le = n_le  # the first parameters of the vector: beta_c, delta, e2 (and nu) of both sides
         moves = [SURFACES] * 2 + [("suction",), ("pressure",)] * (n_le // 2 - 1) + [("suction",)] * n_s + [("pressure",)] * n_p
