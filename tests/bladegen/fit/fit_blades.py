@@ -11,6 +11,9 @@ from helpers import CASES, SHARED
 from bladegen.app.cli import main
 from bladegen.coordinates import read_coordinates
 from bladegen.fit import BladePoints
+from bladegen.fit.model import ThroatCircle
+from bladegen.fit.start import start_parameters
+from bladegen.fit.throat import measure_throat
 
 KIOCK = SHARED / "validation" / "kiock"
 KIOCK_STAGGER = 33.3  # [deg] chord frame -> cascade frame, clockwise (Kiock README)
@@ -29,6 +32,16 @@ def exported(name: str, out: Path) -> tuple[np.ndarray, np.ndarray]:
     """The suction and pressure points of blade.dat written by `bladegen design cases/<name>`."""
     assert main(["--quiet", "design", str(CASES / name), "--out", str(out)]) == 0
     return split_selig(read_coordinates(out / name / "blade.dat"))
+
+
+def exported_start(name: str, cascade, out: Path) -> tuple[dict, ThroatCircle, object]:
+    """({"suction", "pressure": points}, throat circle, the fit's start with four nodes per surface) of the
+    blade.dat `bladegen design cases/<name>` writes; `cascade` the case's (its pitch and inlet angle)."""
+    suction, pressure = exported(name, out)
+    centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
+    measured = measure_throat(suction, centre)
+    start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
+    return {"suction": suction, "pressure": pressure}, ThroatCircle(centre, measured.radius), start
 
 
 def with_noise(points: np.ndarray, sigma: float, seed: int) -> np.ndarray:

@@ -14,12 +14,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from fit_blades import exported
+from fit_blades import exported_start
 
-from bladegen.fit.model import SURFACES, ThroatCircle
+from bladegen.fit.model import SURFACES
 from bladegen.fit.solve import Problem
-from bladegen.fit.start import start_parameters
-from bladegen.fit.throat import measure_throat
 
 CENTRAL_STEP = 1e-5
 AGREEMENT = 1e-5  # of a column's largest entry
@@ -29,12 +27,7 @@ AGREEMENT = 1e-5  # of a column's largest entry
 def a1_start(paper_cases, tmp_path_factory):
     """The A1 points as `bladegen design` writes them, its throat circle and the fit's starting
     parameters (four nodes per surface)."""
-    suction, pressure = exported("A1", tmp_path_factory.mktemp("a1"))
-    cascade = paper_cases["A1"].blade.cascade
-    centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
-    measured = measure_throat(suction, centre)
-    start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
-    return {"suction": suction, "pressure": pressure}, ThroatCircle(centre, measured.radius), start
+    return exported_start("A1", paper_cases["A1"].blade.cascade, tmp_path_factory.mktemp("a1"))
 
 
 def _central(problem: Problem, x: np.ndarray) -> np.ndarray:

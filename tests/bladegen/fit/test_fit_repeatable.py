@@ -21,13 +21,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fit_blades import exported
+from fit_blades import exported_start
 from helpers.real_blade import write_real_case
 
-from bladegen.fit.model import ThroatCircle
 from bladegen.fit.solve import Problem
-from bladegen.fit.start import start_parameters
-from bladegen.fit.throat import measure_throat
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -35,12 +32,7 @@ REPO = Path(__file__).resolve().parents[3]
 @pytest.fixture(scope="module")
 def a1_start(paper_cases, tmp_path_factory):
     """The A1 points `bladegen design` writes, its throat circle and the fit's start (four nodes per surface)."""
-    suction, pressure = exported("A1", tmp_path_factory.mktemp("a1"))
-    cascade = paper_cases["A1"].blade.cascade
-    centre = pressure[-1] + np.array([0.0, cascade.resolved_pitch])
-    measured = measure_throat(suction, centre)
-    start = start_parameters(suction, pressure, (4, 4), measured.index, cascade.inlet_angle)
-    return {"suction": suction, "pressure": pressure}, ThroatCircle(centre, measured.radius), start
+    return exported_start("A1", paper_cases["A1"].blade.cascade, tmp_path_factory.mktemp("a1"))
 
 
 def test_a_held_nose_frees_neither_beta_c_nor_delta(a1_start):
