@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import cores
 from .conditions import EulerFlowConditions, EulerSettings
 from .initial import guessed_state
 from .solve import EulerResult, Passage, solve_passage, state_from_result
@@ -111,7 +112,11 @@ def transferred_state(source: Passage, U: np.ndarray, target: Passage) -> np.nda
 
 
 def reference_residual(passage: Passage, settings: EulerSettings) -> float:
-    """The density-residual RMS of the guessed start on ``passage``'s mesh (a direct solve's r0)."""
+    """The density-residual RMS of the guessed start on ``passage``'s mesh (a direct solve's r0).
+    ``solve_sequenced`` evaluates it on the level's threads (``cores.using(passage.threads)``, as
+    its solve): outside that block the kernels ran on all of numba's, two at load 8-10 where the
+    solve had chosen one, and took 57-65 ms CPU on A2 medium against 20-32 ms (three ladders of
+    each in the same minutes); the kernels' bits do not depend on the count."""
     U0 = guessed_state(passage.mesh, passage.fm.centres, passage.conditions)
     residual = passage.disc.evaluate(U0, settings.second_order).residual
     return float(np.sqrt(np.mean((residual[:, 0] / passage.fm.areas) ** 2)))
@@ -144,8 +149,10 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
         else:
             initial = transferred_state(previous, U, passage)
             previous = U = None  # the coarser level's face mesh and discretisation: freed before this solve
+            with cores.using(passage.threads):  # r0 on the solve's threads (see reference_residual)
+                r0 = reference_residual(passage, level_settings)
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
-                                   reference_residual=reference_residual(passage, level_settings))
+                                   reference_residual=r0)
         results.append(result)
         if on_level is not None:
             on_level(index, result)
