@@ -128,6 +128,34 @@ def test_the_last_levels_passage_is_handed_back_only_when_asked():
     assert _rms(again.wall.mach_is, kept.result.wall.mach_is) < 1e-8
 
 
+def test_a_sequenced_levels_r0_is_evaluated_on_its_solves_threads(monkeypatch):
+    """The reference residual r0 of a transferred level runs its kernels on the thread count its
+    Passage chose (here forced to 1), not on all of numba's: on a busy machine two threads there
+    spun at every barrier (docs/euler.md, task MD)."""
+    import numba
+
+    from solver.euler import cores, sequencing
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("numba has one thread here: every count is 1")
+    counts = []
+    measure = sequencing.reference_residual
+
+    def counted(passage, settings):
+        counts.append((passage.threads, numba.get_num_threads()))
+        return measure(passage, settings)
+
+    monkeypatch.setattr(cores, "threads_since", lambda since: 1)
+    monkeypatch.setattr(sequencing, "reference_residual", counted)
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu", tolerance_orders=3)
+    ladder = solve_sequenced([coarse, fine], EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), settings)
+    assert ladder.levels[0].converged and ladder.converged
+    assert counts == [(1, 1)]
+    assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS  # restored after the block
+
+
 def test_seed_settings_ask_for_a_start_not_an_answer():
     """The ladder's first level: SEED_TOLERANCE_ORDERS and SEED_MAX_ITERATIONS where the settings
     ask for more, the settings' own where they ask for less, SEED_CFL_GROWTH where they ask for
