@@ -119,6 +119,10 @@ class LeadingEdgeParameters:
     """[1/b] the largest |e2| of either side that builds a blade (a big nose, bladegen.fit.start._big_nose:
     with P1 inside the nose circle the misfit flattens towards e2 -> -infinity and the solves ran away there);
     beyond it `build_leading_edge` refuses, so the solves retreat from it; None: unbounded."""
+    speed_ratio: float | None = None
+    """[-] the least speed |r'(u)| over its chord of a spline segment shorter than a neighbouring one that builds a
+    blade (`irregularity`'s short_ratio), for a big nose (bladegen.fit.start.BIG_NOSE_SPEED_RATIO); None: every
+    segment MIN_SPEED_RATIO."""
 
     def circle_width(self, side: int) -> float | None:
         """wc [b] of side 0 (suction) or 1 (pressure); None without a run there."""
@@ -392,7 +396,7 @@ def build_spline(spline: SplineParameters, throat: ThroatCircle | None) -> Built
     return build_splines([spline], throat)[0]
 
 
-def irregularity(coefficients: np.ndarray, joined: bool = False) -> str | None:
+def irregularity(coefficients: np.ndarray, joined: bool = False, short_ratio: float | None = None) -> str | None:
     """Why the spline (n-1, 5, 2) is no fair blade surface, or None.
 
     Its x must rise along every segment (x' > 0, sampled at nine points per segment: the case
@@ -401,7 +405,12 @@ def irregularity(coefficients: np.ndarray, joined: bool = False) -> str | None:
     MIN_SPEED_RATIO times the segment's chord (the exact minimum of the degree-6 polynomial
     |r'|^2 on [0, 1], unless its Bernstein coefficients already bound it above with BOUND_MARGIN):
     a segment that nearly stops has a near-cusp, a curvature spike that points one interval apart
-    cannot see. The Table-1 blades have speed ratios of 0.61 and more. A spline ``joined`` to a
+    cannot see. The Table-1 blades have speed ratios of 0.61 and more. With `short_ratio`, a segment
+    shorter (in chord) than a neighbouring one must keep that larger ratio: the speed at a node is
+    shared by its two segments (r' is continuous in the parameter), so a short segment after a long
+    one leaves its node at about the long one's speed and slows below its own chord to make up for it;
+    at an end the scale A_n of r'(P_n) = A_n t_n (bladegen.quartic) is its own length, so a short last
+    segment must slow down within it (LeadingEdgeParameters.speed_ratio, a big nose). A spline ``joined`` to a
     trailing-edge arc (bladegen.fit.model.ArcEnd) is slow at its end by design: the matched end scale
     that meets the arc's curvature there is short, so its last segment is held to x rising only.
     """
@@ -412,7 +421,11 @@ def irregularity(coefficients: np.ndarray, joined: bool = False) -> str | None:
     d = coefficients[:, 1:, :] * np.arange(1.0, 5.0)[:, None]  # r'(u) of every segment (segments, 4, 2)
     speed2 = _product(d[..., 0], d[..., 0]) + _product(d[..., 1], d[..., 1])  # |r'|^2, degree 6 (segments, 7)
     chord = np.linalg.norm(np.sum(coefficients[:, 1:], axis=1), axis=-1)
-    if np.all(speed2 @ _BERNSTEIN.T >= (BOUND_MARGIN * MIN_SPEED_RATIO * chord[:, None]) ** 2):
+    least = MIN_SPEED_RATIO * chord
+    if short_ratio is not None:
+        neighbour = np.maximum(np.concatenate([[0.0], chord[:-1]]), np.concatenate([chord[1:], [0.0]]))
+        least = np.where(chord < neighbour, short_ratio, MIN_SPEED_RATIO) * chord
+    if np.all(speed2 @ _BERNSTEIN.T >= (BOUND_MARGIN * least[:, None]) ** 2):
         return None  # |r'|^2 is at least its least Bernstein coefficient on [0, 1]: no segment is slow
     slope = speed2[:, 1:] * np.arange(1.0, 7.0)  # d|r'|^2/du, degree 5 (segments, 6)
     if np.all(slope[:, -1] != 0.0):  # the roots of all segments at once, as eigenvalues of their companion matrices
@@ -430,7 +443,7 @@ def irregularity(coefficients: np.ndarray, joined: bool = False) -> str | None:
         values = values * u + speed2[:, k:k + 1]
     values[:, 2:][~inside] = np.inf
     slowest = np.sqrt(np.maximum(np.min(values, axis=1), 0.0))
-    slow = np.nonzero(slowest < MIN_SPEED_RATIO * chord)[0]
+    slow = np.nonzero(slowest < least)[0]
     return f"spline segment {slow[0] + 1} nearly stops (a near-cusp)" if slow.size else None
 
 

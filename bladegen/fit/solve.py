@@ -187,7 +187,7 @@ class Problem:
         with `fair`, is no fair surface (the Jacobian's steps of 1e-7 do not ask)."""
         if not np.all(np.isfinite(spline.coefficients)):
             raise _Failed("the spline is not finite")
-        reason = irregularity(spline.coefficients, name in self.ends) if fair else None
+        reason = irregularity(spline.coefficients, name in self.ends, leading_edge.speed_ratio) if fair else None
         if reason:
             raise _Failed(reason)
         if self.splines_only:

@@ -58,6 +58,9 @@ ROOM_SHARE = 0.3
 BIG_NOSE_E2_BOUND = 30.0
 """[1/b] |e2| of a big nose's construction parabolas at most this (bladegen.fit.model.LeadingEdgeParameters.e2_bound;
 module text)."""
+BIG_NOSE_SPEED_RATIO = 0.5
+"""[-] a big nose's spline segments keep a speed |r'(u)| of at least this times their chord
+(bladegen.fit.model.LeadingEdgeParameters.speed_ratio; module text)."""
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
@@ -172,7 +175,7 @@ def _big_nose(suction: np.ndarray, pressure: np.ndarray, room: float) -> tuple[L
     radius, angle = circle.circle.radius, circle.direction
     first_x = min(max(LEADING_EDGE_EXTENT, NOSE_RADII * radius), ROOM_SHARE * room)
     return LeadingEdgeParameters(angle, held_root_thickness(radius, angle), (0.0, 0.0), held_nose=(radius, angle),
-                                 e2_bound=BIG_NOSE_E2_BOUND), first_x
+                                 e2_bound=BIG_NOSE_E2_BOUND, speed_ratio=BIG_NOSE_SPEED_RATIO), first_x
 
 
 def start_parameters(suction: np.ndarray, pressure: np.ndarray, counts: tuple[int, int], throat_index: int,

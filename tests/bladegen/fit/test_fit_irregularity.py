@@ -8,6 +8,7 @@ import numpy as np
 
 from bladegen.fit import model
 from bladegen.fit.model import irregularity
+from bladegen.quartic import fit_quartic
 
 
 def _exact(coefficients: np.ndarray, monkeypatch) -> str | None:
@@ -42,3 +43,28 @@ def test_bound_keeps_the_exact_verdict(monkeypatch):
         assert verdict == _exact(coefficients, monkeypatch)
         verdicts["fair" if verdict is None else "near-cusp" if "near-cusp" in verdict else "turns back"] += 1
     assert verdicts["fair"] > 100 and verdicts["near-cusp"] > 100, verdicts
+
+
+def _straight(xs) -> np.ndarray:
+    """Coefficients of the quartic spline through nodes (x, 0), straight ends (bladegen.quartic)."""
+    nodes = np.column_stack([xs, np.zeros(len(xs))])
+    return fit_quartic(nodes, 0.0, 0.0, 0.0).coefficients
+
+
+def test_a_short_last_segment_slowing_is_caught_with_the_short_ratio():
+    """Nodes x = 0, 0.5, 1, 1.2 on a line: the last segment (chord 0.2 after 0.5) leaves its node at
+    about the speed of the one before and slows to 0.48 of its chord (measured on 4001 samples), above
+    MIN_SPEED_RATIO (0.25) but below a short ratio of 0.5 (a big nose's, bladegen.fit.start)."""
+    coefficients = _straight([0.0, 0.5, 1.0, 1.2])
+    assert irregularity(coefficients) is None
+    assert irregularity(coefficients, short_ratio=0.5) == "spline segment 3 nearly stops (a near-cusp)"
+    assert irregularity(coefficients, short_ratio=0.45) is None
+
+
+def test_the_short_ratio_leaves_a_long_segment_to_min_speed_ratio():
+    """Nodes x = 0, 0.15, 0.3, 1.2: the last segment, longer than its neighbour, speeds up from a slow
+    node; its least speed is 0.415 of its chord (4001 samples), which the short ratio 0.5 does not ask of it."""
+    coefficients = _straight([0.0, 0.15, 0.3, 1.2])
+    assert irregularity(coefficients) is None
+    assert irregularity(coefficients, short_ratio=0.5) is None
+    assert irregularity(coefficients, short_ratio=0.7) == "spline segment 2 nearly stops (a near-cusp)"  # 0.62, before the long one
