@@ -120,9 +120,9 @@ class LeadingEdgeParameters:
     with P1 inside the nose circle the misfit flattens towards e2 -> -infinity and the solves ran away there);
     beyond it `build_leading_edge` refuses, so the solves retreat from it; None: unbounded."""
     speed_ratio: float | None = None
-    """[-] the least speed |r'(u)| over its chord of a spline segment shorter than a neighbouring one that builds a
-    blade (`irregularity`'s short_ratio), for a big nose (bladegen.fit.start.BIG_NOSE_SPEED_RATIO); None: every
-    segment MIN_SPEED_RATIO."""
+    """[-] the least speed |r'(u)| over its chord of a last spline segment shorter than the one before it that
+    builds a blade (`irregularity`'s short_ratio), for a big nose (bladegen.fit.start.BIG_NOSE_SPEED_RATIO); None:
+    every segment MIN_SPEED_RATIO."""
 
     def circle_width(self, side: int) -> float | None:
         """wc [b] of side 0 (suction) or 1 (pressure); None without a run there."""
@@ -405,12 +405,12 @@ def irregularity(coefficients: np.ndarray, joined: bool = False, short_ratio: fl
     MIN_SPEED_RATIO times the segment's chord (the exact minimum of the degree-6 polynomial
     |r'|^2 on [0, 1], unless its Bernstein coefficients already bound it above with BOUND_MARGIN):
     a segment that nearly stops has a near-cusp, a curvature spike that points one interval apart
-    cannot see. The Table-1 blades have speed ratios of 0.61 and more. With `short_ratio`, a segment
-    shorter (in chord) than a neighbouring one must keep that larger ratio: the speed at a node is
-    shared by its two segments (r' is continuous in the parameter), so a short segment after a long
-    one leaves its node at about the long one's speed and slows below its own chord to make up for it;
-    at an end the scale A_n of r'(P_n) = A_n t_n (bladegen.quartic) is its own length, so a short last
-    segment must slow down within it (LeadingEdgeParameters.speed_ratio, a big nose). A spline ``joined`` to a
+    cannot see. The Table-1 blades have speed ratios of 0.61 and more. With `short_ratio`, the last
+    segment, where shorter (in chord) than the one before it, must keep that larger ratio: the speed at
+    a node is shared by its two segments (r' is continuous in the parameter), so the last segment leaves
+    its node at about the speed of the longer one before, and the end scale A_n of r'(P_n) = A_n t_n
+    (bladegen.quartic) is its own length: it must slow down within it (LeadingEdgeParameters.speed_ratio,
+    a big nose). A spline ``joined`` to a
     trailing-edge arc (bladegen.fit.model.ArcEnd) is slow at its end by design: the matched end scale
     that meets the arc's curvature there is short, so its last segment is held to x rising only.
     """
@@ -422,9 +422,8 @@ def irregularity(coefficients: np.ndarray, joined: bool = False, short_ratio: fl
     speed2 = _product(d[..., 0], d[..., 0]) + _product(d[..., 1], d[..., 1])  # |r'|^2, degree 6 (segments, 7)
     chord = np.linalg.norm(np.sum(coefficients[:, 1:], axis=1), axis=-1)
     least = MIN_SPEED_RATIO * chord
-    if short_ratio is not None:
-        neighbour = np.maximum(np.concatenate([[0.0], chord[:-1]]), np.concatenate([chord[1:], [0.0]]))
-        least = np.where(chord < neighbour, short_ratio, MIN_SPEED_RATIO) * chord
+    if short_ratio is not None and chord.size > 1 and chord[-1] < chord[-2]:
+        least[-1] = short_ratio * chord[-1]
     if np.all(speed2 @ _BERNSTEIN.T >= (BOUND_MARGIN * least[:, None]) ** 2):
         return None  # |r'|^2 is at least its least Bernstein coefficient on [0, 1]: no segment is slow
     slope = speed2[:, 1:] * np.arange(1.0, 7.0)  # d|r'|^2/du, degree 5 (segments, 6)

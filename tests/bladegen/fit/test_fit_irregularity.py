@@ -61,10 +61,10 @@ def test_a_short_last_segment_slowing_is_caught_with_the_short_ratio():
     assert irregularity(coefficients, short_ratio=0.45) is None
 
 
-def test_the_short_ratio_leaves_a_long_segment_to_min_speed_ratio():
-    """Nodes x = 0, 0.15, 0.3, 1.2: the last segment, longer than its neighbour, speeds up from a slow
-    node; its least speed is 0.415 of its chord (4001 samples), which the short ratio 0.5 does not ask of it."""
+def test_the_short_ratio_holds_only_a_short_last_segment():
+    """Nodes x = 0, 0.15, 0.3, 1.2: the last segment, longer than the one before it, speeds up from a slow
+    node, its least speed 0.415 of its chord, and the second (0.15 before 0.9) 0.62 (4001 samples each): the
+    short ratio asks neither (only a last segment shorter than the one before must slow within itself)."""
     coefficients = _straight([0.0, 0.15, 0.3, 1.2])
     assert irregularity(coefficients) is None
-    assert irregularity(coefficients, short_ratio=0.5) is None
-    assert irregularity(coefficients, short_ratio=0.7) == "spline segment 2 nearly stops (a near-cusp)"  # 0.62, before the long one
+    assert irregularity(coefficients, short_ratio=0.7) is None
