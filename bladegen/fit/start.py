@@ -35,6 +35,18 @@
   each, one BLAS thread; docs/fitting.md, "A big nose", 2026-12-21 late): with 30 the suction e2 ends at -2.06 1/b,
   inside the bound, 7.24e-4 / 2.39e-4 b at most, the same bytes run after run; 15 and 20 end on the bound (20:
   5.80e-4 / 2.44e-4 b), 3 and 10 inside it but the pressure side at 3.47e-4 b.
+  Its last spline segment, where shorter than the one before it, keeps a speed |r'(u)| of at least
+  BIG_NOSE_SPEED_RATIO times its chord (bladegen.fit.model.irregularity, short_ratio; every segment keeps
+  MIN_SPEED_RATIO = 0.25 as for every fit): the last segment leaves its node at about the speed of the longer one
+  before (r' is continuous in the parameter) and ends at the scale of its own length (bladegen.quartic), so a
+  short one slows within itself. On cases/MARKII the pressure side's last segment (0.13 b after 0.48 b) sat on the
+  0.25 guard with |dC/ds| up to 508 1/b^2 within 0.02 b of the corner (points 0.06 b apart; issue 24); the
+  fair fit could not leave it. Measured (one fit each, one BLAS thread; docs/fitting.md, "A big nose", 2026-12-21
+  night): a guard on every segment at 0.30 / 0.35 only lowered the spike to 181 / 64 (the fit leans on it); on the
+  last segment at 0.4 / 0.5 / 0.7 no spike (last segment 1.36 / 0.24 / 1.89 1/b^2), suction 5 / 7 / 5 nodes at
+  7.0e-4 / 1.46e-4 / 6.6e-4 b, pressure 6 / 5 / 6 nodes at 3.56e-4 / 3.35e-4 / 2.35e-4 b: 0.5 kept. Which node
+  counts the refinement reaches changes with the constant (another path of trials), so the suction side's
+  1.46e-4 b is this constant's path, not a property of the guard.
 """
 
 from __future__ import annotations
@@ -59,8 +71,8 @@ BIG_NOSE_E2_BOUND = 30.0
 """[1/b] |e2| of a big nose's construction parabolas at most this (bladegen.fit.model.LeadingEdgeParameters.e2_bound;
 module text)."""
 BIG_NOSE_SPEED_RATIO = 0.5
-"""[-] a big nose's spline segments keep a speed |r'(u)| of at least this times their chord
-(bladegen.fit.model.LeadingEdgeParameters.speed_ratio; module text)."""
+"""[-] a big nose's last spline segment, where shorter than the one before it, keeps a speed |r'(u)| of at least
+this times its chord (bladegen.fit.model.LeadingEdgeParameters.speed_ratio; module text)."""
 
 
 def arc_length(points: np.ndarray) -> np.ndarray:
