@@ -13,6 +13,7 @@ from functools import cache
 from math import factorial
 
 import numpy as np
+from numpy._core.multiarray import correlate  # np.convolve's own kernel, without its argument checks
 
 
 class Jet:
@@ -22,6 +23,13 @@ class Jet:
 
     def __init__(self, coefficients):
         self.c = np.asarray(coefficients, dtype=float)
+
+    @classmethod
+    def _of(cls, c: np.ndarray) -> Jet:
+        """The jet of the float array c (taken as it is, not copied): the arithmetic's results."""
+        jet = object.__new__(cls)
+        jet.c = c
+        return jet
 
     @property
     def order(self) -> int:
@@ -60,49 +68,53 @@ class Jet:
     def _plus_constant(self, c: np.ndarray, value) -> Jet:
         """The jet of coefficients c (self's or their negatives) plus the constant `value`: only
         c_0 moves (value broadcasts against c_0)."""
-        value = np.asarray(value, dtype=float)
-        if value.ndim == 0 or value.shape == c.shape[:-1]:
+        if type(value) is not float:
+            value = np.asarray(value, dtype=float)
+        if type(value) is float or value.ndim == 0 or value.shape == c.shape[:-1]:
             shifted = c.copy()
         else:
             shifted = np.array(np.broadcast_to(c, np.broadcast_shapes(c.shape, value.shape + (1,))))
         shifted[..., 0] += value
-        return Jet(shifted)
+        return Jet._of(shifted)
 
     def __add__(self, other):
         if not isinstance(other, Jet):
             return self._plus_constant(self.c, other)
-        return Jet(self.c + other.c)
+        return Jet._of(self.c + other.c)
 
     __radd__ = __add__
 
     def __neg__(self):
-        return Jet(-self.c)
+        return Jet._of(-self.c)
 
     def __sub__(self, other):
         if not isinstance(other, Jet):
-            return self._plus_constant(self.c, -np.asarray(other, dtype=float))
-        return Jet(self.c - other.c)
+            return self._plus_constant(self.c, -other if type(other) is float else -np.asarray(other, dtype=float))
+        return Jet._of(self.c - other.c)
 
     def __rsub__(self, other):
         return self._plus_constant(-self.c, other)
 
     def __mul__(self, other):
+        if type(other) is float:  # a float times each coefficient, as the array below has it
+            return Jet._of(self.c * other)
         if not isinstance(other, Jet):
-            return Jet(self.c * np.asarray(other, dtype=float)[..., None])
-        if self.c.ndim == 1 and other.c.ndim == 1:
-            return Jet(np.convolve(self.c, other.c)[: self.order + 1])
+            return Jet._of(self.c * np.asarray(other, dtype=float)[..., None])
+        if self.c.ndim == 1 and other.c.ndim == 1:  # np.convolve(a, b), its longer operand first
+            a, b = (self.c, other.c) if self.c.size >= other.c.size else (other.c, self.c)
+            return Jet._of(correlate(a, b[::-1], "full")[: self.order + 1])
         order = self.order
         terms = self.c[..., :, None] * other.c[..., None, :]  # a_i b_j, all in one product
         product = terms[..., 0, :].copy()  # c_k = sum_{i <= k} a_i b_{k-i}, the truncated Cauchy product, summed in i
         for i in range(1, order + 1):
             product[..., i:] += terms[..., i, :order + 1 - i]
-        return Jet(product)
+        return Jet._of(product)
 
     __rmul__ = __mul__
 
     def __truediv__(self, other):
         if not isinstance(other, Jet):
-            return Jet(self.c / np.asarray(other, dtype=float)[..., None])
+            return Jet._of(self.c / np.asarray(other, dtype=float)[..., None])
         return self * other.power(-1.0)
 
     def __rtruediv__(self, other):
@@ -111,11 +123,12 @@ class Jet:
     def power(self, p: float) -> Jet:
         """a^p by the recurrence b_k = 1/(k a_0) sum_{j=1..k} (p j - k + j) a_j b_{k-j}."""
         a = self.c
+        a0 = a[..., 0]
         b = np.zeros(a.shape)
-        b[..., 0] = a[..., 0] ** p
+        b[..., 0] = a0**p
         for k, weights in enumerate(_power_weights(float(p), self.order), start=1):
-            b[..., k] = np.add.reduce(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1][..., :k], axis=-1) / (k * a[..., 0])
-        return Jet(b)
+            b[..., k] = np.add.reduce(weights * a[..., 1 : k + 1] * b[..., k - 1 :: -1], axis=-1) / (k * a0)
+        return Jet._of(b)
 
     def sqrt(self) -> Jet:
         return self.power(0.5)

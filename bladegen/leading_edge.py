@@ -239,21 +239,26 @@ def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
 def _leibniz(a: np.ndarray, b: np.ndarray, first: int) -> np.ndarray:
     """The Leibniz sums sum_i C(m, i) a_i b_(m-i) (i = 0..m, added in that order) for m = first..K, from the
     derivatives a_0..a_K and b_0..b_K stacked on the first axis (broadcasting): one product per i for
-    all m at once, each entry's products and sums those of the sums written out one by one."""
+    all m at once, each entry's products and sums those of the sums written out one by one (a factor
+    C(m, i) = 1 is left out: 1 a_i is a_i)."""
     order = a.shape[0] - 1
     out = a[0] * b[first:]
-    for i in range(1, order + 1):
-        low = max(i, first)
-        out[low - first:] += _binomials(order, low, i, a.ndim) * a[i] * b[low - i:order + 1 - i]
+    for low, i, binomials in _leibniz_plan(order, first, a.ndim):
+        out[low - first:] += (a[i] if binomials is None else binomials * a[i]) * b[low - i:order + 1 - i]
     return out
 
 
 @cache
-def _binomials(order: int, low: int, i: int, ndim: int) -> np.ndarray:
-    """C(m, i) for m = low..order as floats, shaped to broadcast over `ndim` - 1 trailing axes (read-only)."""
-    out = np.array([comb(m, i) for m in range(low, order + 1)], dtype=float).reshape((-1,) + (1,) * (ndim - 1))
-    out.flags.writeable = False
-    return out
+def _leibniz_plan(order: int, first: int, ndim: int) -> tuple[tuple[int, int, np.ndarray | None], ...]:
+    """(low, i, C(m, i) for m = low..order shaped to broadcast over `ndim` - 1 trailing axes, or None where
+    all are 1) of `_leibniz`'s terms i = 1..order, low = max(i, first) (read-only)."""
+    plan = []
+    for i in range(1, order + 1):
+        low = max(i, first)
+        binomials = np.array([comb(m, i) for m in range(low, order + 1)], dtype=float).reshape((-1,) + (1,) * (ndim - 1))
+        binomials.flags.writeable = False
+        plan.append((low, i, None if np.all(binomials == 1.0) else binomials))
+    return tuple(plan)
 
 
 @dataclass(frozen=True)
@@ -338,7 +343,7 @@ class LeadingEdgeSide:
     def thickness(self, w) -> np.ndarray:
         """T(w) [b]."""
         w = np.asarray(w, dtype=float)
-        shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if np.any(self.mu != 0.0) else 0.0
+        shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if self._shoulder else 0.0
         paper = (self.delta * np.sqrt(w) + self.nu * w**1.5 + shoulder
                  + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c)))
         if self.circle_width is None:
@@ -361,29 +366,36 @@ class LeadingEdgeSide:
         coefficients = self._u_coefficients[:, :, : order + 1]  # (power, polynomial, derivative, *batch)
         batch = coefficients.shape[3:]
         coefficients = coefficients.reshape(coefficients.shape[:3] + (1,) * max(0, u.ndim - len(batch)) + batch)
-        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once
+        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once (in place: value is new)
         for a in coefficients[-2::-1]:
-            value = value * u + a
-        t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
-        if np.any(self.mu != 0.0):
+            value *= u
+            value += a
+        t, q = value[0], value[3]  # value[1:3]: the base point (x, y), derivative, ...
+        if self._shoulder:
             t = t + self._shoulder_u(u, order)
         if self.circle_width is not None:
             t = self._run_u(u, t)
-        h = _leibniz(q, q, 1)  # h_m, m >= 1, of h = 1 + q^2
         r = (1.0 + q[0] ** 2) ** -0.5
-        g = [r]
+        g = np.empty(q.shape)
+        g[0] = r
         if order >= 1:
+            h = _leibniz(q, q, 1)  # h_m, m >= 1, of h = 1 + q^2
             r3 = r**3
-            g.append(-0.5 * h[0] * r3)
+            g[1] = -0.5 * h[0] * r3
         if order >= 2:
             r5 = r**5
-            g.append(0.75 * h[0] ** 2 * r5 - 0.5 * h[1] * r3)
+            g[2] = 0.75 * h[0] ** 2 * r5 - 0.5 * h[1] * r3
         if order >= 3:
-            g.append(-1.875 * h[0] ** 3 * r**7 + 2.25 * h[0] * h[1] * r5 - 0.5 * h[2] * r3)
-        g = np.stack(g)
-        normal = np.stack([-self.side * _leibniz(q, g, 0), self.side * g], axis=1)  # (derivative, (x, y), ...)
-        xy = np.moveaxis(base, 0, 1) + _leibniz(t[:, None], normal, 0)
-        return list(np.ascontiguousarray(np.moveaxis(xy, 1, -1)))
+            g[3] = -1.875 * h[0] ** 3 * r**7 + 2.25 * h[0] * h[1] * r5 - 0.5 * h[2] * r3
+        normal = np.empty(q.shape + (2,))  # (derivative, ..., (x, y))
+        normal[..., 0] = -self.side * _leibniz(q, g, 0)
+        normal[..., 1] = self.side * g
+        return list(np.moveaxis(value[1:3], 0, -1) + _leibniz(t[..., None], normal, 0))
+
+    @cached_property
+    def _shoulder(self) -> bool:
+        """Whether the side has a shoulder (mu != 0; any of a batch)."""
+        return bool(np.any(self.mu != 0.0))
 
     def _shoulder_u(self, u: np.ndarray, order: int) -> np.ndarray:
         """The shoulder mu sqrt(w1) f(u) and its u-derivatives up to `order` (module text),

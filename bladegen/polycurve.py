@@ -15,6 +15,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from numpy._core.umath import clip  # the ufunc of np.clip, without its wrappers
 
 
 def derivative_coefficients(a: np.ndarray, order: int) -> np.ndarray:
@@ -93,7 +94,7 @@ class PiecewiseCurve:
     def locate(self, t) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and local parameter u for global parameters t in [0, m]."""
         t = np.asarray(t, dtype=float)
-        j = np.clip(np.floor(t).astype(int), 0, self.segments - 1)
+        j = clip(np.floor(t).astype(int), 0, self.segments - 1)
         return j, t - j
 
     def derivative(self, t, order: int = 0) -> np.ndarray:

@@ -71,7 +71,10 @@ def node_derivatives(nodes: np.ndarray, d1_start: np.ndarray, d2_start: np.ndarr
     """First and second s-derivatives (f, s) at the nodes, each (..., n, 2), from eq. 11."""
     n = nodes.shape[-2]
     _, g, h = system_matrices(n)
-    bc = np.stack([d1_start, d2_start, d1_end], axis=-2)  # (..., 3, 2)
+    shape = d1_start.shape if d1_start.shape == d2_start.shape == d1_end.shape else \
+        np.broadcast_shapes(d1_start.shape, d2_start.shape, d1_end.shape)
+    bc = np.empty(shape[:-1] + (3, 2))  # (..., 3, 2), stacked
+    bc[..., 0, :], bc[..., 1, :], bc[..., 2, :] = d1_start, d2_start, d1_end
     z = g @ nodes + h @ bc
     return z[..., 0::2, :], z[..., 1::2, :]
 
@@ -80,9 +83,13 @@ def segment_coefficients(nodes: np.ndarray, f: np.ndarray, s: np.ndarray) -> np.
     """Polynomial coefficients a[..., i, k, d] of the n-1 segments (eq. 10)."""
     x0, x1 = nodes[..., :-1, :], nodes[..., 1:, :]
     f0, f1, s0 = f[..., :-1, :], f[..., 1:, :], s[..., :-1, :]
-    a3 = 4.0 * (x1 - x0) - f1 - 3.0 * f0 - s0
-    a4 = 3.0 * (x0 - x1) + f1 + 2.0 * f0 + 0.5 * s0
-    return np.stack([x0, f0, 0.5 * s0, a3, a4], axis=-2)
+    shape = f0.shape if x0.shape == f0.shape == s0.shape else np.broadcast_shapes(x0.shape, f0.shape, s0.shape)
+    out = np.empty(shape[:-1] + (5, 2))  # the powers stacked on axis -2, written in place
+    half = 0.5 * s0
+    out[..., 0, :], out[..., 1, :], out[..., 2, :] = x0, f0, half
+    out[..., 3, :] = 4.0 * (x1 - x0) - f1 - 3.0 * f0 - s0
+    out[..., 4, :] = 3.0 * (x0 - x1) + f1 + 2.0 * f0 + half
+    return out
 
 
 def unit(angle_deg) -> np.ndarray:
@@ -132,23 +139,27 @@ def fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_
     return segment_coefficients(nodes, f, s)
 
 
-def matched_end_scale(nodes, start_angle, start_curvature, end_angle, a_start, end_curvature) -> np.ndarray:
-    """An with curvature Cn at Pn (module text): sqrt((t_n x s_n(An = 0)) / Cn), NaN where none exists."""
-    d1s, d2s, d1e = boundary_values(start_angle, start_curvature, end_angle, a_start, np.zeros_like(a_start))
+def matched_end_scale(nodes, start_angle, start_curvature, end_angle, a_start, end_curvature,
+                      directions=None) -> np.ndarray:
+    """An with curvature Cn at Pn (module text): sqrt((t_n x s_n(An = 0)) / Cn), NaN where none exists;
+    `directions`: the angles' end_directions when known."""
+    directions = end_directions(start_angle, end_angle) if directions is None else directions
+    d1s, d2s, d1e = boundary_values(start_angle, start_curvature, end_angle, a_start, np.zeros_like(a_start), directions)
     _, s = node_derivatives(nodes, d1s, d2s, d1e)
-    t_n = unit(end_angle)
+    t_n = directions[2]
     cross = t_n[..., 0] * s[..., -1, 1] - t_n[..., 1] * s[..., -1, 0]
     with np.errstate(invalid="ignore"):
         return np.sqrt(cross / np.asarray(end_curvature, dtype=float))
 
 
-def end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start, end_curvature):
+def end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start, end_curvature, directions=None):
     """The next fixed-point pass's (A1, An): the end segments' arc lengths, An matched to the end
-    curvature when one is given (None: the paper's arc length)."""
+    curvature when one is given (None: the paper's arc length); `directions` as matched_end_scale's."""
     new_start = segment_lengths(coefficients[..., 0, :, :])
     if end_curvature is None:
         return new_start, segment_lengths(coefficients[..., -1, :, :])
-    return new_start, matched_end_scale(nodes, start_angle, start_curvature, end_angle, new_start, end_curvature)
+    return new_start, matched_end_scale(nodes, start_angle, start_curvature, end_angle, new_start, end_curvature,
+                                        directions)
 
 
 def fit_quartic(
@@ -176,11 +187,11 @@ def fit_quartic(
         for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
             coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end, directions)
             new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
-                                            end_curvature)
+                                            end_curvature, directions)
             change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)
             a_start, a_end = new_start, new_end
             settled = change < tolerance
-            if np.all(settled | ~np.isfinite(change)):
+            if (settled | ~np.isfinite(change)).all():
                 break
         coefficients = fit_coefficients(nodes, start_angle, start_curvature, end_angle, a_start, a_end, directions)
     if raise_on_failure and not np.all(settled):

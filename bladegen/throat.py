@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy._core.umath import clip  # the ufunc of np.clip, without its wrappers
 
 from .errors import ThroatError
 from .quartic import (
@@ -71,15 +72,14 @@ def _perpendicular_angle(nodes, k, centre, radius, bc, guess_angle, fixed=None):
     fixed = _other_nodes_term(nodes, k) if fixed is None else fixed
     r = fixed + np.einsum("j,...jd->...d", h[row], bc if isinstance(bc, np.ndarray) else np.stack(bc, axis=-2))
     v = r + kappa * centre
-    norm_v = np.linalg.norm(v, axis=-1)
+    norm_v = np.sqrt(np.add.reduce(v * v, axis=-1))  # np.linalg.norm(v, axis=-1), its own sum
     cosine = -kappa * radius / norm_v
     valid = np.abs(cosine) <= 1.0
     phi = np.arctan2(v[..., 1], v[..., 0])
-    offset = np.arccos(np.clip(cosine, -1.0, 1.0))
-    plus, minus = phi + offset, phi - offset  # the root nearer the guess (the first on a tie)
-    guess_angle = np.asarray(guess_angle)
-    nearer_minus = np.abs(np.angle(np.exp(1j * (minus - guess_angle)))) < np.abs(np.angle(np.exp(1j * (plus - guess_angle))))
-    return np.where(nearer_minus, minus, plus), valid
+    offset = np.arccos(clip(cosine, -1.0, 1.0))
+    roots = np.stack([phi - offset, phi + offset])  # the root nearer the guess (the first on a tie)
+    distance = np.abs(np.angle(np.exp(1j * (roots - np.asarray(guess_angle)))))
+    return np.where(distance[0] < distance[1], roots[0], roots[1]), valid
 
 
 def place_throat_node(
@@ -114,20 +114,27 @@ def place_throat_node(
     angle = guess
     valid = np.ones(guess.shape, dtype=bool)
     directions, fixed = end_directions(start_angle, end_angle), _other_nodes_term(nodes, k)  # fixed in the loop
+    t1, n1, tn = directions
+    curvature = np.asarray(start_curvature, dtype=float)
     _, g, h = system_matrices(n)
     ends = [0, 1, n - 2, n - 1]  # the pass needs the end segments only: P1-P2 and Pn-1-Pn (and one between)
+    f_rows, s_rows = [2 * i for i in ends], [2 * i + 1 for i in ends]  # their f and s in z
+    bc = np.empty(a_start.shape + (3, 2))  # boundary_values, stacked
     for iteration in range(1, max_iterations + 1):  # noqa: B007 - the count is reported after the loop
-        bc = np.stack(boundary_values(start_angle, start_curvature, end_angle, a_start, a_end, directions), axis=-2)
+        bc[..., 0, :] = a_start[..., None] * t1
+        bc[..., 1, :] = (a_start**2 * curvature)[..., None] * n1
+        bc[..., 2, :] = a_end[..., None] * tn
         angle, ok = _perpendicular_angle(nodes, k, centre, radius, bc, angle, fixed)
         valid &= ok
-        nodes[..., k, :] = centre + radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+        nodes[..., k, 0] = centre[..., 0] + radius * np.cos(angle)
+        nodes[..., k, 1] = centre[..., 1] + radius * np.sin(angle)
         z = g @ nodes + h @ bc  # node_derivatives
-        coefficients = segment_coefficients(nodes[..., ends, :], z[..., 0::2, :][..., ends, :], z[..., 1::2, :][..., ends, :])
+        coefficients = segment_coefficients(nodes[..., ends, :], z[..., f_rows, :], z[..., s_rows, :])
         new_start, new_end = end_scales(coefficients, nodes, start_angle, start_curvature, end_angle, a_start,
-                                        end_curvature)
+                                        end_curvature, directions)
         change = np.maximum(np.abs(new_start - a_start) / new_start, np.abs(new_end - a_end) / new_end)
         a_start, a_end = new_start, new_end
-        if np.all(change[valid] < tolerance) if np.any(valid) else True:
+        if not valid.any() or (change[valid] < tolerance).all():
             break
     else:
         valid &= change < tolerance

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy._core.umath import clip  # the ufunc of np.clip, without its wrappers
 
 from bladegen.polycurve import derivative_coefficients
 from bladegen.surface import Surface
@@ -106,10 +107,11 @@ class _Evaluator:
         j, u = self.spline.locate(tau - self.start)
         a = self._stacked(order)[j]  # (N, powers, order + 1, 2)
         u = u[:, None, None]
-        value = a[:, -1]
-        for power in range(a.shape[1] - 2, -1, -1):
-            value = value * u + a[:, power]
-        return np.moveaxis(value, 1, 0)
+        value = a[:, -1] * u + a[:, -2]
+        for power in range(a.shape[1] - 3, -1, -1):  # in place: value is new
+            value *= u
+            value += a[:, power]
+        return value.transpose(1, 0, 2)
 
     def derivatives(self, tau: np.ndarray, order: int) -> list[np.ndarray]:
         if self.spline is None:
@@ -117,21 +119,19 @@ class _Evaluator:
         on_le = tau < self.start if self.leading_edge is not None else None
         on_te = tau > self.end if self.trailing_edge is not None else None
         ends = [(part, mask) for part, mask in ((self.leading_edge, on_le), (self.trailing_edge, on_te))
-                if mask is not None and np.any(mask)]
+                if mask is not None and mask.any()]
         if not ends:
             return list(self._on_spline(tau, order))
-        out = [np.zeros(tau.shape + (2,)) for _ in range(order + 1)]
+        out = np.zeros((order + 1,) + tau.shape + (2,))
         on_spline = np.ones(tau.shape, dtype=bool)
         for part, mask in ends:
             values = part.derivatives(tau[mask] - (0.0 if part is self.leading_edge else self.end), order)
             for k in range(order + 1):
                 out[k][mask] = values[k]
             on_spline &= ~mask
-        if np.any(on_spline):
-            body = self._on_spline(tau[on_spline], order)
-            for k in range(order + 1):
-                out[k][on_spline] = body[k]
-        return out
+        if on_spline.any():
+            out[:, on_spline] = self._on_spline(tau[on_spline], order)
+        return list(out)
 
     def point(self, tau: np.ndarray) -> np.ndarray:
         return self.derivatives(tau, 0)[0]
@@ -153,10 +153,11 @@ def _newton(surface, points: np.ndarray, tau: np.ndarray, safeguarded: bool) -> 
         r, d1, d2 = surface.derivatives(t, 2)
         at_tau[0, active], at_tau[1, active] = r, d1
         offset = r - p
-        g = np.sum(offset * d1, axis=-1)
-        dg = np.sum(d1 * d1, axis=-1) + np.sum(offset * d2, axis=-1)
-        step = -g / np.where(dg > 0.0, dg, np.sum(d1 * d1, axis=-1))  # Gauss-Newton where g' <= 0
-        new = np.clip(t + np.clip(step, -MAX_STEP, MAX_STEP), 0.0, end)
+        g = np.add.reduce(offset * d1, axis=-1)  # np.sum's own sums
+        speed2 = np.add.reduce(d1 * d1, axis=-1)
+        dg = speed2 + np.add.reduce(offset * d2, axis=-1)
+        step = -g / np.where(dg > 0.0, dg, speed2)  # Gauss-Newton where g' <= 0
+        new = clip(t + clip(step, -MAX_STEP, MAX_STEP), 0.0, end)
         if safeguarded:
             distance2 = np.sum(offset**2, axis=-1)
             trial = np.arange(t.size)  # the steps still to check: those halved last time
