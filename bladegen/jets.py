@@ -124,6 +124,8 @@ class Jet:
         """a^p by the recurrence b_k = 1/(k a_0) sum_{j=1..k} (p j - k + j) a_j b_{k-j}."""
         a = self.c
         a0 = a[..., 0]
+        if a.ndim == 1 and a.size <= PAIRWISE_BLOCK and a0 != 0.0:  # one jet: the same float operations one by one
+            return Jet._of(np.array(_power_floats(a.tolist(), float(a0**p), float(p))))
         b = np.zeros(a.shape)
         b[..., 0] = a0**p
         for k, weights in enumerate(_power_weights(float(p), self.order), start=1):
@@ -132,6 +134,29 @@ class Jet:
 
     def sqrt(self) -> Jet:
         return self.power(0.5)
+
+
+PAIRWISE_BLOCK = 8
+"""numpy adds fewer than this many terms one by one from 0 (np.add.reduce; longer sums pairwise), so a
+shorter sum of Python floats added in order from 0.0 is its sum bit for bit."""
+
+
+def _power_floats(a: list[float], b0: float, p: float) -> list[float]:
+    """`Jet.power`'s recurrence for one jet in Python floats (a_0 != 0; b0 = a_0^p as numpy computes it):
+    each term (w_j a_j) b_(k-j) and each sum from 0.0 in j order, as the array form takes them."""
+    b = [b0]
+    for k, weights in enumerate(_power_weight_lists(p, len(a) - 1), start=1):
+        total = 0.0
+        for j in range(1, k + 1):
+            total += weights[j - 1] * a[j] * b[k - j]
+        b.append(total / (k * a[0]))
+    return b
+
+
+@cache
+def _power_weight_lists(p: float, order: int) -> tuple[list[float], ...]:
+    """`_power_weights` as lists of Python floats."""
+    return tuple(w.tolist() for w in _power_weights(p, order))
 
 
 @cache
