@@ -23,20 +23,31 @@ def derivative_coefficients(a: np.ndarray, order: int) -> np.ndarray:
     degree = a.shape[-2] - 1
     if order > degree:
         return np.zeros(a.shape[:-2] + (1, a.shape[-1]))
+    return a[..., order:, :] * _falling(degree, order)
+
+
+@lru_cache(maxsize=64)
+def _falling(degree: int, order: int) -> np.ndarray:
+    """The factors k (k - 1) ... (k - order + 1), k = order..degree, of `derivative_coefficients`, (.., 1) (read-only)."""
     k = np.arange(order, degree + 1)
     falling = np.ones(k.shape)
     for i in range(order):
         falling = falling * (k - i)
-    return a[..., order:, :] * falling[:, None]
+    falling = falling[:, None]
+    falling.flags.writeable = False
+    return falling
 
 
 def evaluate(a: np.ndarray, u: np.ndarray, order: int = 0) -> np.ndarray:
     """order-th u-derivative of the polynomials a[..., k, d] at u (broadcast against a[..., 0, 0])."""
-    da = derivative_coefficients(a, order)
+    da = a if order == 0 else derivative_coefficients(a, order)  # order 0: a itself (its factors are 1)
     u = np.asarray(u, dtype=float)
-    result = np.zeros(np.broadcast_shapes(da.shape[:-2], u.shape) + (da.shape[-1],))
-    for k in range(da.shape[-2] - 1, -1, -1):
-        result = result * u[..., None] + da[..., k, :]
+    shape = u.shape if da.shape[:-2] == u.shape else np.broadcast_shapes(da.shape[:-2], u.shape)
+    result = np.zeros(shape + (da.shape[-1],))
+    u = u[..., None]
+    for k in range(da.shape[-2] - 1, -1, -1):  # in place: result has the full shape from the start
+        result *= u
+        result += da[..., k, :]
     return result
 
 

@@ -372,9 +372,13 @@ class Problem:
 
 def _off_curve(curve: PiecewiseCurve, t: np.ndarray, eta: np.ndarray) -> np.ndarray:
     """r0(t) + eta n0(t) (n0 the unit normal of r0): nodes from their curvilinear coordinates."""
-    d1 = curve.derivative(t, 1)
-    normal = np.stack([-d1[:, 1], d1[:, 0]], axis=-1) / np.linalg.norm(d1, axis=-1, keepdims=True)
-    return curve.point(t) + eta[:, None] * normal
+    j, u = curve.locate(t)
+    a = curve.a[j]
+    d1 = evaluate(a, u, 1)
+    normal = np.empty(d1.shape)
+    normal[:, 0], normal[:, 1] = -d1[:, 1], d1[:, 0]
+    normal /= np.sqrt(np.add.reduce(d1 * d1, axis=-1, keepdims=True))  # np.linalg.norm's own sums
+    return evaluate(a, u, 0) + eta[:, None] * normal
 
 
 def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, params: BladeParameters,
