@@ -134,9 +134,13 @@ class ConstructionParabola:
     def frame(self, w: Jet, side: float) -> tuple[Jet, Jet, Jet, Jet]:
         """Base point (w, p(w)) and unit normal N(w) (above for side = +1) as jets."""
         p = w * self.e1 + w * w * self.e2
-        slope = w * (2.0 * self.e2) + self.e1
+        return (w, p) + self.normal(w * (2.0 * self.e2) + self.e1, side)
+
+    @staticmethod
+    def normal(slope: Jet, side: float) -> tuple[Jet, Jet]:
+        """Unit normal N = side (-p', 1) / sqrt(1 + p'^2) from the slope p'(w) as a jet (`frame`'s)."""
         inverse_norm = (slope * slope + 1.0).power(-0.5)
-        return w, p, -slope * inverse_norm * side, inverse_norm * side
+        return -slope * inverse_norm * side, inverse_norm * side
 
 
 def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np.ndarray, w1: float, order: int = 3) -> Jet:
@@ -159,7 +163,7 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
         g = (q[0] - w) + (q[1] - base_y) * slope
         g_t = q_t[0] + q_t[1] * slope
         t = t - g / g_t
-    _, _, nx, ny = parabola.frame(w, side)
+    nx, ny = ConstructionParabola.normal(slope, side)  # frame's normal, on the same slope
     q = _xy_polyval(segment, t)
     return (q[0] - w) * nx + (q[1] - base_y) * ny
 
