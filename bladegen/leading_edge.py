@@ -441,16 +441,16 @@ class LeadingEdgeSide:
         e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
         c = np.asarray(self.c, dtype=float)
         zero = np.zeros(np.shape(w1))
-        thickness = [zero, self.delta * np.sqrt(w1)]
+        powers = 9
+        out = np.zeros((powers, 4, 4) + zero.shape)
+        value = out[:, :, 0]  # (power, polynomial, *batch): T, B_x, B_y, q; scalars, or arrays of the batch's shape
+        value[1, 0] = self.delta * np.sqrt(w1)  # T = delta sqrt(w1) u + nu w1^(3/2) u^3 + sum_k c_k w1^k u^(2k)
         for k in range(4):
-            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
-        thickness[3] = self.nu * w1**1.5 + zero
-        polynomials = ([zero] + thickness[1:], [zero, zero, w1], [zero, zero, e1 * w1, zero, e2 * w1**2],
-                       [e1, zero, 2.0 * e2 * w1])
-        powers = len(thickness)
-        out = np.zeros((powers, len(polynomials), 4) + zero.shape)
-        for p, coefficients in enumerate(polynomials):
-            out[: len(coefficients), p, 0] = coefficients  # scalars, or arrays of the batch's shape
+            value[2 * k + 2, 0] = c[..., k] * w1 ** (k + 1)
+        value[3, 0] = self.nu * w1**1.5 + zero
+        value[2, 1] = w1  # B_x = w1 u^2
+        value[2, 2], value[4, 2] = e1 * w1, e2 * w1**2  # B_y = e1 w1 u^2 + e2 w1^2 u^4
+        value[0, 3], value[2, 3] = e1, 2.0 * e2 * w1  # q = e1 + 2 e2 w1 u^2
         factors = np.arange(1, powers).reshape((powers - 1, 1) + (1,) * zero.ndim)
         for m in range(1, 4):  # a_(i-1) of the derivative = i a_i, as the one-by-one lists have it
             out[: powers - 1, :, m] = factors * out[1:, :, m - 1]
