@@ -134,9 +134,13 @@ class ConstructionParabola:
     def frame(self, w: Jet, side: float) -> tuple[Jet, Jet, Jet, Jet]:
         """Base point (w, p(w)) and unit normal N(w) (above for side = +1) as jets."""
         p = w * self.e1 + w * w * self.e2
-        slope = w * (2.0 * self.e2) + self.e1
+        return (w, p) + self.normal(w * (2.0 * self.e2) + self.e1, side)
+
+    @staticmethod
+    def normal(slope: Jet, side: float) -> tuple[Jet, Jet]:
+        """Unit normal N = side (-p', 1) / sqrt(1 + p'^2) from the slope p'(w) as a jet (`frame`'s)."""
         inverse_norm = (slope * slope + 1.0).power(-0.5)
-        return w, p, -slope * inverse_norm * side, inverse_norm * side
+        return -slope * inverse_norm * side, inverse_norm * side
 
 
 def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np.ndarray, w1: float, order: int = 3) -> Jet:
@@ -159,7 +163,7 @@ def spline_distance_jet(parabola: ConstructionParabola, side: float, segment: np
         g = (q[0] - w) + (q[1] - base_y) * slope
         g_t = q_t[0] + q_t[1] * slope
         t = t - g / g_t
-    _, _, nx, ny = parabola.frame(w, side)
+    nx, ny = ConstructionParabola.normal(slope, side)  # frame's normal, on the same slope
     q = _xy_polyval(segment, t)
     return (q[0] - w) * nx + (q[1] - base_y) * ny
 
@@ -239,21 +243,26 @@ def _xy_polyval(coefficients: np.ndarray, t: Jet) -> tuple[Jet, Jet]:
 def _leibniz(a: np.ndarray, b: np.ndarray, first: int) -> np.ndarray:
     """The Leibniz sums sum_i C(m, i) a_i b_(m-i) (i = 0..m, added in that order) for m = first..K, from the
     derivatives a_0..a_K and b_0..b_K stacked on the first axis (broadcasting): one product per i for
-    all m at once, each entry's products and sums those of the sums written out one by one."""
+    all m at once, each entry's products and sums those of the sums written out one by one (a factor
+    C(m, i) = 1 is left out: 1 a_i is a_i)."""
     order = a.shape[0] - 1
     out = a[0] * b[first:]
-    for i in range(1, order + 1):
-        low = max(i, first)
-        out[low - first:] += _binomials(order, low, i, a.ndim) * a[i] * b[low - i:order + 1 - i]
+    for low, i, binomials in _leibniz_plan(order, first, a.ndim):
+        out[low - first:] += (a[i] if binomials is None else binomials * a[i]) * b[low - i:order + 1 - i]
     return out
 
 
 @cache
-def _binomials(order: int, low: int, i: int, ndim: int) -> np.ndarray:
-    """C(m, i) for m = low..order as floats, shaped to broadcast over `ndim` - 1 trailing axes (read-only)."""
-    out = np.array([comb(m, i) for m in range(low, order + 1)], dtype=float).reshape((-1,) + (1,) * (ndim - 1))
-    out.flags.writeable = False
-    return out
+def _leibniz_plan(order: int, first: int, ndim: int) -> tuple[tuple[int, int, np.ndarray | None], ...]:
+    """(low, i, C(m, i) for m = low..order shaped to broadcast over `ndim` - 1 trailing axes, or None where
+    all are 1) of `_leibniz`'s terms i = 1..order, low = max(i, first) (read-only)."""
+    plan = []
+    for i in range(1, order + 1):
+        low = max(i, first)
+        binomials = np.array([comb(m, i) for m in range(low, order + 1)], dtype=float).reshape((-1,) + (1,) * (ndim - 1))
+        binomials.flags.writeable = False
+        plan.append((low, i, None if np.all(binomials == 1.0) else binomials))
+    return tuple(plan)
 
 
 @dataclass(frozen=True)
@@ -338,7 +347,7 @@ class LeadingEdgeSide:
     def thickness(self, w) -> np.ndarray:
         """T(w) [b]."""
         w = np.asarray(w, dtype=float)
-        shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if np.any(self.mu != 0.0) else 0.0
+        shoulder = self.mu * w**2.5 / (self.w0 + w) ** 2 if self._shoulder else 0.0
         paper = (self.delta * np.sqrt(w) + self.nu * w**1.5 + shoulder
                  + sum(ck * w ** (k + 1) for k, ck in enumerate(self.c)))
         if self.circle_width is None:
@@ -361,29 +370,36 @@ class LeadingEdgeSide:
         coefficients = self._u_coefficients[:, :, : order + 1]  # (power, polynomial, derivative, *batch)
         batch = coefficients.shape[3:]
         coefficients = coefficients.reshape(coefficients.shape[:3] + (1,) * max(0, u.ndim - len(batch)) + batch)
-        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once
+        value = coefficients[-1] + 0.0 * u  # Horner's rule for all of them at once (in place: value is new)
         for a in coefficients[-2::-1]:
-            value = value * u + a
-        t, base, q = value[0], value[1:3], value[3]  # base: (x, y), derivative, ...
-        if np.any(self.mu != 0.0):
+            value *= u
+            value += a
+        t, q = value[0], value[3]  # value[1:3]: the base point (x, y), derivative, ...
+        if self._shoulder:
             t = t + self._shoulder_u(u, order)
         if self.circle_width is not None:
             t = self._run_u(u, t)
-        h = _leibniz(q, q, 1)  # h_m, m >= 1, of h = 1 + q^2
         r = (1.0 + q[0] ** 2) ** -0.5
-        g = [r]
+        g = np.empty(q.shape)
+        g[0] = r
         if order >= 1:
+            h = _leibniz(q, q, 1)  # h_m, m >= 1, of h = 1 + q^2
             r3 = r**3
-            g.append(-0.5 * h[0] * r3)
+            g[1] = -0.5 * h[0] * r3
         if order >= 2:
             r5 = r**5
-            g.append(0.75 * h[0] ** 2 * r5 - 0.5 * h[1] * r3)
+            g[2] = 0.75 * h[0] ** 2 * r5 - 0.5 * h[1] * r3
         if order >= 3:
-            g.append(-1.875 * h[0] ** 3 * r**7 + 2.25 * h[0] * h[1] * r5 - 0.5 * h[2] * r3)
-        g = np.stack(g)
-        normal = np.stack([-self.side * _leibniz(q, g, 0), self.side * g], axis=1)  # (derivative, (x, y), ...)
-        xy = np.moveaxis(base, 0, 1) + _leibniz(t[:, None], normal, 0)
-        return list(np.ascontiguousarray(np.moveaxis(xy, 1, -1)))
+            g[3] = -1.875 * h[0] ** 3 * r**7 + 2.25 * h[0] * h[1] * r5 - 0.5 * h[2] * r3
+        normal = np.empty(q.shape + (2,))  # (derivative, ..., (x, y))
+        normal[..., 0] = -self.side * _leibniz(q, g, 0)
+        normal[..., 1] = self.side * g
+        return list(np.moveaxis(value[1:3], 0, -1) + _leibniz(t[..., None], normal, 0))
+
+    @cached_property
+    def _shoulder(self) -> bool:
+        """Whether the side has a shoulder (mu != 0; any of a batch)."""
+        return bool(np.any(self.mu != 0.0))
 
     def _shoulder_u(self, u: np.ndarray, order: int) -> np.ndarray:
         """The shoulder mu sqrt(w1) f(u) and its u-derivatives up to `order` (module text),
@@ -425,16 +441,16 @@ class LeadingEdgeSide:
         e1, e2, w1 = self.parabola.e1, self.parabola.e2, self.w1
         c = np.asarray(self.c, dtype=float)
         zero = np.zeros(np.shape(w1))
-        thickness = [zero, self.delta * np.sqrt(w1)]
+        powers = 9
+        out = np.zeros((powers, 4, 4) + zero.shape)
+        value = out[:, :, 0]  # (power, polynomial, *batch): T, B_x, B_y, q; scalars, or arrays of the batch's shape
+        value[1, 0] = self.delta * np.sqrt(w1)  # T = delta sqrt(w1) u + nu w1^(3/2) u^3 + sum_k c_k w1^k u^(2k)
         for k in range(4):
-            thickness += [c[..., k] * w1 ** (k + 1)] + ([zero] if k < 3 else [])
-        thickness[3] = self.nu * w1**1.5 + zero
-        polynomials = ([zero] + thickness[1:], [zero, zero, w1], [zero, zero, e1 * w1, zero, e2 * w1**2],
-                       [e1, zero, 2.0 * e2 * w1])
-        powers = len(thickness)
-        out = np.zeros((powers, len(polynomials), 4) + zero.shape)
-        for p, coefficients in enumerate(polynomials):
-            out[: len(coefficients), p, 0] = coefficients  # scalars, or arrays of the batch's shape
+            value[2 * k + 2, 0] = c[..., k] * w1 ** (k + 1)
+        value[3, 0] = self.nu * w1**1.5 + zero
+        value[2, 1] = w1  # B_x = w1 u^2
+        value[2, 2], value[4, 2] = e1 * w1, e2 * w1**2  # B_y = e1 w1 u^2 + e2 w1^2 u^4
+        value[0, 3], value[2, 3] = e1, 2.0 * e2 * w1  # q = e1 + 2 e2 w1 u^2
         factors = np.arange(1, powers).reshape((powers - 1, 1) + (1,) * zero.ndim)
         for m in range(1, 4):  # a_(i-1) of the derivative = i a_i, as the one-by-one lists have it
             out[: powers - 1, :, m] = factors * out[1:, :, m - 1]
