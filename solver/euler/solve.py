@@ -103,6 +103,24 @@ def _stalled(history, relaxations) -> bool:
     return full and history[-1] > 10.0 ** -STALL_ORDERS * history[-1 - STALL_WINDOW]
 
 
+CYCLE_WINDOW = 20
+CYCLE_ORDERS = 2.0
+"""The limiter is also frozen when the best residual so far is CYCLE_ORDERS or more below r0 and the
+last CYCLE_WINDOW residuals, relaxed steps or not, hold none STALL_ORDERS below the best before them
+(see ``_cycling``)."""
+
+
+def _cycling(drop, history) -> bool:
+    """Whether the residual is in a limit cycle that relaxed steps hide from ``_stalled``: its best so
+    far is CYCLE_ORDERS or more below r0 (``drop``: the last residual's drop) and the last
+    CYCLE_WINDOW residuals hold none 10^-STALL_ORDERS below the best before them."""
+    if len(history) <= CYCLE_WINDOW:
+        return False
+    before, window = min(history[:-CYCLE_WINDOW]), min(history[-CYCLE_WINDOW:])
+    best_drop = drop + np.log10(history[-1] / min(before, window))
+    return best_drop >= CYCLE_ORDERS and window > 10.0 ** -STALL_ORDERS * before
+
+
 def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     """Whether to freeze the limiter now: once the drop reaches ``settings.limiter_freeze_orders``,
     once the residual rose at a drop of LIMITER_RISE_ORDERS or more (with shocks an unfrozen
@@ -119,7 +137,7 @@ def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     state no longer moves it (see ``EulerSettings.limiter_freeze_orders``)."""
     rose = len(history) > 1 and history[-1] > history[-2]
     return (drop >= settings.limiter_freeze_orders or (rose and drop >= LIMITER_RISE_ORDERS)
-            or _stalled(history, relaxations))
+            or _stalled(history, relaxations) or _cycling(drop, history))
 
 
 @dataclass(frozen=True)
