@@ -105,6 +105,7 @@ def _stalled(history, relaxations) -> bool:
 
 CYCLE_WINDOW = 20
 CYCLE_ORDERS = 2.0
+CYCLE_BAND = 0.3
 """The limiter is also frozen when the best residual so far is CYCLE_ORDERS or more below r0 and the
 last CYCLE_WINDOW residuals, relaxed steps or not, hold none STALL_ORDERS below the best before them
 (see ``_cycling``)."""
@@ -118,7 +119,8 @@ def _cycling(drop, history) -> bool:
         return False
     before, window = min(history[:-CYCLE_WINDOW]), min(history[-CYCLE_WINDOW:])
     best_drop = drop + np.log10(history[-1] / min(before, window))
-    return best_drop >= CYCLE_ORDERS and window > 10.0 ** -STALL_ORDERS * before
+    return (best_drop >= CYCLE_ORDERS and window > 10.0 ** -STALL_ORDERS * before
+            and drop >= best_drop - CYCLE_BAND)
 
 
 def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:

@@ -280,3 +280,74 @@ def test_a_start_of_the_wrong_shape_is_a_clear_error():
     with pytest.raises(ValueError, match=rf"initial has shape \(3, 4\); the mesh needs \({cells}, 4\)"):
         solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6),
                       EulerSettings(progress=False, linear_solver="superlu"), initial=np.zeros((3, 4)))
+
+
+# Recorded (2026-12-21, main d3e9aac): the drops -log10(r/r0) of every residual and the relaxation of
+# every update, to 2 decimals. The Mark II fit's medium level (cases_me/markii_fit_new, 18,817 cells,
+# iterations 0-60) cycles: 39 of its first 60 updates relaxed, never 10 full ones in a row, the
+# residual at 1.6-2.7 orders for 185 iterations. The file's Mark II coarse (validation/markii.py,
+# 9,342 cells, iterations 0-55) walks its shock with relaxed steps at 1.1-1.5 orders, then stalls
+# under full steps and freezes by ``_stalled`` at iteration 55.
+FIT_MEDIUM_DROPS = [
+    0.67, 0.72, 0.8, 0.92, 1.22, 1.57, 1.54, 1.54, 1.58, 1.74, 1.8, 1.91, 1.92, 2.04, 1.85, 1.89, 2.19, 2.17, 2.14,
+    2.4, 2.14, 2.27, 2.32, 2.36, 2.14, 2.34, 2.28, 2.21, 2.19, 2.43, 1.96, 1.94, 1.98, 2.31, 2.11, 2.53, 2.28, 2.32,
+    2.5, 2.47, 2.15, 2.1, 2.11, 1.6, 1.57, 1.79, 1.9, 1.79, 1.82, 1.84, 2.09, 2.22, 2.08, 2.33, 2.25, 2.38, 2.13,
+    2.19, 2.02, 2.3, 2.73]
+FIT_MEDIUM_RELAXATIONS = [
+    0.09, 0.14, 0.27, 0.64, 1.0, 1.0, 0.92, 1.0, 1.0, 0.96, 0.41, 0.41, 0.32, 0.51, 0.18, 0.77, 0.2, 0.54, 0.66, 1.0,
+    0.57, 0.67, 1.0, 0.8, 0.66, 0.73, 0.99, 0.58, 0.74, 1.0, 0.79, 0.81, 1.0, 1.0, 0.36, 0.79, 0.95, 0.85, 1.0, 1.0,
+    1.0, 1.0, 0.83, 1.0, 0.34, 1.0, 0.4, 0.28, 0.2, 0.19, 0.34, 0.73, 1.0, 0.85, 0.67, 1.0, 0.85, 0.33, 0.53, 0.36]
+MARKII_COARSE_DROPS = [
+    0.0, 0.22, 0.52, 0.62, 0.69, 0.77, 0.87, 0.96, 1.05, 0.96, 1.08, 1.05, 1.23, 1.27, 1.33, 1.33, 1.42, 1.44, 1.37,
+    1.16, 1.09, 1.32, 1.43, 1.52, 1.31, 1.45, 1.39, 1.34, 1.32, 1.24, 1.16, 1.2, 1.16, 1.1, 1.11, 1.07, 1.28, 1.38,
+    1.26, 1.19, 1.32, 1.39, 1.34, 1.18, 1.37, 1.61, 1.38, 1.46, 1.46, 1.53, 1.59, 1.61, 1.6, 1.57, 1.61, 1.63]
+MARKII_COARSE_RELAXATIONS = [
+    0.67, 1.0, 1.0, 1.0, 0.2, 0.29, 0.4, 0.45, 1.0, 0.53, 1.0, 0.87, 1.0, 0.86, 1.0, 0.69, 0.27, 0.48, 0.64, 0.81,
+    0.53, 0.42, 0.53, 0.49, 0.68, 0.52, 0.34, 0.41, 0.5, 0.55, 0.56, 0.66, 0.57, 0.59, 0.81, 0.57, 1.0, 1.0, 1.0, 0.8,
+    1.0, 0.73, 0.68, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+
+
+def _first_freeze(drops, relaxations, rule):
+    """The first iteration at which ``rule(drop, history, relaxations)`` holds on a recorded solve
+    (r0 = 1), None if it never does."""
+    history = [10.0 ** -d for d in drops]
+    return next((k for k in range(len(drops)) if rule(drops[k], history[:k + 1], relaxations[:k])), None)
+
+
+def test_the_limiter_freezes_in_a_cycle_of_relaxed_steps():
+    """solve._cycling on recorded solves: the Mark II fit's medium cycle, which ``_stalled`` never
+    sees (its windows always hold a relaxed step), freezes at iteration 55 (best 2.53 orders at 35,
+    none better in the 20 steps since, this one 2.38 within CYCLE_BAND of it); the file's Mark II
+    coarse, whose shock walks with relaxed steps and no new best for 22 steps below 2 orders, still
+    freezes where ``_stalled`` froze it (iteration 55), not earlier."""
+    from solver.euler.solve import CYCLE_BAND, CYCLE_ORDERS, CYCLE_WINDOW, _cycling, _freeze_limiter, _stalled
+
+    settings = EulerSettings(progress=False)
+    assert (CYCLE_WINDOW, CYCLE_ORDERS, CYCLE_BAND) == (20, 2.0, 0.3)
+    freeze = lambda drop, history, relaxations: _freeze_limiter(drop, history, settings, relaxations)
+    stalled = lambda drop, history, relaxations: _stalled(history, relaxations)
+    cycling = lambda drop, history, relaxations: _cycling(drop, history)
+    assert _first_freeze(FIT_MEDIUM_DROPS, FIT_MEDIUM_RELAXATIONS, stalled) is None
+    assert _first_freeze(FIT_MEDIUM_DROPS, FIT_MEDIUM_RELAXATIONS, freeze) == 55
+    assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, cycling) is None
+    assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, freeze) == 55
+    assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, stalled) == 55
+
+
+def test_a_cycle_freezes_only_past_two_orders_and_near_its_best():
+    """solve._cycling: CYCLE_WINDOW residuals none STALL_ORDERS below the best before them freeze the
+    limiter only once that best is CYCLE_ORDERS below r0 and at a residual within CYCLE_BAND of it;
+    a new best by more than STALL_ORDERS within the window does not."""
+    from solver.euler.solve import CYCLE_BAND, CYCLE_ORDERS, CYCLE_WINDOW, STALL_ORDERS, _cycling
+
+    def flat(best, last, then=None):
+        drops = [best] + [best - 0.5] * (CYCLE_WINDOW - 1) + [then if then is not None else best - 0.5, last]
+        return drops[-1], [10.0 ** -d for d in drops]
+
+    assert _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.9 * CYCLE_BAND))
+    assert not _cycling(*flat(CYCLE_ORDERS - 0.01, CYCLE_ORDERS - 0.01))  # the best short of 2 orders
+    assert not _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 1.1 * CYCLE_BAND))  # too far above the best
+    assert not _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.1, CYCLE_ORDERS + 1.1 * STALL_ORDERS))  # a new best
+    assert _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.1, CYCLE_ORDERS + 0.9 * STALL_ORDERS))
+    few = [CYCLE_ORDERS] + [CYCLE_ORDERS - 0.1] * (CYCLE_WINDOW - 1)
+    assert not _cycling(few[-1], [10.0 ** -d for d in few])  # too few residuals
