@@ -71,7 +71,7 @@ class EulerSettings:
     limiter_freeze_orders: float = 5.0
     """Freeze the limiter once the residual has dropped this many orders (or at a rise of the
     residual past ``solve.LIMITER_RISE_ORDERS``, or once it has stalled under full steps,
-    ``solve._stalled``) [-]. The frozen limiter fixes the discrete
+    ``solve._stalled``, or cycles, ``solve._cycling``) [-]. The frozen limiter fixes the discrete
     solution, so it must be frozen where the state has stopped moving it: frozen at 3 orders (the
     default before issue 25's sequencing) the answer depended on the path to 3 orders (A2 medium
     at exit Mach 0.8: the direct solve frozen at 3.09 orders and the sequenced level at 4.16 differ
