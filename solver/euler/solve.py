@@ -113,7 +113,8 @@ orders of that best (see ``_cycling``). The Mark II fit of task MC (cases_me/mar
 Mach 1.04), medium: from iteration 15 the residual wandered between 1.6 and 2.7 orders for 185
 iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps in a row, so
 ``_stalled`` never saw a clean window; the limiter switched by more than 0.1 in 0-100 cells a
-step (median 6) and by more than 1e-3 in 330-870. Frozen by this rule at iteration 55 (2.38
+step (median 6, 95 % of them at x/b_x >= 0.9, the blunt base and the closure) and by more than
+1e-3 in 330-870, and a cell at x/b_x 0.95-1.0 capped every relaxed step. Frozen by this rule at iteration 55 (2.38
 orders, best 2.53 at iteration 35) it converged: 71 iterations, 8.4 orders. Why these values
 (checked on the recorded histories of the runs below): below 2 orders a shock still walks to its
 place with relaxed steps and no new best for 22-30 steps (the file's Mark II coarse, iterations
