@@ -114,16 +114,17 @@ Mach 1.04), medium: from iteration 15 the residual wandered between 1.6 and 2.7 
 iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps in a row, so
 ``_stalled`` never saw a clean window; the limiter switched by more than 0.1 in 0-100 cells a
 step (median 6, 95 % of them at x/b_x >= 0.9, the blunt base and the closure) and by more than
-1e-3 in 330-870, and a cell at x/b_x 0.95-1.0 capped every relaxed step. Frozen by this rule at iteration 55 (2.38
-orders, best 2.53 at iteration 35) it converged: 71 iterations, 8.4 orders. Why these values
+1e-3 in 330-870, and a cell at x/b_x 0.95-1.0 capped every relaxed step. Frozen by this rule at
+iteration 55 (2.38 orders, best 2.53 at iteration 35) it converged: 71 iterations, 8.4 orders (its
+fine level, frozen at 2.33 orders, still does not: docs/euler.md, "Cycle freeze"). Why these values
 (checked on the recorded histories of the runs below): below 2 orders a shock still walks to its
 place with relaxed steps and no new best for 22-30 steps (the file's Mark II coarse, iterations
 23-45 at 1.1-1.5 orders; its medium ladder's start, 9-39), and with CYCLE_ORDERS 1.5 the rule
 froze the file's Mark II earlier than ``_stalled`` does (coarse at iteration 44, medium at 27;
 with 1.7 or 2.0, never). Windows of 10 / 15 / 20 / 25 / 30 / 40 steps froze the fit's medium at
 iteration 29 / 53 / 55 / 85 / 97 / 101: 20, twice STALL_WINDOW, is not picked over 15 by any run
-measured. The band keeps the freeze off the cycle's peaks: the fit on
-coarse froze at iteration 74 without it (1.05 orders, best 2.16) and took 180 iterations; with
+measured. The band keeps the freeze off the cycle's peaks: the fit on coarse froze at iteration
+74 without it (1.05 orders, best 2.16) and took 180 iterations; with
 0.3 at 87 (1.91 orders): 97 iterations, against 133 on the code before, where ``_stalled`` froze
 it at iteration 121 (1.51 orders; surface Mach 3.1e-4 RMS, 3.2e-3 at most, from that answer).
 A2 medium at exit Mach 0.8-1.2, A1 and B1 at 0.8, the file's Mark II coarse and medium and the
@@ -156,8 +157,8 @@ def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     cycle of the discrete problem, not of the solver: frozen there (iteration 65, 1.78 orders) it
     converged 8.5 orders in 67 iterations; frozen at 1.5 orders, while the shock was still
     walking, it did not (1.2 orders after 120). A cycle whose steps are relaxed too freezes it
-    by ``_cycling`` (the Mark II fit of task MC on medium). The same rule on every path (a direct solve, a
-    sequenced level): the frozen limiter fixes the discrete solution, so it is frozen where the
+    by ``_cycling`` (the Mark II fit of task MC on medium). The same rule on every path (a direct
+    solve, a sequenced level): the frozen limiter fixes the discrete solution, so it is frozen where the
     state no longer moves it (see ``EulerSettings.limiter_freeze_orders``)."""
     rose = len(history) > 1 and history[-1] > history[-2]
     return (drop >= settings.limiter_freeze_orders or (rose and drop >= LIMITER_RISE_ORDERS)
