@@ -106,10 +106,11 @@ def _stalled(history, relaxations) -> bool:
 CYCLE_WINDOW = 20
 CYCLE_ORDERS = 2.0
 CYCLE_BAND = 0.3
+CYCLE_FULL = 5
 """The limiter is also frozen in a limit cycle whose relaxed steps hide it from ``_stalled``: once the
 best residual so far is CYCLE_ORDERS below r0, the last CYCLE_WINDOW residuals, relaxed steps or
-not, hold none 10^-STALL_ORDERS below the best before them, and this one is within CYCLE_BAND
-orders of that best (see ``_cycling``). The Mark II fit of task MC (cases_me/markii_fit_new, exit
+not, hold none 10^-STALL_ORDERS below the best before them, this one is within CYCLE_BAND orders of
+that best, and CYCLE_FULL or more of the last CYCLE_WINDOW updates were full (see ``_cycling``). The Mark II fit of task MC (cases_me/markii_fit_new, exit
 Mach 1.04), medium: from iteration 15 the residual wandered between 1.6 and 2.7 orders for 185
 iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps in a row, so
 ``_stalled`` never saw a clean window; the limiter switched by more than 0.1 in 0-100 cells a
@@ -127,17 +128,23 @@ measured. The band keeps the freeze off the cycle's peaks: the fit on coarse fro
 74 without it (1.05 orders, best 2.16) and took 180 iterations; with
 0.3 at 87 (1.91 orders): 97 iterations, against 133 on the code before, where ``_stalled`` froze
 it at iteration 121 (1.51 orders; surface Mach 3.1e-4 RMS, 3.2e-3 at most, from that answer).
-A2 medium at exit Mach 0.8-1.2, A1 and B1 at 0.8, the file's Mark II coarse and medium and the
-fit of before task MC on medium never cycle: the same bits as before the rule."""
+The full steps tell a cycle from a shock on its way, which relaxes every step: A2 medium solved
+directly at exit Mach 1.1 / 1.2 relaxed 28 / 27 steps in a row (iterations 13-40, 0.12-0.89) at
+2.2-2.9 orders with no new best for 20 / 17 steps, and without CYCLE_FULL the rule froze the 1.2
+solve at iteration 41 (its exit angle 0.0022 deg from the sequenced solve's, against 1e-3 allowed,
+tests/solver/euler/test_sequencing.py); its windows held 2-3 full steps, the fit's cycles 6 or more
+where they froze. A2 medium at exit Mach 0.8-1.2 (sequenced and, at 1.1 and 1.2, direct), A1 and
+B1 at 0.8, the file's Mark II coarse and medium and the fit of before task MC on medium never
+cycle: the same bits as before the rule."""
 
 
-def _cycling(drop, history) -> bool:
+def _cycling(drop, history, relaxations) -> bool:
     """Whether the residual cycles: its best so far is CYCLE_ORDERS or more below r0 (``drop``: this
     residual's drop), the last CYCLE_WINDOW residuals hold none 10^-STALL_ORDERS below the best
-    before them, and this one is within CYCLE_BAND orders of that best. Relaxed steps count: in a
-    cycle they are part of it (its largest changes, where the limiter switches), not a shock on its
-    way, which moves the best residual on within CYCLE_WINDOW steps."""
-    if len(history) <= CYCLE_WINDOW:
+    before them, this one is within CYCLE_BAND orders of that best, and CYCLE_FULL or more of the
+    last CYCLE_WINDOW updates (``relaxations``) were full. Relaxed steps count in the window: in a
+    cycle they are part of it, mixed with full ones; a shock on its way relaxes every step."""
+    if len(history) <= CYCLE_WINDOW or sum(r == 1.0 for r in relaxations[-CYCLE_WINDOW:]) < CYCLE_FULL:
         return False
     before, window = min(history[:-CYCLE_WINDOW]), min(history[-CYCLE_WINDOW:])
     best_drop = drop + np.log10(history[-1] / min(before, window))
@@ -162,7 +169,7 @@ def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     state no longer moves it (see ``EulerSettings.limiter_freeze_orders``)."""
     rose = len(history) > 1 and history[-1] > history[-2]
     return (drop >= settings.limiter_freeze_orders or (rose and drop >= LIMITER_RISE_ORDERS)
-            or _stalled(history, relaxations) or _cycling(drop, history))
+            or _stalled(history, relaxations) or _cycling(drop, history, relaxations))
 
 
 @dataclass(frozen=True)

@@ -307,6 +307,19 @@ MARKII_COARSE_RELAXATIONS = [
     1.0, 0.73, 0.68, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 
 
+A2_DIRECT_12_DROPS = [
+    0.0, 0.15, 0.42, 0.51, 0.57, 0.87, 1.13, 1.43, 1.48, 1.85, 2.19, 2.33, 2.26, 2.19, 2.25, 2.3, 2.35, 2.41, 2.49,
+    2.51, 2.69, 2.66, 2.68, 2.7, 2.71, 2.6, 2.6, 2.51, 2.5, 2.42, 2.46, 2.37, 2.28, 2.3, 2.22, 2.26, 2.24, 2.25,
+    2.35, 2.35, 2.33, 2.57, 2.88, 3.05, 3.16, 3.17, 3.25, 3.21]
+A2_DIRECT_12_RELAXATIONS = [
+    0.47, 0.87, 1.0, 1.0, 0.6, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.47, 0.33, 0.25, 0.24, 0.22, 0.29, 0.15, 0.48,
+    0.49, 0.69, 0.53, 0.51, 0.65, 0.6, 0.64, 0.6, 0.61, 0.52, 0.62, 0.62, 0.56, 0.6, 0.55, 0.66, 0.6, 0.61, 0.56,
+    1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+"""A2 medium solved directly at exit Mach 1.2 (iterations 0-47, main d3e9aac): its shock walks with every
+step relaxed (iterations 13-39) at 2.2-2.7 orders, no new best for 17 steps; the limiter freezes at
+the rise past 3 orders (iteration 47)."""
+
+
 def _first_freeze(drops, relaxations, rule):
     """The first iteration at which ``rule(drop, history, relaxations)`` holds on a recorded solve
     (r0 = 1), None if it never does."""
@@ -319,35 +332,41 @@ def test_the_limiter_freezes_in_a_cycle_of_relaxed_steps():
     sees (its windows always hold a relaxed step), freezes at iteration 55 (best 2.53 orders at 35,
     none better in the 20 steps since, this one 2.38 within CYCLE_BAND of it); the file's Mark II
     coarse, whose shock walks with relaxed steps and no new best for 22 steps below 2 orders, still
-    freezes where ``_stalled`` froze it (iteration 55), not earlier."""
-    from solver.euler.solve import CYCLE_BAND, CYCLE_ORDERS, CYCLE_WINDOW, _cycling, _freeze_limiter, _stalled
+    freezes where ``_stalled`` froze it (iteration 55), not earlier; A2's walking shock at exit Mach
+    1.2 (every step relaxed) not before the rise past 3 orders."""
+    from solver.euler.solve import CYCLE_BAND, CYCLE_FULL, CYCLE_ORDERS, CYCLE_WINDOW, _cycling, _freeze_limiter, _stalled
 
     settings = EulerSettings(progress=False)
-    assert (CYCLE_WINDOW, CYCLE_ORDERS, CYCLE_BAND) == (20, 2.0, 0.3)
+    assert (CYCLE_WINDOW, CYCLE_ORDERS, CYCLE_BAND, CYCLE_FULL) == (20, 2.0, 0.3, 5)
     freeze = lambda drop, history, relaxations: _freeze_limiter(drop, history, settings, relaxations)
     stalled = lambda drop, history, relaxations: _stalled(history, relaxations)
-    cycling = lambda drop, history, relaxations: _cycling(drop, history)
+    cycling = _cycling
     assert _first_freeze(FIT_MEDIUM_DROPS, FIT_MEDIUM_RELAXATIONS, stalled) is None
     assert _first_freeze(FIT_MEDIUM_DROPS, FIT_MEDIUM_RELAXATIONS, freeze) == 55
     assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, cycling) is None
     assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, freeze) == 55
     assert _first_freeze(MARKII_COARSE_DROPS, MARKII_COARSE_RELAXATIONS, stalled) == 55
+    assert _first_freeze(A2_DIRECT_12_DROPS, A2_DIRECT_12_RELAXATIONS, cycling) is None  # a walking shock
+    assert _first_freeze(A2_DIRECT_12_DROPS, A2_DIRECT_12_RELAXATIONS, freeze) == 47
 
 
 def test_a_cycle_freezes_only_past_two_orders_and_near_its_best():
     """solve._cycling: CYCLE_WINDOW residuals none STALL_ORDERS below the best before them freeze the
-    limiter only once that best is CYCLE_ORDERS below r0 and at a residual within CYCLE_BAND of it;
-    a new best by more than STALL_ORDERS within the window does not."""
-    from solver.euler.solve import CYCLE_BAND, CYCLE_ORDERS, CYCLE_WINDOW, STALL_ORDERS, _cycling
+    limiter only once that best is CYCLE_ORDERS below r0, at a residual within CYCLE_BAND of it and
+    with CYCLE_FULL full steps among the window's updates; a new best by more than STALL_ORDERS
+    within the window does not."""
+    from solver.euler.solve import CYCLE_BAND, CYCLE_FULL, CYCLE_ORDERS, CYCLE_WINDOW, STALL_ORDERS, _cycling
 
-    def flat(best, last, then=None):
+    def flat(best, last, then=None, full=CYCLE_FULL):
         drops = [best] + [best - 0.5] * (CYCLE_WINDOW - 1) + [then if then is not None else best - 0.5, last]
-        return drops[-1], [10.0 ** -d for d in drops]
+        relaxations = [0.5] * (len(drops) - 1 - full) + [1.0] * full
+        return drops[-1], [10.0 ** -d for d in drops], relaxations
 
     assert _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.9 * CYCLE_BAND))
     assert not _cycling(*flat(CYCLE_ORDERS - 0.01, CYCLE_ORDERS - 0.01))  # the best short of 2 orders
     assert not _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 1.1 * CYCLE_BAND))  # too far above the best
     assert not _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.1, CYCLE_ORDERS + 1.1 * STALL_ORDERS))  # a new best
     assert _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.1, CYCLE_ORDERS + 0.9 * STALL_ORDERS))
+    assert not _cycling(*flat(CYCLE_ORDERS, CYCLE_ORDERS - 0.1, full=CYCLE_FULL - 1))  # a shock on its way
     few = [CYCLE_ORDERS] + [CYCLE_ORDERS - 0.1] * (CYCLE_WINDOW - 1)
-    assert not _cycling(few[-1], [10.0 ** -d for d in few])  # too few residuals
+    assert not _cycling(few[-1], [10.0 ** -d for d in few], [1.0] * (CYCLE_WINDOW - 1))  # too few residuals
