@@ -103,6 +103,55 @@ def _stalled(history, relaxations) -> bool:
     return full and history[-1] > 10.0 ** -STALL_ORDERS * history[-1 - STALL_WINDOW]
 
 
+CYCLE_WINDOW = 20
+CYCLE_ORDERS = 2.0
+CYCLE_BAND = 0.3
+CYCLE_FULL = 5
+"""The limiter is also frozen in a limit cycle whose relaxed steps hide it from ``_stalled``: once the
+best residual so far is CYCLE_ORDERS below r0, the last CYCLE_WINDOW residuals, relaxed steps or
+not, hold none 10^-STALL_ORDERS below the best before them, this one is within CYCLE_BAND orders of
+that best, and CYCLE_FULL or more of the last CYCLE_WINDOW updates were full (see ``_cycling``). The Mark II fit of task MC (cases_me/markii_fit_new, exit
+Mach 1.04), medium: from iteration 15 the residual wandered between 1.6 and 2.7 orders for 185
+iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps in a row, so
+``_stalled`` never saw a clean window; the limiter switched by more than 0.1 in 0-100 cells a
+step (median 6, 95 % of them at x/b_x >= 0.9, the blunt base and the closure) and by more than
+1e-3 in 330-870, and a cell at x/b_x 0.95-1.0 capped every relaxed step. Frozen by this rule at
+iteration 55 (2.38 orders, best 2.53 at iteration 35) it converged: 71 iterations, 8.4 orders (its
+fine level, frozen at 2.33 orders, still does not: docs/euler.md, "Cycle freeze"). Why these values
+(checked on the recorded histories of the runs below): below 2 orders a shock still walks to its
+place with relaxed steps and no new best for 22-30 steps (the file's Mark II coarse, iterations
+23-45 at 1.1-1.5 orders; its medium ladder's start, 9-39), and with CYCLE_ORDERS 1.5 the rule
+froze the file's Mark II earlier than ``_stalled`` does (coarse at iteration 44, medium at 27;
+with 1.7 or 2.0, never). Windows of 10 / 15 / 20 / 25 / 30 / 40 steps froze the fit's medium at
+iteration 29 / 53 / 55 / 85 / 97 / 101: 20, twice STALL_WINDOW, is not picked over 15 by any run
+measured. The band keeps the freeze off the cycle's peaks: the fit on coarse froze at iteration
+74 without it (1.05 orders, best 2.16) and took 180 iterations; with
+0.3 at 87 (1.91 orders): 97 iterations, against 133 on the code before, where ``_stalled`` froze
+it at iteration 121 (1.51 orders; surface Mach 3.1e-4 RMS, 3.2e-3 at most, from that answer).
+The full steps tell a cycle from a shock on its way, which relaxes every step: A2 medium solved
+directly at exit Mach 1.1 / 1.2 relaxed 28 / 27 steps in a row (iterations 13-40, 0.12-0.89) at
+2.2-2.9 orders with no new best for 20 / 17 steps, and without CYCLE_FULL the rule froze the 1.2
+solve at iteration 41 (its exit angle 0.0022 deg from the sequenced solve's, against 1e-3 allowed,
+tests/solver/euler/test_sequencing.py); its windows held 2-3 full steps, the fit's cycles 6 or more
+where they froze. A2 medium at exit Mach 0.8-1.2 (sequenced and, at 1.1 and 1.2, direct), A1 and
+B1 at 0.8, the file's Mark II coarse and medium and the fit of before task MC on medium never
+cycle: the same bits as before the rule."""
+
+
+def _cycling(drop, history, relaxations) -> bool:
+    """Whether the residual cycles: its best so far is CYCLE_ORDERS or more below r0 (``drop``: this
+    residual's drop), the last CYCLE_WINDOW residuals hold none 10^-STALL_ORDERS below the best
+    before them, this one is within CYCLE_BAND orders of that best, and CYCLE_FULL or more of the
+    last CYCLE_WINDOW updates (``relaxations``) were full. Relaxed steps count in the window: in a
+    cycle they are part of it, mixed with full ones; a shock on its way relaxes every step."""
+    if len(history) <= CYCLE_WINDOW or sum(r == 1.0 for r in relaxations[-CYCLE_WINDOW:]) < CYCLE_FULL:
+        return False
+    before, window = min(history[:-CYCLE_WINDOW]), min(history[-CYCLE_WINDOW:])
+    best_drop = drop + np.log10(history[-1] / min(before, window))
+    return (best_drop >= CYCLE_ORDERS and window > 10.0 ** -STALL_ORDERS * before
+            and drop >= best_drop - CYCLE_BAND)
+
+
 def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     """Whether to freeze the limiter now: once the drop reaches ``settings.limiter_freeze_orders``,
     once the residual rose at a drop of LIMITER_RISE_ORDERS or more (with shocks an unfrozen
@@ -114,12 +163,13 @@ def _freeze_limiter(drop, history, settings, relaxations=()) -> bool:
     switched in 90-190 cells a step (behind the closure's tip and at the suction shock), a limit
     cycle of the discrete problem, not of the solver: frozen there (iteration 65, 1.78 orders) it
     converged 8.5 orders in 67 iterations; frozen at 1.5 orders, while the shock was still
-    walking, it did not (1.2 orders after 120). The same rule on every path (a direct solve, a
-    sequenced level): the frozen limiter fixes the discrete solution, so it is frozen where the
+    walking, it did not (1.2 orders after 120). A cycle whose steps are relaxed too freezes it
+    by ``_cycling`` (the Mark II fit of task MC on medium). The same rule on every path (a direct
+    solve, a sequenced level): the frozen limiter fixes the discrete solution, so it is frozen where the
     state no longer moves it (see ``EulerSettings.limiter_freeze_orders``)."""
     rose = len(history) > 1 and history[-1] > history[-2]
     return (drop >= settings.limiter_freeze_orders or (rose and drop >= LIMITER_RISE_ORDERS)
-            or _stalled(history, relaxations))
+            or _stalled(history, relaxations) or _cycling(drop, history, relaxations))
 
 
 @dataclass(frozen=True)
