@@ -110,7 +110,7 @@ CYCLE_FULL = 5
 """The limiter is also frozen in a limit cycle whose relaxed steps hide it from ``_stalled``: once the
 best residual so far is CYCLE_ORDERS below r0, the last CYCLE_WINDOW residuals, relaxed steps or
 not, hold none 10^-STALL_ORDERS below the best before them, this one is within CYCLE_BAND orders of
-that best, and CYCLE_FULL or more of the last CYCLE_WINDOW updates were full (see ``_cycling``). The Mark II fit of task MC (cases_me/markii_fit_new, exit
+that best, and CYCLE_FULL or more of the last CYCLE_WINDOW updates were full (see ``_cycling``). The Mark II fit of task MC (`bladegen fit cases/MARKII` on main d3e9aac, exit
 Mach 1.04), medium: from iteration 15 the residual wandered between 1.6 and 2.7 orders for 185
 iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps in a row, so
 ``_stalled`` never saw a clean window; the limiter switched by more than 0.1 in 0-100 cells a

@@ -283,7 +283,7 @@ def test_a_start_of_the_wrong_shape_is_a_clear_error():
 
 
 # Recorded (2026-12-21, main d3e9aac): the drops -log10(r/r0) of every residual and the relaxation of
-# every update, to 2 decimals. The Mark II fit's medium level (cases_me/markii_fit_new, 18,817 cells,
+# every update, to 2 decimals. The Mark II fit's medium level (`bladegen fit cases/MARKII` on main d3e9aac, 18,817 cells,
 # iterations 0-60) cycles: 39 of its first 60 updates relaxed, never 10 full ones in a row, the
 # residual at 1.6-2.7 orders for 185 iterations. The file's Mark II coarse (validation/markii.py,
 # 9,342 cells, iterations 0-55) walks its shock with relaxed steps at 1.1-1.5 orders, then stalls
