@@ -129,7 +129,12 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
     ``first_settings``: the first (coarsest) level's settings (default ``settings``; a ladder's
     start: ``seed_settings``); the others take ``settings`` with ``cfl_start``. ``on_level(index,
     result)`` is called after each level. A level after one that did not converge is solved
-    directly (from the guessed start, with ``settings``: the direct solve's path and answer);
+    directly (from the guessed start, with ``settings``: the direct solve's path and answer), and so
+    is a level whose solve from the transferred start did not converge (its entry in ``levels`` is
+    the direct solve's; the wall time counts both). The Mark II fit of 2026-12-22 (``bladegen fit
+    cases/MARKII``, exit Mach 1.04, medium): from the start level's 2.0 orders its transferred start
+    stalled under relaxations of 0.001-0.05 for 200 iterations (1.3 orders, flagged); solved directly
+    it converges (8.13 orders, exit angle -72.034 deg);
     ``SequencedResult.converged`` says whether the last level did. ``keep_passage``: hand back the
     last level's Passage (``SequencedResult.passage``), else freed with its factors."""
     if not meshes:
@@ -153,6 +158,10 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
                 r0 = reference_residual(passage, level_settings)
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
                                    reference_residual=r0)
+            if not result.converged:  # the transferred start did not lead there: the level solved directly
+                passage = None  # its face mesh and factors freed before the direct solve's
+                passage = Passage(mesh, conditions, settings)
+                result = solve_passage(mesh, conditions, settings, passage=passage)
         results.append(result)
         if on_level is not None:
             on_level(index, result)

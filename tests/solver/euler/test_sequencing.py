@@ -2,6 +2,8 @@
 transfer reproduces linear fields to round-off (the periodic seam included for fields that are
 periodic), and a sequenced solve reaches the direct solve's answer."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from helpers.synthetic_passages import plate_cascade
@@ -103,6 +105,33 @@ def test_a_level_after_one_that_did_not_converge_is_solved_directly():
                                                              max_iterations=3))
     first, last = sequenced.levels
     assert not first.converged and first.iterations == 3 and sequenced.converged
+    assert last.converged and last.iterations == direct.iterations
+    assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
+
+
+def test_a_level_whose_transferred_start_does_not_converge_is_solved_directly(monkeypatch):
+    """A sequenced level that does not converge from the transferred start (here: its result marked not
+    converged) is solved again directly: the level's answer is the direct solve's, bit for bit
+    (iterations, surface Mach numbers), and the ladder counts as converged."""
+    from solver.euler import sequencing
+
+    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    direct = solve_passage(fine, conditions, settings)
+    transferred = []
+
+    def stopping_early(mesh, conditions, settings, **options):
+        if options.get("initial") is None:
+            return solve_passage(mesh, conditions, settings, **options)
+        transferred.append(mesh)
+        return dataclasses.replace(solve_passage(mesh, conditions, settings, **options), converged=False)
+
+    monkeypatch.setattr(sequencing, "solve_passage", stopping_early)
+    sequenced = solve_sequenced([coarse, fine], conditions, settings)
+    first, last = sequenced.levels
+    assert transferred == [fine] and first.converged and sequenced.converged
     assert last.converged and last.iterations == direct.iterations
     assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
 
