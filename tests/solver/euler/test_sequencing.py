@@ -65,6 +65,17 @@ def test_the_periodic_seam_is_no_seam():
     assert error.mean() < 0.5 * nearest.mean()  # the gradient term is at work
 
 
+SUBSONIC = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+PLAIN = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+"""The small ladders' flow and settings: no limiter, SuperLU (quick, and the same on every machine)."""
+
+
+def _plates():
+    """(coarse, fine): the small ladders' two flat-plate triangle cascades, the second twice as fine."""
+    return (plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle"),
+            plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle"))
+
+
 def _rms(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2)))
 
@@ -74,9 +85,8 @@ def test_a_sequenced_solve_is_the_direct_solve():
     fine level converges to the direct solve's criterion (10 orders below the residual of the
     guessed start on its mesh) in fewer iterations, and its surface Mach numbers, exit angle and
     mass flow are the direct solve's to 1e-6."""
-    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
-    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    coarse, fine = _plates()
+    conditions = SUBSONIC
     common = dict(limiter="none", progress=False, tolerance_orders=10, output_tolerance=1e-14)
     direct = solve_passage(fine, conditions, EulerSettings(linear_solver="superlu", **common))
     sequenced = solve_sequenced([coarse, fine], conditions, EulerSettings(linear_solver="ilu0", **common),
@@ -95,10 +105,8 @@ def test_a_level_after_one_that_did_not_converge_is_solved_directly():
     """A first level stopped after 3 iterations (not converged) starts nothing: the next level is
     the direct solve of its mesh, bit for bit (the same iterations, surface Mach numbers), and the
     answer counts as converged."""
-    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
-    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
-    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    coarse, fine = _plates()
+    conditions, settings = SUBSONIC, PLAIN
     direct = solve_passage(fine, conditions, settings)
     sequenced = solve_sequenced([coarse, fine], conditions, settings,
                                 first_settings=EulerSettings(limiter="none", progress=False, linear_solver="superlu",
@@ -115,10 +123,8 @@ def test_a_level_whose_transferred_start_does_not_converge_is_solved_directly(mo
     (iterations, surface Mach numbers), and the ladder counts as converged."""
     from solver.euler import sequencing
 
-    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
-    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
-    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    coarse, fine = _plates()
+    conditions, settings = SUBSONIC, PLAIN
     direct = solve_passage(fine, conditions, settings)
     transferred = []
 
@@ -142,10 +148,8 @@ def test_the_last_levels_passage_is_handed_back_only_when_asked():
     without it None (freed with its factors)."""
     from solver.euler.solve import state_from_result
 
-    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
-    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
-    settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu")
+    coarse, fine = _plates()
+    conditions, settings = SUBSONIC, PLAIN
     assert solve_sequenced([coarse, fine], conditions, settings).passage is None
     kept = solve_sequenced([coarse, fine], conditions, settings, keep_passage=True)
     passage = kept.passage
@@ -176,10 +180,9 @@ def test_a_sequenced_levels_r0_is_evaluated_on_its_solves_threads(monkeypatch):
 
     monkeypatch.setattr(cores, "threads_since", lambda since: 1)
     monkeypatch.setattr(sequencing, "reference_residual", counted)
-    coarse = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
-    fine = plate_cascade(n_up=12, n_blade=24, n_down=12, ny=12, cell="triangle")
+    coarse, fine = _plates()
     settings = EulerSettings(limiter="none", progress=False, linear_solver="superlu", tolerance_orders=3)
-    ladder = solve_sequenced([coarse, fine], EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6), settings)
+    ladder = solve_sequenced([coarse, fine], SUBSONIC, settings)
     assert ladder.levels[0].converged and ladder.converged
     assert counts == [(1, 1)]
     assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS  # restored after the block
@@ -201,7 +204,7 @@ def test_seed_settings_ask_for_a_start_not_an_answer():
 
 def test_no_meshes_is_a_clear_error():
     with pytest.raises(ValueError, match="give at least one mesh"):
-        solve_sequenced([], EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6))
+        solve_sequenced([], SUBSONIC)
 
 
 @pytest.fixture(scope="module")
@@ -307,7 +310,7 @@ def test_a_start_of_the_wrong_shape_is_a_clear_error():
     mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
     cells = len(mesh.triangles) + len(mesh.quads)
     with pytest.raises(ValueError, match=rf"initial has shape \(3, 4\); the mesh needs \({cells}, 4\)"):
-        solve_passage(mesh, EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6),
+        solve_passage(mesh, SUBSONIC,
                       EulerSettings(progress=False, linear_solver="superlu"), initial=np.zeros((3, 4)))
 
 
