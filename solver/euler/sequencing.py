@@ -36,12 +36,19 @@ import numpy as np
 from . import cores
 from .conditions import EulerFlowConditions, EulerSettings
 from .initial import guessed_state
-from .solve import EulerResult, Passage, solve_passage, state_from_result
+from .solve import CFL_FLOOR, EulerResult, Passage, solve_passage, state_from_result
 from .state import to_conservative, to_primitive
 from .transfer import cell_transfer
 
 SEQUENCED_CFL_START = 1e4
-"""CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps)."""
+"""CFL number the transferred starts begin at (the direct solve's ramp reaches it after ~10 steps).
+The CFL number may still fall to the direct solve's floor (``solve.CFL_FLOOR`` times the settings'
+cfl_start, 0.1 by default), not to CFL_FLOOR times this start (100): the Mark II fit of 2026-12-22
+(``bladegen fit cases/MARKII``, exit Mach 1.04, medium from the ladder's start) fell to CFL 100 at
+iteration 10 and stayed there, every step relaxed to 0.0004-0.03 by the relative-change cap (a cell at
+x/b_x 0.97 next to the blunt base), 200 iterations at 1.2-1.5 orders; with the direct floor it fell to
+CFL 11 at iteration 11 and converged (51 iterations, 8.09 orders; exit angle -72.0328 deg against the
+direct solve's -72.0340)."""
 SEED_TOLERANCE_ORDERS = 2.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
@@ -157,7 +164,7 @@ def solve_sequenced(meshes, conditions: EulerFlowConditions, settings: EulerSett
             with cores.using(passage.threads):  # r0 on the solve's threads (see reference_residual)
                 r0 = reference_residual(passage, level_settings)
             result = solve_passage(mesh, conditions, level_settings, passage=passage, initial=initial,
-                                   reference_residual=r0)
+                                   reference_residual=r0, cfl_floor=CFL_FLOOR * settings.cfl_start)
             if not result.converged:  # the transferred start did not lead there: the level solved directly
                 passage = None  # its face mesh and factors freed before the direct solve's
                 passage = Passage(mesh, conditions, settings)

@@ -2,9 +2,9 @@
 
 Steady 2D Euler flow in a periodic blade passage by implicit pseudo-time stepping with switched
 evolution relaxation: CFL_n = CFL_{n-1} cfl_growth min(1, r_{n-1}/r_n) omega_{n-1} (clipped to
-[CFL_FLOOR cfl_start, cfl_max]), r the L2 norm of the density residual R_rho/V and omega the
-relaxation of the last update (it keeps rho and p changes below a cap, see MAX_RELATIVE_CHANGE): the CFL
-number grows geometrically while the residual falls and is cut when it rises or steps are
+[CFL_FLOOR cfl_start, cfl_max], or to the solve's ``cfl_floor`` from below), r the L2 norm of the
+density residual R_rho/V and omega the relaxation of the last update (it keeps rho and p changes
+below a cap, see MAX_RELATIVE_CHANGE): the CFL number grows geometrically while the residual falls and is cut when it rises or steps are
 relaxed; a relaxed step on LU factors two or more steps old is taken again on fresh ones (see
 ``_retake_on_fresh_factors``). Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
 angle and surface Mach numbers all change by less than ``output_tolerance`` for
@@ -61,7 +61,10 @@ moved 1.8e-6 RMS (the frozen limiter's path); with 2, 29 and 11, 8.9e-7 RMS. A2 
 coarse, medium and fine levels and B1 medium never relax a step on old factors after the first
 order (with 1 or 2) and keep their path to the bit."""
 RELAXATION_HALVINGS = 10  # of a linearised scale that still leaves a cell non-positive
-CFL_FLOOR = 0.01  # the CFL number never falls below this fraction of cfl_start
+CFL_FLOOR = 0.01
+"""The CFL number never falls below this fraction of cfl_start (unless the solve is given its own
+floor, ``solve_passage(cfl_floor=...)``: a sequenced level starts at a raised cfl_start but keeps the
+direct solve's floor, see solver.euler.sequencing)."""
 
 
 def _retake_on_fresh_factors(relax, drop, stepper) -> bool:
@@ -306,9 +309,10 @@ class Passage:
         self.solves += 1
 
 
-def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, reference_residual):
+def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, reference_residual, cfl_floor):
     """The pseudo-time iteration from U to the stopping test (``solve_passage``'s arguments): (U, its
     evaluation, converged, reason, iterations, residual history, the reference residual r0)."""
+    floor = CFL_FLOOR * settings.cfl_start if cfl_floor is None else cfl_floor
     fm, disc, stepper, g = passage.fm, passage.disc, passage.stepper, passage.conditions.gamma
     history, outputs, phi, relaxations = [], [], None, []
     converged, reason = False, f"max_iterations = {settings.max_iterations} reached"
@@ -350,7 +354,7 @@ def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, referen
             phi = evaluation.phi
         if iteration:
             trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
-            cfl = float(np.clip(cfl * trend, CFL_FLOOR * settings.cfl_start, settings.cfl_max))
+            cfl = float(np.clip(cfl * trend, floor, settings.cfl_max))
         residual_function = lambda V, phi=evaluation.phi: disc.evaluate(V, settings.second_order, phi).residual
         dU = stepper.step(U, evaluation.residual, cfl, residual_function)
         cap = START_RELATIVE_CHANGE if drop < START_ORDERS else MAX_RELATIVE_CHANGE
@@ -373,7 +377,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
                   on_iteration: Callable[[int, int, float], None] | None = None, *,
                   initial: np.ndarray | None = None, boundary_conditions: dict | None = None,
                   passage: Passage | None = None, reference_residual: float | None = None,
-                  tolerance_orders: float | None = None) -> EulerResult:
+                  tolerance_orders: float | None = None, cfl_floor: float | None = None) -> EulerResult:
     """Steady Euler solution of the periodic passage ``mesh`` (PassageMesh-like, duck-typed);
     ``on_iteration(iteration, max_iterations, r / r0)`` is called after each residual evaluation.
     ``initial``: a start (C, 4), non-dimensional conservative (``state_from_result`` of an earlier
@@ -402,7 +406,7 @@ def solve_passage(mesh, conditions: EulerFlowConditions, settings: EulerSettings
 
     with cores.using(passage.threads):
         U, evaluation, converged, reason, iteration, history, reference_residual = _iterate(
-            U, passage, settings, on_iteration, reference_residual)
+            U, passage, settings, on_iteration, reference_residual, cfl_floor)
     axial = postprocess.outlet_axial_mach(evaluation, g, fm.boundaries["outlet"].normal)
     if axial >= AXIAL_MACH_MAX:
         converged = False

@@ -142,6 +142,41 @@ def test_a_level_whose_transferred_start_does_not_converge_is_solved_directly(mo
     assert _rms(last.wall.mach_is, direct.wall.mach_is) == 0.0
 
 
+def test_a_sequenced_levels_cfl_falls_to_the_direct_solves_floor(monkeypatch):
+    """A sequenced level starts at SEQUENCED_CFL_START but its CFL number may fall to the direct
+    solve's floor, CFL_FLOOR times the settings' cfl_start (0.1), not to CFL_FLOOR times its own
+    raised start (100, where the Mark II fit's medium level stayed for 200 iterations): with every
+    update of the fine level relaxed to 0.01 (the law cuts the CFL number fivefold a step) the CFL
+    numbers of its solve from the transferred start pass below 100 and stop at 0.1 (that solve
+    does not converge in 10 iterations; the direct solve that follows is not looked at)."""
+    from solver.euler import implicit, solve
+    from solver.euler.sequencing import SEQUENCED_CFL_START
+
+    coarse, fine = _plates()
+    settings = dataclasses.replace(PLAIN, max_iterations=10)
+    cfl = {}  # CFL numbers by stepper (one a solve), in the order of the solves
+    step = implicit.NewtonKrylov.step
+
+    def recorded(self, U, residual, number, residual_function):
+        cfl.setdefault((self.disc.fm.n_cells, id(self)), []).append(number)
+        return step(self, U, residual, number, residual_function)
+
+    relaxation, fine_cells = solve._relaxation, build_face_mesh(fine).n_cells
+
+    def relaxed(U, dU, gamma, cap):
+        scale = relaxation(U, dU, gamma, cap)
+        return min(0.01, scale) if len(U) == fine_cells else scale
+
+    monkeypatch.setattr(implicit.NewtonKrylov, "step", recorded)
+    monkeypatch.setattr(solve, "_relaxation", relaxed)
+    ladder = solve_sequenced([coarse, fine], SUBSONIC, settings, first_settings=PLAIN)
+    numbers = next(value for (cells, _), value in cfl.items() if cells == fine_cells)  # the transferred start's solve
+    assert ladder.levels[0].converged
+    floor = solve.CFL_FLOOR * settings.cfl_start
+    assert numbers[0] == SEQUENCED_CFL_START
+    assert min(numbers) == pytest.approx(floor, rel=1e-12) and floor < solve.CFL_FLOOR * SEQUENCED_CFL_START
+
+
 def test_the_last_levels_passage_is_handed_back_only_when_asked():
     """keep_passage: the finest level's Passage (its mesh, its LU factors) in SequencedResult.passage,
     on which a solve of that mesh from the answer converges at once on those factors (none made);
