@@ -61,6 +61,17 @@ on finer (84,624 cells) and up the memory matters more (39 MB on finer, 135 MB o
 FD_STEP = 1e-7
 NEWTON_ORDERS = 2.75
 NEWTON_DISSIPATION = 0.75
+FROZEN_NEWTON_ORDERS = 2.0
+FROZEN_NEWTON_CFL = 300.0
+"""Once the solve has frozen the limiter (``NewtonKrylov.limiter_frozen``) Newton steps may begin at
+this drop and factorised CFL number instead of NEWTON_ORDERS and NEWTON_CFL: the residual is then a
+smooth function of the state, and the defect correction on J1 may not reach the usual entry. The
+Mark II fit of 2026-12-22 (``bladegen fit cases/MARKII``, exit Mach 1.04) on fine, from medium's
+solution: frozen at iteration 39-59 (2.3-2.5 orders), the defect-correction steps went unstable
+whenever the CFL number passed 200-7,000 (the residual rose under full steps, then a step relaxed to
+0.001-0.07 cut it to 5-50) and the residual stayed at 1.9-3.0 orders up to iteration 200, below the
+usual entry; with these values Newton took over at iteration 42 (2.3 orders, CFL 310) and the level
+converged at iteration 48 (8 orders)."""
 
 
 def spectral_sum(disc, U):
@@ -147,6 +158,9 @@ class BackwardEuler:
         """Measure from the density-residual 2-norm ``norm`` instead of the first step's (a start
         better than the guess, ``solve_passage(reference_residual=...)``); these steps measure nothing."""
 
+    def limiter_frozen(self):
+        """The solve has frozen the limiter (``solve._freeze_limiter``); these steps take no notice."""
+
 
 class NewtonKrylov(BackwardEuler):
     """Lagged backward-Euler steps (as "backward_euler") until the factorised CFL number has
@@ -200,12 +214,20 @@ class NewtonKrylov(BackwardEuler):
         self.target = None  # density-residual norm at convergence, from the first step's
         self.basis_dtype = PRECISIONS[settings.factorisation_precision]  # GMRES's basis: the factors' precision
         self.transferred = False  # measured from a better start than the guess (measure_from)
+        self.entry_orders, self.entry_cfl = NEWTON_ORDERS, NEWTON_CFL  # the Newton entry (limiter_frozen)
 
     def restart(self):
         super().restart()
         self.failed, self.krylov_iterations, self.last_full_norm = False, 0, None
         self.first_norm = self.target = None
         self.dissipation, self.transferred = 1.0, False
+        self.entry_orders, self.entry_cfl = NEWTON_ORDERS, NEWTON_CFL
+
+    def limiter_frozen(self):
+        """The solve has frozen the limiter: Newton steps may begin from FROZEN_NEWTON_ORDERS and
+        FROZEN_NEWTON_CFL (where NEWTON_ORDERS and NEWTON_CFL ask for more), until ``restart``."""
+        self.entry_orders = min(self.entry_orders, FROZEN_NEWTON_ORDERS)
+        self.entry_cfl = min(self.entry_cfl, FROZEN_NEWTON_CFL)
 
     def _measure(self, norm):
         self.first_norm, self.target = norm, self.tolerance * norm
@@ -233,8 +255,8 @@ class NewtonKrylov(BackwardEuler):
         norm = two_norm(residual[:, 0] / self.disc.fm.areas)
         if self.first_norm is None:
             self._measure(norm)
-        if (self.cfl_factorised is None or self.cfl_factorised < NEWTON_CFL or cfl < NEWTON_CFL
-                or norm > self.first_norm * 10.0 ** -NEWTON_ORDERS):
+        if (self.cfl_factorised is None or self.cfl_factorised < self.entry_cfl or cfl < self.entry_cfl
+                or norm > self.first_norm * 10.0 ** -self.entry_orders):
             self.last_full_norm = None
             return super().step(U, residual, cfl, residual_function)
         self.lag = None  # a Newton step

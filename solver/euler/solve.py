@@ -352,6 +352,7 @@ def _iterate(U, passage: Passage, settings: EulerSettings, on_iteration, referen
             break
         if settings.second_order and phi is None and _freeze_limiter(drop, history, settings, relaxations):
             phi = evaluation.phi
+            stepper.limiter_frozen()  # a smooth residual from here: Newton may begin earlier
         if iteration:
             trend = settings.cfl_growth * min(1.0, history[-2] / res) * max(relax, 0.1)
             cfl = float(np.clip(cfl * trend, floor, settings.cfl_max))

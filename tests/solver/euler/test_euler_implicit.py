@@ -177,3 +177,36 @@ def test_single_precision_factors_get_the_jacobian_assembled_in_single_precision
         b = np.cos(np.arange(double.shape[0]))
         x = lu.solve(b)
         assert np.linalg.norm(double @ x - b) < 1e-4 * np.linalg.norm(b)
+
+
+def test_a_frozen_limiter_lets_newton_begin_earlier():
+    """At 2.2 orders below the first residual and CFL 500 (below NEWTON_ORDERS and NEWTON_CFL) the
+    default stepper takes backward-Euler steps (a lag, no GMRES); once told the limiter is frozen it takes
+    a Newton step there (lag None: FROZEN_NEWTON_ORDERS 2, FROZEN_NEWTON_CFL 300); after restart()
+    the usual entry again."""
+    from solver.euler.implicit import FROZEN_NEWTON_CFL, FROZEN_NEWTON_ORDERS, NEWTON_CFL, NEWTON_ORDERS
+    from solver.euler.initial import initial_state
+    from solver.euler.krylov import norm
+    from solver.euler.solve import Passage
+
+    assert FROZEN_NEWTON_ORDERS < 2.2 < NEWTON_ORDERS and FROZEN_NEWTON_CFL < 500.0 < NEWTON_CFL
+    mesh = plate_cascade(n_up=6, n_blade=12, n_down=6, ny=6, cell="triangle")
+    conditions = EulerFlowConditions(inlet_angle_deg=0.0, exit_mach_is=0.6)
+    passage = Passage(mesh, conditions, EulerSettings(progress=False, linear_solver="superlu"))
+    stepper, disc = passage.stepper, passage.disc
+    U = initial_state(passage.fm.centres, 0.0, 0.0, 0.6, 1.4)
+    residual = disc.evaluate(U).residual
+    first = norm(residual[:, 0] / passage.fm.areas) * 10.0 ** 2.2
+    function = lambda V: disc.evaluate(V).residual
+    stepper.measure_from(first)
+    stepper.step(U, residual, 500.0, function)
+    stepper.step(U, residual, 500.0, function)
+    assert stepper.lag is not None and stepper.krylov_iterations == 0
+    stepper.limiter_frozen()
+    stepper.step(U, residual, 500.0, function)
+    assert stepper.lag is None and stepper.krylov_iterations > 0
+    stepper.restart()
+    stepper.measure_from(first)
+    stepper.step(U, residual, 500.0, function)
+    stepper.step(U, residual, 500.0, function)
+    assert stepper.lag is not None
