@@ -47,8 +47,9 @@ cfl_start, 0.1 by default), not to CFL_FLOOR times this start (100): the Mark II
 (``bladegen fit cases/MARKII``, exit Mach 1.04, medium from the ladder's start) fell to CFL 100 at
 iteration 10 and stayed there, every step relaxed to 0.0004-0.03 by the relative-change cap (a cell at
 x/b_x 0.97 next to the blunt base), 200 iterations at 1.2-1.5 orders; with the direct floor it fell to
-CFL 11 at iteration 11 and converged (51 iterations, 8.09 orders; exit angle -72.0328 deg against the
-direct solve's -72.0340)."""
+CFL 11 at iteration 11 and converged (51 iterations, 8.09 orders; 46 with the earlier Newton entry of a
+frozen limiter, implicit.FROZEN_NEWTON_ORDERS; exit angle -72.0328 deg against the direct solve's
+-72.034)."""
 SEED_TOLERANCE_ORDERS = 2.0
 """The ladder's first level (``seed_settings``) is solved to this many orders below its r0, not
 the settings' 8: the next level's start is set by the difference of the two meshes'
