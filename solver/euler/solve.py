@@ -120,7 +120,8 @@ iterations, 125 of its 199 steps relaxed (0.03-1), never more than 6 full steps 
 step (median 6, 95 % of them at x/b_x >= 0.9, the blunt base and the closure) and by more than
 1e-3 in 330-870, and a cell at x/b_x 0.95-1.0 capped every relaxed step. Frozen by this rule at
 iteration 55 (2.38 orders, best 2.53 at iteration 35) it converged: 71 iterations, 8.4 orders (its
-fine level, frozen at 2.33 orders, still does not: docs/euler.md, "Cycle freeze"). Why these values
+fine level, frozen at 2.33 orders, did not until the Newton steps could begin after a freeze,
+implicit.FROZEN_NEWTON_ORDERS: docs/euler.md, "The fit converges on fine"). Why these values
 (checked on the recorded histories of the runs below): below 2 orders a shock still walks to its
 place with relaxed steps and no new best for 22-30 steps (the file's Mark II coarse, iterations
 23-45 at 1.1-1.5 orders; its medium ladder's start, 9-39), and with CYCLE_ORDERS 1.5 the rule
