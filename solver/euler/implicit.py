@@ -72,8 +72,8 @@ whenever the CFL number passed 200-7,000 (the residual rose under full steps, th
 0.001-0.07 cut it to 5-50) and the residual stayed at 1.9-3.0 orders up to iteration 200, below the
 usual entry. With these values from the level's first step (a scratch run) Newton took over at
 iteration 42 (2.3 orders, CFL 310) and the level converged at iteration 48 (8.29 orders); from the
-freeze, as here: 89 iterations, 8.26 orders. A2 medium at exit Mach 0.8-1.2, A1 and B1 at 0.8 freeze
-after the usual entry: the same bits; the file's Mark II coarse and medium converge 1-5 iterations
+freeze, as here: 89 iterations, 8.26 orders. A2 medium at exit Mach 0.8-1.2, A2 fine at 0.8, A1 and B1
+medium at 0.8 take no step differently: the same bits; the file's Mark II coarse and medium converge 1-5 iterations
 sooner to the same answer (surface Mach numbers within 9e-9)."""
 
 

@@ -45,8 +45,8 @@ SEQUENCED_CFL_START = 1e4
 The CFL number may still fall to the direct solve's floor (``solve.CFL_FLOOR`` times the settings'
 cfl_start, 0.1 by default), not to CFL_FLOOR times this start (100): the Mark II fit of 2026-12-22
 (``bladegen fit cases/MARKII``, exit Mach 1.04, medium from the ladder's start) fell to CFL 100 at
-iteration 10 and stayed there, every step relaxed to 0.0004-0.03 by the relative-change cap (a cell at
-x/b_x 0.97 next to the blunt base), 200 iterations at 1.2-1.5 orders; with the direct floor it fell to
+iteration 10 and stayed there, every step relaxed to 0.0004-0.03 by the relative-change cap (a cell
+0.02-0.03 b behind the blunt base), 200 iterations at 1.2-1.5 orders; with the direct floor it fell to
 CFL 11 at iteration 11 and converged (51 iterations, 8.09 orders; 46 with the earlier Newton entry of a
 frozen limiter, implicit.FROZEN_NEWTON_ORDERS; exit angle -72.0328 deg against the direct solve's
 -72.034)."""
