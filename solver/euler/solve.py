@@ -5,13 +5,13 @@ evolution relaxation: CFL_n = CFL_{n-1} cfl_growth min(1, r_{n-1}/r_n) omega_{n-
 [CFL_FLOOR cfl_start, cfl_max], or to the solve's ``cfl_floor`` from below), r the L2 norm of the
 density residual R_rho/V and omega the relaxation of the last update (it keeps rho and p changes
 below a cap, see MAX_RELATIVE_CHANGE): the CFL number grows geometrically while the residual falls
-and is cut when it rises or steps are relaxed; a relaxed step on LU factors two or more steps old
-is taken again on fresh ones (see ``_retake_on_fresh_factors``). Converged when r/r0 <= 10^-tolerance_orders, or when mass flows, exit
-angle and surface Mach numbers all change by less than ``output_tolerance`` for
-``output_window`` consecutive iterations. Otherwise the result has converged=False and a reason;
-so has a solution whose mass-averaged axial Mach number at the outlet is not below
-``solver.gas.AXIAL_MACH_MAX`` (the outlet pressure is then not a condition the flow takes).
-Internally non-dimensional (see ``state.py``); results are SI with a 1 m axial chord.
+and is cut when it rises or steps are relaxed; a relaxed step on LU factors two or more steps old is
+taken again on fresh ones (see ``_retake_on_fresh_factors``). Converged when r/r0 <=
+10^-tolerance_orders, or when mass flows, exit angle and surface Mach numbers all change by less
+than ``output_tolerance`` for ``output_window`` consecutive iterations. Otherwise the result has
+converged=False and a reason; so has a solution whose mass-averaged axial Mach number at the outlet
+is not below ``solver.gas.AXIAL_MACH_MAX`` (the outlet pressure is then not a condition the flow
+takes). Internally non-dimensional (see ``state.py``); results are SI with a 1 m axial chord.
 """
 
 from __future__ import annotations
