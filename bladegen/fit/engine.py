@@ -69,6 +69,11 @@
    rounding whose points are no circle within their scatter is left out at once.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
+Independent solves run at once on worker processes (bladegen.fit.concurrent, `workers`): a node's
+trials (bladegen.fit.refine), and, where step 5 may take its warm route (the data's scatter), the
+fresh fit with one more suction node that route tries first, computed beside the first fit of step 3
+and dropped when the route is not taken. The decisions are the serial ones, on the same results
+bit for bit (the workers are forks of this process).
 """
 
 from __future__ import annotations
@@ -85,14 +90,15 @@ from bladegen.quartic import SplineError
 from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
+from .concurrent import Ahead, worker_count
 from .fair import fair_fit
 from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
-from .refine import (MAX_NODES, Attempt, Refinement, bic, deviations, leading_edge_found, nose_found, refine,
-                     warm_scatter)
+from .refine import (MAX_NODES, Attempt, Refinement, at_floor, bic, deviations, leading_edge_found, nose_found,
+                     refine, warm_route, warm_scatter)
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -247,13 +253,30 @@ def _shoulder_keeps(solution: Solution, shouldered: Solution, data: dict[str, np
     return gain > 0.0 and all(deviations(shouldered, name)[0] <= tolerance for name in SURFACES)
 
 
-def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
+def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None, workers: int | None = None
+              ) -> FitResult:
     """Fit the blade `points` (see the module text).
 
     tolerance: largest normal distance [b] in TOLERANCE_RANGE; nodes: nodes per surface
     (P1 .. trailing edge, MIN_NODES..MAX_NODES; an int or a (suction, pressure) pair), None to
-    add nodes until the tolerance is met or they stop helping. Raises CaseError for bad inputs.
+    add nodes until the tolerance is met or they stop helping; workers: processes for independent
+    solves (1: all in this process), None for bladegen.fit.concurrent.worker_count. The same fit for
+    any `workers`. Raises CaseError for bad inputs.
     """
+    if workers is None:
+        workers = worker_count()
+    if not (isinstance(workers, int) and workers >= 1):
+        raise CaseError(f"fit workers = {workers!r}: expected a positive integer number of processes (1: serial)")
+    ahead = {}  # {counts: Ahead}: fresh fits (nu as at the start, no lost test) started beside the first fit
+    try:
+        return _fit(points, tolerance, nodes, workers, ahead)
+    finally:
+        for started in ahead.values():
+            started.drop()
+
+
+def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> FitResult:
+    """fit_blade's fit; `ahead` holds the fresh fits started ahead on worker processes (dropped by the caller)."""
     if not (isinstance(tolerance, (int, float)) and TOLERANCE_RANGE[0] <= tolerance <= TOLERANCE_RANGE[1]):
         raise CaseError(f"fit --tolerance = {tolerance}: expected a number of axial chords in "
                         f"[{TOLERANCE_RANGE[0]:g}, {TOLERANCE_RANGE[1]:g}]")
@@ -277,6 +300,9 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                  else splines, lost=lost)
 
     floors = {name: scatter(data[name]) for name in SURFACES}
+    if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
+        following = (counts[0] + 1, counts[1])  # the warm route's first trial, the suction surface's (refine)
+        ahead[following] = Ahead(lambda: fresh(following, rounded=False))
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
         solution = fresh(counts, lost=(lambda fit: not leading_edge_found(fit)) if nodes is None and warm_scatter(
             floors, float(tolerance)) else None)
@@ -291,8 +317,14 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         if rounded is not None and rounded.parameters.leading_edge.in_case_range() and _round_nose_helps(
                 solution, rounded, data):
             solution, round_nose = rounded, True
+    if ahead and not (not round_nose and warm_route(solution, floors, float(tolerance)) and counts[0] < MAX_NODES
+                      and deviations(solution, "suction")[0] > tolerance
+                      and not at_floor(solution, "suction", floors["suction"])):
+        for started in ahead.values():  # refine does not begin with that fresh fit
+            started.drop()
+        ahead.clear()
     if nodes is None:
-        refinement = refine(data, throat, solution, float(tolerance), fresh, floors)
+        refinement = refine(data, throat, solution, float(tolerance), fresh, floors, workers, ahead)
     else:
         refinement = Refinement(solution, {name: (Attempt(counts[i], *deviations(solution, name), True),)
                                            for i, name in enumerate(SURFACES)},

@@ -35,12 +35,15 @@ skipping it halves their fit times with the same fitted case).
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import closing
 from dataclasses import dataclass, replace
+from itertools import islice
 
 import numpy as np
 
 from bladegen.parse import ROOT_THICKNESS_RANGE
 
+from .concurrent import in_order
 from .model import SURFACES, BladeParameters, ThroatCircle
 from .solve import Solution, gauss_newton_costs, solve
 from .start import node_layout
@@ -246,7 +249,8 @@ def warm_route(solution: Solution, floors: dict[str, float], tolerance: float) -
 
 
 def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
-                fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float, warm: bool):
+                fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float, warm: bool,
+                workers: int = 1, ahead: dict | None = None):
     """(trial with one more node on `name`, or None, and why none): the node inserted where the
     fit is worst, or, if that does not help, all nodes laid anew, each warm-started from the
     current fit; if neither helps while the surface's RMS deviation is above FRESH_ABOVE times
@@ -254,36 +258,38 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
     fit with that many nodes (the current fit may sit in a basin that one more node does not
     leave; at the floor there is nothing left to find). The closest of them is the trial. On the
     `warm` route the trials skip the follow, and a fit that has lost the nose tries the fresh fit
-    first (WARM_SCATTER)."""
+    first (WARM_SCATTER). The trials are independent solves from the same fit: with `workers` > 1
+    the next ones are computed ahead on worker processes (bladegen.fit.concurrent.in_order) and
+    taken in the same order, so the same trial is chosen; `ahead`: {counts: bladegen.fit.concurrent.Ahead}
+    of fresh fits already started (the one with these counts is taken from it)."""
     trials, failures, skipped = [], [], 0
     fresh_first = warm and not nose_found(solution)
     counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
-    if fresh_first:
-        try:
-            trials.append(fresh(counts))
-        except ValueError as exc:
-            failures.append(str(exc))
-    for layout in (insert_node, relay_nodes):
-        if trials and _helps(trials[-1], solution, name):
-            break
-        try:
-            trial = _trial(points, throat, solution, name, layout(solution, name), floor, warm)
-        except ValueError as exc:  # this layout builds no blade
-            failures.append(str(exc))
-            continue
-        if trial is None:  # hopeless: not solved
-            skipped += 1
-            continue
-        trials.append(trial)
-        if _helps(trials[-1], solution, name):
-            break
-    stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
-    if not fresh_first and stuck and ((not trials and not skipped) or fresh_worth_trying(solution, name, floor,
-                                                                                         tolerance)):
-        try:
-            trials.append(fresh(counts))
-        except ValueError as exc:
-            failures.append(str(exc))
+    fresh_last = not fresh_first and fresh_worth_trying(solution, name, floor, tolerance)
+    fresh_task = ((ahead or {}).pop(counts, None) if fresh_first or fresh_last else None) or (lambda: fresh(counts))
+    tasks = [fresh_task] if fresh_first else []
+    tasks += [lambda layout=layout: _trial(points, throat, solution, name, layout(solution, name), floor, warm)
+              for layout in (insert_node, relay_nodes)]
+    with closing(in_order(tasks + ([fresh_task] if fresh_last else []), workers)) as outcomes:
+        for outcome in islice(outcomes, len(tasks)):
+            try:
+                trial = outcome.get()
+            except ValueError as exc:  # this layout builds no blade
+                failures.append(str(exc))
+                continue
+            if trial is None:  # hopeless: not solved
+                skipped += 1
+                continue
+            trials.append(trial)
+            if _helps(trial, solution, name):
+                break
+        stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
+        if not fresh_first and stuck and ((not trials and not skipped) or fresh_last):
+            try:
+                # the fresh fit is the next outcome: a stop at the inserted node leaves no trial stuck
+                trials.append(next(outcomes).get() if fresh_last else fresh(counts))
+            except ValueError as exc:
+                failures.append(str(exc))
     if not trials:
         count = solution.parameters.spline(name).nodes.shape[0]
         if skipped:
@@ -295,11 +301,14 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
 
 
 def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, tolerance: float,
-           fresh: Callable[[tuple[int, int]], Solution], floors: dict[str, float]) -> Refinement:
+           fresh: Callable[[tuple[int, int]], Solution], floors: dict[str, float], workers: int = 1,
+           ahead: dict | None = None) -> Refinement:
     """Add nodes surface by surface (suction, pressure, in turn) while the largest deviation of
     a surface exceeds `tolerance` and a node helps (BIC), up to MAX_NODES; `fresh(counts)` fits
     the points from scratch with (suction, pressure) node counts; `floors`: the data's scatter
-    per surface [b] (bladegen.fit.scatter). The warm route (WARM_SCATTER) is chosen once, from
+    per surface [b] (bladegen.fit.scatter); `workers`: processes for a node's independent trials
+    (bladegen.fit.concurrent; 1: one after the other, here); `ahead`: {counts: Ahead} of fresh fits
+    `fresh(counts)` already started on a worker process, taken when that fit is asked for. The warm route (WARM_SCATTER) is chosen once, from
     `solution`."""
     warm = warm_route(solution, floors, tolerance)
     attempts = {name: [_attempt(solution, name, True)] for name in SURFACES}
@@ -320,7 +329,8 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
                              f"({count} nodes) is at the points' own scatter {floors[name]:.3g}; a node would "
                              f"have to fit below it to pass the Bayesian information criterion, so none is tried")
             continue
-        trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name], tolerance, warm)
+        trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name], tolerance, warm,
+                                       workers, ahead)
         if trial is None:
             reasons[name] = failure
             continue

@@ -1,0 +1,163 @@
+"""Independent solves of a fit run ahead on forked worker processes, their results taken in order.
+
+The fit's decisions stay serial: a computation started ahead (`Ahead`) is one the serial code may
+ask for next, and its result is the one that code would compute itself, since the child is a fork
+of this process at that moment (the same memory, the same numpy and scipy code on the same bytes);
+only the pickled result comes back. One the serial code does not ask for is dropped (its process
+killed). `in_order` gives the outcomes of a list of tasks in their order with up to `workers`
+of them computing at once, so a loop that stops at the first outcome that helps stops where the
+serial loop stops, with the same value in hand.
+
+Workers (`worker_count`): BLADEGEN_FIT_WORKERS if set (1: everything computed in this process, the
+serial path); else 1 where worker processes would compete with others for the cores or fork an
+unsafe process (a pytest-xdist worker, a daemonic process, a call off the main thread, as in a Dask
+worker's task thread, or a process that is itself one of these workers); else the cores this
+process may use (os.sched_getaffinity), at most MAX_WORKERS. Fork only (Linux): nothing is pickled
+on the way in, so the tasks may be closures over the fit's state.
+
+A worker that dies before its result (killed, out of memory) does not hang the fit: its task is
+computed in this process instead, with a WorkerLostWarning naming the process and its exit.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import threading
+import multiprocessing
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+T = TypeVar("T")
+
+WORKERS_VARIABLE = "BLADEGEN_FIT_WORKERS"
+"""Environment variable forcing the worker count (a positive integer; 1 is the serial path)."""
+MAX_WORKERS = 2
+"""Most worker processes a fit runs at once: its independent solves come two or three at a time."""
+
+_in_worker = False
+"""True in a worker process (a fork of a fit): its own tasks run serially, no pool inside a pool."""
+
+
+class WorkerLostWarning(RuntimeWarning):
+    """A worker process ended without its result; the task was computed in this process instead."""
+
+
+def worker_count() -> int:
+    """The number of processes a fit's independent solves may use at once (see the module text)."""
+    forced = os.environ.get(WORKERS_VARIABLE)
+    if forced is not None:
+        try:
+            count = int(forced)
+        except ValueError:
+            count = 0
+        if count < 1:
+            raise ValueError(f"{WORKERS_VARIABLE} = {forced!r}: expected a positive integer number of worker "
+                             f"processes (1: the serial path)")
+        return count
+    if (_in_worker or "PYTEST_XDIST_WORKER" in os.environ or multiprocessing.current_process().daemon
+            or threading.current_thread() is not threading.main_thread() or not hasattr(os, "fork")):
+        return 1
+    return max(1, min(MAX_WORKERS, len(os.sched_getaffinity(0))))
+
+
+@dataclass(frozen=True)
+class Outcome(Generic[T]):
+    """A task's return value, or the exception it raised."""
+
+    value: T | None = None
+    error: BaseException | None = None
+
+    def get(self) -> T:
+        """The value; raises the task's exception if it raised one."""
+        if self.error is not None:
+            raise self.error
+        return self.value
+
+
+def _outcome(task: Callable[[], T]) -> Outcome[T]:
+    try:
+        return Outcome(value=task())
+    except Exception as exc:  # noqa: BLE001 - a worker's boundary: raised where the result is asked for, as serially
+        return Outcome(error=exc)
+
+
+class Ahead(Generic[T]):
+    """`task()` computed on a forked child process from now on; `outcome()` waits for it, `drop()` kills it."""
+
+    def __init__(self, task: Callable[[], T]):
+        self.task = task
+        read, write = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: compute, send the pickled outcome, leave without running this process's exit code
+            global _in_worker
+            _in_worker, status = True, 1
+            try:
+                os.close(read)
+                data = pickle.dumps(_outcome(task), protocol=pickle.HIGHEST_PROTOCOL)
+                with os.fdopen(write, "wb") as pipe:
+                    pipe.write(data)
+                status = 0
+            finally:  # an unpicklable result exits 1: computed in the parent (`outcome`)
+                os._exit(status)
+        os.close(write)
+        self.pid, self._read, self._done = pid, read, None
+        self.cpu = 0.0
+        """CPU time [s] the worker process used (user and system), once its outcome is taken or it is dropped."""
+
+    def outcome(self) -> Outcome[T]:
+        """The task's outcome; computed here (with a WorkerLostWarning) if the child ended without it."""
+        if self._done is None:
+            with os.fdopen(self._read, "rb") as pipe:
+                data = pipe.read()
+            status = self._reap()
+            if os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0:  # the whole outcome written
+                self._done = pickle.loads(data)
+            else:
+                end = (f"signal {os.WTERMSIG(status)}" if os.WIFSIGNALED(status)
+                       else f"exit status {os.WEXITSTATUS(status)}")
+                warnings.warn(f"bladegen.fit worker process {self.pid} ended ({end}) without its result; "
+                              f"computed in this process instead", WorkerLostWarning, stacklevel=2)
+                self._done = _outcome(self.task)
+        return self._done
+
+    def _reap(self) -> int:
+        """Wait for the worker process to end; its wait status (its CPU time in `cpu`)."""
+        _, status, usage = os.wait4(self.pid, 0)
+        self.cpu = usage.ru_utime + usage.ru_stime
+        return status
+
+    def drop(self) -> None:
+        """Kill the child if its outcome was not taken (a result the serial code does not ask for)."""
+        if self._done is None:
+            try:
+                os.kill(self.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            self._reap()
+            os.close(self._read)
+            self._done = Outcome(error=RuntimeError("dropped"))
+
+
+def in_order(tasks: Sequence[Callable[[], T] | Ahead[T]], workers: int) -> Iterator[Outcome[T]]:
+    """The outcomes of `tasks` (callables, or computations already started ahead by this process) in
+    their order. `workers` == 1: each task computed here when the next outcome is asked for (the serial
+    path); else up to `workers` tasks computing at once on forked children, started in order. Closing
+    the iterator (or leaving a loop over it) drops those started ahead. In a worker process: serial."""
+    if workers <= 1 or _in_worker:
+        for task in tasks:
+            yield task.outcome() if isinstance(task, Ahead) else _outcome(task)
+        return
+    started: list[Ahead[T]] = []
+    try:
+        for i in range(len(tasks)):
+            while len(started) < min(i + workers, len(tasks)):
+                task = tasks[len(started)]
+                started.append(task if isinstance(task, Ahead) else Ahead(task))
+            yield started[i].outcome()
+    finally:
+        for ahead in started:
+            ahead.drop()
