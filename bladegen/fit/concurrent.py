@@ -4,7 +4,7 @@ The fit's decisions stay serial: a computation started ahead (`Ahead`) is one th
 ask for next, and its result is the one that code would compute itself, since the child is a fork
 of this process at that moment (the same memory, the same numpy and scipy code on the same bytes);
 only the pickled result comes back. One the serial code does not ask for is dropped (its process
-killed). `in_order` gives the outcomes of a list of tasks in their order with up to `workers`
+killed). `InOrder` gives the outcomes of a list of tasks in their order with up to `workers`
 of them computing at once, so a loop that stops at the first outcome that helps stops where the
 serial loop stops, with the same value in hand.
 
@@ -27,7 +27,7 @@ import signal
 import threading
 import multiprocessing
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
@@ -142,22 +142,47 @@ class Ahead(Generic[T]):
             self._done = Outcome(error=RuntimeError("dropped"))
 
 
-def in_order(tasks: Sequence[Callable[[], T] | Ahead[T]], workers: int) -> Iterator[Outcome[T]]:
-    """The outcomes of `tasks` (callables, or computations already started ahead by this process) in
-    their order. `workers` == 1: each task computed here when the next outcome is asked for (the serial
-    path); else up to `workers` tasks computing at once on forked children, started in order. Closing
-    the iterator (or leaving a loop over it) drops those started ahead. In a worker process: serial."""
-    if workers <= 1 or _in_worker:
-        for task in tasks:
-            yield task.outcome() if isinstance(task, Ahead) else _outcome(task)
-        return
-    started: list[Ahead[T]] = []
-    try:
-        for i in range(len(tasks)):
-            while len(started) < min(i + workers, len(tasks)):
-                task = tasks[len(started)]
-                started.append(task if isinstance(task, Ahead) else Ahead(task))
-            yield started[i].outcome()
-    finally:
-        for ahead in started:
+class InOrder(Generic[T]):
+    """The outcomes of tasks (callables, or computations already started ahead by this process) taken in
+    their order, some passed over: `take(i)` drops the tasks before i not taken, and with `workers` > 1
+    keeps up to `workers` of them computing at once on forked children, started in order from i. With
+    `workers` == 1 (and in a worker process) each task is computed here when it is taken: the serial path.
+    `close()` (or leaving a `with` block) drops those started and not taken."""
+
+    def __init__(self, tasks: Sequence[Callable[[], T] | Ahead[T]], workers: int):
+        self.tasks = list(tasks)
+        self.workers = 1 if _in_worker else workers
+        self._started: dict[int, Ahead[T]] = {}
+        self._next = 0  # the first task not started
+
+    def extend(self, tasks: Sequence[Callable[[], T] | Ahead[T]]) -> int:
+        """Append `tasks`; the index of the first of them."""
+        first = len(self.tasks)
+        self.tasks.extend(tasks)
+        return first
+
+    def take(self, index: int) -> Outcome[T]:
+        """The outcome of task `index` (those before it not taken are dropped)."""
+        for passed in [k for k in self._started if k < index]:
+            self._started.pop(passed).drop()
+        task = self.tasks[index]
+        if self.workers <= 1:
+            return task.outcome() if isinstance(task, Ahead) else _outcome(task)
+        self._next = max(self._next, index)
+        while self._next < min(index + self.workers, len(self.tasks)):
+            ahead = self.tasks[self._next]
+            self._started[self._next] = ahead if isinstance(ahead, Ahead) else Ahead(ahead)
+            self._next += 1
+        return self._started.pop(index).outcome()
+
+    def close(self) -> None:
+        """Drop the tasks started and not taken."""
+        for ahead in self._started.values():
             ahead.drop()
+        self._started.clear()
+
+    def __enter__(self) -> InOrder[T]:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -35,15 +35,13 @@ skipping it halves their fit times with the same fitted case).
 from __future__ import annotations
 
 from collections.abc import Callable
-from contextlib import closing
 from dataclasses import dataclass, replace
-from itertools import islice
 
 import numpy as np
 
 from bladegen.parse import ROOT_THICKNESS_RANGE
 
-from .concurrent import in_order
+from .concurrent import InOrder
 from .model import SURFACES, BladeParameters, ThroatCircle
 from .solve import Solution, gauss_newton_costs, solve
 from .start import node_layout
@@ -248,9 +246,36 @@ def warm_route(solution: Solution, floors: dict[str, float], tolerance: float) -
     return not nose_found(solution) and warm_scatter(floors, tolerance)
 
 
-def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
-                fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float, warm: bool,
-                workers: int = 1, ahead: dict | None = None):
+@dataclass(frozen=True)
+class _Trials:
+    """The independent solves of one more node on a surface, in the order the serial loop takes them."""
+
+    tasks: list
+    """Callables (or bladegen.fit.concurrent.Ahead): the fresh fit if `fresh_first`, the inserted node,
+    the relaid nodes, the fresh fit if `fresh_last`."""
+    counts: tuple
+    """(suction, pressure) nodes of the trials."""
+    fresh_first: bool
+    fresh_last: bool
+
+
+def _trials(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, name: str,
+            fresh: Callable[[tuple[int, int]], Solution], floor: float, tolerance: float, warm: bool,
+            ahead: dict) -> _Trials:
+    """The trials of `_more_nodes` from `solution`; a fresh fit already started for their counts is
+    taken from `ahead` ({counts: bladegen.fit.concurrent.Ahead})."""
+    fresh_first = warm and not nose_found(solution)
+    counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
+    fresh_last = not fresh_first and fresh_worth_trying(solution, name, floor, tolerance)
+    fresh_task = (ahead.pop(counts, None) if fresh_first or fresh_last else None) or (lambda: fresh(counts))
+    tasks = [fresh_task] if fresh_first else []
+    tasks += [lambda layout=layout: _trial(points, throat, solution, name, layout(solution, name), floor, warm)
+              for layout in (insert_node, relay_nodes)]
+    return _Trials(tasks + ([fresh_task] if fresh_last else []), counts, fresh_first, fresh_last)
+
+
+def _more_nodes(trials: _Trials, take: Callable, solution: Solution, name: str,
+                fresh: Callable[[tuple[int, int]], Solution]):
     """(trial with one more node on `name`, or None, and why none): the node inserted where the
     fit is worst, or, if that does not help, all nodes laid anew, each warm-started from the
     current fit; if neither helps while the surface's RMS deviation is above FRESH_ABOVE times
@@ -258,46 +283,49 @@ def _more_nodes(points: dict[str, np.ndarray], throat: ThroatCircle, solution: S
     fit with that many nodes (the current fit may sit in a basin that one more node does not
     leave; at the floor there is nothing left to find). The closest of them is the trial. On the
     `warm` route the trials skip the follow, and a fit that has lost the nose tries the fresh fit
-    first (WARM_SCATTER). The trials are independent solves from the same fit: with `workers` > 1
-    the next ones are computed ahead on worker processes (bladegen.fit.concurrent.in_order) and
-    taken in the same order, so the same trial is chosen; `ahead`: {counts: bladegen.fit.concurrent.Ahead}
-    of fresh fits already started (the one with these counts is taken from it)."""
-    trials, failures, skipped = [], [], 0
-    fresh_first = warm and not nose_found(solution)
-    counts = tuple(solution.parameters.spline(n).nodes.shape[0] + (n == name) for n in SURFACES)
-    fresh_last = not fresh_first and fresh_worth_trying(solution, name, floor, tolerance)
-    fresh_task = ((ahead or {}).pop(counts, None) if fresh_first or fresh_last else None) or (lambda: fresh(counts))
-    tasks = [fresh_task] if fresh_first else []
-    tasks += [lambda layout=layout: _trial(points, throat, solution, name, layout(solution, name), floor, warm)
-              for layout in (insert_node, relay_nodes)]
-    with closing(in_order(tasks + ([fresh_task] if fresh_last else []), workers)) as outcomes:
-        for outcome in islice(outcomes, len(tasks)):
-            try:
-                trial = outcome.get()
-            except ValueError as exc:  # this layout builds no blade
-                failures.append(str(exc))
-                continue
-            if trial is None:  # hopeless: not solved
-                skipped += 1
-                continue
-            trials.append(trial)
-            if _helps(trial, solution, name):
-                break
-        stuck = not trials or not _helps(min(trials, key=lambda t: t.cost(name)), solution, name)
-        if not fresh_first and stuck and ((not trials and not skipped) or fresh_last):
-            try:
-                # the fresh fit is the next outcome: a stop at the inserted node leaves no trial stuck
-                trials.append(next(outcomes).get() if fresh_last else fresh(counts))
-            except ValueError as exc:
-                failures.append(str(exc))
-    if not trials:
+    first (WARM_SCATTER). The `trials` (`_trials`) are independent solves from the same fit, their
+    outcomes got by `take(i)` (bladegen.fit.concurrent.InOrder, which may compute the next ones ahead
+    on worker processes) in the serial order, so the same trial is chosen."""
+    failures, skipped, kept = [], 0, []
+    solved = len(trials.tasks) - trials.fresh_last
+    for index in range(solved):
+        try:
+            trial = take(index).get()
+        except ValueError as exc:  # this layout builds no blade
+            failures.append(str(exc))
+            continue
+        if trial is None:  # hopeless: not solved
+            skipped += 1
+            continue
+        kept.append(trial)
+        if _helps(trial, solution, name):
+            break
+    stuck = not kept or not _helps(min(kept, key=lambda t: t.cost(name)), solution, name)
+    if not trials.fresh_first and stuck and ((not kept and not skipped) or trials.fresh_last):
+        try:
+            kept.append(take(solved).get() if trials.fresh_last else fresh(trials.counts))
+        except ValueError as exc:
+            failures.append(str(exc))
+    if not kept:
         count = solution.parameters.spline(name).nodes.shape[0]
         if skipped:
             return None, (f"more nodes stop helping: from where the follow solves of node {count + 1} ended, a "
                           f"Gauss-Newton step predicts a misfit above that of {count} nodes"
                           + (f" (another layout builds no blade: {'; '.join(failures)})" if failures else ""))
         return None, f"a node {count + 1} builds no blade ({'; '.join(failures)})"
-    return min(trials, key=lambda t: t.cost(name)), ""
+    return min(kept, key=lambda t: t.cost(name)), ""
+
+
+def _not_tried(solution: Solution, name: str, floor: float) -> str | None:
+    """Why surface `name` gets no more nodes before any trial (the node limit, the points' scatter), or None."""
+    count = solution.parameters.spline(name).nodes.shape[0]
+    if count >= MAX_NODES:
+        return f"node limit: {MAX_NODES} nodes, the most the refinement uses"
+    if at_floor(solution, name, floor):
+        return (f"more nodes stop helping: the RMS deviation {deviations(solution, name)[1]:.3g} "
+                f"({count} nodes) is at the points' own scatter {floor:.3g}; a node would "
+                f"have to fit below it to pass the Bayesian information criterion, so none is tried")
+    return None
 
 
 def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Solution, tolerance: float,
@@ -306,11 +334,12 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
     """Add nodes surface by surface (suction, pressure, in turn) while the largest deviation of
     a surface exceeds `tolerance` and a node helps (BIC), up to MAX_NODES; `fresh(counts)` fits
     the points from scratch with (suction, pressure) node counts; `floors`: the data's scatter
-    per surface [b] (bladegen.fit.scatter); `workers`: processes for a node's independent trials
-    (bladegen.fit.concurrent; 1: one after the other, here); `ahead`: {counts: Ahead} of fresh fits
-    `fresh(counts)` already started on a worker process, taken when that fit is asked for. The warm route (WARM_SCATTER) is chosen once, from
-    `solution`."""
-    warm = warm_route(solution, floors, tolerance)
+    per surface [b] (bladegen.fit.scatter); `workers`: processes for independent trials
+    (bladegen.fit.concurrent; 1: one after the other, here): a node's trials, and, beside them, the
+    next surface's trials from the same fit, used if this node is refused; `ahead`: {counts: Ahead} of
+    fresh fits `fresh(counts)` already started on a worker process, taken when that fit is asked for.
+    The warm route (WARM_SCATTER) is chosen once, from `solution`."""
+    warm, ahead = warm_route(solution, floors, tolerance), {} if ahead is None else ahead
     attempts = {name: [_attempt(solution, name, True)] for name in SURFACES}
     reasons, open_ = {}, []
     for name in SURFACES:
@@ -318,35 +347,53 @@ def refine(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
             reasons[name] = "tolerance met"
         else:
             open_.append(name)
-    while open_:
-        name = open_.pop(0)
-        count = solution.parameters.spline(name).nodes.shape[0]
-        if count >= MAX_NODES:
-            reasons[name] = f"node limit: {MAX_NODES} nodes, the most the refinement uses"
-            continue
-        if at_floor(solution, name, floors[name]):
-            reasons[name] = (f"more nodes stop helping: the RMS deviation {deviations(solution, name)[1]:.3g} "
-                             f"({count} nodes) is at the points' own scatter {floors[name]:.3g}; a node would "
-                             f"have to fit below it to pass the Bayesian information criterion, so none is tried")
-            continue
-        trial, failure = _more_nodes(points, throat, solution, name, fresh, floors[name], tolerance, warm,
-                                       workers, ahead)
-        if trial is None:
-            reasons[name] = failure
-            continue
-        helps = _helps(trial, solution, name)
-        attempts[name].append(_attempt(trial, name, helps))
-        if not helps:
-            before, after = deviations(solution, name)[1], deviations(trial, name)[1]
-            reasons[name] = (f"more nodes stop helping: node {count + 1} took the least-squares fit's RMS deviation "
-                             f"from {before:.3g} ({count} nodes) to {after:.3g}, less gain than the Bayesian "
-                             f"information criterion asks of two more "
-                             f"parameters (the floor: the points' own scatter, a shape these splines follow no "
-                             f"closer, or a local optimum of the fit)")
-            continue
-        solution = trial
-        if deviations(solution, name)[0] <= tolerance:
-            reasons[name] = "tolerance met"
-        else:
-            open_.append(name)
+    pending = None  # (surface, fit, _Trials, InOrder, first index): the next surface's trials, run ahead
+    try:
+        while open_:
+            name = open_.pop(0)
+            reason = _not_tried(solution, name, floors[name])
+            if reason is not None:
+                reasons[name] = reason
+                continue
+            if pending is not None and pending[0] == name and pending[1] is solution:
+                trials, run, first = pending[2:]
+            else:
+                if pending is not None:
+                    pending[3].close()
+                trials = _trials(points, throat, solution, name, fresh, floors[name], tolerance, warm, ahead)
+                run, first = InOrder(trials.tasks, workers), 0
+            pending = None
+            if open_ and open_[0] != name and _not_tried(solution, open_[0], floors[open_[0]]) is None:
+                # tried next from this same fit if this trial is refused: its trials may start beside this one's
+                other = _trials(points, throat, solution, open_[0], fresh, floors[open_[0]], tolerance, warm, ahead)
+                pending = (open_[0], solution, other, run, run.extend(other.tasks))
+            trial, failure = _more_nodes(trials, lambda i, run=run, first=first: run.take(first + i), solution, name,
+                                         fresh)
+            if pending is None:
+                run.close()
+            count = solution.parameters.spline(name).nodes.shape[0]
+            if trial is None:
+                reasons[name] = failure
+                continue
+            helps = _helps(trial, solution, name)
+            attempts[name].append(_attempt(trial, name, helps))
+            if not helps:
+                before, after = deviations(solution, name)[1], deviations(trial, name)[1]
+                reasons[name] = (f"more nodes stop helping: node {count + 1} took the least-squares fit's RMS deviation "
+                                 f"from {before:.3g} ({count} nodes) to {after:.3g}, less gain than the Bayesian "
+                                 f"information criterion asks of two more "
+                                 f"parameters (the floor: the points' own scatter, a shape these splines follow no "
+                                 f"closer, or a local optimum of the fit)")
+                continue
+            solution = trial
+            if pending is not None:  # begun from the fit before this trial
+                pending[3].close()
+                pending = None
+            if deviations(solution, name)[0] <= tolerance:
+                reasons[name] = "tolerance met"
+            else:
+                open_.append(name)
+    finally:
+        if pending is not None:
+            pending[3].close()
     return Refinement(solution, {name: tuple(a) for name, a in attempts.items()}, reasons)

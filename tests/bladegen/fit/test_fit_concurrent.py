@@ -15,7 +15,7 @@ import bladegen.fit.refine as refine
 from bladegen.app.run.writers import export_points, selig_points
 from bladegen.errors import CaseError
 from bladegen.fit import BladePoints, fit_blade
-from bladegen.fit.concurrent import WORKERS_VARIABLE, Ahead, WorkerLostWarning, in_order, worker_count
+from bladegen.fit.concurrent import WORKERS_VARIABLE, Ahead, InOrder, WorkerLostWarning, worker_count
 
 
 @pytest.fixture(scope="module")
@@ -76,22 +76,27 @@ def test_outcomes_come_in_order_with_the_tasks_errors():
             return k, os.getpid()
         return run
 
-    outcomes = list(in_order([task(k) for k in range(4)], 2))
+    with InOrder([task(k) for k in range(4)], 2) as run:
+        outcomes = [run.take(k) for k in range(4)]
     assert [o.get()[0] for o in outcomes if o.error is None] == [0, 1, 3]
     assert all(o.get()[1] != os.getpid() for o in outcomes if o.error is None)
     with pytest.raises(ValueError, match="no blade from layout 2"):
         outcomes[2].get()
-    assert [o.get()[1] == os.getpid() for o in in_order([task(0)], 1)] == [True]
+    with InOrder([task(0)], 1) as run:
+        assert run.take(0).get() == (0, os.getpid())
 
 
-def test_leaving_the_loop_kills_the_tasks_started_ahead():
-    """The task started ahead and not asked for is killed when the loop stops at the first outcome."""
-    ahead = Ahead(lambda: os.pause())
-    outcomes = in_order([lambda: 0, ahead], 2)
-    assert next(outcomes).get() == 0
-    outcomes.close()
+def test_tasks_passed_over_or_left_are_killed():
+    """A task started ahead and passed over is killed when a later one is taken; one not taken, at close."""
+    passed, left = Ahead(lambda: os.pause()), Ahead(lambda: os.pause())
+    with InOrder([lambda: 0, passed, lambda: 2, left], 2) as run:
+        assert run.take(0).get() == 0
+        assert run.take(2).get() == 2
+        with pytest.raises(ProcessLookupError):
+            os.kill(passed.pid, 0)
+        os.kill(left.pid, 0)  # still computing
     with pytest.raises(ProcessLookupError):
-        os.kill(ahead.pid, 0)
+        os.kill(left.pid, 0)
 
 
 def test_a_dead_worker_does_not_hang():
