@@ -271,8 +271,14 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     try:
         return _fit(points, tolerance, nodes, workers, ahead)
     finally:
-        for started in ahead.values():
-            started.drop()
+        _drop(ahead)
+
+
+def _drop(ahead: dict) -> None:
+    """Kill the computations started ahead in `ahead` ({counts: bladegen.fit.concurrent.Ahead}) and empty it."""
+    for started in ahead.values():
+        started.drop()
+    ahead.clear()
 
 
 def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> FitResult:
@@ -303,9 +309,17 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
     if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
         following = (counts[0] + 1, counts[1])  # the warm route's first trial, the suction surface's (refine)
         ahead[following] = Ahead(lambda: fresh(following, rounded=False))
+    def lost(fit) -> bool:
+        """The first fit has lost the nose after its stage 2; where not, the fresh fit started ahead is
+        dropped: the warm route is not taken (a nose found after stage 2 was not lost later, step 3;
+        were it lost, refine would compute that fit itself, the same fit)."""
+        if leading_edge_found(fit):
+            _drop(ahead)
+            return False
+        return True
+
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
-        solution = fresh(counts, lost=(lambda fit: not leading_edge_found(fit)) if nodes is None and warm_scatter(
-            floors, float(tolerance)) else None)
+        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
@@ -320,9 +334,7 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
     if ahead and not (not round_nose and warm_route(solution, floors, float(tolerance)) and counts[0] < MAX_NODES
                       and deviations(solution, "suction")[0] > tolerance
                       and not at_floor(solution, "suction", floors["suction"])):
-        for started in ahead.values():  # refine does not begin with that fresh fit
-            started.drop()
-        ahead.clear()
+        _drop(ahead)  # refine does not begin with that fresh fit
     if nodes is None:
         refinement = refine(data, throat, solution, float(tolerance), fresh, floors, workers, ahead)
     else:
