@@ -7,8 +7,11 @@ processes (os.wait4); the md5 of the case text and report (what `bladegen fit` w
 and the **critical path** of the two-worker fit in CPU seconds, the wall time it would take on two idle
 cores: a clock that advances with this process's CPU time and, where it waits for a worker, to that
 worker's start on the clock plus its CPU time (at most two processes compute at any time: this one and one
-worker beside the first fit, or two workers while it waits; bladegen.fit.engine, refine). The machine's load
-does not enter the critical path except through CPU time itself, which the load swells (measured 1.5-2
+worker beside the first fit, or two workers while it waits; bladegen.fit.engine, refine). Within the same
+run, the **serial work**: this process's CPU plus the workers' CPU for the results taken (the serial code
+computes exactly those), and the **waste**: the workers' CPU for those dropped. The critical path over the
+serial work of one run is the gain, free of the run-to-run spread of CPU time on this machine (the same
+serial fit 13.1 and 15.4 s CPU in consecutive runs at load 3); the load swells CPU time itself (1.5-2
 times at load 6-18, docs/fitting.md).
 
 Run: PYTHONPATH=. .venv/bin/python benchmarks/bench_fit_workers.py [REPEATS [NAME ...]]  (NAME: B2 A1 A2 circle ellipse)
@@ -45,7 +48,7 @@ class CriticalPath:
     """The two-worker fit's time on two idle cores [CPU s], kept by wrapping Ahead's start and outcome."""
 
     def __init__(self):
-        self.waited = 0.0
+        self.waited, self.taken, self.dropped = 0.0, 0.0, 0.0
         self.start = time.process_time()
         self.begun: dict[int, float] = {}
 
@@ -53,7 +56,7 @@ class CriticalPath:
         return time.process_time() - self.start + self.waited
 
     def __enter__(self):
-        init, outcome = concurrent.Ahead.__init__, concurrent.Ahead.outcome
+        init, outcome, drop = concurrent.Ahead.__init__, concurrent.Ahead.outcome, concurrent.Ahead.drop
         path = self
 
         def started(ahead, task):
@@ -64,15 +67,22 @@ class CriticalPath:
             fresh = ahead._done is None
             result = outcome(ahead)
             if fresh:
-                self.waited += max(0.0, path.begun[ahead.pid] + ahead.cpu - path.now())
+                path.waited += max(0.0, path.begun[ahead.pid] + ahead.cpu - path.now())
+                path.taken += ahead.cpu
             return result
 
-        self.originals = init, outcome
-        concurrent.Ahead.__init__, concurrent.Ahead.outcome = started, taken
+        def dropped(ahead):
+            fresh = ahead._done is None
+            drop(ahead)
+            if fresh:
+                path.dropped += ahead.cpu
+
+        self.originals = init, outcome, drop
+        concurrent.Ahead.__init__, concurrent.Ahead.outcome, concurrent.Ahead.drop = started, taken, dropped
         return self
 
     def __exit__(self, *exc):
-        concurrent.Ahead.__init__, concurrent.Ahead.outcome = self.originals
+        concurrent.Ahead.__init__, concurrent.Ahead.outcome, concurrent.Ahead.drop = self.originals
 
 
 def fitted(points, workers: int) -> dict:
@@ -83,9 +93,11 @@ def fitted(points, workers: int) -> dict:
         critical = path.now()
     wall, after = time.perf_counter() - wall, os.times()
     text = result.case_toml("fit") + repr(result.report())
-    return {"wall": wall, "cpu": after.user + after.system - before.user - before.system,
+    cpu = after.user + after.system - before.user - before.system
+    return {"wall": wall, "cpu": cpu,
             "workers": after.children_user + after.children_system - before.children_user - before.children_system,
-            "critical": critical, "md5": hashlib.md5(text.encode()).hexdigest()[:12]}
+            "critical": critical, "serial": cpu + path.taken, "waste": path.dropped,
+            "md5": hashlib.md5(text.encode()).hexdigest()[:12]}
 
 
 def main() -> None:
@@ -104,6 +116,8 @@ def main() -> None:
                     hashes.add(run["md5"])
                     print(f"{name:8s} workers={workers} wall {run['wall']:6.2f} s  CPU here {run['cpu']:6.2f} s  "
                           f"workers' CPU {run['workers']:6.2f} s  critical path {run['critical']:6.2f} CPU s  "
+                          f"serial work {run['serial']:6.2f} s ({run['critical'] / run['serial'] - 1:+.0%})  "
+                          f"waste {run['waste']:5.2f} s  "
                           f"md5 {run['md5']}  load {os.getloadavg()[0]:.1f}", flush=True)
             print(f"{name:8s} {'the same fit' if len(hashes) == 1 else 'DIFFERENT FITS'} with 1 and 2 workers",
                   flush=True)
