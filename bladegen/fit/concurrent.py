@@ -104,14 +104,15 @@ class Ahead(Generic[T]):
             finally:  # an unpicklable result exits 1: computed in the parent (`outcome`)
                 os._exit(status)
         os.close(write)
-        self.pid, self._read, self._done = pid, read, None
+        self.pid, self._read, self._done, self._reaped = pid, read, None, False
         self.cpu = 0.0
         """CPU time [s] the worker process used (user and system), once its outcome is taken or it is dropped."""
 
     def outcome(self) -> Outcome[T]:
         """The task's outcome; computed here (with a WorkerLostWarning) if the child ended without it."""
         if self._done is None:
-            with os.fdopen(self._read, "rb") as pipe:
+            pipe, self._read = os.fdopen(self._read, "rb"), None  # closed by the `with`, even if interrupted
+            with pipe:
                 data = pipe.read()
             status = self._reap()
             if os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0:  # the whole outcome written
@@ -127,18 +128,17 @@ class Ahead(Generic[T]):
     def _reap(self) -> int:
         """Wait for the worker process to end; its wait status (its CPU time in `cpu`)."""
         _, status, usage = os.wait4(self.pid, 0)
-        self.cpu = usage.ru_utime + usage.ru_stime
+        self.cpu, self._reaped = usage.ru_utime + usage.ru_stime, True
         return status
 
     def drop(self) -> None:
         """Kill the child if its outcome was not taken (a result the serial code does not ask for)."""
         if self._done is None:
-            try:
+            if not self._reaped:  # (reaped already where `outcome` was interrupted computing the task here)
                 os.kill(self.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            self._reap()
-            os.close(self._read)
+                self._reap()
+            if self._read is not None:
+                os.close(self._read)
             self._done = Outcome(error=RuntimeError("dropped"))
 
 
