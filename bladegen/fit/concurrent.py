@@ -13,7 +13,11 @@ serial path); else 1 where worker processes would compete with others for the co
 unsafe process (a pytest-xdist worker, a daemonic process, a call off the main thread, as in a Dask
 worker's task thread, or a process that is itself one of these workers); else the cores this
 process may use (os.sched_getaffinity), at most MAX_WORKERS. Fork only (Linux): nothing is pickled
-on the way in, so the tasks may be closures over the fit's state.
+on the way in, so the tasks may be closures over the fit's state. With more than one worker the fit
+runs with one BLAS thread per process (bladegen.fit.engine.fit_blade, threadpoolctl; the workers are
+forked with it): OpenBLAS's two threads in each of two processes on two cores made the same work take
+about 20 % more CPU (real A2: the serial work of a two-worker run 15.3 and 14.5 s against 12.8 and 12.9 s
+serially, load 2; with one BLAS thread 13.1 and 14.6 s against 12.4 and 14.4 s, the same fit).
 
 A worker that dies before its result (killed, out of memory) does not hang the fit: its task is
 computed in this process instead, with a WorkerLostWarning naming the process and its exit.

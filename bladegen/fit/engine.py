@@ -82,6 +82,7 @@ import dataclasses
 import math
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
@@ -269,7 +270,10 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         raise CaseError(f"fit workers = {workers!r}: expected a positive integer number of processes (1: serial)")
     ahead = {}  # {counts: Ahead}: fresh fits (nu as at the start, no lost test) started beside the first fit
     try:
-        return _fit(points, tolerance, nodes, workers, ahead)
+        if workers == 1:
+            return _fit(points, tolerance, nodes, workers, ahead)
+        with threadpool_limits(1):  # one BLAS thread per process (see bladegen.fit.concurrent.worker_count)
+            return _fit(points, tolerance, nodes, workers, ahead)
     finally:
         _drop(ahead)
 
