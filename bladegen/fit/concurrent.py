@@ -65,7 +65,8 @@ def worker_count() -> int:
     if (_in_worker or "PYTEST_XDIST_WORKER" in os.environ or multiprocessing.current_process().daemon
             or threading.current_thread() is not threading.main_thread() or not hasattr(os, "fork")):
         return 1
-    return max(1, min(MAX_WORKERS, len(os.sched_getaffinity(0))))
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return max(1, min(MAX_WORKERS, cores))
 
 
 @dataclass(frozen=True)

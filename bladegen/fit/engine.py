@@ -265,7 +265,10 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
     any `workers`. Raises CaseError for bad inputs.
     """
     if workers is None:
-        workers = worker_count()
+        try:
+            workers = worker_count()
+        except ValueError as exc:  # a bad BLADEGEN_FIT_WORKERS
+            raise CaseError(str(exc)) from None
     if not (isinstance(workers, int) and workers >= 1):
         raise CaseError(f"fit workers = {workers!r}: expected a positive integer number of processes (1: serial)")
     ahead = {}  # {counts: Ahead}: fresh fits (nu as at the start, no lost test) started beside the first fit
