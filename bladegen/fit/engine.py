@@ -69,6 +69,11 @@
    rounding whose points are no circle within their scatter is left out at once.
 The result (bladegen.fit.result.FitResult) holds the parameters, the quality per surface and
 the parametric case text. Deterministic: no random starts, fixed grids and orders.
+Independent solves run at once on worker processes (bladegen.fit.concurrent, `workers`): a node's
+trials (bladegen.fit.refine), and, where step 5 may take its warm route (the data's scatter), the
+fresh fit with one more suction node that route tries first, computed beside the first fit of step 3
+and dropped when the route is not taken. The decisions are the serial ones, on the same results
+bit for bit (the workers are forks of this process).
 """
 
 from __future__ import annotations
@@ -77,6 +82,7 @@ import dataclasses
 import math
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from bladegen.analysis import surface_report
 from bladegen.errors import CaseError
@@ -85,14 +91,15 @@ from bladegen.quartic import SplineError
 from bladegen.spec import throat_node
 from bladegen.trailing_edge import TrailingEdgeEllipse, arcs
 
+from .concurrent import Ahead, worker_count
 from .fair import fair_fit
 from .fairness import paper_sign_changes, unfairness
 from .inputs import BladePoints
 from .interpolation import PointCurve
 from .model import SURFACES, WIDTH_LIMITS, ArcEnd, ThroatCircle
 from .nose import NoseCircle, nose_circle
-from .refine import (MAX_NODES, Attempt, Refinement, bic, deviations, leading_edge_found, nose_found, refine,
-                     warm_scatter)
+from .refine import (MAX_NODES, Attempt, Refinement, at_floor, bic, deviations, leading_edge_found, nose_found,
+                     refine, warm_route, warm_scatter)
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
@@ -247,13 +254,42 @@ def _shoulder_keeps(solution: Solution, shouldered: Solution, data: dict[str, np
     return gain > 0.0 and all(deviations(shouldered, name)[0] <= tolerance for name in SURFACES)
 
 
-def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None) -> FitResult:
+def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=None, workers: int | None = None
+              ) -> FitResult:
     """Fit the blade `points` (see the module text).
 
     tolerance: largest normal distance [b] in TOLERANCE_RANGE; nodes: nodes per surface
     (P1 .. trailing edge, MIN_NODES..MAX_NODES; an int or a (suction, pressure) pair), None to
-    add nodes until the tolerance is met or they stop helping. Raises CaseError for bad inputs.
+    add nodes until the tolerance is met or they stop helping; workers: processes for independent
+    solves (1: all in this process), None for bladegen.fit.concurrent.worker_count. The same fit for
+    any `workers`. Raises CaseError for bad inputs.
     """
+    if workers is None:
+        try:
+            workers = worker_count()
+        except ValueError as exc:  # a bad BLADEGEN_FIT_WORKERS
+            raise CaseError(str(exc)) from None
+    if not (isinstance(workers, int) and workers >= 1):
+        raise CaseError(f"fit workers = {workers!r}: expected a positive integer number of processes (1: serial)")
+    ahead = {}  # {counts: Ahead}: fresh fits (nu as at the start, no lost test) started beside the first fit
+    try:
+        if workers == 1:
+            return _fit(points, tolerance, nodes, workers, ahead)
+        with threadpool_limits(1):  # one BLAS thread per process (see bladegen.fit.concurrent.worker_count)
+            return _fit(points, tolerance, nodes, workers, ahead)
+    finally:
+        _drop(ahead)
+
+
+def _drop(ahead: dict) -> None:
+    """Kill the computations started ahead in `ahead` ({counts: bladegen.fit.concurrent.Ahead}) and empty it."""
+    for started in ahead.values():
+        started.drop()
+    ahead.clear()
+
+
+def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> FitResult:
+    """fit_blade's fit; `ahead` holds the fresh fits started ahead on worker processes (dropped by the caller)."""
     if not (isinstance(tolerance, (int, float)) and TOLERANCE_RANGE[0] <= tolerance <= TOLERANCE_RANGE[1]):
         raise CaseError(f"fit --tolerance = {tolerance}: expected a number of axial chords in "
                         f"[{TOLERANCE_RANGE[0]:g}, {TOLERANCE_RANGE[1]:g}]")
@@ -277,9 +313,20 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
                                  else splines, lost=lost)
 
     floors = {name: scatter(data[name]) for name in SURFACES}
+    if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
+        following = (counts[0] + 1, counts[1])  # the warm route's first trial, the suction surface's (refine)
+        ahead[following] = Ahead(lambda: fresh(following, rounded=False))
+    def lost(fit) -> bool:
+        """The first fit has lost the nose after its stage 2; where not, the fresh fit started ahead is
+        dropped: the warm route is not taken (a nose found after stage 2 was not lost later, step 3;
+        were it lost, refine would compute that fit itself, the same fit)."""
+        if leading_edge_found(fit):
+            _drop(ahead)
+            return False
+        return True
+
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
-        solution = fresh(counts, lost=(lambda fit: not leading_edge_found(fit)) if nodes is None and warm_scatter(
-            floors, float(tolerance)) else None)
+        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
@@ -291,8 +338,12 @@ def fit_blade(points: BladePoints, tolerance: float = DEFAULT_TOLERANCE, nodes=N
         if rounded is not None and rounded.parameters.leading_edge.in_case_range() and _round_nose_helps(
                 solution, rounded, data):
             solution, round_nose = rounded, True
+    if ahead and not (not round_nose and warm_route(solution, floors, float(tolerance)) and counts[0] < MAX_NODES
+                      and deviations(solution, "suction")[0] > tolerance
+                      and not at_floor(solution, "suction", floors["suction"])):
+        _drop(ahead)  # refine does not begin with that fresh fit
     if nodes is None:
-        refinement = refine(data, throat, solution, float(tolerance), fresh, floors)
+        refinement = refine(data, throat, solution, float(tolerance), fresh, floors, workers, ahead)
     else:
         refinement = Refinement(solution, {name: (Attempt(counts[i], *deviations(solution, name), True),)
                                            for i, name in enumerate(SURFACES)},
