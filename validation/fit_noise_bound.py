@@ -25,9 +25,10 @@ deviation, no fit of these points fixes its sign there. The script also draws pa
 N(x0, C) (the linearised efficient estimate: what least squares in the exact model gives as
 sigma -> 0) and counts each draw's sign changes after P1 as the paper's check does
 (`bladegen.fit.fairness.paper_sign_changes`): the fraction of draws with the clean count is what
-the best unbiased fit achieves. Draws that build no blade (e.g. "P1 lies on the wrong side of its
-construction parabola": A2's pressure P1 sits on its parabola, leading-edge thickness ~0) are
-counted apart.
+the best unbiased fit achieves. Draws that build no blade (e.g. "pressure P1 lies on the wrong
+side of its construction parabola": the clean pressure P1 sits on its parabola, leading-edge
+thickness ~0; or "P1 = (...) has no perpendicular foot on the construction parabola") are counted
+apart.
 
 `--check N` verifies the bound independently: N least-squares fits (`bladegen.fit.strategy.
 fit_parameters`, no fairing, the clean node count) of noisy points (seeds 1..N) and the sample
@@ -41,36 +42,22 @@ Run: PYTHONPATH=. .venv/bin/python validation/fit_noise_bound.py A2 --sigma 1e-3
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
+from fit_noise_seeds import CASES, SURFACES, case_section, load_case, slope_at  # also puts the repository on sys.path
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.append(str(REPO / "tests"))  # after the packages: tests/solver would shadow solver
-sys.path.append(str(REPO / "tests" / "bladegen" / "fit"))
+from fit_blades import exported_start, with_noise
 
-from fit_blades import exported_start, with_noise  # noqa: E402 - after sys.path.insert
-from helpers import CASES  # noqa: E402 - after sys.path.insert
+from bladegen.fit.fairness import paper_sign_changes
+from bladegen.fit.solve import Problem
+from bladegen.fit.strategy import fit_parameters
 
-from bladegen.app.case import load_case  # noqa: E402 - after sys.path.insert
-from bladegen.app.run.pipeline import case_section  # noqa: E402 - after sys.path.insert
-from bladegen.fit.fairness import paper_sign_changes  # noqa: E402 - after sys.path.insert
-from bladegen.fit.solve import Problem  # noqa: E402 - after sys.path.insert
-from bladegen.fit.strategy import fit_parameters  # noqa: E402 - after sys.path.insert
-
-SURFACES = ("suction", "pressure")
-SAMPLES = 4000  # dC/ds samples along a surface's spline, P1 to the trailing edge
 EXACT = 1e-8  # [b] RMS distance below which the clean points' fit is the clean blade
 STEP = 1e-6  # central-difference step of grad(g), relative to max(1, |x_j|)
-
-
-def slope_at(surface, x: np.ndarray) -> np.ndarray:
-    """dC/ds [1/b^2] of a surface's spline part (P1 on) at the axial positions x (x rises along it)."""
-    tau = np.linspace(1.0, surface.parts, SAMPLES)
-    return np.interp(x, surface.point(tau)[:, 0], surface.geometry(tau)["dcurvature_ds"])
 
 
 def slope_gradients(problem: Problem, x0: np.ndarray, at: np.ndarray) -> dict[str, np.ndarray]:
@@ -103,7 +90,7 @@ def draw_counts(problem: Problem, x0: np.ndarray, covariance: np.ndarray, draws:
         try:
             surfaces = problem.evaluate(x0 + factor @ rng.standard_normal(x0.size))[1]
         except Exception as exc:  # noqa: BLE001 - Problem's own _Failed: the draw builds no blade
-            reason = str(exc).split(" (")[0]
+            reason = re.sub(r"\([^)]*\)", "(...)", str(exc))  # numbers left out: the same reason counted once
             refused[reason] = refused.get(reason, 0) + 1
             continue
         for name in SURFACES:
