@@ -57,7 +57,7 @@ Following the exact samples to round-off took a third of the real A1 file's fit 
 solve 165 evaluations, 1.9 s); 0.25 and 0.5 gave the same fits of the real A1 and B2 files."""
 CANDIDATE_STALL = 2e-3
 """A trial's solve to the points ends at a Levenberg-Marquardt run (bladegen.fit.solve.CHUNK evaluations)
-that lowers its misfit by less than this fraction (bladegen.fit.solve.STALL, 1e-4, elsewhere). The
+that lowers its misfit by less than this fraction (bladegen.fit.solve.STALL, 1e-3 since 2026-12-22, elsewhere). The
 trials' misfits creep down a valley at 0.2-0.5 % a run to the 400-evaluation limit, and the BIC asks a
 node for 5 % (N of 200-400 points); measured on the real A2 file (tests/helpers/real_blade.py), the
 suction surface's trials of 7 and 9 nodes then ended after 50 evaluations instead of 400, the 9 nodes

@@ -13,10 +13,9 @@ not fix how far a node sits along the surface (noisy data, many nodes) the misfi
 valley that follows the curve: curved in Cartesian node coordinates, where Levenberg-Marquardt
 creeps along it, nearly straight in (sigma, eta).
 
-The Levenberg-Marquardt solver (scipy.optimize.least_squares, method "lm", MINPACK) runs in
-chunks of CHUNK evaluations and stops when it converges or a chunk lowers the misfit by less
-than the fraction STALL (the RMS distance by STALL / 2, far below any tolerance; ROUND_NOSE_STALL
-with the round-nose term free). Its Jacobian
+The Levenberg-Marquardt solver (scipy.optimize.least_squares, method "lm", MINPACK) runs once
+and stops when it converges or CHUNK evaluations lower the misfit by less than the fraction STALL
+(the RMS distance by STALL / 2, far below any tolerance; _Runs). Its Jacobian
     de_i/dp_j = -u_i . (r(tau_i; p + h_j E_j) - r(tau_i; p)) / h_j,   h_j = FD_STEP max(1, |p_j|),
 is taken by forward differences (E_j the j-th unit vector) at the fixed foot parameters tau_i
 (envelope theorem; u_i the direction of bladegen.fit.projection.Feet), rebuilding only the
@@ -65,23 +64,58 @@ from .projection import Feet, ProjectionError, project
 FD_STEP = 1e-7
 FAILED_RESIDUAL = 1.0  # [b] per point where the parameters build no blade
 MAX_EVALUATIONS = 400  # residual evaluations per solve
-CHUNK = 25  # evaluations per Levenberg-Marquardt run; a solve runs until converged or stalled
-STALL = 1e-4  # a run that lowers the misfit by less than this fraction ends the solve
-ROUND_NOSE_STALL = 1e-3
-"""STALL of a blade with the round-nose term nu free (bladegen.fit.model): nu, e2 and P1's place
-along the surface open a long flat valley in which Levenberg-Marquardt creeps. Measured on B2
-with a circular nose of radius 0.008 b (tests/helpers/real_blade.py, 1e-5 mm), the 4-node fit of
-all parameters: its first 50 evaluations end at a misfit of 8.5265e-8 b^2, the next 175 (2.7 s
-CPU) at 8.5163e-8 (0.12 % less, each run of 25 by 0.01-0.03 %), the largest deviations
-9.567e-5 / 5.565e-5 b against 9.558e-5 / 5.608e-5 b, mostly P1 and P2 sliding along the surfaces
-(a central-difference Jacobian creeps the same way: it is the valley, not the derivatives). So
-the solve ends at a run that lowers the RMS distance by less than 0.05 %."""
+CHUNK = 25  # evaluations between the stall tests of a solve (_Runs)
+STALL = 1e-3
+"""A solve ends where CHUNK evaluations lower its misfit by less than this fraction (the RMS distance by
+0.05 %). Along the long flat valleys of the misfit (P1 and P2 sliding along the surfaces, nu and e2 with a
+round nose) Levenberg-Marquardt creeps on at 0.01-0.05 % per CHUNK evaluations. Measured: B2 with a circular
+nose of radius 0.008 b (tests/helpers/real_blade.py, 1e-5 mm), the 4-node fit of all parameters: its first 50
+evaluations end at a misfit of 8.5265e-8 b^2, the next 175 (2.7 s CPU) at 8.5163e-8 (0.12 % less), the
+largest deviations 9.567e-5 / 5.565e-5 b against 9.558e-5 / 5.608e-5 b (a central-difference Jacobian
+creeps the same way: it is the valley, not the derivatives); the real A2 file's fresh 5 / 4-node fit of all
+parameters (the refinement's warm route) 4.5426e-6 -> 4.4312e-6 b^2 in 175 evaluations, and 4.4226e-6 after
+225 more (each CHUNK 0.01-0.04 %). Until 2026-12-22 this was the round-nose fits' stall, and 1e-4 the
+others' (docs/fitting.md, "Fewer evaluations")."""
 TOLERANCES = dict(ftol=1e-8, xtol=1e-12, gtol=1e-12)
 RECENT = 4  # evaluations kept (MINPACK asks for the Jacobian at an earlier point than its last trial)
 
 
 class _Failed(Exception):
     """The parameters build no blade."""
+
+
+class _Ended(Exception):
+    """A solve ended between the solver's own tests (_Runs); its text says why."""
+
+
+class _Runs:
+    """The residual of a solve, watched: every CHUNK evaluations the lowest sum of squares so far is
+    compared with the one CHUNK evaluations before, and the solve ended (_Ended) when it fell by less
+    than the fraction `stall`, or is at most `enough` [b^2]. One Levenberg-Marquardt run with these
+    tests replaces runs of CHUNK evaluations restarted one after the other: each restart reset MINPACK's
+    trust region and scaling and spent evaluations regaining them (measured on the real A2 file: a trial
+    that converged by ftol after 112 evaluations in runs of 25 converges to the same misfit, 1.33173e-6
+    b^2, in 82 in one run; the 300 evaluations of its fresh 5 / 4-node stage-4 solve reach 4.4312e-6 b^2
+    in 175)."""
+
+    def __init__(self, residual, stall: float, enough: float | None):
+        self.residual, self.stall, self.enough = residual, stall, enough
+        self.evaluations = 0
+        self.best, self.cost, self.before = None, np.inf, np.inf  # the lowest point, its cost, that CHUNK before
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        e = self.residual(x)
+        cost = float(e @ e)
+        self.evaluations += 1
+        if cost < self.cost:
+            self.best, self.cost = x.copy(), cost
+        if self.evaluations % CHUNK == 0:
+            if self.enough is not None and self.cost <= self.enough:
+                raise _Ended(f"close enough: sum of squares {self.cost:.3g} <= {self.enough:.3g}")
+            if self.cost > (1.0 - self.stall) * self.before:
+                raise _Ended(f"stalled: the misfit fell by less than {self.stall:g} (relative) in {CHUNK} evaluations")
+            self.before = self.cost
+        return e
 
 
 @dataclass(frozen=True)
@@ -407,36 +441,37 @@ def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, para
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
           free: np.ndarray | None = None, splines_only: bool = False,
           max_evaluations: int = MAX_EVALUATIONS, fairness: dict | None = None,
-          enough: float | None = None, ends: dict | None = None, stall: float | None = None) -> Solution:
+          enough: float | None = None, ends: dict | None = None, stall: float | None = None,
+          restart: int | None = None) -> Solution:
     """Least-squares fit of `points` ({surface: (N, 2)}, one or both surfaces) from `start` over
     the parameters `free` (default all; see Problem); raises ValueError if `start` builds no blade.
     `enough`: a sum of squared residuals [b^2] at which the solve ends after the Levenberg-Marquardt
     run that reaches it (for a fit that only starts another, e.g. bladegen.fit.refine's); `ends`: the
-    surfaces ending on a rounded trailing edge's arc (Problem); `stall`: the solve ends at a run that
-    lowers the misfit by less than this fraction, if that is more than STALL (ROUND_NOSE_STALL with a
-    round nose): a candidate that is only compared with another (bladegen.fit.refine.CANDIDATE_STALL)."""
+    surfaces ending on a rounded trailing edge's arc (Problem); `stall`: the solve ends where CHUNK
+    evaluations lower the misfit by less than this fraction (default STALL; a candidate that is only compared
+    with another, bladegen.fit.refine.CANDIDATE_STALL, bladegen.fit.engine's joined solves JOINED_STALL); `restart`: the solver
+    restarted every this many evaluations (default: one run; the joined solves bladegen.fit.engine.JOINED_RESTART)."""
     try:
         problem = Problem(points, throat, start, free, splines_only, fairness, ends)
         x0 = problem.base[problem.free]
         problem.evaluate(x0)
     except (_Failed, ValueError) as exc:
         raise ValueError(f"the starting parameters build no blade: {exc}") from None
-    x, evaluations, cost = x0, 0, np.inf
-    stall = max(STALL if start.leading_edge.three_halves is None else ROUND_NOSE_STALL, stall or 0.0)
-    while evaluations < max_evaluations:
-        result = least_squares(problem.residual, x, jac=problem.jacobian, method="lm", x_scale="jac",
-                               max_nfev=min(CHUNK, max_evaluations - evaluations), **TOLERANCES)
-        x, evaluations, message = result.x, evaluations + int(result.nfev), str(result.message)
-        if result.status != 0:  # converged by ftol, xtol or gtol
-            break
-        if enough is not None and 2.0 * result.cost <= enough:
-            message = f"close enough: sum of squares {2.0 * result.cost:.3g} <= {enough:.3g}"
-            break
-        if result.cost > (1.0 - stall) * cost:
-            message = f"stalled: the misfit fell by less than {stall:g} (relative) in {CHUNK} evaluations"
-            break
-        cost = result.cost
-    else:
-        message = f"stopped after {evaluations} evaluations"
+    runs = _Runs(problem.residual, STALL if stall is None else stall, enough)
+    x = x0
+    try:
+        while runs.evaluations < max_evaluations:
+            result = least_squares(runs, x, jac=problem.jacobian, method="lm", x_scale="jac",
+                                   max_nfev=min(restart or max_evaluations, max_evaluations - runs.evaluations),
+                                   **TOLERANCES)
+            x = result.x
+            if result.status != 0:  # converged by ftol, xtol or gtol
+                message = str(result.message)
+                break
+        else:
+            message = f"stopped after {runs.evaluations} evaluations"
+    except _Ended as ended:
+        x, message = runs.best, str(ended)
+    evaluations = runs.evaluations
     params, surfaces, feet = problem.evaluate(x)
     return Solution(params, surfaces, feet, evaluations, message)

@@ -1,6 +1,7 @@
-"""The solve's `stall` (bladegen.fit.solve.solve), which the node refinement's trials use
-(bladegen.fit.refine.CANDIDATE_STALL): a run of the Levenberg-Marquardt solver that lowers the misfit
-by less than that fraction ends the solve, a stall below the solve's own STALL changes nothing."""
+"""The solve's `stall` and `restart` (bladegen.fit.solve.solve), which the node refinement's trials
+(bladegen.fit.refine.CANDIDATE_STALL) and the joined solves (bladegen.fit.engine.JOINED_STALL, JOINED_RESTART)
+use: CHUNK evaluations of the Levenberg-Marquardt solver that lower the misfit by less than that fraction
+end the solve."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import pytest
 from fit_blades import exported
 
 from bladegen.fit.model import ThroatCircle
-from bladegen.fit.solve import CHUNK, STALL, solve
+from bladegen.fit.solve import CHUNK, solve
 from bladegen.fit.start import start_parameters
 from bladegen.fit.throat import measure_throat
 
@@ -31,9 +32,10 @@ def noisy_a1(paper_cases, tmp_path_factory):
 
 
 def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1):
-    """The full solve converges by ftol after 65 evaluations (measured); with stall 0.5 its second run
-    (which gains far less than half) ends it at 2 CHUNK evaluations, and the misfit is the full one's
-    to 1e-6 (relative; measured 1.3e-7 and 3e-8): the runs after it gain nothing a candidate's comparison sees."""
+    """The full solve converges by ftol after 57 evaluations (measured); with stall 0.5 its second CHUNK
+    of evaluations (which gains far less than half) ends it at 2 CHUNK evaluations, and the misfit is the full
+    one's to 1e-6 (relative; measured 1.7e-7 and 2e-8): the evaluations after it gain nothing a candidate's
+    comparison sees."""
     points, throat, start = noisy_a1
     full = solve(points, throat, start)
     loose = solve(points, throat, start, stall=0.5)
@@ -44,10 +46,24 @@ def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1):
         assert loose.cost(name) == pytest.approx(full.cost(name), rel=1e-6)
 
 
-def test_a_stall_below_the_solves_own_changes_nothing(noisy_a1):
-    """stall < STALL: the solve's own STALL applies, the same solution bit for bit."""
+def test_a_smaller_stall_solves_on(noisy_a1):
+    """The stall given replaces the solve's own STALL: with stall 1e-6 the solve runs at least as long and
+    ends no higher (the same bits where both converge before either stall test ends them)."""
     points, throat, start = noisy_a1
     full = solve(points, throat, start)
-    same = solve(points, throat, start, stall=0.1 * STALL)
-    assert same.evaluations == full.evaluations
-    assert np.array_equal(same.parameters.vector(), full.parameters.vector())
+    tight = solve(points, throat, start, stall=1e-6)
+    assert tight.evaluations >= full.evaluations
+    assert sum(tight.cost(n) for n in points) <= sum(full.cost(n) for n in points)
+
+
+def test_restarted_runs_reach_the_same_minimum(noisy_a1):
+    """One Levenberg-Marquardt run (the default) and runs restarted every CHUNK evaluations (the joined
+    solves', bladegen.fit.engine.JOINED_RESTART) both converge (ftol), to the same total misfit within 1e-3
+    relative, the solve's STALL: two points of the valley along which such a fit creeps (measured: 57
+    evaluations and 3.5526e-4 b^2 in one run, 65 and 3.5542e-4 restarted)."""
+    points, throat, start = noisy_a1
+    one = solve(points, throat, start)
+    restarted = solve(points, throat, start, restart=CHUNK)
+    assert one.message.startswith("`ftol`") and restarted.message.startswith("`ftol`")
+    total = {fit: sum(solution.cost(name) for name in points) for fit, solution in (("one", one), ("restarted", restarted))}
+    assert total["restarted"] == pytest.approx(total["one"], rel=1e-3)
