@@ -103,7 +103,7 @@ from .refine import (MAX_NODES, Attempt, Refinement, at_floor, bic, deviations, 
 from .result import FitResult, FittedSurface, SurfaceQuality
 from .scatter import scatter
 from .start import start_parameters
-from .solve import CHUNK, Solution, gauss_newton_costs, solve
+from .solve import Solution, gauss_newton_costs, solve
 from .strategy import fit_leading_edges, fit_splines
 from .trailing_edge import RoundingFit, fit_rounding
 from .throat import measure_throat
@@ -302,15 +302,16 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
     round_nose = False
     staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
-    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None):
+    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None, refit: bool = True):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
-        with nu free (`rounded`; default: as chosen); `lost`: bladegen.fit.strategy.fit_leading_edges'."""
+        with nu free (`rounded`; default: as chosen); `lost`, `refit` (the refinement's fresh refits and
+        the one started ahead for it; not the first fits): bladegen.fit.strategy.fit_leading_edges'."""
         if counts not in staged:
             start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
             staged[counts] = fit_splines(data, throat, start)
         splines = staged[counts]
         return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
-                                 else splines, lost=lost)
+                                 else splines, lost=lost, refit=refit)
 
     floors = {name: scatter(data[name]) for name in SURFACES}
     if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
@@ -326,13 +327,14 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
         return True
 
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
-        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None)
+        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None,
+                         refit=False)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
                                      and _nose_misfit(solution, name, floors[name]) for name in SURFACES):
         try:
-            rounded = fresh(counts, rounded=True)
+            rounded = fresh(counts, rounded=True, refit=False)
         except ValueError:  # no round-nose blade starts from these points: the paper's stays
             rounded = None
         if rounded is not None and rounded.parameters.leading_edge.in_case_range() and _round_nose_helps(
@@ -491,8 +493,7 @@ def _joined_attempt(data: dict, throat: ThroatCircle, fair: Solution, fairing: d
     for _ in range(JOINED_RETRIES + 1):
         fairness = {n: math.sqrt(w) for n, w in weights.items()}
         joined = (_solved_per_surface(data, throat, params, fairness, ends) if per_surface
-                  else solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=JOINED_EVALUATIONS,
-                             stall=JOINED_STALL, restart=JOINED_RESTART))
+                  else solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=JOINED_EVALUATIONS))
         rms = {name: math.sqrt(joined.cost(name) / data[name].shape[0]) for name in SURFACES}
         worse = [name for name in SURFACES if rms[name] > JOINED_RMS_RATIO * fairing[name].rms_after]
         if worse:  # refused: a lower weight does not bring the RMS back within the ratio
@@ -517,19 +518,6 @@ Measured (bench_fit --real, idle, 2026-12-21 19:05-19:08 UTC): real A2 2,791 -> 
 18.6-20.2 -> 15.7 s (fit_blade alone, alternating with the uncut code: 23.2 / 23.3 -> 18.3 / 19.7 s); suction max deviation 1.60e-4 -> 1.46e-4 b, RMS 6.20e-5 -> 6.28e-5 (bound 6.66e-5); pressure
 1.38e-4 -> 1.69e-4 b, RMS 5.86e-5 -> 6.00e-5 (bound 6.54e-5); the sign changes (4 / 0) and the rounding kept. Real
 B2's joint solve ends within the cut (the same 752 evaluations and fit); real A1's is refused before it."""
-
-
-JOINED_STALL = 1e-4
-JOINED_RESTART = CHUNK
-"""The joined solves (joint and surface by surface) end where CHUNK evaluations lower the misfit by less than the
-fraction JOINED_STALL (bladegen.fit.solve.STALL, 1e-3, elsewhere) and restart the solver every JOINED_RESTART
-evaluations (elsewhere one run): a descent from the fair fit on the penalised misfit, along a valley in which the
-pressure side's largest deviation moves by 10-40 % while the misfit moves by 0.1-2 %. Each restart resets MINPACK's
-trust region, which here lets the solve take the long steps along the valley. Measured on the real A2 file from
-main's fair fit (2026-12-22): in runs of 25, 4.8844e-6 b^2 after 100 evaluations (the cut, JOINED_EVALUATIONS; the
-pressure side 1.69e-4 b off at most), 4.8086e-6 after 200 (1.38e-4 b); in one run 4.8866e-6 after 100
-(1.73e-4 b) and converged (xtol) soon after; with STALL, in one run, the fit ended after 75 evaluations with the
-pressure side 1.98e-4 b off at most."""
 
 
 END_TURNS = (-0.5, 0.5, -1.0, 1.0, -2.0, 2.0, -4.0, 4.0)
@@ -632,8 +620,7 @@ def _solved_per_surface(data: dict, throat: ThroatCircle, params, fairness: dict
     for name in SURFACES:
         free = params.block(name)[2:]  # P1 (the first free node, bladegen.fit.model) held
         params = solve({name: data[name]}, throat, params, free=free, fairness={name: fairness[name]},
-                       ends={name: ends[name]}, stall=JOINED_STALL,
-                       restart=JOINED_RESTART).parameters
+                       ends={name: ends[name]}).parameters
     return solve(data, throat, params, fairness=fairness, ends=ends, max_evaluations=0)
 
 

@@ -56,8 +56,9 @@ the points cannot tell from the current blade; the solve to the points then move
 Following the exact samples to round-off took a third of the real A1 file's fit (one follow
 solve 165 evaluations, 1.9 s); 0.25 and 0.5 gave the same fits of the real A1 and B2 files."""
 CANDIDATE_STALL = 2e-3
-"""A trial's solve to the points ends at a Levenberg-Marquardt run (bladegen.fit.solve.CHUNK evaluations)
-that lowers its misfit by less than this fraction (bladegen.fit.solve.STALL, 1e-3 since 2026-12-22, elsewhere). The
+"""A trial's solve to the points (one Levenberg-Marquardt run, as its follow's: bladegen.fit.solve.solve's
+restart None) ends where bladegen.fit.solve.CHUNK evaluations lower its misfit by less than this fraction
+(bladegen.fit.solve.STALL, 1e-3, in other one-run solves; RESTARTED_STALL, 1e-4, in the restarted ones). The
 trials' misfits creep down a valley at 0.2-0.5 % a run to the 400-evaluation limit, and the BIC asks a
 node for 5 % (N of 200-400 points); measured on the real A2 file (tests/helpers/real_blade.py), the
 suction surface's trials of 7 and 9 nodes then ended after 50 evaluations instead of 400, the 9 nodes
@@ -173,14 +174,14 @@ def _trial(points: dict[str, np.ndarray], throat: ThroatCircle, solution: Soluti
     the points from there predicts a misfit above the current fit's (`hopeless`). `warm`: solved
     to the points straight from `start` (no follow; see WARM_SCATTER)."""
     if warm:
-        return solve(points, throat, start, stall=CANDIDATE_STALL)
+        return solve(points, throat, start, stall=CANDIDATE_STALL, restart=None)
     current = solution.surfaces[name]
     target = current.point(np.linspace(0.0, current.parts, TARGET_SAMPLES * current.parts + 1))
     enough = target.shape[0] * (FOLLOW_WITHIN * floor) ** 2
-    follow = solve({name: target}, throat, start, start.block(name)[1:], enough=enough)
+    follow = solve({name: target}, throat, start, start.block(name)[1:], enough=enough, restart=None)
     if follow.cost(name) > enough and hopeless(points, throat, follow, solution, name):
         return None
-    return solve(points, throat, follow.parameters, stall=CANDIDATE_STALL)
+    return solve(points, throat, follow.parameters, stall=CANDIDATE_STALL, restart=None)
 
 
 def hopeless(points: dict[str, np.ndarray], throat: ThroatCircle, start: Solution, solution: Solution,

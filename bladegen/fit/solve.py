@@ -13,9 +13,16 @@ not fix how far a node sits along the surface (noisy data, many nodes) the misfi
 valley that follows the curve: curved in Cartesian node coordinates, where Levenberg-Marquardt
 creeps along it, nearly straight in (sigma, eta).
 
-The Levenberg-Marquardt solver (scipy.optimize.least_squares, method "lm", MINPACK) runs once
-and stops when it converges or CHUNK evaluations lower the misfit by less than the fraction STALL
-(the RMS distance by STALL / 2, far below any tolerance; _Runs). Its Jacobian
+The Levenberg-Marquardt solver (scipy.optimize.least_squares, method "lm", MINPACK) runs in
+chunks of CHUNK evaluations, each restarted where the last ended, and stops when it converges or a
+chunk lowers the misfit by less than the fraction RESTARTED_STALL (ROUND_NOSE_STALL with the
+round-nose term free; _restarted). The solves that ask for it (`restart` None: the node refinement's
+trials and their follows, bladegen.fit.refine, and its fresh refits' last stage, bladegen.fit.strategy)
+are one run instead, stopped where CHUNK evaluations lower the misfit by less than STALL (_Runs): each
+restart resets MINPACK's trust region and scaling. One run everywhere (task NA) broke the held-circle
+fits of tests/bladegen/fit/test_fit_round_nose.py (A1 3.75e-4 b off, A2 no case) and the premise of
+tests/bladegen/fit/test_fit_fair.py; so did one run at every stage-4 solve, and restarts everywhere with
+a stall of 1e-3 (docs/fitting.md, "One run where it is safe"). Its Jacobian
     de_i/dp_j = -u_i . (r(tau_i; p + h_j E_j) - r(tau_i; p)) / h_j,   h_j = FD_STEP max(1, |p_j|),
 is taken by forward differences (E_j the j-th unit vector) at the fixed foot parameters tau_i
 (envelope theorem; u_i the direction of bladegen.fit.projection.Feet), rebuilding only the
@@ -64,9 +71,9 @@ from .projection import Feet, ProjectionError, project
 FD_STEP = 1e-7
 FAILED_RESIDUAL = 1.0  # [b] per point where the parameters build no blade
 MAX_EVALUATIONS = 400  # residual evaluations per solve
-CHUNK = 25  # evaluations between the stall tests of a solve (_Runs)
+CHUNK = 25  # evaluations per run of a restarted solve (_restarted), between the stall tests of one run (_Runs)
 STALL = 1e-3
-"""A solve ends where CHUNK evaluations lower its misfit by less than this fraction (the RMS distance by
+"""A one-run solve (_one_run) ends where CHUNK evaluations lower its misfit by less than this fraction (the RMS distance by
 0.05 %). Along the long flat valleys of the misfit (P1 and P2 sliding along the surfaces, nu and e2 with a
 round nose) Levenberg-Marquardt creeps on at 0.01-0.05 % per CHUNK evaluations. Measured: B2 with a circular
 nose of radius 0.008 b (tests/helpers/real_blade.py, 1e-5 mm), the 4-node fit of all parameters: its first 50
@@ -74,8 +81,13 @@ evaluations end at a misfit of 8.5265e-8 b^2, the next 175 (2.7 s CPU) at 8.5163
 largest deviations 9.567e-5 / 5.565e-5 b against 9.558e-5 / 5.608e-5 b (a central-difference Jacobian
 creeps the same way: it is the valley, not the derivatives); the real A2 file's fresh 5 / 4-node fit of all
 parameters (the refinement's warm route) 4.5426e-6 -> 4.4312e-6 b^2 in 175 evaluations, and 4.4226e-6 after
-225 more (each CHUNK 0.01-0.04 %). Until 2026-12-22 this was the round-nose fits' stall, and 1e-4 the
-others' (docs/fitting.md, "Fewer evaluations")."""
+225 more (each CHUNK 0.01-0.04 %). The restarted solves' stall is RESTARTED_STALL."""
+RESTARTED_STALL = 1e-4
+"""The restarted solves (_restarted) without the round-nose term nu end at a run of CHUNK evaluations that
+lowers the misfit by less than this fraction."""
+ROUND_NOSE_STALL = 1e-3
+"""RESTARTED_STALL of a blade with the round-nose term nu free (bladegen.fit.model): nu, e2 and P1's place
+along the surface open a long flat valley in which Levenberg-Marquardt creeps (STALL's B2 measurement)."""
 TOLERANCES = dict(ftol=1e-8, xtol=1e-12, gtol=1e-12)
 RECENT = 4  # evaluations kept (MINPACK asks for the Jacobian at an earlier point than its last trial)
 
@@ -438,40 +450,65 @@ def gauss_newton_costs(points: dict[str, np.ndarray], throat: ThroatCircle, para
     return {name: float(np.sum(moved[offsets[i]:offsets[i + 1]] ** 2)) for i, name in enumerate(problem.names)}
 
 
+def _one_run(problem: Problem, x0: np.ndarray, max_evaluations: int, stall: float,
+             enough: float | None) -> tuple[np.ndarray, int, str]:
+    """One Levenberg-Marquardt run from x0 watched by _Runs: (x, evaluations, message)."""
+    runs = _Runs(problem.residual, stall, enough)
+    try:
+        result = least_squares(runs, x0, jac=problem.jacobian, method="lm", x_scale="jac",
+                               max_nfev=max_evaluations, **TOLERANCES)
+    except _Ended as ended:
+        return runs.best, runs.evaluations, str(ended)
+    if result.status == 0:
+        return result.x, runs.evaluations, f"stopped after {runs.evaluations} evaluations"
+    return result.x, runs.evaluations, str(result.message)  # converged by ftol, xtol or gtol
+
+
+def _restarted(problem: Problem, x0: np.ndarray, max_evaluations: int, stall: float, enough: float | None,
+               restart: int) -> tuple[np.ndarray, int, str]:
+    """Levenberg-Marquardt runs of `restart` evaluations from x0, each from the last one's end, until one
+    converges, reaches `enough` or lowers the misfit by less than the fraction `stall` (the solver of
+    before 2026-12-22, kept where restarts help: ROUND_NOSE_RESTART, bladegen.fit.engine.JOINED_RESTART):
+    (x, evaluations, message)."""
+    x, evaluations, cost = x0, 0, np.inf
+    while evaluations < max_evaluations:
+        result = least_squares(problem.residual, x, jac=problem.jacobian, method="lm", x_scale="jac",
+                               max_nfev=min(restart, max_evaluations - evaluations), **TOLERANCES)
+        x, evaluations = result.x, evaluations + int(result.nfev)
+        if result.status != 0:  # converged by ftol, xtol or gtol
+            return x, evaluations, str(result.message)
+        if enough is not None and 2.0 * result.cost <= enough:
+            return x, evaluations, f"close enough: sum of squares {2.0 * result.cost:.3g} <= {enough:.3g}"
+        if result.cost > (1.0 - stall) * cost:
+            return x, evaluations, f"stalled: the misfit fell by less than {stall:g} (relative) in {restart} evaluations"
+        cost = result.cost
+    return x, evaluations, f"stopped after {evaluations} evaluations"
+
+
 def solve(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters,
           free: np.ndarray | None = None, splines_only: bool = False,
           max_evaluations: int = MAX_EVALUATIONS, fairness: dict | None = None,
           enough: float | None = None, ends: dict | None = None, stall: float | None = None,
-          restart: int | None = None) -> Solution:
+          restart: int | None = CHUNK) -> Solution:
     """Least-squares fit of `points` ({surface: (N, 2)}, one or both surfaces) from `start` over
     the parameters `free` (default all; see Problem); raises ValueError if `start` builds no blade.
     `enough`: a sum of squared residuals [b^2] at which the solve ends after the Levenberg-Marquardt
     run that reaches it (for a fit that only starts another, e.g. bladegen.fit.refine's); `ends`: the
-    surfaces ending on a rounded trailing edge's arc (Problem); `stall`: the solve ends where CHUNK
-    evaluations lower the misfit by less than this fraction (default STALL; a candidate that is only compared
-    with another, bladegen.fit.refine.CANDIDATE_STALL, bladegen.fit.engine's joined solves JOINED_STALL); `restart`: the solver
-    restarted every this many evaluations (default: one run; the joined solves bladegen.fit.engine.JOINED_RESTART)."""
+    surfaces ending on a rounded trailing edge's arc (Problem); `restart`: the solver restarted every this many
+    evaluations (_restarted), the solve ended at a run that lowers the misfit by less than `stall` or, if that is
+    more, RESTARTED_STALL (ROUND_NOSE_STALL with nu free); None: one run (_one_run), ended where CHUNK
+    evaluations lower the misfit by less than `stall` (default STALL). `stall` is for a candidate that is only
+    compared with another (bladegen.fit.refine.CANDIDATE_STALL)."""
     try:
         problem = Problem(points, throat, start, free, splines_only, fairness, ends)
         x0 = problem.base[problem.free]
         problem.evaluate(x0)
     except (_Failed, ValueError) as exc:
         raise ValueError(f"the starting parameters build no blade: {exc}") from None
-    runs = _Runs(problem.residual, STALL if stall is None else stall, enough)
-    x = x0
-    try:
-        while runs.evaluations < max_evaluations:
-            result = least_squares(runs, x, jac=problem.jacobian, method="lm", x_scale="jac",
-                                   max_nfev=min(restart or max_evaluations, max_evaluations - runs.evaluations),
-                                   **TOLERANCES)
-            x = result.x
-            if result.status != 0:  # converged by ftol, xtol or gtol
-                message = str(result.message)
-                break
-        else:
-            message = f"stopped after {runs.evaluations} evaluations"
-    except _Ended as ended:
-        x, message = runs.best, str(ended)
-    evaluations = runs.evaluations
+    if restart is None:
+        x, evaluations, message = _one_run(problem, x0, max_evaluations, STALL if stall is None else stall, enough)
+    else:
+        own = RESTARTED_STALL if start.leading_edge.three_halves is None else ROUND_NOSE_STALL
+        x, evaluations, message = _restarted(problem, x0, max_evaluations, max(own, stall or 0.0), enough, restart)
     params, surfaces, feet = problem.evaluate(x)
     return Solution(params, surfaces, feet, evaluations, message)

@@ -40,7 +40,7 @@ from .model import (
     ThroatCircle,
     slope_sign_changes,
 )
-from .solve import Problem, Solution, solve
+from .solve import CHUNK, Problem, Solution, solve
 
 E2_STEP = 0.5  # [1/b]
 E2_STEPS = 60
@@ -151,11 +151,16 @@ def fit_splines(points: dict[str, np.ndarray], throat: ThroatCircle, start: Blad
 
 
 def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splines: Splines,
-                      lost: Callable[[BladeParameters], bool] | None = None) -> Solution:
+                      lost: Callable[[BladeParameters], bool] | None = None, refit: bool = False) -> Solution:
     """Stages 2-4 from `splines` (`fit_splines`). `lost`: a test of the parameters after stage 2; where it
     holds, the fit is returned as stage 2 left it (evaluated, not solved), without stages 3-4, for a caller
     that only compares other fits with it (bladegen.fit.engine's first fit when it has lost the nose, its
-    step 3); where those parameters build no blade the stages go on."""
+    step 3); where those parameters build no blade the stages go on. `refit`: a fresh refit of the node
+    refinement (bladegen.fit.refine), whose stage 4 without nu is one Levenberg-Marquardt run
+    (bladegen.fit.solve.solve's restart None): measured on the real A2 file (tests/helpers/real_blade.py), its
+    5 / 4-node refit took 150 evaluations instead of 300, the fit 2,097 instead of 2,327 (with the trials' one
+    run). One run in the first fits' stage 4 as well broke the held-circle A2 fit of
+    tests/bladegen/fit/test_fit_round_nose.py (a case with delta -4607) and moved real A2 to 10 suction nodes."""
     shared = _sides(points, throat, splines.parameters, shared=True, wells=splines.wells)
     leading_edge = _sides(points, throat, shared, shared=False)
     if lost is not None and lost(leading_edge):
@@ -164,7 +169,8 @@ def fit_leading_edges(points: dict[str, np.ndarray], throat: ThroatCircle, splin
         except ValueError:  # the two sides' leading edges build no blade together
             pass
     together = solve(points, throat, leading_edge, np.arange(leading_edge.leading_edge.size))
-    return solve(points, throat, together.parameters)
+    one_run = refit and leading_edge.leading_edge.three_halves is None
+    return solve(points, throat, together.parameters, restart=None if one_run else CHUNK)
 
 
 def fit_parameters(points: dict[str, np.ndarray], throat: ThroatCircle, start: BladeParameters) -> Solution:

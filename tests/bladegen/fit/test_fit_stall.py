@@ -1,7 +1,8 @@
-"""The solve's `stall` and `restart` (bladegen.fit.solve.solve), which the node refinement's trials
-(bladegen.fit.refine.CANDIDATE_STALL) and the joined solves (bladegen.fit.engine.JOINED_STALL, JOINED_RESTART)
-use: CHUNK evaluations of the Levenberg-Marquardt solver that lower the misfit by less than that fraction
-end the solve."""
+"""The solve's `stall` and `restart` (bladegen.fit.solve.solve), which the node refinement's trials use
+(bladegen.fit.refine.CANDIDATE_STALL, one run): in restarted runs (the default) a run of the
+Levenberg-Marquardt solver that lowers the misfit by less than that fraction ends the solve, and a stall
+below the solve's own RESTARTED_STALL changes nothing; in one run (restart None) CHUNK evaluations that
+lower it by less than the stall given end it."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import pytest
 from fit_blades import exported
 
 from bladegen.fit.model import ThroatCircle
-from bladegen.fit.solve import CHUNK, solve
+from bladegen.fit.solve import CHUNK, RESTARTED_STALL, solve
 from bladegen.fit.start import start_parameters
 from bladegen.fit.throat import measure_throat
 
@@ -32,10 +33,9 @@ def noisy_a1(paper_cases, tmp_path_factory):
 
 
 def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1):
-    """The full solve converges by ftol after 57 evaluations (measured); with stall 0.5 its second CHUNK
-    of evaluations (which gains far less than half) ends it at 2 CHUNK evaluations, and the misfit is the full
-    one's to 1e-6 (relative; measured 1.7e-7 and 2e-8): the evaluations after it gain nothing a candidate's
-    comparison sees."""
+    """The full solve converges by ftol after 65 evaluations (measured); with stall 0.5 its second run
+    (which gains far less than half) ends it at 2 CHUNK evaluations, and the misfit is the full one's
+    to 1e-6 (relative; measured 1.3e-7 and 3e-8): the runs after it gain nothing a candidate's comparison sees."""
     points, throat, start = noisy_a1
     full = solve(points, throat, start)
     loose = solve(points, throat, start, stall=0.5)
@@ -46,24 +46,36 @@ def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1):
         assert loose.cost(name) == pytest.approx(full.cost(name), rel=1e-6)
 
 
-def test_a_smaller_stall_solves_on(noisy_a1):
-    """The stall given replaces the solve's own STALL: with stall 1e-6 the solve runs at least as long and
-    ends no higher (the same bits where both converge before either stall test ends them)."""
+def test_a_stall_below_the_solves_own_changes_nothing(noisy_a1):
+    """stall < RESTARTED_STALL: the solve's own RESTARTED_STALL applies, the same solution bit for bit."""
     points, throat, start = noisy_a1
     full = solve(points, throat, start)
-    tight = solve(points, throat, start, stall=1e-6)
-    assert tight.evaluations >= full.evaluations
-    assert sum(tight.cost(n) for n in points) <= sum(full.cost(n) for n in points)
+    same = solve(points, throat, start, stall=0.1 * RESTARTED_STALL)
+    assert same.evaluations == full.evaluations
+    assert np.array_equal(same.parameters.vector(), full.parameters.vector())
 
 
-def test_restarted_runs_reach_the_same_minimum(noisy_a1):
-    """One Levenberg-Marquardt run (the default) and runs restarted every CHUNK evaluations (the joined
-    solves', bladegen.fit.engine.JOINED_RESTART) both converge (ftol), to the same total misfit within 1e-3
-    relative, the solve's STALL: two points of the valley along which such a fit creeps (measured: 57
-    evaluations and 3.5526e-4 b^2 in one run, 65 and 3.5542e-4 restarted)."""
+def test_one_run_with_a_large_stall_ends_at_the_chunk_that_gains_less(noisy_a1):
+    """One run (restart None) converges by ftol after 57 evaluations (measured); with stall 0.5 its second
+    CHUNK of evaluations (which gains far less than half) ends it at 2 CHUNK evaluations, the misfit the full
+    run's to 1e-6 (relative)."""
     points, throat, start = noisy_a1
-    one = solve(points, throat, start)
-    restarted = solve(points, throat, start, restart=CHUNK)
+    full = solve(points, throat, start, restart=None)
+    loose = solve(points, throat, start, stall=0.5, restart=None)
+    assert full.evaluations > 2 * CHUNK
+    assert loose.evaluations == 2 * CHUNK
+    assert loose.message.startswith("stalled") and "0.5" in loose.message
+    for name in ("suction", "pressure"):
+        assert loose.cost(name) == pytest.approx(full.cost(name), rel=1e-6)
+
+
+def test_one_run_and_restarted_runs_reach_the_same_minimum(noisy_a1):
+    """One run and runs restarted every CHUNK evaluations (the default) both converge (ftol), to the same
+    total misfit within 1e-3 relative, bladegen.fit.solve.STALL: two points of the valley along which such a
+    fit creeps (measured by task NA: 57 evaluations and 3.5526e-4 b^2 in one run, 65 and 3.5542e-4 restarted)."""
+    points, throat, start = noisy_a1
+    one = solve(points, throat, start, restart=None)
+    restarted = solve(points, throat, start)
     assert one.message.startswith("`ftol`") and restarted.message.startswith("`ftol`")
     total = {fit: sum(solution.cost(name) for name in points) for fit, solution in (("one", one), ("restarted", restarted))}
     assert total["restarted"] == pytest.approx(total["one"], rel=1e-3)
