@@ -30,8 +30,8 @@ def a2_real(paper_cases, paper_blades, tmp_path_factory):
         routes.append(original(*args))
         return routes[-1]
 
-    def staged_fit(*args, lost=None):
-        staged.append((lost is not None, fit_leading_edges(*args, lost=lost)))
+    def staged_fit(*args, lost=None, **options):
+        staged.append((lost is not None, fit_leading_edges(*args, lost=lost, **options)))
         return staged[-1][1]
 
     with pytest.MonkeyPatch.context() as patch:
