@@ -32,13 +32,15 @@ def noisy_a1(paper_cases, tmp_path_factory):
     return points, ThroatCircle(centre, measured.radius), start
 
 
-def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1):
-    """The full solve converges by ftol after 65 evaluations (measured); with stall 0.5 its second run
-    (which gains far less than half) ends it at 2 CHUNK evaluations, and the misfit is the full one's
-    to 1e-6 (relative; measured 1.3e-7 and 3e-8): the runs after it gain nothing a candidate's comparison sees."""
+@pytest.mark.parametrize("restart", [CHUNK, None])
+def test_a_large_stall_ends_the_solve_at_the_run_that_gains_less(noisy_a1, restart):
+    """Restarted (the default) the full solve converges by ftol after 65 evaluations, in one run (restart None)
+    after 57 (measured); with stall 0.5 its second run, or second CHUNK of evaluations, (which gains far less
+    than half) ends it at 2 CHUNK evaluations, and the misfit is the full one's to 1e-6 (relative; measured
+    1.3e-7 and 3e-8 restarted): the runs after it gain nothing a candidate's comparison sees."""
     points, throat, start = noisy_a1
-    full = solve(points, throat, start)
-    loose = solve(points, throat, start, stall=0.5)
+    full = solve(points, throat, start, restart=restart)
+    loose = solve(points, throat, start, stall=0.5, restart=restart)
     assert full.evaluations > 2 * CHUNK
     assert loose.evaluations == 2 * CHUNK
     assert loose.message.startswith("stalled") and "0.5" in loose.message
@@ -53,20 +55,6 @@ def test_a_stall_below_the_solves_own_changes_nothing(noisy_a1):
     same = solve(points, throat, start, stall=0.1 * RESTARTED_STALL)
     assert same.evaluations == full.evaluations
     assert np.array_equal(same.parameters.vector(), full.parameters.vector())
-
-
-def test_one_run_with_a_large_stall_ends_at_the_chunk_that_gains_less(noisy_a1):
-    """One run (restart None) converges by ftol after 57 evaluations (measured); with stall 0.5 its second
-    CHUNK of evaluations (which gains far less than half) ends it at 2 CHUNK evaluations, the misfit the full
-    run's to 1e-6 (relative)."""
-    points, throat, start = noisy_a1
-    full = solve(points, throat, start, restart=None)
-    loose = solve(points, throat, start, stall=0.5, restart=None)
-    assert full.evaluations > 2 * CHUNK
-    assert loose.evaluations == 2 * CHUNK
-    assert loose.message.startswith("stalled") and "0.5" in loose.message
-    for name in ("suction", "pressure"):
-        assert loose.cost(name) == pytest.approx(full.cost(name), rel=1e-6)
 
 
 def test_one_run_and_restarted_runs_reach_the_same_minimum(noisy_a1):
