@@ -467,9 +467,8 @@ def _one_run(problem: Problem, x0: np.ndarray, max_evaluations: int, stall: floa
 def _restarted(problem: Problem, x0: np.ndarray, max_evaluations: int, stall: float, enough: float | None,
                restart: int) -> tuple[np.ndarray, int, str]:
     """Levenberg-Marquardt runs of `restart` evaluations from x0, each from the last one's end, until one
-    converges, reaches `enough` or lowers the misfit by less than the fraction `stall` (the solver of
-    before 2026-12-22, kept where restarts help: ROUND_NOSE_RESTART, bladegen.fit.engine.JOINED_RESTART):
-    (x, evaluations, message)."""
+    converges, reaches `enough` or lowers the misfit by less than the fraction `stall` (every solve's until
+    2026-12-22; the default, see the module text): (x, evaluations, message)."""
     x, evaluations, cost = x0, 0, np.inf
     while evaluations < max_evaluations:
         result = least_squares(problem.residual, x, jac=problem.jacobian, method="lm", x_scale="jac",
