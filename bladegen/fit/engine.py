@@ -302,15 +302,16 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
     round_nose = False
     staged = {}  # {counts: Splines}: the paper's fit and the round-nose fit from one start share stage 1
 
-    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None):
+    def fresh(counts: tuple[int, int], rounded: bool | None = None, lost=None, refit: bool = True):
         """The staged fit from the starting parameters with `counts` (suction, pressure) nodes,
-        with nu free (`rounded`; default: as chosen); `lost`: bladegen.fit.strategy.fit_leading_edges'."""
+        with nu free (`rounded`; default: as chosen); `lost`, `refit` (the refinement's fresh refits and
+        the one started ahead for it; not the first fits): bladegen.fit.strategy.fit_leading_edges'."""
         if counts not in staged:
             start = start_parameters(data["suction"], data["pressure"], counts, measured.index, points.inlet_angle)
             staged[counts] = fit_splines(data, throat, start)
         splines = staged[counts]
         return fit_leading_edges(data, throat, splines.round_nose() if (round_nose if rounded is None else rounded)
-                                 else splines, lost=lost)
+                                 else splines, lost=lost, refit=refit)
 
     floors = {name: scatter(data[name]) for name in SURFACES}
     if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
@@ -326,13 +327,14 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
         return True
 
     try:  # a first fit bound for the warm route is not solved on once it has lost the nose (step 3)
-        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None)
+        solution = fresh(counts, lost=lost if nodes is None and warm_scatter(floors, float(tolerance)) else None,
+                         refit=False)
     except ValueError as exc:
         raise CaseError(f"fit: no quartic-spline blade could be started from these points ({exc})") from None
     if nose_found(solution) and any(deviations(solution, name)[0] > tolerance
                                      and _nose_misfit(solution, name, floors[name]) for name in SURFACES):
         try:
-            rounded = fresh(counts, rounded=True)
+            rounded = fresh(counts, rounded=True, refit=False)
         except ValueError:  # no round-nose blade starts from these points: the paper's stays
             rounded = None
         if rounded is not None and rounded.parameters.leading_edge.in_case_range() and _round_nose_helps(
