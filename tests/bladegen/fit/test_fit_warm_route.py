@@ -14,6 +14,7 @@ from test_fit_real_file import _assert_rounding_kept, _fitted_file
 
 import bladegen.fit.engine as engine
 import bladegen.fit.refine as refine
+from bladegen.fit.concurrent import WORKERS_VARIABLE
 
 pytestmark = pytest.mark.slow  # one fit of the real A2 file: about 20 s CPU
 
@@ -35,6 +36,8 @@ def a2_real(paper_cases, paper_blades, tmp_path_factory):
         return staged[-1][1]
 
     with pytest.MonkeyPatch.context() as patch:
+        # one process: a fit computed ahead on a worker (bladegen.fit.concurrent) would not be recorded here
+        patch.setenv(WORKERS_VARIABLE, "1")
         patch.setattr(refine, "warm_route", recorded)
         patch.setattr(engine, "fit_leading_edges", staged_fit)
         fitted = _fitted_file("A2", paper_cases, paper_blades, tmp_path_factory)
