@@ -317,6 +317,7 @@ def _fit(points: BladePoints, tolerance, nodes, workers: int, ahead: dict) -> Fi
     if workers > 1 and nodes is None and warm_scatter(floors, float(tolerance)):
         following = (counts[0] + 1, counts[1])  # the warm route's first trial, the suction surface's (refine)
         ahead[following] = Ahead(lambda: fresh(following, rounded=False))
+
     def lost(fit) -> bool:
         """The first fit has lost the nose after its stage 2; where not, the fresh fit started ahead is
         dropped: the warm route is not taken (a nose found after stage 2 was not lost later, step 3;
